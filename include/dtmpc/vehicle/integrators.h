@@ -1,0 +1,63 @@
+#pragma once
+// Time integration of a vehicle model over one sampling interval with a
+// piecewise-constant input (paper Section V-B).
+
+#include <stdexcept>
+#include <string_view>
+
+namespace dtmpc {
+
+enum class Integrator {
+  kRk4,    ///< classic 4th-order Runge-Kutta (global error O(dt^4))
+  kEuler,  ///< explicit Euler (global error O(dt))
+};
+
+std::string_view to_string(Integrator integrator);
+/// Parses "rk4" or "euler"; throws std::invalid_argument naming the value.
+Integrator parse_integrator(std::string_view name);
+
+/// One classic RK4 step of length dt [s]: x_next = x + dt/6 (k1 + 2 k2 + 2 k3 + k4).
+template <class Model, typename T>
+void rk4_step(const Model& model, const T* x, const T* u, double dt, T* x_next) {
+  constexpr int n = Model::kStateDim;
+  T k1[n], k2[n], k3[n], k4[n], tmp[n];
+  model(x, u, k1);
+  for (int i = 0; i < n; ++i) tmp[i] = x[i] + (0.5 * dt) * k1[i];
+  model(tmp, u, k2);
+  for (int i = 0; i < n; ++i) tmp[i] = x[i] + (0.5 * dt) * k2[i];
+  model(tmp, u, k3);
+  for (int i = 0; i < n; ++i) tmp[i] = x[i] + dt * k3[i];
+  model(tmp, u, k4);
+  for (int i = 0; i < n; ++i)
+    x_next[i] = x[i] + (dt / 6.0) * (k1[i] + 2.0 * (k2[i] + k3[i]) + k4[i]);
+}
+
+/// One explicit Euler step of length dt [s]: x_next = x + dt g(x, u).
+template <class Model, typename T>
+void euler_step(const Model& model, const T* x, const T* u, double dt, T* x_next) {
+  constexpr int n = Model::kStateDim;
+  T k1[n];
+  model(x, u, k1);
+  for (int i = 0; i < n; ++i) x_next[i] = x[i] + dt * k1[i];
+}
+
+/// Advances `x` over `dt` [s] in `substeps` >= 1 equal steps of `integrator`.
+template <class Model, typename T>
+void integrate(const Model& model, Integrator integrator, int substeps, const T* x, const T* u,
+               double dt, T* x_next) {
+  constexpr int n = Model::kStateDim;
+  if (substeps < 1) throw std::invalid_argument("integrate: substeps must be >= 1");
+  const double h = dt / substeps;
+  T cur[n];
+  for (int i = 0; i < n; ++i) cur[i] = x[i];
+  for (int k = 0; k < substeps; ++k) {
+    if (integrator == Integrator::kRk4) {
+      rk4_step(model, cur, u, h, x_next);
+    } else {
+      euler_step(model, cur, u, h, x_next);
+    }
+    for (int i = 0; i < n; ++i) cur[i] = x_next[i];
+  }
+}
+
+}  // namespace dtmpc

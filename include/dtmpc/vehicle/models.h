@@ -1,0 +1,216 @@
+#pragma once
+// Vehicle models of paper Section V-B: point mass, kinematic bicycle, linear
+// kinematic bicycle and dynamic bicycle with a linear tyre model.
+//
+// Every model is a functor x_dot = g_veh(x, u) templated on the scalar type,
+// with state x = [x, y, psi, v, ...] (position [m], heading [rad], speed
+// [m/s], model-specific extra states) and input u = [delta, a] (steering angle
+// [rad], longitudinal acceleration [m/s^2]). Each also yields its lateral
+// acceleration [m/s^2] for J_comf and g_acc.
+//
+// kNonlinear lists the indices of z = [x; u] that enter the *discretised*
+// model (RK4 or Euler, piecewise-constant input) nonlinearly; all other
+// entries enter affinely with constant coefficients. Second derivatives are
+// taken with respect to kNonlinear only (tests/vehicle verify the claim).
+
+#include <array>
+#include <cmath>
+
+#include <Eigen/Core>
+
+#include "dtmpc/core/scalar.h"
+#include "dtmpc/vehicle/vehicle_params.h"
+
+namespace dtmpc {
+
+/// Point mass moving along its heading with a curvature command
+/// kappa = delta / wheelbase:  x' = v cos psi, y' = v sin psi,
+/// psi' = v delta / L, v' = a;  a_lat = v^2 delta / L.
+struct PointMass {
+  static constexpr const char* kName = "point_mass";
+  static constexpr int kStateDim = 4;
+  static constexpr int kInputDim = 2;
+  static constexpr std::array<int, 4> kNonlinear = {2, 3, 4, 5};  // psi, v, delta, a
+  VehicleParams params;
+
+  template <typename T>
+  void operator()(const T* x, const T* u, T* xdot) const {
+    using std::cos;
+    using std::sin;
+    const double L = params.wheelbase_m();
+    xdot[0] = x[3] * cos(x[2]);
+    xdot[1] = x[3] * sin(x[2]);
+    xdot[2] = x[3] * u[0] / L;
+    xdot[3] = u[1];
+  }
+  template <typename T>
+  T lateral_acceleration(const T* x, const T* u) const {
+    return x[3] * x[3] * u[0] / params.wheelbase_m();
+  }
+};
+
+/// Kinematic bicycle referenced at the centre of gravity (Polack et al.):
+///   beta = atan(lr / (lf + lr) tan delta),
+///   x' = v cos(psi + beta), y' = v sin(psi + beta), psi' = v sin(beta) / lr,
+///   v' = a;  a_lat = v psi' = v^2 sin(beta) / lr.
+struct KinematicBicycle {
+  static constexpr const char* kName = "kinematic";
+  static constexpr int kStateDim = 4;
+  static constexpr int kInputDim = 2;
+  static constexpr std::array<int, 4> kNonlinear = {2, 3, 4, 5};  // psi, v, delta, a
+  VehicleParams params;
+
+  template <typename T>
+  T slip_angle(const T& delta) const {
+    using std::atan;
+    using std::tan;
+    return atan(params.lr_m / params.wheelbase_m() * tan(delta));
+  }
+  template <typename T>
+  void operator()(const T* x, const T* u, T* xdot) const {
+    using std::cos;
+    using std::sin;
+    const T beta = slip_angle(u[0]);
+    xdot[0] = x[3] * cos(x[2] + beta);
+    xdot[1] = x[3] * sin(x[2] + beta);
+    xdot[2] = x[3] * sin(beta) / params.lr_m;
+    xdot[3] = u[1];
+  }
+  template <typename T>
+  T lateral_acceleration(const T* x, const T* u) const {
+    using std::sin;
+    return x[3] * x[3] * sin(slip_angle(u[0])) / params.lr_m;
+  }
+};
+
+/// The kinematic bicycle linearised about a reference (x_r, u_r):
+///   x' = g(x_r, u_r) + A (x - x_r) + B (u - u_r),
+///   a_lat = a_lat(x_r, u_r) + C (x - x_r) + D (u - u_r),
+/// with A, B, C, D the Jacobians of the kinematic bicycle at the reference
+/// (taken with Jets). The planner re-linearises every support point about
+/// its warm start at each replan, so the quality of the model depends on the
+/// initialisation (paper Section VII-E).
+struct LinearKinematicBicycle {
+  static constexpr const char* kName = "linear_kinematic";
+  static constexpr int kStateDim = 4;
+  static constexpr int kInputDim = 2;
+  static constexpr std::array<int, 0> kNonlinear = {};
+  VehicleParams params;
+  Eigen::Vector4d x_ref = Eigen::Vector4d::Zero();
+  Eigen::Vector2d u_ref = Eigen::Vector2d::Zero();
+  Eigen::Vector4d g_ref = Eigen::Vector4d::Zero();
+  Eigen::Matrix<double, 4, 4> A = Eigen::Matrix<double, 4, 4>::Zero();
+  Eigen::Matrix<double, 4, 2> B = Eigen::Matrix<double, 4, 2>::Zero();
+  double lat_ref = 0.0;
+  Eigen::Matrix<double, 1, 6> lat_jacobian = Eigen::Matrix<double, 1, 6>::Zero();
+
+  /// Linearises the kinematic bicycle with `params` at (x_r, u_r).
+  void linearize(const double* x_r, const double* u_r);
+
+  template <typename T>
+  void operator()(const T* x, const T* u, T* xdot) const {
+    for (int r = 0; r < 4; ++r) {
+      T acc(g_ref[r]);
+      for (int c = 0; c < 4; ++c) acc += A(r, c) * (x[c] - x_ref[c]);
+      for (int c = 0; c < 2; ++c) acc += B(r, c) * (u[c] - u_ref[c]);
+      xdot[r] = acc;
+    }
+  }
+  template <typename T>
+  T lateral_acceleration(const T* x, const T* u) const {
+    T acc(lat_ref);
+    for (int c = 0; c < 4; ++c) acc += lat_jacobian[c] * (x[c] - x_ref[c]);
+    for (int c = 0; c < 2; ++c) acc += lat_jacobian[4 + c] * (u[c] - u_ref[c]);
+    return acc;
+  }
+};
+
+/// Dynamic bicycle with a linear tyre model; state [x, y, psi, v_x, v_y, r]
+/// (v = v_x is the longitudinal speed, v_y the lateral speed [m/s], r the yaw
+/// rate [rad/s]):
+///   alpha_f = delta - atan((v_y + lf r) / w),  alpha_r = -atan((v_y - lr r) / w),
+///   w = sqrt(v_x^2 + v_floor^2),  F_f = C_f alpha_f,  F_r = C_r alpha_r,
+///   x' = v_x cos psi - v_y sin psi,  y' = v_x sin psi + v_y cos psi,  psi' = r,
+///   v_x' = a + r v_y - F_f sin(delta) / m,
+///   v_y' = (F_f cos(delta) + F_r) / m - r v_x,
+///   r'   = (lf F_f cos(delta) - lr F_r) / I_z;
+///   a_lat = (F_f cos(delta) + F_r) / m.
+/// The lateral dynamics are stiff at low speed; integrate with sub-steps
+/// (PlannerOptions::dynamic_substeps) so that RK4 stays stable.
+struct DynamicBicycle {
+  static constexpr const char* kName = "dynamic";
+  static constexpr int kStateDim = 6;
+  static constexpr int kInputDim = 2;
+  static constexpr std::array<int, 6> kNonlinear = {2, 3, 4, 5, 6, 7};
+  VehicleParams params;
+
+  template <typename T>
+  void tyre_forces(const T* x, const T* u, T* f_front, T* f_rear) const {
+    using std::atan;
+    using std::sqrt;
+    const T w = sqrt(x[3] * x[3] + params.dynamic_speed_floor_mps * params.dynamic_speed_floor_mps);
+    const T alpha_f = u[0] - atan((x[4] + params.lf_m * x[5]) / w);
+    const T alpha_r = -atan((x[4] - params.lr_m * x[5]) / w);
+    *f_front = params.cornering_stiffness_front_npr * alpha_f;
+    *f_rear = params.cornering_stiffness_rear_npr * alpha_r;
+  }
+  template <typename T>
+  void operator()(const T* x, const T* u, T* xdot) const {
+    using std::cos;
+    using std::sin;
+    T ff, fr;
+    tyre_forces(x, u, &ff, &fr);
+    const T c = cos(x[2]);
+    const T s = sin(x[2]);
+    const T cd = cos(u[0]);
+    const T sd = sin(u[0]);
+    xdot[0] = x[3] * c - x[4] * s;
+    xdot[1] = x[3] * s + x[4] * c;
+    xdot[2] = x[5];
+    xdot[3] = u[1] + x[5] * x[4] - ff * sd / params.mass_kg;
+    xdot[4] = (ff * cd + fr) / params.mass_kg - x[5] * x[3];
+    xdot[5] = (params.lf_m * ff * cd - params.lr_m * fr) / params.yaw_inertia_kgm2;
+  }
+  template <typename T>
+  T lateral_acceleration(const T* x, const T* u) const {
+    using std::cos;
+    T ff, fr;
+    tyre_forces(x, u, &ff, &fr);
+    return (ff * cos(u[0]) + fr) / params.mass_kg;
+  }
+};
+
+/// MPCC augmentation (Section V-D): x_mpcc = [x, s], u_mpcc = [u, s_dot] with
+/// s' = s_dot. `s` is the last state, `s_dot` the last input.
+template <class Base>
+struct Mpcc {
+  static constexpr int kBaseStateDim = Base::kStateDim;
+  static constexpr int kBaseInputDim = Base::kInputDim;
+  static constexpr int kStateDim = Base::kStateDim + 1;
+  static constexpr int kInputDim = Base::kInputDim + 1;
+  static constexpr int kS = Base::kStateDim;     ///< index of s in the state
+  static constexpr int kSDot = Base::kInputDim;  ///< index of s_dot in the input
+  static constexpr int kNumNonlinear = static_cast<int>(Base::kNonlinear.size());
+  /// Base indices shifted past s: inputs move up by one.
+  static constexpr std::array<int, kNumNonlinear> kNonlinear = [] {
+    std::array<int, kNumNonlinear> out{};
+    for (int i = 0; i < kNumNonlinear; ++i) {
+      const int b = Base::kNonlinear[i];
+      out[i] = b < Base::kStateDim ? b : b + 1;
+    }
+    return out;
+  }();
+  Base base;
+
+  template <typename T>
+  void operator()(const T* x, const T* u, T* xdot) const {
+    base(x, u, xdot);
+    xdot[kS] = u[kSDot];
+  }
+  template <typename T>
+  T lateral_acceleration(const T* x, const T* u) const {
+    return base.lateral_acceleration(x, u);
+  }
+};
+
+}  // namespace dtmpc

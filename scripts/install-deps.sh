@@ -1,0 +1,42 @@
+#!/usr/bin/env bash
+# Installs exactly the Debian 12 packages dtmpc builds, tests and runs with.
+# Idempotent: packages already installed are skipped, and apt-get runs only when
+# something is missing. Used by README.md, .ci/run and docker/Dockerfile alike.
+#
+#   scripts/install-deps.sh            # build + test dependencies
+#   DTMPC_SKIP_BROWSER=1 scripts/...   # skip chromium (browser tests only)
+set -euo pipefail
+
+packages=(
+  build-essential g++ cmake pkg-config git ca-certificates
+  libeigen3-dev          # Eigen3
+  coinor-libipopt-dev    # Ipopt (with MUMPS)
+  libnlopt-cxx-dev       # NLopt (C++ API, SLSQP)
+  libceres-dev           # Ceres solver + ceres/jet.h (automatic differentiation)
+  cyclonedds-dev         # Cyclone DDS C library
+  cyclonedds-tools       # idlc, ddsperf
+  libcpp-httplib-dev     # cpp-httplib
+  nlohmann-json3-dev     # nlohmann-json
+  libgtest-dev libgmock-dev  # GoogleTest
+  libbenchmark-dev       # Google Benchmark
+)
+
+missing=()
+for p in "${packages[@]}"; do
+  if ! dpkg-query -W -f='${Status}' "$p" 2>/dev/null | grep -q 'install ok installed'; then
+    missing+=("$p")
+  fi
+done
+
+if [ ${#missing[@]} -eq 0 ]; then
+  echo "install-deps: all ${#packages[@]} packages present"
+  exit 0
+fi
+
+echo "install-deps: installing ${missing[*]}"
+SUDO=""
+if [ "$(id -u)" -ne 0 ]; then SUDO="sudo"; fi
+export DEBIAN_FRONTEND=noninteractive
+$SUDO apt-get update -q
+$SUDO apt-get install -y -q --no-install-recommends "${missing[@]}"
+echo "install-deps: done"

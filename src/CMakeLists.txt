@@ -1,0 +1,22 @@
+# The planner library (everything but the CLI) and the dtmpc executable.
+
+add_library(dtmpc_lib
+  core/version.cc
+  route/route.cc
+  safety/collision_ellipse.cc
+  vehicle/integrators.cc
+  vehicle/models.cc
+  vehicle/vehicle_params.cc
+)
+target_include_directories(dtmpc_lib PUBLIC ${PROJECT_SOURCE_DIR}/include)
+target_compile_definitions(dtmpc_lib PRIVATE DTMPC_IPOPT_VERSION="${IPOPT_VERSION}")
+target_link_libraries(dtmpc_lib
+  PUBLIC Eigen3::Eigen Ceres::ceres nlohmann_json::nlohmann_json
+  PRIVATE dtmpc_warnings PkgConfig::IPOPT NLopt::nlopt_cxx CycloneDDS::ddsc Threads::Threads)
+
+add_executable(dtmpc
+  cli/main.cc
+  cli/args.cc
+  cli/not_yet.cc
+)
+target_link_libraries(dtmpc PRIVATE dtmpc_lib dtmpc_warnings)

@@ -1,0 +1,78 @@
+// dtmpc — the command-line front end of the decision-theoretic MPC library.
+
+#include <cstring>
+#include <iostream>
+#include <string>
+
+#include "dtmpc/version.h"
+
+#include "args.h"
+#include "commands.h"
+
+namespace {
+
+struct Command {
+  const char* name;
+  const char* summary;
+  int (*run)(int, char**, int);
+};
+
+int version_command(int argc, char** argv, int first) {
+  dtmpc::cli::ArgParser p("version",
+                          "Print the dtmpc version and the solver libraries it was built with.");
+  if (!p.parse(argc, argv, first)) return 0;
+  std::cout << "dtmpc " << dtmpc::kVersion << "\n" << dtmpc::build_info();
+  return 0;
+}
+
+constexpr Command kCommands[] = {
+    {"run", "closed-loop simulation of a scenario (default: phantom_cleared)",
+     dtmpc::cli::run_command},
+    {"compare", "compare solver backends on a scenario", dtmpc::cli::compare_command},
+    {"bench", "replanning-time benchmark (paper Table II and scaling rows)",
+     dtmpc::cli::bench_command},
+    {"report", "regenerate docs/results.md and its figures", dtmpc::cli::report_command},
+    {"serve", "browser dashboard (cpp-httplib)", dtmpc::cli::serve_command},
+    {"node", "Cyclone DDS node speaking ROS 2 wire conventions", dtmpc::cli::node_command},
+    {"version", "print version and build information", version_command},
+};
+
+void print_help() {
+  std::cout << "usage: dtmpc <command> [options]\n\n"
+               "Decision-theoretic MPC: motion planning with weighted maneuver preferences\n"
+               "under uncertainty (Tas, Brusius, Stiller).\n\ncommands:\n";
+  for (const Command& c : kCommands) {
+    std::cout << "  " << c.name << std::string(10 - std::strlen(c.name), ' ') << c.summary << "\n";
+  }
+  std::cout << "\nRun 'dtmpc <command> --help' for the options of a command.\n";
+}
+
+}  // namespace
+
+int main(int argc, char** argv) {
+  if (argc < 2) {
+    print_help();
+    return 2;
+  }
+  const std::string name = argv[1];
+  if (name == "--help" || name == "-h" || name == "help") {
+    print_help();
+    return 0;
+  }
+  if (name == "--version") return version_command(argc, argv, 2);
+  for (const Command& c : kCommands) {
+    if (name == c.name) {
+      try {
+        return c.run(argc, argv, 2);
+      } catch (const dtmpc::cli::UsageError& e) {
+        std::cerr << "dtmpc " << name << ": " << e.what() << "\n";
+        return 2;
+      } catch (const std::exception& e) {
+        std::cerr << "dtmpc " << name << ": error: " << e.what() << "\n";
+        return 2;
+      }
+    }
+  }
+  std::cerr << "dtmpc: unknown command '" << name << "' (see dtmpc --help)\n";
+  return 2;
+}

@@ -1,0 +1,9 @@
+include(GoogleTest)
+
+# dtmpc_test(<name> <sources...>): one GoogleTest executable registered with CTest.
+function(dtmpc_test name)
+  add_executable(${name} ${ARGN})
+  target_link_libraries(${name} PRIVATE dtmpc_lib dtmpc_warnings GTest::gtest GTest::gtest_main)
+  target_include_directories(${name} PRIVATE ${PROJECT_SOURCE_DIR}/tests)
+  gtest_discover_tests(${name} DISCOVERY_TIMEOUT 60)
+endfunction()
