@@ -14,7 +14,9 @@ option(DTMPC_WARNINGS_AS_ERRORS "Treat compiler warnings as errors (on in CI)" O
 option(DTMPC_BUILD_TESTS "Build the GoogleTest suite" ON)
 
 add_library(dtmpc_warnings INTERFACE)
-target_compile_options(dtmpc_warnings INTERFACE -Wall -Wextra -Wpedantic
+# -Wno-restrict: GCC 12 reports false positives inside libstdc++'s
+# std::string concatenation at -O3 (GCC bug 105329).
+target_compile_options(dtmpc_warnings INTERFACE -Wall -Wextra -Wpedantic -Wno-restrict
                        $<$<BOOL:${DTMPC_WARNINGS_AS_ERRORS}>:-Werror>)
 
 list(APPEND CMAKE_MODULE_PATH ${CMAKE_CURRENT_SOURCE_DIR}/cmake)

@@ -2,6 +2,16 @@
 
 add_library(dtmpc_lib
   core/version.cc
+  ocp/multiple_shooting.cc
+  ocp/ocp_builder_dynamic.cc
+  ocp/ocp_builder_kinematic.cc
+  ocp/ocp_builder_linear_kinematic.cc
+  ocp/ocp_builder_point_mass.cc
+  ocp/ocp_problem.cc
+  solvers/ipopt_solver.cc
+  solvers/mumps_counter.cc
+  solvers/solver.cc
+  report/svg_plot.cc
   route/route.cc
   safety/collision_ellipse.cc
   vehicle/integrators.cc
@@ -12,7 +22,7 @@ target_include_directories(dtmpc_lib PUBLIC ${PROJECT_SOURCE_DIR}/include)
 target_compile_definitions(dtmpc_lib PRIVATE DTMPC_IPOPT_VERSION="${IPOPT_VERSION}")
 target_link_libraries(dtmpc_lib
   PUBLIC Eigen3::Eigen Ceres::ceres nlohmann_json::nlohmann_json
-  PRIVATE dtmpc_warnings PkgConfig::IPOPT NLopt::nlopt_cxx CycloneDDS::ddsc Threads::Threads)
+  PRIVATE dtmpc_warnings PkgConfig::IPOPT NLopt::nlopt_cxx CycloneDDS::ddsc Threads::Threads ${CMAKE_DL_LIBS})
 
 add_executable(dtmpc
   cli/main.cc

@@ -9,12 +9,14 @@ Route::Route(std::vector<Eigen::Vector2d> vertices) : vertices_(std::move(vertic
     throw std::invalid_argument("Route: needs at least two vertices, got " +
                                 std::to_string(vertices_.size()));
   }
-  knots_.resize(vertices_.size());
-  knots_[0] = 0.0;
-  for (size_t i = 1; i < vertices_.size(); ++i) {
+  for (size_t i = 0; i < vertices_.size(); ++i) {
     if (!vertices_[i].allFinite()) {
       throw std::invalid_argument("Route: vertex " + std::to_string(i) + " is not finite");
     }
+  }
+  knots_.resize(vertices_.size());
+  knots_[0] = 0.0;
+  for (size_t i = 1; i < vertices_.size(); ++i) {
     const double h = (vertices_[i] - vertices_[i - 1]).norm();
     if (!(h > 1e-6)) {
       throw std::invalid_argument("Route: vertices " + std::to_string(i - 1) + " and " +

@@ -28,7 +28,7 @@ T range_term(const T& x, double lower, double upper, double weight) {
     const T e = lower - x;
     return weight * e * e;
   }
-  return T(0.0);
+  return constant<T>(0.0);
 }
 
 /// Asymmetric term J_asym(x) around `x_star`: w ||x - x*||^2 for x >= x*, the
@@ -39,7 +39,7 @@ T asymmetric_term(const T& x, double x_star, double weight) {
   using std::log;
   const T e = x - x_star;
   if (value_of(x) >= x_star) return weight * e * e;
-  return weight * log(T(1.0) + e * e);
+  return weight * log(constant<T>(1.0) + e * e);
 }
 
 }  // namespace dtmpc

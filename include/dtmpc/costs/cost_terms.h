@@ -55,7 +55,7 @@ T comfort_cost(const T& a, const T& a_lat, const T& j, const ComfortCost& c) {
 template <typename T>
 T collision_cdf_factor(const T& delta, double variance) {
   using std::erf;
-  return T(1.0) + erf(delta / std::sqrt(2.0 * variance));
+  return constant<T>(1.0) + erf(delta / std::sqrt(2.0 * variance));
 }
 
 /// Probability that a Gaussian offset with mean `delta` [m] and variance
@@ -90,7 +90,7 @@ struct CollisionCostObject {
 template <typename T>
 T collision_cost(const T& s, const T& d, const CollisionCostObject* objects, int num_objects,
                  double weight) {
-  T sum(0.0);
+  T sum = constant<T>(0.0);
   for (int o = 0; o < num_objects; ++o) {
     const CollisionCostObject& ob = objects[o];
     sum += overlap_probability(s - ob.s_m, ob.half_extent_lon_m, ob.variance_lon_m2) *

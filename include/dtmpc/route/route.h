@@ -5,10 +5,12 @@
 //
 // Parameterization: the spline interpolates the polyline vertices at their
 // cumulative chord lengths s_i, so s is the polyline arc length at every
-// vertex and within ~1e-5 relative of the spline's own arc length for the
-// vertex spacings dtmpc uses (<= 1 m on curves). Outside [0, length()] the
-// route continues as a straight line along the end tangents (natural end
-// conditions make this C^2), so s is defined on the whole real line.
+// vertex. On a curve of radius R with vertex spacing h the spline's own arc
+// length exceeds s by h^2 / (24 R^2) relative (|p'(s)| = 1 + h^2 / (24 R^2)):
+// 1e-4 for h = 1 m, R = 20 m; 1e-5 needs R >= 65 m at h = 1 m. Outside
+// [0, length()] the route continues as a straight line along the end tangents
+// (natural end conditions make this C^2), so s is defined on the whole real
+// line.
 //
 // Frenet convention: d > 0 to the left of the direction of travel; the unit
 // normal is n = (-t_y, t_x) for the unit tangent t.
@@ -18,6 +20,7 @@
 #include <optional>
 #include <stdexcept>
 #include <string>
+#include <type_traits>
 #include <vector>
 
 #include <Eigen/Core>
@@ -43,8 +46,8 @@ struct FrenetPoint {
 
 class Route {
  public:
-  /// Builds a route through `vertices` (at least two, consecutive vertices at
-  /// least 1e-6 m apart). Throws std::invalid_argument otherwise.
+  /// Builds a route through `vertices` (at least two, all finite, consecutive
+  /// vertices at least 1e-6 m apart). Throws std::invalid_argument otherwise.
   explicit Route(std::vector<Eigen::Vector2d> vertices);
   Route() = default;
 
@@ -58,8 +61,29 @@ class Route {
 
   /// The MPCC reference point (x_ref(s), y_ref(s), psi_ref(s)) of Section V-D,
   /// with psi_ref given by its cosine and sine (the unit tangent).
+  ///
+  /// For Jet types the four components are differentiated once along s (a
+  /// 1-D nested Jet) and lifted by lift_second_order(), which is exact for
+  /// first and second derivatives and much cheaper than evaluating the spline
+  /// in the caller's K-dimensional Jet.
   template <typename T>
   RoutePoint<T> reference_point(const T& s) const {
+    if constexpr (std::is_same_v<T, double>) {
+      return reference_point_direct(s);
+    } else {
+      using J1 = ceres::Jet<double, 1>;
+      using J2 = ceres::Jet<J1, 1>;
+      J2 t(J1(value_of(s), 0));
+      t.v[0] = J1(1.0);
+      const RoutePoint<J2> r = reference_point_direct(t);
+      auto lift = [&](const J2& g) { return lift_second_order(s, g.a.a, g.a.v[0], g.v[0].v[0]); };
+      return {lift(r.x), lift(r.y), lift(r.cos_heading), lift(r.sin_heading)};
+    }
+  }
+
+  /// reference_point() evaluated directly in T (no lifting).
+  template <typename T>
+  RoutePoint<T> reference_point_direct(const T& s) const {
     using std::sqrt;
     T p[2], dp[2], ddp[2];
     evaluate(s, p, dp, ddp);
@@ -133,8 +157,8 @@ void Route::evaluate(const T& s, T p[2], T dp[2], T ddp[2]) const {
       const double v = c[0] + h * (c[1] + h * (c[2] + h * c[3]));
       const double d1 = c[1] + h * (2.0 * c[2] + 3.0 * h * c[3]);
       p[k] = v + d1 * (s - s_end);
-      dp[k] = T(d1);
-      ddp[k] = T(0.0);
+      dp[k] = constant<T>(d1);
+      ddp[k] = constant<T>(0.0);
     }
     return;
   }

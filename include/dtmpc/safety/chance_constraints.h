@@ -10,6 +10,7 @@
 #include <algorithm>
 #include <cmath>
 
+#include "dtmpc/core/scalar.h"
 #include "dtmpc/uncertainty/braking.h"
 
 namespace dtmpc {
@@ -27,13 +28,14 @@ struct StopUncertainty {
 /// Mean of the stop position F_stop(s, v, a) [m] under `u` (Lemma 2).
 template <typename T>
 T stop_position(const T& s, const T& v, const StopUncertainty& u) {
-  return stop_distance(s, v, T(u.decel_mps2));
+  return stop_distance(s, v, constant<T>(u.decel_mps2));
 }
 
 /// Variance of the stop position [m^2] under `u` (Lemma 1 and Lemma 2).
 template <typename T>
 T stop_position_variance(const T& v, const StopUncertainty& u) {
-  return stop_distance_variance(v, T(u.decel_mps2), u.sigma_s_m, u.sigma_v_mps, u.sigma_decel_mps2);
+  return stop_distance_variance(v, constant<T>(u.decel_mps2), u.sigma_s_m, u.sigma_v_mps,
+                                u.sigma_decel_mps2);
 }
 
 /// eq:cumulative_distribution_func — deterministic equivalent of
@@ -58,7 +60,7 @@ T follow_drive_chance_constraint(const T& s0, const T& v0, const StopUncertainty
                                  double quantile) {
   const T delta_stop = stop_position(s0, v0, ego) - stop_position(sk, vk, lead);
   const T variance = stop_position_variance(v0, ego) + stop_position_variance(vk, lead);
-  return gaussian_chance_constraint(delta_stop + s_min, variance, quantile, T(0.0));
+  return gaussian_chance_constraint(delta_stop + s_min, variance, quantile, constant<T>(0.0));
 }
 
 /// eq:chance_constraints_braking (limited visibility) — the ego must be able to
@@ -68,7 +70,7 @@ template <typename T>
 T visibility_chance_constraint(const T& s0, const T& v0, const StopUncertainty& ego, double s_vis,
                                double s_min, double quantile) {
   return gaussian_chance_constraint(stop_position(s0, v0, ego) + s_min,
-                                    stop_position_variance(v0, ego), quantile, T(s_vis));
+                                    stop_position_variance(v0, ego), quantile, constant<T>(s_vis));
 }
 
 /// eq:intersection_required_deceleration — the distance S_req [m] an oncoming
@@ -81,7 +83,7 @@ T visibility_chance_constraint(const T& s0, const T& v0, const StopUncertainty& 
 template <typename T>
 T required_distance(const T& v0, const T& vk, double comfort_decel_mps2, double t_hw_s = 2.0) {
   T t_dec = (vk - v0) / comfort_decel_mps2;
-  if (value_of(t_dec) < 0.0) t_dec = T(0.0);
+  if (value_of(t_dec) < 0.0) t_dec = constant<T>(0.0);
   return vk * t_dec - 0.5 * comfort_decel_mps2 * t_dec * t_dec + v0 * t_hw_s;
 }
 
@@ -100,7 +102,7 @@ template <typename T>
 T yield_chance_constraint(const T& s0, const T& v0, const StopUncertainty& ego, double s_mp,
                           double s_min, double quantile) {
   return gaussian_chance_constraint(stop_position(s0, v0, ego) + s_min,
-                                    stop_position_variance(v0, ego), quantile, T(s_mp));
+                                    stop_position_variance(v0, ego), quantile, constant<T>(s_mp));
 }
 
 /// Right-of-way intersections (Section IV-C4): whether an oncoming vehicle

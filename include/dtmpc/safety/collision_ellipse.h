@@ -69,7 +69,7 @@ T collision_ellipse_distance(const T& xk, const T& yk, double r, const EllipseOb
 template <typename T>
 T collision_ellipse_constraint(const T& xk, const T& yk, double r, const EllipseObstacle& e,
                                double eps) {
-  return T(1.0) - collision_ellipse_distance(xk, yk, r, e, eps);
+  return constant<T>(1.0) - collision_ellipse_distance(xk, yk, r, e, eps);
 }
 
 /// Euclidean clearance [m] between a circle (centre (px, py), radius r) and

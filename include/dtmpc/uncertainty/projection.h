@@ -3,6 +3,8 @@
 
 #include <Eigen/Core>
 
+#include "dtmpc/core/scalar.h"
+
 namespace dtmpc {
 
 /// eq:projection — variance of a zero-mean bivariate Gaussian with covariance
@@ -12,7 +14,8 @@ namespace dtmpc {
 /// directions, e.g. a heading that is a decision variable, stay cheap).
 template <typename T>
 T projected_variance(const T& u_x, const T& u_y, const Eigen::Matrix2d& sigma) {
-  return u_x * u_x * sigma(0, 0) + T(2.0) * u_x * u_y * sigma(0, 1) + u_y * u_y * sigma(1, 1);
+  return u_x * u_x * sigma(0, 0) + constant<T>(2.0) * u_x * u_y * sigma(0, 1) +
+         u_y * u_y * sigma(1, 1);
 }
 
 }  // namespace dtmpc

@@ -65,7 +65,7 @@ T standard_normal_quantile(const T& p) {
 /// phi^-1(1 - alpha) = sqrt(2) erf^-1(1 - 2 alpha) for a risk alpha in (0, 1).
 template <typename T>
 T chance_quantile(const T& alpha) {
-  return standard_normal_quantile(T(1.0) - alpha);
+  return standard_normal_quantile(constant<T>(1.0) - alpha);
 }
 
 }  // namespace dtmpc

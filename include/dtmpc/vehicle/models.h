@@ -12,9 +12,12 @@
 // model (RK4 or Euler, piecewise-constant input) nonlinearly; all other
 // entries enter affinely with constant coefficients. Second derivatives are
 // taken with respect to kNonlinear only (tests/vehicle verify the claim).
+// kLateralNonlinear lists the entries of z that enter lateral_acceleration()
+// nonlinearly (it is affine with constant coefficients in all others).
 
 #include <array>
 #include <cmath>
+#include <type_traits>
 
 #include <Eigen/Core>
 
@@ -30,7 +33,8 @@ struct PointMass {
   static constexpr const char* kName = "point_mass";
   static constexpr int kStateDim = 4;
   static constexpr int kInputDim = 2;
-  static constexpr std::array<int, 4> kNonlinear = {2, 3, 4, 5};  // psi, v, delta, a
+  static constexpr std::array<int, 4> kNonlinear = {2, 3, 4, 5};   // psi, v, delta, a
+  static constexpr std::array<int, 2> kLateralNonlinear = {3, 4};  // v, delta
   VehicleParams params;
 
   template <typename T>
@@ -57,11 +61,25 @@ struct KinematicBicycle {
   static constexpr const char* kName = "kinematic";
   static constexpr int kStateDim = 4;
   static constexpr int kInputDim = 2;
-  static constexpr std::array<int, 4> kNonlinear = {2, 3, 4, 5};  // psi, v, delta, a
+  static constexpr std::array<int, 4> kNonlinear = {2, 3, 4, 5};   // psi, v, delta, a
+  static constexpr std::array<int, 2> kLateralNonlinear = {3, 4};  // v, delta
   VehicleParams params;
 
+  /// beta(delta); for Jets differentiated once in 1-D and lifted (exact to
+  /// second order, see lift_second_order()).
   template <typename T>
   T slip_angle(const T& delta) const {
+    if constexpr (std::is_same_v<T, double>) {
+      return slip_angle_direct(delta);
+    } else {
+      double b0, b1, b2;
+      second_order_coefficients([this](const auto& d) { return slip_angle_direct(d); },
+                                value_of(delta), &b0, &b1, &b2);
+      return lift_second_order(delta, b0, b1, b2);
+    }
+  }
+  template <typename T>
+  T slip_angle_direct(const T& delta) const {
     using std::atan;
     using std::tan;
     return atan(params.lr_m / params.wheelbase_m() * tan(delta));
@@ -95,6 +113,7 @@ struct LinearKinematicBicycle {
   static constexpr int kStateDim = 4;
   static constexpr int kInputDim = 2;
   static constexpr std::array<int, 0> kNonlinear = {};
+  static constexpr std::array<int, 0> kLateralNonlinear = {};
   VehicleParams params;
   Eigen::Vector4d x_ref = Eigen::Vector4d::Zero();
   Eigen::Vector2d u_ref = Eigen::Vector2d::Zero();
@@ -110,7 +129,7 @@ struct LinearKinematicBicycle {
   template <typename T>
   void operator()(const T* x, const T* u, T* xdot) const {
     for (int r = 0; r < 4; ++r) {
-      T acc(g_ref[r]);
+      T acc = constant<T>(g_ref[r]);
       for (int c = 0; c < 4; ++c) acc += A(r, c) * (x[c] - x_ref[c]);
       for (int c = 0; c < 2; ++c) acc += B(r, c) * (u[c] - u_ref[c]);
       xdot[r] = acc;
@@ -118,7 +137,7 @@ struct LinearKinematicBicycle {
   }
   template <typename T>
   T lateral_acceleration(const T* x, const T* u) const {
-    T acc(lat_ref);
+    T acc = constant<T>(lat_ref);
     for (int c = 0; c < 4; ++c) acc += lat_jacobian[c] * (x[c] - x_ref[c]);
     for (int c = 0; c < 2; ++c) acc += lat_jacobian[4 + c] * (u[c] - u_ref[c]);
     return acc;
@@ -142,6 +161,7 @@ struct DynamicBicycle {
   static constexpr int kStateDim = 6;
   static constexpr int kInputDim = 2;
   static constexpr std::array<int, 6> kNonlinear = {2, 3, 4, 5, 6, 7};
+  static constexpr std::array<int, 4> kLateralNonlinear = {3, 4, 5, 6};  // v_x, v_y, r, delta
   VehicleParams params;
 
   template <typename T>
@@ -190,16 +210,15 @@ struct Mpcc {
   static constexpr int kInputDim = Base::kInputDim + 1;
   static constexpr int kS = Base::kStateDim;     ///< index of s in the state
   static constexpr int kSDot = Base::kInputDim;  ///< index of s_dot in the input
-  static constexpr int kNumNonlinear = static_cast<int>(Base::kNonlinear.size());
-  /// Base indices shifted past s: inputs move up by one.
-  static constexpr std::array<int, kNumNonlinear> kNonlinear = [] {
-    std::array<int, kNumNonlinear> out{};
-    for (int i = 0; i < kNumNonlinear; ++i) {
-      const int b = Base::kNonlinear[i];
-      out[i] = b < Base::kStateDim ? b : b + 1;
-    }
+  /// Base indices of z = [x; u] shifted past s: inputs move up by one.
+  template <size_t N>
+  static constexpr std::array<int, N> shifted(const std::array<int, N>& base) {
+    std::array<int, N> out{};
+    for (size_t i = 0; i < N; ++i) out[i] = base[i] < Base::kStateDim ? base[i] : base[i] + 1;
     return out;
-  }();
+  }
+  static constexpr auto kNonlinear = shifted(Base::kNonlinear);
+  static constexpr auto kLateralNonlinear = shifted(Base::kLateralNonlinear);
   Base base;
 
   template <typename T>

@@ -1,0 +1,125 @@
+#pragma once
+// Blocks: the unit of derivative evaluation in every transcription.
+//
+// A block is a function out = f(z) of a few local variables z (K of them,
+// gathered from a plan) with R outputs: one cost term of one support point,
+// or a group of constraint rows. Its functor is written once, templated on
+// the scalar type; the block evaluates it with
+//   double                                      values,
+//   ceres::Jet<double, K>                       value and Jacobian (R x K),
+//   ceres::Jet<ceres::Jet<double, KNL>, KNL>    the weighted Hessian
+//                                               sum_r w_r d^2 out_r / dz^2
+// where the Hessian is taken only over the KNL locals listed in
+// Functor::kNonlinear. The functor guarantees that f is affine, with
+// constant coefficients, in every other local (so those rows and columns of
+// the Hessian vanish); tests/ocp checks each functor's claim against finite
+// differences.
+//
+// Functor requirements:
+//   static constexpr int kNumVars, kNumOutputs;
+//   static constexpr std::array<int, KNL> kNonlinear;   // ascending local indices
+//   template <typename T> void operator()(const T* z, T* out) const;
+
+#include <array>
+#include <memory>
+
+#include "dtmpc/core/scalar.h"
+
+namespace dtmpc {
+
+class Block {
+ public:
+  Block(int num_vars, int num_outputs, int num_nonlinear, const int* nonlinear)
+      : num_vars_(num_vars),
+        num_outputs_(num_outputs),
+        num_nonlinear_(num_nonlinear),
+        nonlinear_(nonlinear) {}
+  virtual ~Block() = default;
+  Block(const Block&) = delete;
+  Block& operator=(const Block&) = delete;
+
+  int num_vars() const { return num_vars_; }
+  int num_outputs() const { return num_outputs_; }
+  int num_nonlinear() const { return num_nonlinear_; }
+  /// Local indices (into z) of the variables the Hessian is taken over.
+  const int* nonlinear() const { return nonlinear_; }
+
+  /// out[R] = f(z).
+  virtual void value(const double* z, double* out) const = 0;
+  /// out[R] = f(z) and jac[R * K] (row-major) = df/dz.
+  virtual void jacobian(const double* z, double* out, double* jac) const = 0;
+  /// hess[KNL * KNL] (row-major, symmetric) = sum_r w[r] d^2 f_r / dz_nl^2.
+  virtual void hessian(const double* z, const double* w, double* hess) const = 0;
+
+ private:
+  int num_vars_;
+  int num_outputs_;
+  int num_nonlinear_;
+  const int* nonlinear_;
+};
+
+template <class F>
+class FunctorBlock final : public Block {
+ public:
+  static constexpr int K = F::kNumVars;
+  static constexpr int R = F::kNumOutputs;
+  static constexpr int KNL = static_cast<int>(F::kNonlinear.size());
+
+  explicit FunctorBlock(F f) : Block(K, R, KNL, F::kNonlinear.data()), f_(std::move(f)) {}
+
+  const F& functor() const { return f_; }
+
+  // [[gnu::flatten]]: inline every Jet operation into these loops; GCC's
+  // unit-growth limits otherwise leave them as calls in large translation units
+  // (measured 5-7x slower).
+  [[gnu::flatten]] void value(const double* z, double* out) const override { f_(z, out); }
+
+  [[gnu::flatten]] void jacobian(const double* z, double* out, double* jac) const override {
+    using J = ceres::Jet<double, K>;
+    J zj[K];
+    for (int i = 0; i < K; ++i) zj[i] = J(z[i], i);
+    J oj[R];
+    f_(zj, oj);
+    for (int r = 0; r < R; ++r) {
+      out[r] = oj[r].a;
+      for (int c = 0; c < K; ++c) jac[r * K + c] = oj[r].v[c];
+    }
+  }
+
+  [[gnu::flatten]] void hessian(const double* z, const double* w, double* hess) const override {
+    if constexpr (KNL > 0) {
+      using J1 = ceres::Jet<double, KNL>;
+      using J2 = ceres::Jet<J1, KNL>;
+      J2 zz[K];
+      for (int i = 0; i < K; ++i) zz[i] = J2(J1(z[i]));
+      for (int a = 0; a < KNL; ++a) {
+        J2& v = zz[F::kNonlinear[a]];
+        v.a.v[a] = 1.0;    // inner direction
+        v.v[a] = J1(1.0);  // outer direction
+      }
+      J2 oo[R];
+      f_(zz, oo);
+      for (int a = 0; a < KNL; ++a) {
+        for (int b = 0; b < KNL; ++b) {
+          double h = 0.0;
+          for (int r = 0; r < R; ++r) h += w[r] * oo[r].v[a].v[b];
+          hess[a * KNL + b] = h;
+        }
+      }
+    } else {
+      (void)z;
+      (void)w;
+      (void)hess;
+    }
+  }
+
+ private:
+  F f_;
+};
+
+template <class F>
+std::unique_ptr<Block> make_block(F f) {
+  return std::make_unique<FunctorBlock<F>>(std::move(f));
+}
+
+}  // namespace dtmpc

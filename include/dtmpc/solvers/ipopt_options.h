@@ -1,0 +1,46 @@
+#pragma once
+// Ipopt-specific settings of the Ipopt backend. The defaults are the ones
+// measured fastest on dtmpc's replanning problems (docs/solvers.md): the
+// monotone barrier strategy (fewer KKT solves per iteration than the
+// adaptive one) and, on warm starts, a small initial barrier parameter.
+
+#include <map>
+#include <memory>
+#include <string>
+
+namespace dtmpc {
+
+class Solver;
+
+struct IpoptOptions {
+  std::string mu_strategy = "monotone";
+  double cold_mu_init = 1e-1;
+  double warm_mu_init = 1e-4;
+  /// Warm starts (primal and dual) when the NLP provides multipliers.
+  bool warm_start = true;
+  double warm_bound_push = 1e-6;
+  /// Without a multiplier warm start, Ipopt's least-squares estimate of the
+  /// constraint multipliers can blow up when the dynamics are violated at the
+  /// start; 0 disables the estimate (multipliers start at 0).
+  double constr_mult_init_max = 0.0;
+  double acceptable_tolerance = 1e-3;
+  int acceptable_iterations = 5;
+  double acceptable_constraint_tolerance = 1e-3;
+  std::string nlp_scaling_method = "gradient-based";
+  int mumps_mem_percent = 1000;
+  int max_soc = 4;
+  /// Measured on the two-branch kinematic problem (callgrind, instructions
+  /// inside OptimizeTNLP): no mandatory iterative-refinement step (-13 %),
+  /// no MUMPS scaling (-9 %), AMD ordering (-8 %); together -29 %.
+  int min_refinement_steps = 0;
+  int mumps_scaling = 0;
+  int mumps_pivot_order = 0;
+  /// Further raw Ipopt options, applied last (override everything above).
+  std::map<std::string, std::string> string_options;
+  std::map<std::string, double> numeric_options;
+  std::map<std::string, int> integer_options;
+};
+
+std::unique_ptr<Solver> make_ipopt_solver(IpoptOptions options);
+
+}  // namespace dtmpc

@@ -1,0 +1,87 @@
+#pragma once
+// The solver interface every backend implements: Options / Summary in the
+// style of Ceres, one SolveStatus enum with the raw backend code kept, and a
+// time budget on every solve (the planner is real-time code).
+//
+// A solver failure is a status, never an exception: backends catch their
+// library's exceptions and report them in SolveSummary::message.
+
+#include <memory>
+#include <string>
+#include <string_view>
+#include <vector>
+
+#include "dtmpc/ocp/nlp.h"
+
+namespace dtmpc {
+
+enum class SolveStatus {
+  kSuccess,         ///< converged to the requested tolerances
+  kAcceptable,      ///< converged to the acceptable (looser) tolerances
+  kMaxIterations,   ///< iteration limit reached; the point may be usable
+  kTimeLimit,       ///< the time budget ran out
+  kInfeasible,      ///< the backend detected (local) infeasibility
+  kNumericalError,  ///< evaluation or linear-algebra failure
+  kInvalidProblem,  ///< bad problem data (sizes, NaN in the input, ...)
+  kNotRun,          ///< solve() was not called
+};
+std::string_view to_string(SolveStatus status);
+
+/// Whether the status carries a solution the planner may execute.
+inline bool is_usable(SolveStatus status) {
+  return status == SolveStatus::kSuccess || status == SolveStatus::kAcceptable;
+}
+
+struct SolverOptions {
+  /// Wall-clock budget per solve [s]; the backend stops when it is spent and
+  /// reports kTimeLimit. <= 0 means the solve fails immediately with kTimeLimit.
+  double time_budget_s = 0.2;
+  int max_iterations = 200;
+  double tolerance = 1e-5;             ///< optimality (scaled, backend-specific meaning)
+  double constraint_tolerance = 1e-4;  ///< max constraint violation at success
+  bool exact_hessian = true;           ///< false: limited-memory quasi-Newton
+  int print_level = 0;                 ///< backend verbosity; 0 is silent
+
+  bool IsValid(std::string* error) const;
+};
+
+struct SolveSummary {
+  SolveStatus status = SolveStatus::kNotRun;
+  std::string message = "solve was not called";
+  std::string solver;  ///< backend name
+  int raw_status = 0;  ///< the backend's own code
+  std::string raw_status_name;
+  int iterations = 0;
+  double objective = 0.0;
+  double wall_time_s = 0.0;        ///< the whole solve
+  double derivative_time_s = 0.0;  ///< gradient, Jacobian and Hessian callbacks
+  double function_time_s = 0.0;    ///< objective and constraint callbacks
+  /// Wall time outside all callbacks, i.e. inside the backend itself.
+  double backend_time_s() const { return wall_time_s - derivative_time_s - function_time_s; }
+  int num_variables = 0;
+  int num_constraints = 0;
+  int hessian_evaluations = 0;
+  int jacobian_evaluations = 0;
+  /// Linear-system (KKT) factorizations, when the backend exposes them
+  /// (Ipopt: counted through the MUMPS entry point); -1 when unknown.
+  int kkt_factorizations = -1;
+  int kkt_solves = -1;  ///< linear-system back-solves (same source as kkt_factorizations)
+  double max_constraint_violation = 0.0;  ///< as the backend reports it
+
+  bool usable() const { return is_usable(status); }
+  std::string BriefReport() const;
+};
+
+class Solver {
+ public:
+  virtual ~Solver() = default;
+  virtual std::string name() const = 0;
+  /// Solves `nlp` from its initial guess; writes the final point to *x
+  /// (also when the status is not usable). Never throws for solver failures.
+  virtual SolveSummary solve(Nlp& nlp, const SolverOptions& options, std::vector<double>* x) = 0;
+};
+
+/// The Ipopt backend (exact sparse Hessian, MUMPS).
+std::unique_ptr<Solver> make_ipopt_solver();
+
+}  // namespace dtmpc

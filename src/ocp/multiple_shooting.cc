@@ -1,0 +1,325 @@
+#include "dtmpc/ocp/multiple_shooting.h"
+
+#include <algorithm>
+#include <cmath>
+#include <cstring>
+#include <stdexcept>
+#include <unordered_map>
+
+namespace dtmpc {
+namespace {
+
+constexpr int kMaxLocal = 32;  // largest block: 2 nx + nu of the dynamic model = 17
+
+std::int64_t key(int r, int c) {
+  return (static_cast<std::int64_t>(r) << 32) | static_cast<unsigned>(c);
+}
+
+}  // namespace
+
+MultipleShootingNlp::MultipleShootingNlp(const OcpProblem& problem) : problem_(problem) {
+  const OcpProblem& p = problem_;
+  num_vars_ = p.num_variables;
+  store_ = p.storage;
+
+  // Variable -> storage offsets (shared variables appear once per branch).
+  std::vector<int> count(p.num_variables, 0);
+  for (int v : p.variable_id) {
+    if (v >= 0) ++count[v];
+  }
+  var_store_begin_.assign(p.num_variables + 1, 0);
+  for (int v = 0; v < p.num_variables; ++v)
+    var_store_begin_[v + 1] = var_store_begin_[v] + count[v];
+  var_store_.resize(var_store_begin_.back());
+  std::vector<int> fill(var_store_begin_.begin(), var_store_begin_.end() - 1);
+  for (int off = 0; off < static_cast<int>(p.variable_id.size()); ++off) {
+    const int v = p.variable_id[off];
+    if (v >= 0) var_store_[fill[v]++] = off;
+  }
+
+  std::unordered_map<std::int64_t, int> hess_map;
+  auto hess_pos = [&](int r, int c) {
+    const std::int64_t k = key(r, c);
+    auto it = hess_map.find(k);
+    if (it != hess_map.end()) return it->second;
+    const int pos = hess_pattern_.nnz();
+    hess_pattern_.rows.push_back(r);
+    hess_pattern_.cols.push_back(c);
+    hess_map.emplace(k, pos);
+    return pos;
+  };
+  auto hessian_positions = [&](const Block& b, const std::vector<int>& var) {
+    const int knl = b.num_nonlinear();
+    std::vector<int> pos(knl * knl, -1);
+    for (int a = 0; a < knl; ++a) {
+      for (int c = 0; c < knl; ++c) {
+        const int ga = var[b.nonlinear()[a]];
+        const int gc = var[b.nonlinear()[c]];
+        if (ga < 0 || gc < 0 || ga < gc) continue;
+        pos[a * knl + c] = hess_pos(ga, gc);
+      }
+    }
+    return pos;
+  };
+  auto locals = [&](const std::vector<int>& sources) {
+    std::vector<int> var(sources.size());
+    bool any = false;
+    for (size_t j = 0; j < sources.size(); ++j) {
+      var[j] = p.variable_id[sources[j]];
+      any = any || var[j] >= 0;
+    }
+    return std::make_pair(var, any);
+  };
+
+  for (int t = 0; t < static_cast<int>(p.costs.size()); ++t) {
+    const CostTerm& term = p.costs[t];
+    if (term.block->num_vars() > kMaxLocal) throw std::logic_error("block too large");
+    auto [var, any] = locals(term.sources);
+    if (!any) continue;
+    CostRef ref{t, var, hessian_positions(*term.block, var)};
+    cost_refs_.push_back(std::move(ref));
+  }
+
+  term_row_.assign(p.constraints.size(), -1);
+  int row = 0;
+  int slack = 0;
+  for (int t = 0; t < static_cast<int>(p.constraints.size()); ++t) {
+    const ConstraintTerm& term = p.constraints[t];
+    if (term.block->num_vars() > kMaxLocal) throw std::logic_error("block too large");
+    auto [var, any] = locals(term.sources);
+    if (!any) continue;
+    const int R = term.block->num_outputs();
+    const int K = term.block->num_vars();
+    RowRef ref;
+    ref.term = t;
+    ref.first_row = row;
+    ref.first_slack = term.soft ? p.num_variables + slack : -1;
+    ref.var = var;
+    ref.jac_pos.assign(R * K, -1);
+    for (int r = 0; r < R; ++r) {
+      for (int j = 0; j < K; ++j) {
+        if (var[j] < 0) continue;
+        ref.jac_pos[r * K + j] = jac_pattern_.nnz();
+        jac_pattern_.rows.push_back(row + r);
+        jac_pattern_.cols.push_back(var[j]);
+      }
+      if (term.soft) {
+        if (std::isfinite(term.lower[r])) {
+          throw std::logic_error("soft constraint rows must be upper-bounded only");
+        }
+        slack_jac_pos_.push_back(jac_pattern_.nnz());
+        slack_row_.push_back(row + r);
+        jac_pattern_.rows.push_back(row + r);
+        jac_pattern_.cols.push_back(p.num_variables + slack);
+        ++slack;
+      }
+    }
+    ref.hess_pos = hessian_positions(*term.block, var);
+    term_row_[t] = row;
+    row += R;
+    row_refs_.push_back(std::move(ref));
+  }
+  num_rows_ = row;
+  num_slacks_ = slack;
+  num_vars_ = p.num_variables + slack;
+  x_last_.assign(num_vars_, 0.0);
+}
+
+int MultipleShootingNlp::row_of(int term, int r) const {
+  return term_row_[term] < 0 ? -1 : term_row_[term] + r;
+}
+
+void MultipleShootingNlp::get_bounds(double* x_l, double* x_u, double* g_l, double* g_u) const {
+  const OcpProblem& p = problem_;
+  for (int v = 0; v < p.num_variables; ++v) {
+    x_l[v] = p.variable_lower[v];
+    x_u[v] = p.variable_upper[v];
+  }
+  for (int s = 0; s < num_slacks_; ++s) {
+    x_l[p.num_variables + s] = 0.0;
+    x_u[p.num_variables + s] = kInfinity;
+  }
+  for (const RowRef& ref : row_refs_) {
+    const ConstraintTerm& term = p.constraints[ref.term];
+    for (int r = 0; r < term.block->num_outputs(); ++r) {
+      g_l[ref.first_row + r] = term.lower[r];
+      g_u[ref.first_row + r] = term.upper[r];
+    }
+  }
+}
+
+void MultipleShootingNlp::get_initial_guess(double* x) const {
+  const OcpProblem& p = problem_;
+  for (int v = 0; v < p.num_variables; ++v) {
+    x[v] = p.storage[var_store_[var_store_begin_[v]]];
+  }
+  // Slacks start at the violation of the initial guess (feasible for the row).
+  for (const RowRef& ref : row_refs_) {
+    if (ref.first_slack < 0) continue;
+    const ConstraintTerm& term = p.constraints[ref.term];
+    double z[kMaxLocal], out[kMaxLocal];
+    gather(term.sources, z);
+    // gather reads store_, which equals the initial storage before any set_point.
+    term.block->value(z, out);
+    for (int r = 0; r < term.block->num_outputs(); ++r) {
+      x[ref.first_slack + r] = std::max(0.0, out[r] - term.upper[r]) + 1e-6;
+    }
+  }
+}
+
+bool MultipleShootingNlp::get_initial_multipliers(double* lambda, double* z_l, double* z_u) const {
+  if (lambda0_.empty()) return false;
+  std::copy(lambda0_.begin(), lambda0_.end(), lambda);
+  std::copy(zl0_.begin(), zl0_.end(), z_l);
+  std::copy(zu0_.begin(), zu0_.end(), z_u);
+  return true;
+}
+
+void MultipleShootingNlp::set_initial_multipliers(std::vector<double> lambda,
+                                                  std::vector<double> z_l,
+                                                  std::vector<double> z_u) {
+  if (static_cast<int>(lambda.size()) != num_rows_ || static_cast<int>(z_l.size()) != num_vars_ ||
+      static_cast<int>(z_u.size()) != num_vars_) {
+    throw std::invalid_argument("set_initial_multipliers: size mismatch");
+  }
+  lambda0_ = std::move(lambda);
+  zl0_ = std::move(z_l);
+  zu0_ = std::move(z_u);
+}
+
+void MultipleShootingNlp::set_point(const double* x) {
+  if (have_point_ && std::memcmp(x, x_last_.data(), sizeof(double) * num_vars_) == 0) return;
+  std::memcpy(x_last_.data(), x, sizeof(double) * num_vars_);
+  have_point_ = true;
+  for (int v = 0; v < problem_.num_variables; ++v) {
+    for (int j = var_store_begin_[v]; j < var_store_begin_[v + 1]; ++j)
+      store_[var_store_[j]] = x[v];
+  }
+}
+
+void MultipleShootingNlp::gather(const std::vector<int>& sources, double* z) const {
+  for (size_t j = 0; j < sources.size(); ++j) z[j] = store_[sources[j]];
+}
+
+bool MultipleShootingNlp::eval_f(const double* x, double* f) {
+  set_point(x);
+  double sum = 0.0;
+  double z[kMaxLocal], out[1];
+  for (const CostRef& ref : cost_refs_) {
+    const CostTerm& term = problem_.costs[ref.term];
+    gather(term.sources, z);
+    term.block->value(z, out);
+    sum += term.weight * out[0];
+  }
+  const double rho = problem_.options.safety_slack_weight;
+  for (int s = 0; s < num_slacks_; ++s) sum += rho * x[problem_.num_variables + s];
+  *f = sum;
+  return std::isfinite(sum);
+}
+
+bool MultipleShootingNlp::eval_grad_f(const double* x, double* grad) {
+  set_point(x);
+  std::fill(grad, grad + num_vars_, 0.0);
+  double z[kMaxLocal], out[1], jac[kMaxLocal];
+  for (const CostRef& ref : cost_refs_) {
+    const CostTerm& term = problem_.costs[ref.term];
+    gather(term.sources, z);
+    term.block->jacobian(z, out, jac);
+    for (size_t j = 0; j < ref.var.size(); ++j) {
+      if (ref.var[j] >= 0) grad[ref.var[j]] += term.weight * jac[j];
+    }
+  }
+  const double rho = problem_.options.safety_slack_weight;
+  for (int s = 0; s < num_slacks_; ++s) grad[problem_.num_variables + s] = rho;
+  for (int v = 0; v < num_vars_; ++v) {
+    if (!std::isfinite(grad[v])) return false;
+  }
+  return true;
+}
+
+bool MultipleShootingNlp::eval_g(const double* x, double* g) {
+  set_point(x);
+  double z[kMaxLocal];
+  bool ok = true;
+  for (const RowRef& ref : row_refs_) {
+    const ConstraintTerm& term = problem_.constraints[ref.term];
+    gather(term.sources, z);
+    double* out = g + ref.first_row;
+    term.block->value(z, out);
+    for (int r = 0; r < term.block->num_outputs(); ++r) {
+      if (ref.first_slack >= 0) out[r] -= x[ref.first_slack + r];
+      ok = ok && std::isfinite(out[r]);
+    }
+  }
+  return ok;
+}
+
+bool MultipleShootingNlp::eval_jacobian(const double* x, double* values) {
+  set_point(x);
+  double z[kMaxLocal], out[kMaxLocal], jac[kMaxLocal * 8];
+  bool ok = true;
+  for (const RowRef& ref : row_refs_) {
+    const ConstraintTerm& term = problem_.constraints[ref.term];
+    gather(term.sources, z);
+    term.block->jacobian(z, out, jac);
+    const int n = term.block->num_outputs() * term.block->num_vars();
+    for (int e = 0; e < n; ++e) {
+      if (ref.jac_pos[e] >= 0) {
+        values[ref.jac_pos[e]] = jac[e];
+        ok = ok && std::isfinite(jac[e]);
+      }
+    }
+  }
+  for (int pos : slack_jac_pos_) values[pos] = -1.0;
+  return ok;
+}
+
+bool MultipleShootingNlp::eval_hessian(const double* x, double sigma, const double* lambda,
+                                       double* values) {
+  set_point(x);
+  std::fill(values, values + hess_pattern_.nnz(), 0.0);
+  double z[kMaxLocal], hess[kMaxLocal * kMaxLocal];
+  for (const CostRef& ref : cost_refs_) {
+    const CostTerm& term = problem_.costs[ref.term];
+    const int knl = term.block->num_nonlinear();
+    if (knl == 0) continue;
+    gather(term.sources, z);
+    const double w = sigma * term.weight;
+    term.block->hessian(z, &w, hess);
+    for (int e = 0; e < knl * knl; ++e) {
+      if (ref.hess_pos[e] >= 0) values[ref.hess_pos[e]] += hess[e];
+    }
+  }
+  for (const RowRef& ref : row_refs_) {
+    const ConstraintTerm& term = problem_.constraints[ref.term];
+    const int knl = term.block->num_nonlinear();
+    if (knl == 0) continue;
+    gather(term.sources, z);
+    term.block->hessian(z, lambda + ref.first_row, hess);
+    for (int e = 0; e < knl * knl; ++e) {
+      if (ref.hess_pos[e] >= 0) values[ref.hess_pos[e]] += hess[e];
+    }
+  }
+  for (int e = 0; e < hess_pattern_.nnz(); ++e) {
+    if (!std::isfinite(values[e])) return false;
+  }
+  return true;
+}
+
+void MultipleShootingNlp::finalize(const double* x, const double* lambda, const double* z_l,
+                                   const double* z_u) {
+  set_point(x);
+  x_final_.assign(x, x + num_vars_);
+  lambda_final_.assign(lambda, lambda + num_rows_);
+  zl_final_.assign(z_l, z_l + num_vars_);
+  zu_final_.assign(z_u, z_u + num_vars_);
+}
+
+double MultipleShootingNlp::max_slack() const {
+  double m = 0.0;
+  const std::vector<double>& x = x_final_.empty() ? x_last_ : x_final_;
+  for (int s = 0; s < num_slacks_; ++s) m = std::max(m, x[problem_.num_variables + s]);
+  return m;
+}
+
+}  // namespace dtmpc

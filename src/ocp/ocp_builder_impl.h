@@ -1,0 +1,326 @@
+#pragma once
+// Model-generic construction of OcpProblem; instantiated once per vehicle
+// model in ocp_builder_<model>.cc (separate translation units keep the
+// Jet-heavy template instantiations parallel and incremental).
+
+#include <algorithm>
+#include <cmath>
+#include <numeric>
+#include <stdexcept>
+#include <string>
+
+#include "dtmpc/ocp/nlp.h"
+#include "dtmpc/ocp/ocp_problem.h"
+#include "dtmpc/ocp/terms.h"
+#include "dtmpc/uncertainty/projection.h"
+#include "dtmpc/uncertainty/quantile.h"
+#include "dtmpc/vehicle/models.h"
+
+namespace dtmpc::internal {
+
+/// The model used at one support point. Nonlinear models are the same
+/// everywhere; the linear kinematic model is linearised about the initial
+/// guess of that support point.
+template <class Model>
+Model stage_model(const Model& model, const double* /*x*/, const double* /*u*/) {
+  return model;
+}
+template <>
+inline Mpcc<LinearKinematicBicycle> stage_model(const Mpcc<LinearKinematicBicycle>& model,
+                                                const double* x, const double* u) {
+  Mpcc<LinearKinematicBicycle> m = model;
+  m.base.linearize(x, u);
+  return m;
+}
+
+/// Occupancy ellipse of an object sample: the ellipse through the corners of
+/// its rectangle with the rectangle's aspect ratio (semi-axes sqrt(2) times
+/// the half-length and half-width), enlarged along each axis by the quantile
+/// times the position standard deviation projected on that axis (eq:projection).
+inline EllipseObstacle occupancy_ellipse(const ObjectPrediction& object,
+                                         const ObjectPrediction::Sample& sample, double quantile) {
+  const double c = std::cos(sample.heading_rad);
+  const double s = std::sin(sample.heading_rad);
+  const double sigma_along = std::sqrt(projected_variance(c, s, sample.covariance));
+  const double sigma_across = std::sqrt(projected_variance(-s, c, sample.covariance));
+  EllipseObstacle e;
+  e.x_m = sample.x_m;
+  e.y_m = sample.y_m;
+  e.heading_rad = sample.heading_rad;
+  e.semi_major_m = std::sqrt(2.0) * 0.5 * object.length_m + quantile * sigma_along;
+  e.semi_minor_m = std::sqrt(2.0) * 0.5 * object.width_m + quantile * sigma_across;
+  return e;
+}
+
+template <class Model>
+void rollout_typed(const Model& model, const OcpOptions& o, Plan* plan) {
+  for (BranchTrajectory& b : plan->branches) {
+    for (int i = 0; i < b.num_steps(); ++i) {
+      const Model m = stage_model(model, b.state(i), b.input(i));
+      integrate(m, o.integrator, o.substeps, b.state(i), b.input(i), o.sample_time_s,
+                b.state(i + 1));
+    }
+  }
+}
+
+template <class Model>
+OcpProblem build_typed(const Model& model, VehicleModelKind kind, const OcpOptions& o,
+                       const OcpScene& scene, const OcpInitialState& initial, const Plan& guess) {
+  constexpr int nx = Model::kStateDim;
+  constexpr int nu = Model::kInputDim;
+  constexpr int kS = Model::kS;
+  constexpr int kSDot = Model::kSDot;
+  if (!scene.route || scene.route->empty()) throw std::invalid_argument("OCP scene has no route");
+  const int M = static_cast<int>(scene.maneuvers.size());
+  if (M < 1) throw std::invalid_argument("OCP scene has no maneuver branch");
+  OcpProblem p;
+  p.options = o;
+  p.model = kind;
+  p.nx = nx;
+  p.nu = nu;
+  p.layout = HorizonLayout{o.num_steps, o.pinned_steps, M};
+  p.layout.validate();
+  const int N = p.layout.num_steps;
+  const int k = p.layout.pinned_steps;
+  if (static_cast<int>(initial.x0.size()) != nx) {
+    throw std::invalid_argument("OCP initial state has " + std::to_string(initial.x0.size()) +
+                                " entries, the model needs " + std::to_string(nx));
+  }
+  if (static_cast<int>(initial.pinned.size()) != k * nu) {
+    throw std::invalid_argument("OCP needs " + std::to_string(k * nu) +
+                                " pinned input values, got " +
+                                std::to_string(initial.pinned.size()));
+  }
+  if (guess.num_branches() != M || guess.layout.num_steps != N || guess.branches[0].nx != nx ||
+      guess.branches[0].nu != nu) {
+    throw std::invalid_argument(
+        "OCP initial guess does not match the layout (branches, N, nx, nu)");
+  }
+  double weight_sum = 0.0;
+  for (const ManeuverBranch& b : scene.maneuvers) {
+    if (!(b.weight > 0.0) || !std::isfinite(b.weight)) {
+      throw std::invalid_argument("maneuver '" + b.name + "' has weight " +
+                                  std::to_string(b.weight) +
+                                  "; drop branches with zero weight before building the OCP");
+    }
+    weight_sum += b.weight;
+  }
+  for (const ManeuverBranch& b : scene.maneuvers) {
+    p.maneuver_names.push_back(b.name);
+    p.weights.push_back(b.weight / weight_sum);
+  }
+
+  // Plan storage: the guess, with x_0 and the pinned inputs imposed and the
+  // pinned states x_1..x_k rolled out from them (shared by all branches).
+  p.storage.assign(p.storage_size(), 0.0);
+  p.load_plan(guess);
+  for (int m = 0; m < M; ++m) {
+    std::copy(initial.x0.begin(), initial.x0.end(), p.storage.begin() + p.state_offset(m, 0));
+    for (int i = 0; i < k; ++i) {
+      std::copy_n(initial.pinned.begin() + i * nu, nu, p.storage.begin() + p.input_offset(m, i));
+    }
+  }
+  auto at = [&](int offset) { return p.storage.data() + offset; };
+  for (int i = 0; i < k; ++i) {
+    const Model mi = stage_model(model, at(p.state_offset(0, i)), at(p.input_offset(0, i)));
+    integrate(mi, o.integrator, o.substeps, at(p.state_offset(0, i)), at(p.input_offset(0, i)),
+              o.sample_time_s, at(p.state_offset(0, i + 1)));
+    for (int m = 1; m < M; ++m) {
+      std::copy_n(at(p.state_offset(0, i + 1)), nx, at(p.state_offset(m, i + 1)));
+    }
+  }
+  // Shared segment: every branch starts from the values of branch 0.
+  for (int m = 1; m < M; ++m) {
+    for (int i = k + 1; i <= 2 * k; ++i)
+      std::copy_n(at(p.state_offset(0, i)), nx, at(p.state_offset(m, i)));
+    for (int i = k; i < 2 * k; ++i)
+      std::copy_n(at(p.input_offset(0, i)), nu, at(p.input_offset(m, i)));
+  }
+
+  // Decision variables: shared segment first, then each branch, stage by stage.
+  p.variable_id.assign(p.storage_size(), -1);
+  int next = 0;
+  // Marks entries offset0 + m * stride + c (branches first..last) as one variable each c.
+  auto add_var = [&](int offset0, int count, int first_branch, int last_branch, int stride,
+                     const double* lo, const double* hi) {
+    for (int c = 0; c < count; ++c) {
+      for (int m = first_branch; m <= last_branch; ++m)
+        p.variable_id[offset0 + m * stride + c] = next;
+      p.variable_lower.push_back(lo[c]);
+      p.variable_upper.push_back(hi[c]);
+      ++next;
+    }
+  };
+  double x_lo[nx], x_hi[nx], u_lo[nu], u_hi[nu];
+  for (int c = 0; c < nx; ++c) {
+    x_lo[c] = -kInfinity;
+    x_hi[c] = kInfinity;
+  }
+  x_lo[StateIndex::kV] = 0.0;  // no reversing
+  u_lo[InputIndex::kDelta] = -o.vehicle.max_steer_rad;
+  u_hi[InputIndex::kDelta] = o.vehicle.max_steer_rad;
+  u_lo[InputIndex::kAccel] = o.accel_min_mps2;
+  u_hi[InputIndex::kAccel] = o.accel_max_mps2;
+  u_lo[kSDot] = 0.0;
+  u_hi[kSDot] = o.max_progress_mps;
+  const int stride = p.branch_stride();
+  for (int i = k; i < 2 * k; ++i) {
+    add_var(p.input_offset(0, i), nu, 0, M - 1, stride, u_lo, u_hi);
+    add_var(p.state_offset(0, i + 1), nx, 0, M - 1, stride, x_lo, x_hi);
+  }
+  for (int m = 0; m < M; ++m) {
+    for (int i = 2 * k; i < N; ++i) {
+      add_var(p.input_offset(0, i), nu, m, m, stride, u_lo, u_hi);
+      add_var(p.state_offset(0, i + 1), nx, m, m, stride, x_lo, x_hi);
+    }
+  }
+  p.num_variables = next;
+
+  const Route* route = scene.route.get();
+  const double quantile = chance_quantile(o.risk_alpha);
+  const double dt = o.sample_time_s;
+  const VehicleParams& veh = o.vehicle;
+  auto state_src = [&](int b, int i, std::initializer_list<int> comps) {
+    std::vector<int> src;
+    for (int c : comps) src.push_back(p.state_offset(b, i) + c);
+    return src;
+  };
+  auto add_cost = [&](auto functor, std::vector<int> src, double weight, CostFamily family,
+                      int branch, int stage) {
+    CostTerm t;
+    t.block = make_block(std::move(functor));
+    t.sources = std::move(src);
+    t.weight = weight;
+    t.family = family;
+    t.branch = branch;
+    t.stage = stage;
+    p.costs.push_back(std::move(t));
+  };
+  auto add_constraint = [&](auto functor, std::vector<int> src, std::vector<double> lo,
+                            std::vector<double> hi, ConstraintFamily family, bool soft, int branch,
+                            int stage, std::string label) {
+    ConstraintTerm t;
+    t.block = make_block(std::move(functor));
+    t.sources = std::move(src);
+    t.lower = std::move(lo);
+    t.upper = std::move(hi);
+    t.family = family;
+    t.soft = soft;
+    t.branch = branch;
+    t.stage = stage;
+    t.label = std::move(label);
+    p.constraints.push_back(std::move(t));
+  };
+
+  // Input stages i = 0..N-1: dynamics, lateral acceleration, comfort, steering rate.
+  for (int i = 0; i < N; ++i) {
+    const bool shared = p.layout.input_segment(i) != Segment::kBranch;
+    for (int m = 0; m < (shared ? 1 : M); ++m) {
+      const int b = shared ? -1 : m;
+      const int sb = shared ? 0 : m;
+      const Model mi = stage_model(model, at(p.state_offset(sb, i)), at(p.input_offset(sb, i)));
+      std::vector<int> xu;
+      for (int c = 0; c < nx; ++c) xu.push_back(p.state_offset(sb, i) + c);
+      for (int c = 0; c < nu; ++c) xu.push_back(p.input_offset(sb, i) + c);
+      std::vector<int> dyn = xu;
+      for (int c = 0; c < nx; ++c) dyn.push_back(p.state_offset(sb, i + 1) + c);
+      add_constraint(terms::Dynamics<Model>{mi, o.integrator, o.substeps, dt}, dyn,
+                     std::vector<double>(nx, 0.0), std::vector<double>(nx, 0.0),
+                     ConstraintFamily::kDynamics, false, b, i, "dynamics");
+      add_constraint(terms::LateralAcceleration<Model>{mi}, xu, {-o.lat_accel_max_mps2},
+                     {o.lat_accel_max_mps2}, ConstraintFamily::kAcceleration, false, b, i,
+                     "lateral_acceleration");
+      std::vector<int> comfort = xu;
+      comfort.push_back(p.input_offset(sb, std::max(i - 1, 0)) + InputIndex::kAccel);
+      const double w = shared ? 1.0 : p.weights[m];
+      add_cost(terms::Comfort<Model>{mi, o.comfort, dt}, comfort, w, CostFamily::kComfort, b, i);
+      add_cost(terms::SteeringRate{o.steering_rate_weight, dt},
+               {p.input_offset(sb, i) + InputIndex::kDelta,
+                p.input_offset(sb, std::max(i - 1, 0)) + InputIndex::kDelta},
+               w, CostFamily::kRegularization, b, i);
+    }
+  }
+  // State stages i = 1..N: contouring bounds, drive, MPCC and collision costs.
+  for (int i = 1; i <= N; ++i) {
+    const bool shared = p.layout.state_segment(i) != Segment::kBranch;
+    for (int m = 0; m < (shared ? 1 : M); ++m) {
+      const int b = shared ? -1 : m;
+      const int sb = shared ? 0 : m;
+      const double w = shared ? 1.0 : p.weights[m];
+      add_constraint(
+          terms::Contouring{route}, state_src(sb, i, {StateIndex::kX, StateIndex::kY, kS}),
+          {-o.corridor_half_width_m, -o.max_lag_m}, {o.corridor_half_width_m, o.max_lag_m},
+          ConstraintFamily::kContouring, false, b, i, "contouring");
+      add_cost(terms::Drive{DriveCost{scene.speed_limit_mps, o.drive.desired_speed_fraction,
+                                      o.drive.weight}},
+               state_src(sb, i, {StateIndex::kV}), w, CostFamily::kDrive, b, i);
+      std::vector<int> mp = state_src(sb, i, {StateIndex::kX, StateIndex::kY, kS});
+      mp.push_back(p.input_offset(sb, i - 1) + kSDot);
+      add_cost(terms::Mpcc{route, o.mpcc}, mp, w, CostFamily::kMpcc, b, i);
+    }
+    // J_coll differs per branch (each maneuver considers its own objects).
+    for (int m = 0; m < M; ++m) {
+      terms::CollisionCost cc{route, {}, o.collision_weight};
+      for (int idx : scene.maneuvers[m].cost_objects) {
+        const ObjectPrediction& ob = scene.objects.at(idx);
+        const ObjectPrediction::Sample& smp = ob.samples.at(i);
+        if (!smp.near_route) continue;
+        const double floor2 = o.collision_sigma_floor_m * o.collision_sigma_floor_m;
+        cc.objects.push_back({smp.s_m, smp.d_m, smp.variance_lon_m2 + floor2,
+                              smp.variance_lat_m2 + floor2, 0.5 * (veh.length_m + ob.length_m),
+                              0.5 * (veh.width_m + ob.width_m)});
+      }
+      if (cc.objects.empty()) continue;
+      add_cost(std::move(cc), state_src(m, i, {StateIndex::kX, StateIndex::kY, kS}), p.weights[m],
+               CostFamily::kCollision, m, i);
+    }
+  }
+  // Safety constraints on 0..2k (shared): g_crc and g_chn, with slacks.
+  const EgoCircles circles = EgoCircles::covering(veh.length_m, veh.width_m);
+  for (int i = 0; i <= p.layout.safety_end(); ++i) {
+    const std::vector<int> pose =
+        state_src(0, i, {StateIndex::kX, StateIndex::kY, StateIndex::kPsi});
+    const std::vector<int> lon =
+        state_src(0, i, {StateIndex::kX, StateIndex::kY, kS, StateIndex::kV});
+    terms::ChanceConstraint base;
+    base.route = route;
+    base.ego = o.ego_stop;
+    base.ego_half_length_m = 0.5 * veh.length_m;
+    base.standstill_gap_m = o.standstill_gap_m;
+    base.quantile = quantile;
+    for (int idx : scene.safety_objects) {
+      const ObjectPrediction& ob = scene.objects.at(idx);
+      const ObjectPrediction::Sample& smp = ob.samples.at(i);
+      add_constraint(
+          terms::CircleEllipse{circles, occupancy_ellipse(ob, smp, quantile), o.ellipse_epsilon_m},
+          pose, std::vector<double>(3, -kInfinity), std::vector<double>(3, 0.0),
+          ConstraintFamily::kCollision, true, -1, i, "crc:" + ob.id);
+      if (smp.follow) {
+        terms::ChanceConstraint c = base;
+        c.kind = terms::ChanceConstraint::Kind::kFollow;
+        c.threshold_s_m = smp.s_m - 0.5 * ob.length_m;
+        c.lead_speed_mps = std::max(0.0, smp.speed_along_mps);
+        c.lead = ob.stop;
+        c.lead.sigma_s_m = std::sqrt(smp.variance_lon_m2);
+        add_constraint(c, lon, {-kInfinity}, {0.0}, ConstraintFamily::kChance, true, -1, i,
+                       "follow:" + ob.id);
+      }
+    }
+    if (scene.visible_until_s) {
+      terms::ChanceConstraint c = base;
+      c.kind = terms::ChanceConstraint::Kind::kVisibility;
+      c.threshold_s_m = *scene.visible_until_s;
+      add_constraint(c, lon, {-kInfinity}, {0.0}, ConstraintFamily::kChance, true, -1, i,
+                     "visibility");
+    }
+    if (scene.yield_stop_s) {
+      terms::ChanceConstraint c = base;
+      c.kind = terms::ChanceConstraint::Kind::kYield;
+      c.threshold_s_m = *scene.yield_stop_s;
+      add_constraint(c, lon, {-kInfinity}, {0.0}, ConstraintFamily::kChance, true, -1, i, "yield");
+    }
+  }
+  return p;
+}
+
+}  // namespace dtmpc::internal

@@ -1,0 +1,50 @@
+#include "dtmpc/solvers/solver.h"
+
+#include <cmath>
+#include <sstream>
+
+namespace dtmpc {
+
+std::string_view to_string(SolveStatus status) {
+  switch (status) {
+    case SolveStatus::kSuccess:
+      return "success";
+    case SolveStatus::kAcceptable:
+      return "acceptable";
+    case SolveStatus::kMaxIterations:
+      return "max_iterations";
+    case SolveStatus::kTimeLimit:
+      return "time_limit";
+    case SolveStatus::kInfeasible:
+      return "infeasible";
+    case SolveStatus::kNumericalError:
+      return "numerical_error";
+    case SolveStatus::kInvalidProblem:
+      return "invalid_problem";
+    case SolveStatus::kNotRun:
+      return "not_run";
+  }
+  return "unknown";
+}
+
+bool SolverOptions::IsValid(std::string* error) const {
+  auto fail = [&](const char* m) {
+    if (error) *error = m;
+    return false;
+  };
+  if (std::isnan(time_budget_s)) return fail("time_budget_s is NaN");
+  if (max_iterations < 1) return fail("max_iterations must be >= 1");
+  if (!(tolerance > 0.0)) return fail("tolerance must be > 0");
+  if (!(constraint_tolerance > 0.0)) return fail("constraint_tolerance must be > 0");
+  return true;
+}
+
+std::string SolveSummary::BriefReport() const {
+  std::ostringstream out;
+  out << solver << ": " << to_string(status) << " (" << raw_status_name << "), " << iterations
+      << " iterations, " << wall_time_s * 1e3 << " ms (derivatives " << derivative_time_s * 1e3
+      << " ms, functions " << function_time_s * 1e3 << " ms), objective " << objective;
+  return out.str();
+}
+
+}  // namespace dtmpc

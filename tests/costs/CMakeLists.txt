@@ -1,0 +1,2 @@
+dtmpc_test(costs_cost_templates_test cost_templates_test.cc)
+dtmpc_test(costs_cost_terms_test cost_terms_test.cc)

@@ -1,0 +1,1 @@
+dtmpc_test(ocp_ipopt_test ipopt_ocp_test.cc)

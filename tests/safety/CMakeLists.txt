@@ -1,0 +1,2 @@
+dtmpc_test(safety_chance_constraints_test chance_constraints_test.cc)
+dtmpc_test(safety_collision_ellipse_test collision_ellipse_test.cc)
