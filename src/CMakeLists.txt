@@ -2,6 +2,18 @@
 
 add_library(dtmpc_lib
   core/version.cc
+  eval/bench.cc
+  io/atomic_file.cc
+  io/run_log.cc
+  ocp/evaluator.cc
+  ocp/scene.cc
+  planner/decision.cc
+  planner/planner.cc
+  planner/prediction.cc
+  sim/closed_loop.cc
+  sim/geometry.cc
+  sim/perception.cc
+  sim/world.cc
   ocp/multiple_shooting.cc
   ocp/ocp_builder_dynamic.cc
   ocp/ocp_builder_kinematic.cc
@@ -14,12 +26,16 @@ add_library(dtmpc_lib
   report/svg_plot.cc
   route/route.cc
   safety/collision_ellipse.cc
+  scenario/config_json.cc
+  scenario/scenario_loader.cc
+  scenario/strict_json.cc
   vehicle/integrators.cc
   vehicle/models.cc
   vehicle/vehicle_params.cc
 )
 target_include_directories(dtmpc_lib PUBLIC ${PROJECT_SOURCE_DIR}/include)
 target_compile_definitions(dtmpc_lib PRIVATE DTMPC_IPOPT_VERSION="${IPOPT_VERSION}")
+set_source_files_properties(scenario/scenario_loader.cc PROPERTIES COMPILE_DEFINITIONS DTMPC_SOURCE_SCENARIO_DIR="${PROJECT_SOURCE_DIR}/scenarios")
 target_link_libraries(dtmpc_lib
   PUBLIC Eigen3::Eigen Ceres::ceres nlohmann_json::nlohmann_json
   PRIVATE dtmpc_warnings PkgConfig::IPOPT NLopt::nlopt_cxx CycloneDDS::ddsc Threads::Threads ${CMAKE_DL_LIBS})
@@ -27,6 +43,9 @@ target_link_libraries(dtmpc_lib
 add_executable(dtmpc
   cli/main.cc
   cli/args.cc
+  cli/bench.cc
   cli/not_yet.cc
+  cli/run.cc
+  cli/run_options.cc
 )
 target_link_libraries(dtmpc PRIVATE dtmpc_lib dtmpc_warnings)

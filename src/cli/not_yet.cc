@@ -33,14 +33,8 @@ int node_command(int argc, char** argv, int first) {
                        argc, argv, first);
 }
 
-int run_command(int argc, char** argv, int first) {
-  return not_available("run", "Closed-loop simulation of a scenario.", argc, argv, first);
-}
 int compare_command(int argc, char** argv, int first) {
   return not_available("compare", "Compare solver backends on a scenario.", argc, argv, first);
-}
-int bench_command(int argc, char** argv, int first) {
-  return not_available("bench", "Replanning-time benchmark.", argc, argv, first);
 }
 int report_command(int argc, char** argv, int first) {
   return not_available("report", "Regenerate docs/results.md.", argc, argv, first);

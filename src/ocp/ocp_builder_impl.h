@@ -33,25 +33,6 @@ inline Mpcc<LinearKinematicBicycle> stage_model(const Mpcc<LinearKinematicBicycl
   return m;
 }
 
-/// Occupancy ellipse of an object sample: the ellipse through the corners of
-/// its rectangle with the rectangle's aspect ratio (semi-axes sqrt(2) times
-/// the half-length and half-width), enlarged along each axis by the quantile
-/// times the position standard deviation projected on that axis (eq:projection).
-inline EllipseObstacle occupancy_ellipse(const ObjectPrediction& object,
-                                         const ObjectPrediction::Sample& sample, double quantile) {
-  const double c = std::cos(sample.heading_rad);
-  const double s = std::sin(sample.heading_rad);
-  const double sigma_along = std::sqrt(projected_variance(c, s, sample.covariance));
-  const double sigma_across = std::sqrt(projected_variance(-s, c, sample.covariance));
-  EllipseObstacle e;
-  e.x_m = sample.x_m;
-  e.y_m = sample.y_m;
-  e.heading_rad = sample.heading_rad;
-  e.semi_major_m = std::sqrt(2.0) * 0.5 * object.length_m + quantile * sigma_along;
-  e.semi_minor_m = std::sqrt(2.0) * 0.5 * object.width_m + quantile * sigma_across;
-  return e;
-}
-
 template <class Model>
 void rollout_typed(const Model& model, const OcpOptions& o, Plan* plan) {
   for (BranchTrajectory& b : plan->branches) {
@@ -177,6 +158,7 @@ OcpProblem build_typed(const Model& model, VehicleModelKind kind, const OcpOptio
   p.num_variables = next;
 
   const Route* route = scene.route.get();
+  const DriveCost drive{scene.speed_limit_mps, o.drive.desired_speed_fraction, o.drive.weight};
   const double quantile = chance_quantile(o.risk_alpha);
   const double dt = o.sample_time_s;
   const VehicleParams& veh = o.vehicle;
@@ -251,12 +233,23 @@ OcpProblem build_typed(const Model& model, VehicleModelKind kind, const OcpOptio
           terms::Contouring{route}, state_src(sb, i, {StateIndex::kX, StateIndex::kY, kS}),
           {-o.corridor_half_width_m, -o.max_lag_m}, {o.corridor_half_width_m, o.max_lag_m},
           ConstraintFamily::kContouring, false, b, i, "contouring");
-      add_cost(terms::Drive{DriveCost{scene.speed_limit_mps, o.drive.desired_speed_fraction,
-                                      o.drive.weight}},
-               state_src(sb, i, {StateIndex::kV}), w, CostFamily::kDrive, b, i);
+      add_cost(terms::Drive{drive}, state_src(sb, i, {StateIndex::kV}), w, CostFamily::kDrive, b,
+               i);
       std::vector<int> mp = state_src(sb, i, {StateIndex::kX, StateIndex::kY, kS});
       mp.push_back(p.input_offset(sb, i - 1) + kSDot);
-      add_cost(terms::Mpcc{route, o.mpcc}, mp, w, CostFamily::kMpcc, b, i);
+      MpccCost mpcc = o.mpcc;
+      mpcc.desired_progress_mps = drive.desired_speed_mps();  // progress at v_des
+      add_cost(terms::Mpcc{route, mpcc}, mp, w, CostFamily::kMpcc, b, i);
+    }
+    // Yield branches keep their stop line beyond the shared prefix.
+    if (p.layout.state_segment(i) == Segment::kBranch) {
+      for (int m = 0; m < M; ++m) {
+        if (!scene.maneuvers[m].stop_before_s_m) continue;
+        add_constraint(terms::StopLine{route, 0.5 * veh.length_m, o.standstill_gap_m,
+                                       *scene.maneuvers[m].stop_before_s_m},
+                       state_src(m, i, {StateIndex::kX, StateIndex::kY, kS}), {-kInfinity}, {0.0},
+                       ConstraintFamily::kManeuver, true, m, i, "stop_line");
+      }
     }
     // J_coll differs per branch (each maneuver considers its own objects).
     for (int m = 0; m < M; ++m) {
@@ -295,13 +288,18 @@ OcpProblem build_typed(const Model& model, VehicleModelKind kind, const OcpOptio
           terms::CircleEllipse{circles, occupancy_ellipse(ob, smp, quantile), o.ellipse_epsilon_m},
           pose, std::vector<double>(3, -kInfinity), std::vector<double>(3, 0.0),
           ConstraintFamily::kCollision, true, -1, i, "crc:" + ob.id);
-      if (smp.follow) {
+      // eq:chance_constraints_braking_delta: the worst case is the lead
+      // braking fully right now, so its stop position comes from its current
+      // (measured) state for every support point; a plan that satisfies it
+      // stays feasible at the next replan whatever the lead does.
+      const ObjectPrediction::Sample& now = ob.samples.front();
+      if (now.follow) {
         terms::ChanceConstraint c = base;
         c.kind = terms::ChanceConstraint::Kind::kFollow;
-        c.threshold_s_m = smp.s_m - 0.5 * ob.length_m;
-        c.lead_speed_mps = std::max(0.0, smp.speed_along_mps);
+        c.threshold_s_m = now.s_m - 0.5 * ob.length_m;
+        c.lead_speed_mps = std::max(0.0, now.speed_along_mps);
         c.lead = ob.stop;
-        c.lead.sigma_s_m = std::sqrt(smp.variance_lon_m2);
+        c.lead.sigma_s_m = std::sqrt(now.variance_lon_m2);
         add_constraint(c, lon, {-kInfinity}, {0.0}, ConstraintFamily::kChance, true, -1, i,
                        "follow:" + ob.id);
       }

@@ -3,6 +3,8 @@
 #include <cmath>
 #include <stdexcept>
 
+#include "dtmpc/vehicle/models.h"
+
 namespace dtmpc {
 namespace internal {
 OcpProblem build_point_mass(const OcpOptions&, const OcpScene&, const OcpInitialState&,
@@ -70,11 +72,16 @@ std::string_view to_string(ConstraintFamily f) {
       return "collision";
     case ConstraintFamily::kChance:
       return "chance";
+    case ConstraintFamily::kManeuver:
+      return "maneuver";
   }
   return "unknown";
 }
 
-void OcpProblem::load_plan(const Plan& plan) {
+void OcpProblem::load_plan(const Plan& plan) { storage = storage_from_plan(plan); }
+
+OcpProblem::Storage OcpProblem::storage_from_plan(const Plan& plan) const {
+  Storage out(storage.size(), 0.0);
   if (plan.num_branches() != layout.num_branches) {
     throw std::invalid_argument("plan has a different number of branches than the OCP");
   }
@@ -83,9 +90,10 @@ void OcpProblem::load_plan(const Plan& plan) {
     if (b.nx != nx || b.nu != nu || b.num_steps() != layout.num_steps) {
       throw std::invalid_argument("plan branch does not match the OCP dimensions");
     }
-    std::copy(b.states.begin(), b.states.end(), storage.begin() + state_offset(m, 0));
-    std::copy(b.inputs.begin(), b.inputs.end(), storage.begin() + input_offset(m, 0));
+    std::copy(b.states.begin(), b.states.end(), out.begin() + state_offset(m, 0));
+    std::copy(b.inputs.begin(), b.inputs.end(), out.begin() + input_offset(m, 0));
   }
+  return out;
 }
 
 Plan OcpProblem::to_plan(const std::vector<double>& values) const {
@@ -131,6 +139,24 @@ void rollout_plan(VehicleModelKind model, const OcpOptions& options, Plan* plan)
       return internal::rollout_linear_kinematic(options, plan);
     case VehicleModelKind::kDynamic:
       return internal::rollout_dynamic(options, plan);
+  }
+}
+
+void step_vehicle(VehicleModelKind model, const OcpOptions& o, const double* x, const double* u,
+                  double* x_next) {
+  auto run = [&](auto base) {
+    Mpcc<decltype(base)> m;
+    m.base.params = o.vehicle;
+    integrate(m, o.integrator, o.substeps, x, u, o.sample_time_s, x_next);
+  };
+  switch (model) {
+    case VehicleModelKind::kPointMass:
+      return run(PointMass{});
+    case VehicleModelKind::kKinematic:
+    case VehicleModelKind::kLinearKinematic:
+      return run(KinematicBicycle{});
+    case VehicleModelKind::kDynamic:
+      return run(DynamicBicycle{});
   }
 }
 

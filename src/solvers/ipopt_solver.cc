@@ -297,6 +297,7 @@ class IpoptSolver final : public Solver {
     if (internal::mumps_counting_available()) {
       summary.kkt_factorizations = internal::mumps_counts().factorizations;
       summary.kkt_solves = internal::mumps_counts().solves;
+      summary.linear_solver_time_s = internal::mumps_counts().seconds;
     }
     if (tnlp->have_final) {
       *x = tnlp->x_final;

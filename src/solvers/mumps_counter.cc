@@ -1,5 +1,6 @@
 #include "mumps_counter.h"
 
+#include <chrono>
 #include <cstdio>
 #include <cstdlib>
 
@@ -60,5 +61,7 @@ extern "C" void dmumps_c(DMUMPS_STRUC_C* id) {
     default:
       break;
   }
+  const auto t0 = std::chrono::steady_clock::now();
   real_dmumps()(id);
+  g_counts.seconds += std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
 }

@@ -12,6 +12,7 @@ struct MumpsCounts {
   int analyses = 0;        ///< job 1 (symbolic)
   int factorizations = 0;  ///< job 2 (numeric; includes inertia-correction retries)
   int solves = 0;          ///< job 3
+  double seconds = 0.0;    ///< wall time inside MUMPS (all jobs)
 };
 
 /// Counts since the last reset on this thread; `available` is false when the

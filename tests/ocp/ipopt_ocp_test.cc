@@ -17,7 +17,7 @@ TEST(IpoptOcp, StraightRoadTwoBranchesSolves) {
   OcpScene scene;
   scene.route = testing::straight_route();
   scene.speed_limit_mps = 13.89;
-  scene.maneuvers = {{"a", 0.5, {}}, {"b", 0.5, {}}};
+  scene.maneuvers = {{"a", 0.5, {}, std::nullopt}, {"b", 0.5, {}, std::nullopt}};
   const int N = o.num_steps;
   scene.objects.push_back(testing::static_object(*scene.route, "obs", 40.0, 0.5, N));
   scene.maneuvers[0].cost_objects = {0};
@@ -57,7 +57,7 @@ TEST(IpoptOcp, DebugCounts) {
   OcpOptions o;
   OcpScene scene;
   scene.route = testing::straight_route();
-  scene.maneuvers = {{"a", 0.5, {}}, {"b", 0.5, {}}};
+  scene.maneuvers = {{"a", 0.5, {}, std::nullopt}, {"b", 0.5, {}, std::nullopt}};
   OcpInitialState init;
   init.x0 = {0, 0, 0, 10, 0};
   init.pinned = {0, 0, 10, 0, 0, 10};
@@ -87,7 +87,7 @@ TEST(IpoptOcp, DebugTiming) {
   OcpOptions o;
   OcpScene scene;
   scene.route = testing::straight_route();
-  scene.maneuvers = {{"a", 0.5, {}}, {"b", 0.5, {}}};
+  scene.maneuvers = {{"a", 0.5, {}, std::nullopt}, {"b", 0.5, {}, std::nullopt}};
   OcpInitialState init;
   init.x0 = {0, 0, 0, 10, 0};
   init.pinned = {0, 0, 10, 0, 0, 10};

@@ -323,6 +323,40 @@ TEST(Route, EvaluateReturnsConsistentDerivativesAndTheirJets) {
   }
 }
 
+TEST(Route, LiftedReferencePointSecondDerivativesMatchDirectEvaluationAndFiniteDifferences) {
+  // reference_point() lifts a 1-D nested Jet into the caller's Jet; with s a
+  // nonlinear function of two variables (s = z0 + 0.3 z0 z1) the chain rule's
+  // second-order terms must survive the lifting.
+  const Route route = curved_route();
+  const auto lifted = [&]<typename T>(const T* in, T* out) {
+    const RoutePoint<T> r = route.reference_point(in[0] + 0.3 * in[0] * in[1]);
+    out[0] = r.x;
+    out[1] = r.y;
+    out[2] = r.cos_heading;
+    out[3] = r.sin_heading;
+  };
+  const auto direct = [&]<typename T>(const T* in, T* out) {
+    const RoutePoint<T> r = route.reference_point_direct(in[0] + 0.3 * in[0] * in[1]);
+    out[0] = r.x;
+    out[1] = r.y;
+    out[2] = r.cos_heading;
+    out[3] = r.sin_heading;
+  };
+  for (const auto& z : {std::array{4.5, 0.2}, std::array{25.0, 0.3}, std::array{40.0, 0.5}}) {
+    EXPECT_TRUE(test::NestedJetMatchesFiniteDifferences<4>(lifted, z));
+    test::Matrix<4, 2> j_lifted{}, j_direct{};
+    std::array<test::Matrix<2, 2>, 4> h_lifted{}, h_direct{};
+    test::nested_jet_derivatives<4>(lifted, z, &j_lifted, &h_lifted);
+    test::nested_jet_derivatives<4>(direct, z, &j_direct, &h_direct);
+    for (int i = 0; i < 4; ++i) {
+      for (int j = 0; j < 2; ++j) {
+        EXPECT_NEAR(j_lifted[i][j], j_direct[i][j], 1e-12);
+        for (int k = 0; k < 2; ++k) EXPECT_NEAR(h_lifted[i][j][k], h_direct[i][j][k], 1e-12);
+      }
+    }
+  }
+}
+
 TEST(Route, FrenetToCartesianJetDerivativesMatchCentralDifferences) {
   const Route route = curved_route();
   const auto f = [&]<typename T>(const T* in, T* out) {

@@ -59,7 +59,7 @@ void ExpectSignChangeAt(const std::function<double(double)>& g, double root) {
 }
 
 TEST(StopPosition, MeanAndVarianceFollowLemma1AndLemma2) {
-  StopUncertainty u;  // defaults: a = 8, sigma_a = 0.5, sigma_s = 0.3, sigma_v = 0.2
+  const StopUncertainty u{8.0, 0.5, 0.3, 0.2};  // a, sigma_a, sigma_s, sigma_v
   EXPECT_DOUBLE_EQ(stop_position(5.0, 10.0, u), 11.25);
   EXPECT_NEAR(stop_position_variance(10.0, u), 0.09 + 0.0625 + 0.152587890625, 1e-15);
   EXPECT_NEAR(stop_position_variance(7.0, u), stop_variance(7.0, u), 1e-15);
@@ -96,7 +96,7 @@ TEST(VisibilityChanceConstraint, ChangesSignAtIndependentBisectionRootWithFullNo
   ExpectSignChangeAt(
       [&](double v) { return visibility_chance_constraint(s0, v, ego, s_vis, s_min, kQ95); }, root);
   // The speed noise costs speed compared to the position-only root.
-  EXPECT_LT(root, std::sqrt(2.0 * 8.0 * (s_vis - s_min - s0 - kQ95 * 0.3)));
+  EXPECT_LT(root, std::sqrt(2.0 * ego.decel_mps2 * (s_vis - s_min - s0 - kQ95 * ego.sigma_s_m)));
 }
 
 TEST(YieldChanceConstraint, ChangesSignAtClosedFormSpeedBeforeTheMergePoint) {

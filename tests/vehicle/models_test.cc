@@ -176,6 +176,22 @@ TEST(VehicleModels, SlipAngleAndTyreForceJetDerivativesMatchCentralDifferences) 
   for (double delta : {-0.5, 0.0, 0.1, 0.45}) {
     EXPECT_TRUE(JetMatchesCentralDifferences<1>(slip, std::array{delta})) << delta;
   }
+  // The lifted Jet path equals direct evaluation to second order.
+  const auto slip_direct = [&]<typename T>(const T* in, T* out) {
+    out[0] = kin.slip_angle_direct(in[0] * in[1]);
+  };
+  const auto slip_lifted = [&]<typename T>(const T* in, T* out) {
+    out[0] = kin.slip_angle(in[0] * in[1]);
+  };
+  for (const auto& z : {std::array{0.2, 1.5}, std::array{-0.4, 0.9}}) {
+    EXPECT_TRUE(test::NestedJetMatchesFiniteDifferences<1>(slip_lifted, z));
+    std::array<test::Matrix<2, 2>, 1> h_lifted{}, h_direct{};
+    test::nested_jet_derivatives<1>(slip_lifted, z, nullptr, &h_lifted);
+    test::nested_jet_derivatives<1>(slip_direct, z, nullptr, &h_direct);
+    for (int j = 0; j < 2; ++j) {
+      for (int k = 0; k < 2; ++k) EXPECT_NEAR(h_lifted[0][j][k], h_direct[0][j][k], 1e-13);
+    }
+  }
   // d beta / d delta at 0 is lr / L.
   EXPECT_NEAR(test::jet_jacobian<1>(slip, std::array{0.0})[0][0], 1.5 / 2.7, 1e-15);
   const DynamicBicycle dyn;

@@ -36,9 +36,16 @@ struct InputIndex {
 };
 
 enum class CostFamily { kDrive, kComfort, kCollision, kMpcc, kRegularization };
-enum class ConstraintFamily { kDynamics, kAcceleration, kContouring, kCollision, kChance };
+enum class ConstraintFamily {
+  kDynamics,      ///< h_dyn
+  kAcceleration,  ///< g_acc (lateral; longitudinal limits are variable bounds)
+  kContouring,    ///< g_cnt
+  kCollision,     ///< g_crc on 0..2k
+  kChance,        ///< g_chn on 0..2k
+  kManeuver,      ///< stop line of a yield branch (ManeuverBranch::stop_before_s_m)
+};
 inline constexpr int kNumCostFamilies = 5;
-inline constexpr int kNumConstraintFamilies = 5;
+inline constexpr int kNumConstraintFamilies = 6;
 std::string_view to_string(CostFamily f);
 std::string_view to_string(ConstraintFamily f);
 
@@ -91,8 +98,11 @@ class OcpProblem {
   std::vector<CostTerm> costs;
   std::vector<ConstraintTerm> constraints;
 
+  using Storage = std::vector<double>;
   /// Copies plan values into the storage (all entries) / out of it.
   void load_plan(const Plan& plan);
+  /// A copy of the storage holding `plan` (for evaluation).
+  Storage storage_from_plan(const Plan& plan) const;
   Plan to_plan(const std::vector<double>& values) const;
   Plan initial_plan() const { return to_plan(storage); }
 };
@@ -110,6 +120,12 @@ struct OcpInitialState {
 OcpProblem build_ocp_problem(VehicleModelKind model, const OcpOptions& options,
                              const OcpScene& scene, const OcpInitialState& initial,
                              const Plan& initial_guess);
+
+/// One step x_next = Phi(x, u) of the MPCC model over t_s (options'
+/// integrator and substeps); the linear kinematic model steps with the
+/// kinematic bicycle it linearises.
+void step_vehicle(VehicleModelKind model, const OcpOptions& options, const double* x,
+                  const double* u, double* x_next);
 
 /// Rolls the plan's inputs out through the vehicle model from each branch's
 /// x_0 (no optimisation): the states a given input sequence produces.

@@ -12,6 +12,7 @@
 
 #include "dtmpc/route/route.h"
 #include "dtmpc/safety/chance_constraints.h"
+#include "dtmpc/safety/collision_ellipse.h"
 
 namespace dtmpc {
 
@@ -40,7 +41,20 @@ struct ManeuverBranch {
   std::string name;
   double weight = 1.0;            ///< preference w_m from F_DT
   std::vector<int> cost_objects;  ///< objects in this branch's J_coll
+  /// A yield maneuver: the branch's front bumper stays s_min before this
+  /// position [m, along the ego route] on every support point of the branch
+  /// (soft rows, family kManeuver). The shared prefix is protected by the
+  /// Z-plan chance constraint (OcpScene::yield_stop_s) instead.
+  std::optional<double> stop_before_s_m;
 };
+
+/// Occupancy ellipse of an object sample for g_crc (eq:collision_ellipse): the
+/// ellipse through the corners of its rectangle with the rectangle's aspect
+/// ratio (semi-axes sqrt(2) times the half-length and half-width), enlarged
+/// along each axis by `quantile` times the position standard deviation
+/// projected on that axis (eq:projection).
+EllipseObstacle occupancy_ellipse(const ObjectPrediction& object,
+                                  const ObjectPrediction::Sample& sample, double quantile);
 
 struct OcpScene {
   std::shared_ptr<const Route> route;

@@ -185,6 +185,24 @@ struct CircleEllipse {
   }
 };
 
+/// Stop line of a yield branch: z = [x_i, y_i, s_i];
+/// out = front + s_min - s_stop [m] (<= 0 holds).
+struct StopLine {
+  static constexpr int kNumVars = 3;
+  static constexpr int kNumOutputs = 1;
+  static constexpr std::array<int, 3> kNonlinear = {0, 1, 2};
+  const Route* route = nullptr;
+  double ego_half_length_m = 2.25;
+  double standstill_gap_m = 2.0;
+  double stop_s_m = 0.0;
+  template <typename T>
+  void operator()(const T* z, T* out) const {
+    T s, d;
+    projected_position(*route, z[0], z[1], z[2], &s, &d);
+    out[0] = s + (ego_half_length_m + standstill_gap_m - stop_s_m);
+  }
+};
+
 /// g_chn components (eq:chance_constraints_braking_delta, eq:chance_constraints_braking,
 /// eq:chance_constraints_braking_MP_general): z = [x_i, y_i, s_i, v_i]; out = g [m].
 struct ChanceConstraint {

@@ -66,6 +66,8 @@ struct SolveSummary {
   /// (Ipopt: counted through the MUMPS entry point); -1 when unknown.
   int kkt_factorizations = -1;
   int kkt_solves = -1;  ///< linear-system back-solves (same source as kkt_factorizations)
+  /// Wall time inside the linear solver (MUMPS), part of backend_time_s(); -1 unknown.
+  double linear_solver_time_s = -1.0;
   double max_constraint_violation = 0.0;  ///< as the backend reports it
 
   bool usable() const { return is_usable(status); }

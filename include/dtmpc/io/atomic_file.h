@@ -1,0 +1,14 @@
+#pragma once
+
+#include <string>
+
+namespace dtmpc {
+
+/// Writes `content` to `path` atomically: into a new temporary file in the
+/// same directory, fsync, rename over `path`, fsync the directory. Readers
+/// see the old file or the complete new one, never a partial file; on any
+/// failure the temporary file is removed and std::system_error (a
+/// std::runtime_error) names the path and the reason.
+void write_file_atomically(const std::string& path, const std::string& content);
+
+}  // namespace dtmpc

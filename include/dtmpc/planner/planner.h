@@ -1,0 +1,109 @@
+#pragma once
+// The receding-horizon decision-theoretic planner (paper Section V-A, V-F):
+// each replan builds the scene (predictions, F_DT branches and weights,
+// safety indicators), warm-starts from the previous plan shifted by k steps,
+// solves the OCP and judges the result with the shared evaluator.
+//
+// The planner never throws for solver failures: a failed or late solve is
+// reported in PlannerStep (solved = false) and the caller keeps executing its
+// previous plan, then that plan's Z-plan (sim/closed_loop.h).
+
+#include <deque>
+#include <map>
+#include <memory>
+#include <optional>
+#include <string>
+#include <vector>
+
+#include "dtmpc/ocp/evaluator.h"
+#include "dtmpc/ocp/ocp_problem.h"
+#include "dtmpc/ocp/scene.h"
+#include "dtmpc/planner/decision.h"
+#include "dtmpc/scenario/scenario.h"
+#include "dtmpc/sim/perception.h"
+#include "dtmpc/solvers/solver.h"
+
+namespace dtmpc {
+
+/// The Z-plan: full braking from the end of the committed segment (support
+/// point 2k) along the route, with its Gaussian stop position (Lemma 1-2).
+struct ZPlan {
+  int start_index = 0;
+  double start_s_m = 0.0;
+  double start_speed_mps = 0.0;
+  double stop_s_m = 0.0;
+  double stop_sigma_m = 0.0;
+  std::vector<Eigen::Vector2d> path;  ///< positions every t_s until standstill
+};
+
+struct PlannerStep {
+  double time_s = 0.0;
+  bool solved = false;  ///< the solve returned a usable plan (it was accepted)
+  std::string note;     ///< why a plan was rejected, if it was
+  Plan plan;            ///< the accepted plan, or the rejected candidate
+  ZPlan z_plan;
+  SolveSummary summary;
+  OcpEvaluation evaluation;
+  DecisionResult decision;
+  OcpScene scene;
+  std::vector<double> x0;        ///< measured MPCC state the plan starts from
+  std::vector<double> pinned;    ///< the k inputs executed during the solve
+  double min_clearance_m = 0.0;  ///< circle-ellipse clearance of the committed states
+  double setup_ms = 0.0;         ///< scene, OCP and NLP construction
+};
+
+/// Creates a solver backend by name ("ipopt"; throws std::invalid_argument
+/// naming unknown or unavailable backends).
+std::unique_ptr<Solver> make_solver(const std::string& name, const RunConfig& config);
+
+class Planner {
+ public:
+  /// Keeps a reference to `scenario` (routes, intersections, configuration).
+  Planner(const Scenario& scenario, std::unique_ptr<Solver> solver,
+          std::unique_ptr<DecisionFunction> decision = nullptr);
+
+  const RunConfig& config() const { return config_; }
+  int state_dim() const { return nx_; }
+  static constexpr int input_dim() { return kMpccInputDim; }
+
+  /// The MPCC state of a measured ego state (`ego_state` as EgoTruth) with s
+  /// projected on the ego route near `s_hint`.
+  std::vector<double> mpcc_state(const std::vector<double>& ego_state, double s_hint) const;
+
+  /// Plans from the measured MPCC state `x0` with the k inputs `pinned`
+  /// (k * 3 values) being executed while the solve runs.
+  PlannerStep replan(double time_s, const std::vector<double>& x0,
+                     const std::vector<double>& pinned, const Perception& perception);
+
+  /// The last accepted plan, if any.
+  const std::optional<Plan>& last_plan() const { return last_plan_; }
+  /// A steady input holding the current speed and following the route at s.
+  std::vector<double> hold_input(const std::vector<double>& x) const;
+  /// Full-braking input (Z-plan) keeping the steering of `previous`.
+  std::vector<double> brake_input(const std::vector<double>& previous) const;
+
+ private:
+  OcpScene build_scene(const std::vector<double>& x0, const Perception& perception,
+                       DecisionResult* decision);
+  Plan initial_guess(const std::vector<double>& x0, const std::vector<double>& pinned,
+                     const OcpScene& scene) const;
+  Plan cold_guess(const std::vector<double>& x0, const std::vector<double>& pinned,
+                  const OcpScene& scene) const;
+  ZPlan make_z_plan(const Plan& plan) const;
+  double track_acceleration(const std::string& id, double time_s, double speed_mps);
+  double committed_clearance(const Plan& plan, const OcpScene& scene) const;
+
+  const Scenario& scenario_;
+  RunConfig config_;
+  std::unique_ptr<Solver> solver_;
+  std::unique_ptr<DecisionFunction> decision_;
+  std::shared_ptr<const Route> route_;
+  double speed_limit_mps_ = 0.0;
+  int nx_ = 0;
+  std::optional<Plan> last_plan_;
+  std::vector<bool> intersection_known_;  ///< merge point has come into sensor range
+  /// Speed history per object id for the acceleration estimate.
+  std::map<std::string, std::deque<std::pair<double, double>>> tracks_;
+};
+
+}  // namespace dtmpc

@@ -1,0 +1,22 @@
+#pragma once
+// Prediction of perceived objects over the horizon and their projection on
+// the ego route (eq:cartesian2frenet, eq:projection).
+
+#include <vector>
+
+#include "dtmpc/ocp/scene.h"
+#include "dtmpc/scenario/scenario.h"
+#include "dtmpc/sim/perception.h"
+
+namespace dtmpc {
+
+/// Constant-speed prediction along the object's route for support points
+/// i = 0..N (t_i = i t_s). The position covariance grows along the route:
+/// sigma_lon(t)^2 = sigma_0^2 + (g t)^2 with g = PredictionConfig::sigma_growth_mps;
+/// sigma_lat stays sigma_0. Each sample is projected on the ego route with
+/// the previous sample's s as the branch hint; `follow` marks samples in the
+/// ego lane ahead of the ego (`ego_s_m`) and roughly aligned with it.
+ObjectPrediction predict_object(const PerceivedObject& object, const Scenario& scenario,
+                                double ego_s_m, int num_steps, double sample_time_s);
+
+}  // namespace dtmpc

@@ -1,0 +1,85 @@
+#pragma once
+// Run configuration: everything a closed-loop run needs besides the scene
+// geometry. One defaults file (scenarios/defaults.json) sets every value,
+// with units; a scenario's "config" object and `--set path=value` on the
+// command line override individual fields.
+
+#include <cstdint>
+#include <optional>
+#include <string>
+#include <string_view>
+
+#include "dtmpc/ocp/ocp_options.h"
+#include "dtmpc/ocp/ocp_problem.h"
+#include "dtmpc/solvers/ipopt_options.h"
+#include "dtmpc/solvers/solver.h"
+
+namespace dtmpc {
+
+enum class PlannerKind {
+  kDecisionTheoretic,  ///< M maneuver branches weighted by F_DT (the paper's planner)
+  kConventional,       ///< M = 1: commits to the defensive maneuver (all uncertain objects real)
+};
+std::string_view to_string(PlannerKind kind);
+PlannerKind parse_planner(std::string_view name);  ///< "dt" | "conventional"
+
+/// Perception of the simulated sensor.
+struct SensorConfig {
+  double range_m = 100.0;              ///< objects and route points farther away are unseen
+  double sigma_position_m = 0.2;       ///< std of the measured object position (each axis)
+  double sigma_speed_mps = 0.2;        ///< std of the measured object speed
+  double ego_sigma_position_m = 0.05;  ///< std of the ego's measured position (each axis)
+  double ego_sigma_speed_mps = 0.05;   ///< std of the ego's measured speed
+  double visibility_step_m = 0.5;      ///< sampling step of the visible-distance ray casts
+  std::uint64_t seed = 1;              ///< measurement-noise seed (runs are reproducible)
+};
+
+/// Constant-velocity prediction of perceived objects along their routes.
+struct PredictionConfig {
+  /// Growth of the position std along the route with prediction time [m/s].
+  double sigma_growth_mps = 0.3;
+  /// Objects whose projection is farther than this from the ego route are
+  /// not projected for J_coll [m].
+  double near_route_m = 8.0;
+};
+
+/// F_DT, the decision function producing maneuver weights (Section V-E, VII).
+struct DecisionConfig {
+  /// Objects with a lower existence probability are ignored entirely.
+  double existence_threshold = 0.02;
+  /// Branches whose weight falls below this are dropped for the replan.
+  double min_branch_weight = 0.01;
+  /// Comfortable deceleration a_cft [m/s^2] (magnitude) for S_req and the
+  /// right-of-way check.
+  double comfort_decel_mps2 = 3.0;
+  double time_headway_s = 2.0;  ///< t_hw of eq:intersection_required_deceleration
+  /// Crossing probability above which the ego keeps the stop constraint at a
+  /// right-of-way intersection.
+  double crossing_stop_threshold = 0.05;
+};
+
+/// The closed loop around the planner.
+struct LoopConfig {
+  PlannerKind planner = PlannerKind::kDecisionTheoretic;
+  VehicleModelKind planner_model = VehicleModelKind::kKinematic;
+  /// Vehicle model of the simulated ego (may be of higher fidelity than the
+  /// planner's); defaults to the planner's.
+  std::optional<VehicleModelKind> sim_model;
+  std::string solver = "ipopt";
+  double duration_s = 10.0;
+  /// Substeps of the dynamic bicycle (stiff at low speed) in planner and sim.
+  int dynamic_substeps = 4;
+};
+
+struct RunConfig {
+  OcpOptions ocp;
+  SolverOptions solver;
+  IpoptOptions ipopt;
+  SensorConfig sensor;
+  PredictionConfig prediction;
+  DecisionConfig decision;
+  LoopConfig loop;
+  StopUncertainty object_stop;  ///< Z-plan model of other vehicles (follow drive)
+};
+
+}  // namespace dtmpc

@@ -1,0 +1,72 @@
+#pragma once
+// The closed loop (paper Section V-A): every k steps the planner replans from
+// a noisy measurement while the k pinned inputs execute; the C segment of an
+// accepted plan becomes the next pinned segment. When a replan fails or runs
+// over its time budget, the vehicle keeps executing its previous plan as far
+// as that plan was covered by the safety constraints (its support points up
+// to 2k), then that plan's Z-plan: full braking. Never a crash; every such
+// step is logged and counted.
+
+#include <functional>
+#include <string>
+#include <vector>
+
+#include "dtmpc/planner/planner.h"
+#include "dtmpc/scenario/scenario.h"
+
+namespace dtmpc {
+
+/// One simulator tick (t_s) of the executed motion.
+struct Tick {
+  double time_s = 0.0;
+  std::vector<double> ego;  ///< true state [x, y, psi, v, (v_y, r)]
+  double s_m = 0.0;         ///< projected on the ego route
+  double delta_rad = 0.0;   ///< executed steering
+  double accel_mps2 = 0.0;  ///< executed longitudinal acceleration command
+  /// Input from the fallback: the Z-plan (full braking) after a failed or late
+  /// replan left nothing validated to execute.
+  bool fallback = false;
+  bool z_plan = false;     ///< same as fallback (kept for log readers)
+  bool collision = false;  ///< ego overlaps a real agent
+  double min_gap_m = 0.0;  ///< true distance to the nearest real agent
+};
+
+struct RunSummary {
+  int collisions = 0;  ///< collision events (contacts starting) with real agents
+  double min_clearance_m = 0.0;
+  double min_true_gap_m = 0.0;
+  double min_chance_margin_m = 0.0;
+  double min_z_plan_margin_m = 0.0;
+  double max_decel_mps2 = 0.0;
+  double max_abs_jerk_mps3 = 0.0;
+  double rms_jerk_mps3 = 0.0;
+  double min_speed_mps = 0.0;
+  double final_speed_mps = 0.0;
+  double distance_travelled_m = 0.0;
+  double solve_ms_median = 0.0, solve_ms_p95 = 0.0, solve_ms_max = 0.0;
+  double iterations_median = 0.0;
+  int replans = 0;
+  int solver_failures = 0;
+  int fallback_steps = 0;  ///< ticks executed from the fallback (Z-plan)
+  int z_plan_steps = 0;    ///< the same count (kept for log readers)
+};
+
+struct RunResult {
+  std::string scenario;
+  RunConfig config;
+  std::vector<PlannerStep> steps;
+  std::vector<Tick> ticks;
+  RunSummary summary;
+};
+
+/// progress(t_s, duration_s) is called after every replan (may be empty).
+using ProgressCallback = std::function<void(double, double)>;
+
+/// Runs `scenario` in closed loop with its configuration. A replan whose
+/// wall time exceeds config.solver.time_budget_s counts as failed.
+RunResult run_closed_loop(const Scenario& scenario, const ProgressCallback& progress = {});
+
+/// Summary metrics of a run (RunResult::summary), from its ticks and steps.
+RunSummary summarize(const RunResult& run);
+
+}  // namespace dtmpc

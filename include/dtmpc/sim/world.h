@@ -1,0 +1,52 @@
+#pragma once
+// Ground truth of a closed-loop run: the scripted agents moving along their
+// routes. The ego is simulated by the closed loop (sim/closed_loop.h).
+
+#include <vector>
+
+#include <Eigen/Core>
+
+#include "dtmpc/scenario/scenario.h"
+#include "dtmpc/sim/geometry.h"
+
+namespace dtmpc {
+
+/// 1-D state of an agent along its route.
+struct AgentTruth {
+  double s_m = 0.0;
+  double speed_mps = 0.0;
+  double accel_mps2 = 0.0;
+  bool braking = false;  ///< committed to its scripted stop
+  bool stopped = false;  ///< reached its scripted stop
+  bool resumed = false;  ///< driving on after a stop
+};
+
+class World {
+ public:
+  /// Keeps a reference to `scenario`, which must outlive the world.
+  explicit World(const Scenario& scenario);
+
+  const Scenario& scenario() const { return scenario_; }
+  double time_s() const { return time_s_; }
+  int num_agents() const { return static_cast<int>(agents_.size()); }
+  const AgentTruth& agent(int i) const { return agents_[i]; }
+  const AgentSpec& spec(int i) const { return scenario_.agents[i]; }
+  const Route& agent_route(int i) const { return *routes_[i]; }
+  Eigen::Vector2d agent_position(int i) const;
+  double agent_heading(int i) const;
+  OrientedBox agent_box(int i) const;
+  const std::vector<Polygon>& occluders() const { return occluders_; }
+
+  /// Advances time and every agent by dt [s] with its scripted behaviour;
+  /// `ego_s_m` is the ego's position along the ego route (resume conditions).
+  void step(double dt, double ego_s_m);
+
+ private:
+  const Scenario& scenario_;
+  std::vector<AgentTruth> agents_;
+  std::vector<const Route*> routes_;
+  std::vector<Polygon> occluders_;
+  double time_s_ = 0.0;
+};
+
+}  // namespace dtmpc

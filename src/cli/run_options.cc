@@ -1,0 +1,59 @@
+#include "run_options.h"
+
+#include <cmath>
+#include <iomanip>
+#include <sstream>
+
+#include "dtmpc/scenario/scenario_loader.h"
+
+namespace dtmpc::cli {
+
+void add_run_options(ArgParser& p) {
+  p.option("planner", "dt|conventional",
+           "planner: decision-theoretic (M branches) or conventional (M = 1)");
+  p.option("model", "MODEL",
+           "planner vehicle model: point_mass, kinematic, linear_kinematic, dynamic");
+  p.option("sim-model", "MODEL", "vehicle model of the simulated ego (default: the planner's)");
+  p.option("solver", "NAME", "solver backend: ipopt");
+  p.repeated("set", "KEY=VALUE",
+             "override a configuration value, e.g. --set sensor.range_m=30 (keys as in "
+             "scenarios/defaults.json)");
+}
+
+Scenario load_configured_scenario(const ArgParser& p, const std::string& fallback) {
+  std::vector<std::string> overrides = p.all("set");
+  if (auto v = p.maybe("planner")) overrides.push_back("loop.planner=\"" + *v + "\"");
+  if (auto v = p.maybe("model")) overrides.push_back("loop.planner_model=\"" + *v + "\"");
+  if (auto v = p.maybe("sim-model")) overrides.push_back("loop.sim_model=\"" + *v + "\"");
+  if (auto v = p.maybe("solver")) overrides.push_back("loop.solver=\"" + *v + "\"");
+  const std::string name = p.maybe("SCENARIO").value_or(fallback);
+  return load_scenario(name, overrides);
+}
+
+void print_summary(std::ostream& out, const RunSummary& s) {
+  auto f = [](double v, int prec = 2) {
+    std::ostringstream o;
+    if (!std::isfinite(v)) return std::string("n/a");
+    o << std::fixed << std::setprecision(prec) << v;
+    return o.str();
+  };
+  out << "  collisions            " << s.collisions << (s.collisions > 0 ? "   <-- COLLISION" : "")
+      << "\n"
+      << "  min clearance         " << f(s.min_clearance_m) << " m (circle-ellipse, planned)\n"
+      << "  min true gap          " << f(s.min_true_gap_m) << " m (to real agents)\n"
+      << "  min chance margin     " << f(s.min_chance_margin_m) << " m (Z-plan "
+      << f(s.min_z_plan_margin_m) << " m)\n"
+      << "  max deceleration      " << f(s.max_decel_mps2) << " m/s^2\n"
+      << "  jerk max / rms        " << f(s.max_abs_jerk_mps3) << " / " << f(s.rms_jerk_mps3)
+      << " m/s^3\n"
+      << "  speed min / final     " << f(s.min_speed_mps) << " / " << f(s.final_speed_mps)
+      << " m/s\n"
+      << "  distance travelled    " << f(s.distance_travelled_m, 1) << " m\n"
+      << "  replans               " << s.replans << " (solve ms median " << f(s.solve_ms_median, 1)
+      << ", p95 " << f(s.solve_ms_p95, 1) << ", max " << f(s.solve_ms_max, 1)
+      << "; iterations median " << f(s.iterations_median, 0) << ")\n"
+      << "  solver failures       " << s.solver_failures << ", fallback ticks " << s.fallback_steps
+      << "\n";
+}
+
+}  // namespace dtmpc::cli

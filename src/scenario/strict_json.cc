@@ -1,0 +1,302 @@
+#include "strict_json.h"
+
+#include <algorithm>
+#include <cmath>
+#include <limits>
+#include <utility>
+
+#include "dtmpc/scenario/scenario_loader.h"
+
+namespace dtmpc {
+
+ScenarioError::ScenarioError(std::string file_in, std::string path_in, std::string reason_in)
+    : std::runtime_error(file_in + ": " + path_in + ": " + reason_in),
+      file(std::move(file_in)),
+      path(std::move(path_in)),
+      reason(std::move(reason_in)) {}
+
+namespace internal {
+namespace {
+
+// Levenshtein distance, for "did you mean" suggestions.
+std::size_t edit_distance(std::string_view a, std::string_view b) {
+  std::vector<std::size_t> row(b.size() + 1);
+  for (std::size_t j = 0; j <= b.size(); ++j) row[j] = j;
+  for (std::size_t i = 1; i <= a.size(); ++i) {
+    std::size_t diagonal = row[0];
+    row[0] = i;
+    for (std::size_t j = 1; j <= b.size(); ++j) {
+      const std::size_t above = row[j];
+      row[j] = std::min({row[j] + 1, row[j - 1] + 1, diagonal + (a[i - 1] == b[j - 1] ? 0 : 1)});
+      diagonal = above;
+    }
+  }
+  return row[b.size()];
+}
+
+std::string json_quoted(std::string_view s) { return json(std::string(s)).dump(); }
+
+}  // namespace
+
+std::string pointer_child(const std::string& path, std::string_view key) {
+  std::string out = path;
+  out += '/';
+  for (const char ch : key) {
+    if (ch == '~') {
+      out += "~0";
+    } else if (ch == '/') {
+      out += "~1";
+    } else {
+      out += ch;
+    }
+  }
+  return out;
+}
+
+std::string pointer_child(const std::string& path, std::size_t index) {
+  return path + "/" + std::to_string(index);
+}
+
+std::string format_number(double v) {
+  if (std::isnan(v)) return "nan";
+  if (std::isinf(v)) return v > 0 ? "inf" : "-inf";
+  if (v == std::floor(v) && std::abs(v) < 1e15) {
+    return std::to_string(static_cast<long long>(v));  // "3", not json's "3.0"
+  }
+  return json(v).dump();
+}
+
+std::string join(const std::vector<std::string>& items) {
+  std::string out;
+  for (const std::string& item : items) {
+    if (!out.empty()) out += ", ";
+    out += item;
+  }
+  return out;
+}
+
+void fail(const std::string& file, const std::string& path, const std::string& reason) {
+  throw ScenarioError(file, path, reason);
+}
+
+Check any_finite() {
+  return [](double) { return std::string(); };
+}
+
+Check positive() {
+  return [](double v) { return v > 0.0 ? std::string() : "must be > 0, got " + format_number(v); };
+}
+
+Check non_negative() {
+  return
+      [](double v) { return v >= 0.0 ? std::string() : "must be >= 0, got " + format_number(v); };
+}
+
+Check sigma() {
+  return [](double v) {
+    return v >= 0.0 ? std::string() : "negative sigma " + format_number(v) + " (must be >= 0)";
+  };
+}
+
+Check probability() {
+  return [](double v) {
+    return v >= 0.0 && v <= 1.0 ? std::string()
+                                : "must be a probability in [0, 1], got " + format_number(v);
+  };
+}
+
+Check negative() {
+  return [](double v) { return v < 0.0 ? std::string() : "must be < 0, got " + format_number(v); };
+}
+
+Check open_interval(double lo, double hi) {
+  return [lo, hi](double v) {
+    return v > lo && v < hi ? std::string()
+                            : "must lie in (" + format_number(lo) + ", " + format_number(hi) +
+                                  "), got " + format_number(v);
+  };
+}
+
+Check at_least(double lo) {
+  return [lo](double v) {
+    return v >= lo ? std::string()
+                   : "must be >= " + format_number(lo) + ", got " + format_number(v);
+  };
+}
+
+Check closed_interval(double lo, double hi) {
+  return [lo, hi](double v) {
+    return v >= lo && v <= hi ? std::string()
+                              : "must lie in [" + format_number(lo) + ", " + format_number(hi) +
+                                    "], got " + format_number(v);
+  };
+}
+
+double read_number(const json& j, const std::string& file, const std::string& path,
+                   const Check& check) {
+  if (!j.is_number()) fail(file, path, std::string("expected a number, got ") + j.type_name());
+  const double v = j.get<double>();
+  if (!std::isfinite(v)) fail(file, path, "must be finite, got " + format_number(v));
+  if (std::string why = check(v); !why.empty()) fail(file, path, why);
+  return v;
+}
+
+int read_int(const json& j, const std::string& file, const std::string& path, const Check& check) {
+  if (j.is_number_float()) {
+    fail(file, path, "expected an integer, got number " + j.dump());
+  }
+  if (!j.is_number_integer()) {
+    fail(file, path, std::string("expected an integer, got ") + j.type_name());
+  }
+  constexpr auto kMin = std::numeric_limits<int>::min();
+  constexpr auto kMax = std::numeric_limits<int>::max();
+  const bool fits = j.is_number_unsigned()
+                        ? j.get<std::uint64_t>() <= std::uint64_t{kMax}
+                        : j.get<std::int64_t>() >= kMin && j.get<std::int64_t>() <= kMax;
+  if (!fits) fail(file, path, "integer " + j.dump() + " is out of range");
+  const int v = j.get<int>();
+  if (std::string why = check(v); !why.empty()) fail(file, path, why);
+  return v;
+}
+
+std::uint64_t read_uint64(const json& j, const std::string& file, const std::string& path) {
+  if (j.is_number_float()) {
+    fail(file, path, "expected an integer, got number " + j.dump());
+  }
+  if (!j.is_number_integer()) {
+    fail(file, path, std::string("expected an integer, got ") + j.type_name());
+  }
+  if (!j.is_number_unsigned() && j.get<std::int64_t>() < 0) {
+    fail(file, path, "must be >= 0, got " + j.dump());
+  }
+  return j.get<std::uint64_t>();
+}
+
+bool read_bool(const json& j, const std::string& file, const std::string& path) {
+  if (!j.is_boolean()) fail(file, path, std::string("expected a boolean, got ") + j.type_name());
+  return j.get<bool>();
+}
+
+std::string read_string(const json& j, const std::string& file, const std::string& path) {
+  if (!j.is_string()) fail(file, path, std::string("expected a string, got ") + j.type_name());
+  return j.get<std::string>();
+}
+
+std::string read_choice(const json& j, const std::string& file, const std::string& path,
+                        const std::vector<std::string>& choices) {
+  std::string value = read_string(j, file, path);
+  if (std::find(choices.begin(), choices.end(), value) == choices.end()) {
+    fail(file, path,
+         "unknown value " + json_quoted(value) + " (expected one of: " + join(choices) + ")");
+  }
+  return value;
+}
+
+Eigen::Vector2d read_point(const json& j, const std::string& file, const std::string& path) {
+  if (!j.is_array() || j.size() != 2) {
+    fail(file, path,
+         std::string("expected an [x, y] pair, got ") +
+             (j.is_array() ? "an array of " + std::to_string(j.size()) : j.type_name()));
+  }
+  return {read_number(j[0], file, pointer_child(path, 0), any_finite()),
+          read_number(j[1], file, pointer_child(path, 1), any_finite())};
+}
+
+std::vector<Eigen::Vector2d> read_points(const json& j, const std::string& file,
+                                         const std::string& path, std::size_t min_size) {
+  expect_array(j, file, path);
+  if (j.size() < min_size) {
+    fail(file, path,
+         "needs at least " + std::to_string(min_size) + " [x, y] points, got " +
+             std::to_string(j.size()));
+  }
+  std::vector<Eigen::Vector2d> points;
+  points.reserve(j.size());
+  for (std::size_t i = 0; i < j.size(); ++i) {
+    points.push_back(read_point(j[i], file, pointer_child(path, i)));
+  }
+  return points;
+}
+
+void expect_array(const json& j, const std::string& file, const std::string& path) {
+  if (!j.is_array()) fail(file, path, std::string("expected an array, got ") + j.type_name());
+}
+
+void check_keys(const json& j, const std::string& file, const std::string& path,
+                const std::vector<std::string>& accepted) {
+  if (!j.is_object()) fail(file, path, std::string("expected an object, got ") + j.type_name());
+  for (const auto& [key, value] : j.items()) {
+    if (key == kCommentKey) continue;
+    if (std::find(accepted.begin(), accepted.end(), key) != accepted.end()) continue;
+    std::vector<std::string> sorted = accepted;
+    std::sort(sorted.begin(), sorted.end());
+    std::string reason = "unknown key " + json_quoted(key);
+    std::size_t best = 3;  // suggest only close matches
+    std::string suggestion;
+    for (const std::string& candidate : sorted) {
+      const std::size_t d = edit_distance(key, candidate);
+      if (d < best && d < candidate.size()) {
+        best = d;
+        suggestion = candidate;
+      }
+    }
+    if (!suggestion.empty()) reason += " (did you mean " + json_quoted(suggestion) + "?)";
+    reason += "; accepted keys: " + join(sorted);
+    fail(file, pointer_child(path, key), reason);
+  }
+}
+
+ObjectReader::ObjectReader(const json& j, std::string file, std::string path,
+                           std::initializer_list<const char*> keys)
+    : j_(j), file_(std::move(file)), path_(std::move(path)), keys_(keys.begin(), keys.end()) {
+  check_keys(j_, file_, path_, keys_);
+}
+
+void ObjectReader::check_declared(std::string_view key) const {
+  if (std::find(keys_.begin(), keys_.end(), key) == keys_.end()) {
+    throw std::logic_error("ObjectReader: key '" + std::string(key) + "' was not declared");
+  }
+}
+
+const json* ObjectReader::find(std::string_view key) const {
+  check_declared(key);
+  const auto it = j_.find(key);
+  return it == j_.end() ? nullptr : &*it;
+}
+
+const json& ObjectReader::require(std::string_view key) const {
+  const json* value = find(key);
+  if (value == nullptr) fail(file_, path_, "missing required key " + json_quoted(key));
+  return *value;
+}
+
+const json* ObjectReader::find_optional(std::string_view key) const {
+  const json* value = find(key);
+  return value != nullptr && value->is_null() ? nullptr : value;
+}
+
+double ObjectReader::number(std::string_view key, double fallback, const Check& check) const {
+  const json* value = find(key);
+  return value ? read_number(*value, file_, path(key), check) : fallback;
+}
+
+double ObjectReader::required_number(std::string_view key, const Check& check) const {
+  return read_number(require(key), file_, path(key), check);
+}
+
+std::string ObjectReader::string(std::string_view key, const std::string& fallback) const {
+  const json* value = find(key);
+  return value ? read_string(*value, file_, path(key)) : fallback;
+}
+
+std::string ObjectReader::required_string(std::string_view key) const {
+  return read_string(require(key), file_, path(key));
+}
+
+bool ObjectReader::boolean(std::string_view key, bool fallback) const {
+  const json* value = find(key);
+  return value ? read_bool(*value, file_, path(key)) : fallback;
+}
+
+}  // namespace internal
+}  // namespace dtmpc
