@@ -3,6 +3,7 @@
 add_library(dtmpc_lib
   core/version.cc
   eval/bench.cc
+  eval/report.cc
   io/atomic_file.cc
   io/run_log.cc
   ocp/evaluator.cc
@@ -14,14 +15,19 @@ add_library(dtmpc_lib
   sim/geometry.cc
   sim/perception.cc
   sim/world.cc
+  ocp/least_squares_form.cc
+  ocp/least_squares_ocp.cc
   ocp/multiple_shooting.cc
+  ocp/single_shooting.cc
   ocp/ocp_builder_dynamic.cc
   ocp/ocp_builder_kinematic.cc
   ocp/ocp_builder_linear_kinematic.cc
   ocp/ocp_builder_point_mass.cc
   ocp/ocp_problem.cc
+  solvers/ceres_solver.cc
   solvers/ipopt_solver.cc
   solvers/mumps_counter.cc
+  solvers/nlopt_solver.cc
   solvers/solver.cc
   report/svg_plot.cc
   route/route.cc
@@ -44,8 +50,11 @@ add_executable(dtmpc
   cli/main.cc
   cli/args.cc
   cli/bench.cc
+  cli/compare.cc
   cli/not_yet.cc
+  cli/report.cc
   cli/run.cc
   cli/run_options.cc
 )
 target_link_libraries(dtmpc PRIVATE dtmpc_lib dtmpc_warnings)
+set_source_files_properties(cli/report.cc PROPERTIES COMPILE_DEFINITIONS DTMPC_SOURCE_DIR="${PROJECT_SOURCE_DIR}")

@@ -33,11 +33,4 @@ int node_command(int argc, char** argv, int first) {
                        argc, argv, first);
 }
 
-int compare_command(int argc, char** argv, int first) {
-  return not_available("compare", "Compare solver backends on a scenario.", argc, argv, first);
-}
-int report_command(int argc, char** argv, int first) {
-  return not_available("report", "Regenerate docs/results.md.", argc, argv, first);
-}
-
 }  // namespace dtmpc::cli

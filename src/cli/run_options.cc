@@ -14,7 +14,7 @@ void add_run_options(ArgParser& p) {
   p.option("model", "MODEL",
            "planner vehicle model: point_mass, kinematic, linear_kinematic, dynamic");
   p.option("sim-model", "MODEL", "vehicle model of the simulated ego (default: the planner's)");
-  p.option("solver", "NAME", "solver backend: ipopt");
+  p.option("solver", "NAME", "solver backend: ipopt, slsqp or ceres");
   p.repeated("set", "KEY=VALUE",
              "override a configuration value, e.g. --set sensor.range_m=30 (keys as in "
              "scenarios/defaults.json)");

@@ -1,6 +1,7 @@
 #include "dtmpc/io/run_log.h"
 
 #include <cmath>
+#include <map>
 
 #include "dtmpc/scenario/scenario_loader.h"
 
@@ -83,6 +84,21 @@ nlohmann::json step_to_json(const PlannerStep& p, int nx) {
     chance.push_back({{"constraint", r.label}, {"index", r.stage}, {"margin_m", num(-r.value)}});
   }
   j["chance_margins"] = chance;
+  // g_crc per support point: the smallest normalised distance D (> 1 clear).
+  std::map<int, double> crc;
+  for (const SafetyRow& r : p.evaluation.safety_rows) {
+    if (r.family != ConstraintFamily::kCollision) continue;
+    auto [it, inserted] = crc.emplace(r.stage, 1.0 - r.value);
+    if (!inserted) it->second = std::min(it->second, 1.0 - r.value);
+  }
+  nlohmann::json crc_rows = nlohmann::json::array();
+  for (const auto& [stage, dist] : crc) crc_rows.push_back({{"index", stage}, {"min_distance", num(dist)}});
+  j["collision_distance"] = crc_rows;
+  nlohmann::json viol = nlohmann::json::object();
+  for (int f = 0; f < kNumConstraintFamilies; ++f) {
+    viol[std::string(to_string(static_cast<ConstraintFamily>(f)))] = num(p.evaluation.max_violation[f]);
+  }
+  j["max_violation_by_family"] = viol;
   j["min_chance_margin_m"] = num(p.evaluation.min_chance_margin_m);
   j["z_plan_margin_m"] = num(p.evaluation.z_plan_margin_m);
   j["min_clearance_m"] = num(p.min_clearance_m);

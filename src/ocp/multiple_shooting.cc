@@ -17,7 +17,8 @@ std::int64_t key(int r, int c) {
 
 }  // namespace
 
-MultipleShootingNlp::MultipleShootingNlp(const OcpProblem& problem) : problem_(problem) {
+MultipleShootingNlp::MultipleShootingNlp(const OcpProblem& problem, SoftRows soft_rows)
+    : problem_(problem) {
   const OcpProblem& p = problem_;
   num_vars_ = p.num_variables;
   store_ = p.storage;
@@ -90,10 +91,12 @@ MultipleShootingNlp::MultipleShootingNlp(const OcpProblem& problem) : problem_(p
     if (!any) continue;
     const int R = term.block->num_outputs();
     const int K = term.block->num_vars();
+    const bool slacked = term.soft && soft_rows == SoftRows::kSlack;
     RowRef ref;
     ref.term = t;
     ref.first_row = row;
-    ref.first_slack = term.soft ? p.num_variables + slack : -1;
+    ref.first_slack = slacked ? p.num_variables + slack : -1;
+    ref.soft = slacked;
     ref.var = var;
     ref.jac_pos.assign(R * K, -1);
     for (int r = 0; r < R; ++r) {
@@ -103,15 +106,19 @@ MultipleShootingNlp::MultipleShootingNlp(const OcpProblem& problem) : problem_(p
         jac_pattern_.rows.push_back(row + r);
         jac_pattern_.cols.push_back(var[j]);
       }
-      if (term.soft) {
-        if (std::isfinite(term.lower[r])) {
-          throw std::logic_error("soft constraint rows must be upper-bounded only");
+      if (slacked) {
+        // l <= g - s_up + s_lo <= u with s_up, s_lo >= 0; an infinite bound
+        // needs no slack.
+        for (int side = 0; side < 2; ++side) {
+          if (!std::isfinite(side == 0 ? term.upper[r] : term.lower[r])) continue;
+          slack_jac_pos_.push_back(jac_pattern_.nnz());
+          slack_sign_.push_back(side == 0 ? -1.0 : 1.0);
+          slack_var_.push_back(p.num_variables + slack);
+          slack_row_.push_back(row + r);
+          jac_pattern_.rows.push_back(row + r);
+          jac_pattern_.cols.push_back(p.num_variables + slack);
+          ++slack;
         }
-        slack_jac_pos_.push_back(jac_pattern_.nnz());
-        slack_row_.push_back(row + r);
-        jac_pattern_.rows.push_back(row + r);
-        jac_pattern_.cols.push_back(p.num_variables + slack);
-        ++slack;
       }
     }
     ref.hess_pos = hessian_positions(*term.block, var);
@@ -154,16 +161,22 @@ void MultipleShootingNlp::get_initial_guess(double* x) const {
     x[v] = p.storage[var_store_[var_store_begin_[v]]];
   }
   // Slacks start at the violation of the initial guess (feasible for the row).
+  std::vector<double> g(num_rows_, 0.0);
+  std::vector<int> row_term(num_rows_, -1);
   for (const RowRef& ref : row_refs_) {
-    if (ref.first_slack < 0) continue;
+    if (!ref.soft) continue;
     const ConstraintTerm& term = p.constraints[ref.term];
-    double z[kMaxLocal], out[kMaxLocal];
-    gather(term.sources, z);
-    // gather reads store_, which equals the initial storage before any set_point.
-    term.block->value(z, out);
-    for (int r = 0; r < term.block->num_outputs(); ++r) {
-      x[ref.first_slack + r] = std::max(0.0, out[r] - term.upper[r]) + 1e-6;
-    }
+    double z[kMaxLocal];
+    for (size_t j = 0; j < term.sources.size(); ++j) z[j] = p.storage[term.sources[j]];
+    term.block->value(z, g.data() + ref.first_row);
+    for (int r = 0; r < term.block->num_outputs(); ++r) row_term[ref.first_row + r] = ref.term;
+  }
+  for (size_t j = 0; j < slack_var_.size(); ++j) {
+    const int row = slack_row_[j];
+    const ConstraintTerm& term = p.constraints[row_term[row]];
+    const int r = row - term_row_[row_term[row]];
+    const double viol = slack_sign_[j] < 0.0 ? g[row] - term.upper[r] : term.lower[r] - g[row];
+    x[slack_var_[j]] = std::max(0.0, viol) + 1e-6;
   }
 }
 
@@ -247,10 +260,11 @@ bool MultipleShootingNlp::eval_g(const double* x, double* g) {
     double* out = g + ref.first_row;
     term.block->value(z, out);
     for (int r = 0; r < term.block->num_outputs(); ++r) {
-      if (ref.first_slack >= 0) out[r] -= x[ref.first_slack + r];
       ok = ok && std::isfinite(out[r]);
     }
   }
+  for (size_t j = 0; j < slack_var_.size(); ++j)
+    g[slack_row_[j]] += slack_sign_[j] * x[slack_var_[j]];
   return ok;
 }
 
@@ -270,7 +284,7 @@ bool MultipleShootingNlp::eval_jacobian(const double* x, double* values) {
       }
     }
   }
-  for (int pos : slack_jac_pos_) values[pos] = -1.0;
+  for (size_t j = 0; j < slack_jac_pos_.size(); ++j) values[slack_jac_pos_[j]] = slack_sign_[j];
   return ok;
 }
 

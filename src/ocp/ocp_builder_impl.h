@@ -222,6 +222,30 @@ OcpProblem build_typed(const Model& model, VehicleModelKind kind, const OcpOptio
                w, CostFamily::kRegularization, b, i);
     }
   }
+  terms::ChanceConstraint chance_base;
+  chance_base.route = route;
+  chance_base.ego = o.ego_stop;
+  chance_base.ego_half_length_m = 0.5 * veh.length_m;
+  chance_base.standstill_gap_m = o.standstill_gap_m;
+  chance_base.quantile = quantile;
+  // eq:chance_constraints_braking_delta: the worst case is the lead braking
+  // fully right now, so its stop position comes from its current (measured)
+  // state for every support point; a plan that satisfies it stays feasible at
+  // the next replan whatever the lead does.
+  // `at` is the support point whose prediction stands for "now": 0 for the
+  // shared prefix; for a branch support point i it is i - 2k, the replan that
+  // will have i at the end of its prefix.
+  auto follow_constraint = [&](const ObjectPrediction& ob, int at) {
+    const ObjectPrediction::Sample& now = ob.samples.at(at);
+    terms::ChanceConstraint c = chance_base;
+    c.kind = terms::ChanceConstraint::Kind::kFollow;
+    c.threshold_s_m = now.s_m - 0.5 * ob.length_m;
+    c.lead_speed_mps = std::max(0.0, now.speed_along_mps);
+    c.lead = ob.stop;
+    c.lead.sigma_s_m = std::sqrt(now.variance_lon_m2);
+    return c;
+  };
+
   // State stages i = 1..N: contouring bounds, drive, MPCC and collision costs.
   for (int i = 1; i <= N; ++i) {
     const bool shared = p.layout.state_segment(i) != Segment::kBranch;
@@ -232,7 +256,7 @@ OcpProblem build_typed(const Model& model, VehicleModelKind kind, const OcpOptio
       add_constraint(
           terms::Contouring{route}, state_src(sb, i, {StateIndex::kX, StateIndex::kY, kS}),
           {-o.corridor_half_width_m, -o.max_lag_m}, {o.corridor_half_width_m, o.max_lag_m},
-          ConstraintFamily::kContouring, false, b, i, "contouring");
+          ConstraintFamily::kContouring, true, b, i, "contouring");
       add_cost(terms::Drive{drive}, state_src(sb, i, {StateIndex::kV}), w, CostFamily::kDrive, b,
                i);
       std::vector<int> mp = state_src(sb, i, {StateIndex::kX, StateIndex::kY, kS});
@@ -241,14 +265,31 @@ OcpProblem build_typed(const Model& model, VehicleModelKind kind, const OcpOptio
       mpcc.desired_progress_mps = drive.desired_speed_mps();  // progress at v_des
       add_cost(terms::Mpcc{route, mpcc}, mp, w, CostFamily::kMpcc, b, i);
     }
-    // Yield branches keep their stop line beyond the shared prefix.
+    // Maneuver constraints beyond the shared prefix: a branch keeps its
+    // maneuver's stop constraint on every support point, as the Z-plan chance
+    // constraint the prefix has on 0..2k: a yield branch before its merge
+    // point, a branch that considers an in-lane object real behind that
+    // object's stop position as predicted for the replan that will have this
+    // support point at the end of its prefix. Each branch thereby anticipates
+    // the constraint its continuation meets in later replans.
     if (p.layout.state_segment(i) == Segment::kBranch) {
       for (int m = 0; m < M; ++m) {
-        if (!scene.maneuvers[m].stop_before_s_m) continue;
-        add_constraint(terms::StopLine{route, 0.5 * veh.length_m, o.standstill_gap_m,
-                                       *scene.maneuvers[m].stop_before_s_m},
-                       state_src(m, i, {StateIndex::kX, StateIndex::kY, kS}), {-kInfinity}, {0.0},
-                       ConstraintFamily::kManeuver, true, m, i, "stop_line");
+        const std::vector<int> lon_m =
+            state_src(m, i, {StateIndex::kX, StateIndex::kY, kS, StateIndex::kV});
+        if (scene.maneuvers[m].stop_before_s_m) {
+          terms::ChanceConstraint c = chance_base;
+          c.kind = terms::ChanceConstraint::Kind::kYield;
+          c.threshold_s_m = *scene.maneuvers[m].stop_before_s_m;
+          add_constraint(c, lon_m, {-kInfinity}, {0.0}, ConstraintFamily::kManeuver, true, m, i,
+                         "yield");
+        }
+        const int at = i - p.layout.safety_end();
+        for (int idx : scene.maneuvers[m].cost_objects) {
+          const ObjectPrediction& ob = scene.objects.at(idx);
+          if (!ob.samples.at(at).follow) continue;
+          add_constraint(follow_constraint(ob, at), lon_m, {-kInfinity}, {0.0},
+                         ConstraintFamily::kManeuver, true, m, i, "follow:" + ob.id);
+        }
       }
     }
     // J_coll differs per branch (each maneuver considers its own objects).
@@ -261,7 +302,7 @@ OcpProblem build_typed(const Model& model, VehicleModelKind kind, const OcpOptio
         const double floor2 = o.collision_sigma_floor_m * o.collision_sigma_floor_m;
         cc.objects.push_back({smp.s_m, smp.d_m, smp.variance_lon_m2 + floor2,
                               smp.variance_lat_m2 + floor2, 0.5 * (veh.length_m + ob.length_m),
-                              0.5 * (veh.width_m + ob.width_m)});
+                              0.5 * (veh.width_m + ob.width_m), smp.follow, o.standstill_gap_m});
       }
       if (cc.objects.empty()) continue;
       add_cost(std::move(cc), state_src(m, i, {StateIndex::kX, StateIndex::kY, kS}), p.weights[m],
@@ -275,12 +316,7 @@ OcpProblem build_typed(const Model& model, VehicleModelKind kind, const OcpOptio
         state_src(0, i, {StateIndex::kX, StateIndex::kY, StateIndex::kPsi});
     const std::vector<int> lon =
         state_src(0, i, {StateIndex::kX, StateIndex::kY, kS, StateIndex::kV});
-    terms::ChanceConstraint base;
-    base.route = route;
-    base.ego = o.ego_stop;
-    base.ego_half_length_m = 0.5 * veh.length_m;
-    base.standstill_gap_m = o.standstill_gap_m;
-    base.quantile = quantile;
+    const terms::ChanceConstraint& base = chance_base;
     for (int idx : scene.safety_objects) {
       const ObjectPrediction& ob = scene.objects.at(idx);
       const ObjectPrediction::Sample& smp = ob.samples.at(i);
@@ -288,18 +324,8 @@ OcpProblem build_typed(const Model& model, VehicleModelKind kind, const OcpOptio
           terms::CircleEllipse{circles, occupancy_ellipse(ob, smp, quantile), o.ellipse_epsilon_m},
           pose, std::vector<double>(3, -kInfinity), std::vector<double>(3, 0.0),
           ConstraintFamily::kCollision, true, -1, i, "crc:" + ob.id);
-      // eq:chance_constraints_braking_delta: the worst case is the lead
-      // braking fully right now, so its stop position comes from its current
-      // (measured) state for every support point; a plan that satisfies it
-      // stays feasible at the next replan whatever the lead does.
-      const ObjectPrediction::Sample& now = ob.samples.front();
-      if (now.follow) {
-        terms::ChanceConstraint c = base;
-        c.kind = terms::ChanceConstraint::Kind::kFollow;
-        c.threshold_s_m = now.s_m - 0.5 * ob.length_m;
-        c.lead_speed_mps = std::max(0.0, now.speed_along_mps);
-        c.lead = ob.stop;
-        c.lead.sigma_s_m = std::sqrt(now.variance_lon_m2);
+      if (ob.samples.front().follow) {
+        const terms::ChanceConstraint c = follow_constraint(ob, 0);
         add_constraint(c, lon, {-kInfinity}, {0.0}, ConstraintFamily::kChance, true, -1, i,
                        "follow:" + ob.id);
       }

@@ -30,8 +30,10 @@ bool all_finite(const std::vector<double>& v) {
 
 std::unique_ptr<Solver> make_solver(const std::string& name, const RunConfig& config) {
   if (name == "ipopt") return make_ipopt_solver(config.ipopt);
+  if (name == "slsqp") return make_slsqp_solver();
+  if (name == "ceres") return make_ceres_solver();
   throw std::invalid_argument("solver backend '" + name +
-                              "' is not available in this build (available: ipopt)");
+                              "' is not available in this build (available: ipopt, slsqp, ceres)");
 }
 
 Planner::Planner(const Scenario& scenario, std::unique_ptr<Solver> solver,
@@ -74,8 +76,45 @@ std::vector<double> Planner::hold_input(const std::vector<double>& x) const {
           std::max(0.0, x[StateIndex::kV])};
 }
 
-std::vector<double> Planner::brake_input(const std::vector<double>& previous) const {
-  return {previous.empty() ? 0.0 : previous[0], -config_.ocp.ego_stop.decel_mps2, 0.0};
+std::vector<double> Planner::route_following_input(const std::vector<double>& x,
+                                                   double accel) const {
+  const OcpOptions& o = config_.ocp;
+  std::vector<double> u = hold_input(x);
+  // Steer back towards the route: feed-forward curvature plus a small
+  // proportional correction of the lateral offset and the heading error.
+  const RoutePoint<double> r = route_->reference_point(x[nx_ - 1]);
+  const double d = -(r.x - x[0]) * r.sin_heading + (r.y - x[1]) * r.cos_heading;  // e_lon
+  const double heading_error =
+      std::remainder(x[StateIndex::kPsi] - std::atan2(r.sin_heading, r.cos_heading), 2 * M_PI);
+  u[InputIndex::kDelta] = std::clamp(u[InputIndex::kDelta] + 0.05 * d - 0.5 * heading_error,
+                                     -o.vehicle.max_steer_rad, o.vehicle.max_steer_rad);
+  const double v = std::max(0.0, x[StateIndex::kV]);
+  u[InputIndex::kAccel] = std::max(accel, -v / o.sample_time_s);
+  return u;
+}
+
+std::vector<double> Planner::z_plan_inputs(std::vector<double> x, int count) const {
+  std::vector<double> out;
+  std::vector<double> next(nx_);
+  for (int i = 0; i < count; ++i) {
+    const std::vector<double> u = route_following_input(x, -config_.ocp.ego_stop.decel_mps2);
+    out.insert(out.end(), u.begin(), u.end());
+    step_vehicle(config_.loop.planner_model, config_.ocp, x.data(), u.data(), next.data());
+    next[StateIndex::kV] = std::max(0.0, next[StateIndex::kV]);
+    x = next;
+  }
+  return out;
+}
+
+std::vector<double> Planner::predict_state(std::vector<double> x,
+                                           const std::vector<std::vector<double>>& inputs) const {
+  std::vector<double> next(nx_);
+  for (const std::vector<double>& u : inputs) {
+    step_vehicle(config_.loop.planner_model, config_.ocp, x.data(), u.data(), next.data());
+    next[StateIndex::kV] = std::max(0.0, next[StateIndex::kV]);
+    x = next;
+  }
+  return x;
 }
 
 double Planner::track_acceleration(const std::string& id, double time_s, double speed_mps) {
@@ -116,7 +155,11 @@ OcpScene Planner::build_scene(const std::vector<double>& x0, const Perception& p
     if (p.existence_probability < config_.decision.existence_threshold) continue;
     objects.push_back(p);
     accel.push_back(track_acceleration(p.id, perception.time_s, p.speed_mps));
-    scene.objects.push_back(predict_object(p, scenario_, ego_s, o.num_steps, o.sample_time_s));
+    // Decelerations below the tracker's noise level (~0.5 m/s^2) are not
+    // predicted: constant speed.
+    const double a_pred = accel.back() < -0.5 ? accel.back() : 0.0;
+    scene.objects.push_back(
+        predict_object(p, scenario_, ego_s, o.num_steps, o.sample_time_s, a_pred));
   }
   DecisionInput in;
   in.scenario = &scenario_;
@@ -184,15 +227,7 @@ Plan Planner::cold_guess(const std::vector<double>& x0, const std::vector<double
       if (i < o.pinned_steps) {
         u.assign(pinned.begin() + i * kMpccInputDim, pinned.begin() + (i + 1) * kMpccInputDim);
       } else {
-        std::vector<double> x(b.state(i), b.state(i) + nx_);
-        u = hold_input(x);
-        // Steer back towards the route (small proportional correction).
-        const RoutePoint<double> r = route_->reference_point(x[nx_ - 1]);
-        const double d = -(r.x - x[0]) * r.sin_heading + (r.y - x[1]) * r.cos_heading;  // e_lon
-        const double heading_error = std::remainder(
-            x[StateIndex::kPsi] - std::atan2(r.sin_heading, r.cos_heading), 2 * M_PI);
-        u[0] = std::clamp(u[0] + 0.05 * d - 0.5 * heading_error, -o.vehicle.max_steer_rad,
-                          o.vehicle.max_steer_rad);
+        u = route_following_input(std::vector<double>(b.state(i), b.state(i) + nx_), 0.0);
       }
       std::copy(u.begin(), u.end(), b.input(i));
       step_vehicle(config_.loop.planner_model, o, b.state(i), b.input(i), b.state(i + 1));
@@ -370,11 +405,11 @@ PlannerStep Planner::replan(double time_s, const std::vector<double>& x0,
     step.note = step.summary.message;
     return step;
   }
-  MultipleShootingNlp nlp(problem);
+  const std::unique_ptr<OcpTranscription> nlp = solver_->transcribe(problem);
   step.setup_ms = ms_since(t0);
   std::vector<double> x;
-  step.summary = solver_->solve(nlp, config_.solver, &x);
-  step.plan = nlp.solution_plan();
+  step.summary = solver_->solve(*nlp, config_.solver, &x);
+  step.plan = nlp->solution_plan();
   step.evaluation = evaluate_plan(problem, step.plan);
   step.solved = step.summary.usable();
   if (!step.solved) step.note = "solver: " + std::string(to_string(step.summary.status));

@@ -1,13 +1,16 @@
 #include "dtmpc/planner/prediction.h"
 
+#include <algorithm>
 #include <cmath>
+#include <limits>
 
 #include "dtmpc/uncertainty/projection.h"
 
 namespace dtmpc {
 
 ObjectPrediction predict_object(const PerceivedObject& object, const Scenario& scenario,
-                                double ego_s_m, int num_steps, double sample_time_s) {
+                                double ego_s_m, int num_steps, double sample_time_s,
+                                double accel_mps2) {
   const RunConfig& cfg = scenario.config;
   const RouteSpec& own = scenario.route(object.route);
   const RouteSpec& ego = scenario.route(scenario.ego.route);
@@ -25,13 +28,18 @@ ObjectPrediction predict_object(const PerceivedObject& object, const Scenario& s
   std::optional<double> hint;
   for (int i = 0; i <= num_steps; ++i) {
     const double t = i * sample_time_s;
-    const double s_own = own_f.s + object.speed_mps * t;
+    const double v0 = object.speed_mps;
+    const double a = std::min(0.0, accel_mps2);
+    const double t_stop = a < 0.0 ? v0 / -a : std::numeric_limits<double>::infinity();
+    const double tt = std::min(t, t_stop);
+    const double s_own = own_f.s + v0 * tt + 0.5 * a * tt * tt;
+    const double speed = std::max(0.0, v0 + a * tt);
     ObjectPrediction::Sample smp;
     const Eigen::Vector2d pos = own.route->frenet_to_cartesian(s_own, own_f.d);
     smp.x_m = pos.x();
     smp.y_m = pos.y();
     smp.heading_rad = own.route->heading(s_own);
-    smp.speed_mps = object.speed_mps;
+    smp.speed_mps = speed;
     const double growth = cfg.prediction.sigma_growth_mps * t;
     const double var_along = sigma0_2 + growth * growth;
     const double c = std::cos(smp.heading_rad), s = std::sin(smp.heading_rad);
@@ -47,7 +55,7 @@ ObjectPrediction predict_object(const PerceivedObject& object, const Scenario& s
     smp.variance_lon_m2 = projected_variance(tc, ts, smp.covariance);
     smp.variance_lat_m2 = projected_variance(-ts, tc, smp.covariance);
     const double alignment = std::cos(smp.heading_rad - ego_heading);
-    smp.speed_along_mps = object.speed_mps * alignment;
+    smp.speed_along_mps = speed * alignment;
     const bool within_route = f.s >= -5.0 && f.s <= ego.route->length() + 5.0;
     smp.near_route = within_route && std::abs(f.d) <= cfg.prediction.near_route_m;
     smp.follow = smp.near_route && std::abs(f.d) <= ego.lane_half_width_m && alignment > 0.7 &&

@@ -148,7 +148,6 @@ RunResult run_closed_loop(const Scenario& scenario, const ProgressCallback& prog
   // Validated inputs of the last accepted plan that follow the queue (its C
   // segment is already in the queue; nothing after 2k is validated).
   std::optional<Plan> accepted;
-  std::vector<double> last_input = queue.front();
 
   const int total_ticks = static_cast<int>(std::llround(cfg.loop.duration_s / dt));
   int tick = 0;
@@ -157,15 +156,19 @@ RunResult run_closed_loop(const Scenario& scenario, const ProgressCallback& prog
     // Perception and the measured MPCC state.
     const Perception perception = sensor.sense(world, ego, ego_s);
     std::vector<double> x0 = planner.mpcc_state(perception.ego_state, ego_s);
-    // Pinned inputs: the next k committed ones; missing ones are full braking.
-    std::vector<double> pinned;
-    for (int i = 0; i < k; ++i) {
-      if (static_cast<int>(queue.size()) <= i) {
-        queue.push_back(planner.brake_input(queue.empty() ? last_input : queue.back()));
+    // Pinned inputs: the next k committed ones; missing ones are the Z-plan
+    // (full braking along the route from the state the queue leads to).
+    if (static_cast<int>(queue.size()) < k) {
+      const std::vector<double> from =
+          planner.predict_state(x0, std::vector<std::vector<double>>(queue.begin(), queue.end()));
+      const std::vector<double> z = planner.z_plan_inputs(from, k - static_cast<int>(queue.size()));
+      for (size_t i = 0; i < z.size(); i += nu) {
+        queue.emplace_back(z.begin() + i, z.begin() + i + nu);
         queue_is_z.push_back(true);
       }
-      pinned.insert(pinned.end(), queue[i].begin(), queue[i].end());
     }
+    std::vector<double> pinned;
+    for (int i = 0; i < k; ++i) pinned.insert(pinned.end(), queue[i].begin(), queue[i].end());
     PlannerStep step = planner.replan(t, x0, pinned, perception);
     if (step.solved && step.summary.wall_time_s + step.setup_ms * 1e-3 > cfg.solver.time_budget_s) {
       step.solved = false;
@@ -196,7 +199,6 @@ RunResult run_closed_loop(const Scenario& scenario, const ProgressCallback& prog
       u[1] = step_ego(sim_model, cfg, &ego.state, u[0], u[1]);
       ego_s = route.cartesian_to_frenet(ego.state[0], ego.state[1], ego_s, 10.0).s;
       world.step(dt, ego_s);
-      last_input = u;
       Tick tk;
       tk.time_s = (tick + 1) * dt;
       tk.ego = ego.state;

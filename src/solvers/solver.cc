@@ -3,6 +3,8 @@
 #include <cmath>
 #include <sstream>
 
+#include "dtmpc/ocp/multiple_shooting.h"
+
 namespace dtmpc {
 
 std::string_view to_string(SolveStatus status) {
@@ -37,6 +39,10 @@ bool SolverOptions::IsValid(std::string* error) const {
   if (!(tolerance > 0.0)) return fail("tolerance must be > 0");
   if (!(constraint_tolerance > 0.0)) return fail("constraint_tolerance must be > 0");
   return true;
+}
+
+std::unique_ptr<OcpTranscription> Solver::transcribe(const OcpProblem& problem) const {
+  return std::make_unique<MultipleShootingNlp>(problem);
 }
 
 std::string SolveSummary::BriefReport() const {

@@ -1,1 +1,4 @@
+dtmpc_test(ocp_block_test block_test.cc)
+dtmpc_test(ocp_multiple_shooting_test multiple_shooting_test.cc)
+dtmpc_test(ocp_evaluator_test evaluator_test.cc)
 dtmpc_test(ocp_ipopt_test ipopt_ocp_test.cc)

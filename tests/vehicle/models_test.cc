@@ -329,6 +329,16 @@ void ExpectLateralClaim(const Model& m, const std::array<ZVector<Model>, 2>& poi
   for (int i : Model::kLateralNonlinear) {
     EXPECT_GT(largest[i], 1e-6) << name << ": z_" << i << " is listed but enters affinely";
   }
+  // kLateralSupport: a_lat is constant in every other entry, and the
+  // nonlinear entries are part of the support.
+  for (int i : Model::kLateralNonlinear) EXPECT_TRUE(contains(Model::kLateralSupport, i)) << i;
+  for (const ZVector<Model>& z : points) {
+    const auto jac = test::jet_jacobian<1>(lateral, z);
+    for (std::size_t i = 0; i < nz; ++i) {
+      if (contains(Model::kLateralSupport, i)) continue;
+      EXPECT_EQ(jac[0][i], 0.0) << name << ": d a_lat / dz_" << i << " outside kLateralSupport";
+    }
+  }
 }
 
 TEST(VehicleModels, LateralAccelerationIsAffineOutsideTheLateralNonlinearIndices) {

@@ -34,7 +34,7 @@ T jerk(const T& a, const T& a_prev, double t_s) {
 struct ComfortCost {
   double weight_accel = 1.0;
   double weight_lat_accel = 1.0;
-  double weight_jerk = 0.1;
+  double weight_jerk = 1.0;
   double accel_range_mps2[2] = {-3.0, 2.0};
   double lat_accel_range_mps2[2] = {-3.0, 3.0};
   double jerk_range_mps3[2] = {-3.0, 3.0};
@@ -82,18 +82,37 @@ struct CollisionCostObject {
   double variance_lat_m2 = 1.0;
   double half_extent_lon_m = 4.5;  ///< (ego length + object length) / 2
   double half_extent_lat_m = 1.8;  ///< (ego width + object width) / 2
+  /// An object the ego follows in its lane (it cannot be passed): the
+  /// longitudinal factor is the paper's one-sided CDF instead of the overlap.
+  bool followed = false;
+  double standstill_gap_m = 1.0;  ///< s_min, for followed objects
 };
 
+/// The longitudinal factor of J_coll for offset `delta` = s - s_o [m]:
+///  - a followed object: the paper's factor (1 + erf(x / sqrt(2 lambda))) / 2 at
+///    x = delta + half_extent + s_min, the probability that the ego's front is
+///    less than s_min behind the object's rear; it rises monotonically as the
+///    ego closes in, so no local optimum lies in "passing through" the object;
+///  - any other object: overlap_probability(delta, half_extent, lambda).
+template <typename T>
+T longitudinal_collision_probability(const T& delta, const CollisionCostObject& ob) {
+  if (ob.followed) {
+    return 0.5 * collision_cdf_factor(delta + (ob.half_extent_lon_m + ob.standstill_gap_m),
+                                      ob.variance_lon_m2);
+  }
+  return overlap_probability(delta, ob.half_extent_lon_m, ob.variance_lon_m2);
+}
+
 /// J_coll at one support point — w_coll sum_o P_lon,o P_lat,o with the
-/// longitudinal and lateral overlap probabilities above, evaluated at the
-/// ego's projected position (s, d) on the route.
+/// longitudinal factor above and the lateral overlap probability, evaluated
+/// at the ego's projected position (s, d) on the route.
 template <typename T>
 T collision_cost(const T& s, const T& d, const CollisionCostObject* objects, int num_objects,
                  double weight) {
   T sum = constant<T>(0.0);
   for (int o = 0; o < num_objects; ++o) {
     const CollisionCostObject& ob = objects[o];
-    sum += overlap_probability(s - ob.s_m, ob.half_extent_lon_m, ob.variance_lon_m2) *
+    sum += longitudinal_collision_probability(s - ob.s_m, ob) *
            overlap_probability(d - ob.d_m, ob.half_extent_lat_m, ob.variance_lat_m2);
   }
   return weight * sum;

@@ -6,20 +6,23 @@
 // first and second derivatives come from the blocks (Jets per support
 // point), assembled into patterns that are computed once in the constructor.
 //
-// Soft rows g(z) <= 0 become g(z) - sigma <= 0 with sigma >= 0 and the
-// exact-penalty cost rho * sigma (rho = OcpOptions::safety_slack_weight).
+// Soft rows l <= g(z) <= u become l <= g(z) - s_u + s_l <= u with slacks
+// s_u, s_l >= 0 (one per finite bound) and the exact-penalty cost
+// rho (s_u + s_l) (rho = OcpOptions::safety_slack_weight).
 
 #include <vector>
 
 #include "dtmpc/ocp/nlp.h"
 #include "dtmpc/ocp/ocp_problem.h"
+#include "dtmpc/ocp/transcription.h"
 
 namespace dtmpc {
 
-class MultipleShootingNlp final : public Nlp {
+class MultipleShootingNlp final : public OcpTranscription {
  public:
+  enum class SoftRows { kSlack, kHard };
   /// Keeps a reference to `problem`, which must outlive this object.
-  explicit MultipleShootingNlp(const OcpProblem& problem);
+  explicit MultipleShootingNlp(const OcpProblem& problem, SoftRows soft_rows = SoftRows::kSlack);
 
   std::string name() const override { return "multiple_shooting"; }
   int num_variables() const override { return num_vars_; }
@@ -43,7 +46,8 @@ class MultipleShootingNlp final : public Nlp {
 
   /// Plan-storage values at the final (or current) point.
   const std::vector<double>& storage() const { return store_; }
-  Plan solution_plan() const { return problem_.to_plan(store_); }
+  const OcpProblem& problem() const override { return problem_; }
+  Plan solution_plan() const override { return problem_.to_plan(store_); }
   const std::vector<double>& solution() const { return x_final_; }
   const std::vector<double>& solution_multipliers() const { return lambda_final_; }
   const std::vector<double>& solution_bound_multipliers_lower() const { return zl_final_; }
@@ -67,7 +71,8 @@ class MultipleShootingNlp final : public Nlp {
   struct RowRef {
     int term;
     int first_row;
-    int first_slack;  // -1 for hard rows
+    int first_slack;    // -1 for hard rows
+    bool soft = false;  // has slack variables
     std::vector<int> var;
     std::vector<int> jac_pos;  // per (output, local), -1 for fixed locals
     std::vector<int> hess_pos;
@@ -86,8 +91,12 @@ class MultipleShootingNlp final : public Nlp {
   std::vector<RowRef> row_refs_;
   std::vector<int> term_row_;  // first row per constraint term or -1
   SparsityPattern jac_pattern_, hess_pattern_;
-  std::vector<int> slack_jac_pos_;  // jacobian position of each slack entry
+  // Per slack variable: its row, its sign in that row (-1 upper, +1 lower
+  // bound) and its Jacobian position.
+  std::vector<int> slack_jac_pos_;
   std::vector<int> slack_row_;
+  std::vector<int> slack_var_;
+  std::vector<double> slack_sign_;
   std::vector<double> x_last_;
   bool have_point_ = false;
   std::vector<double> lambda0_, zl0_, zu0_;

@@ -5,12 +5,19 @@
 // backend consumes (Ipopt directly; NLopt and Ceres through adapters).
 // Infinite bounds are +-kInfinity. Evaluation functions return false when
 // the value is not finite at x (solvers then shorten the step).
+//
+// A least-squares backend (Ceres) needs more than f: the objective as
+// residuals and the constraints as small blocks. An Nlp that can say so
+// returns its LeastSquaresForm (ocp/least_squares_form.h); the others return
+// nullptr and such a backend reports kInvalidProblem for them.
 
 #include <limits>
 #include <string>
 #include <vector>
 
 namespace dtmpc {
+
+struct LeastSquaresForm;
 
 inline constexpr double kInfinity = std::numeric_limits<double>::infinity();
 
@@ -47,6 +54,9 @@ class Nlp {
   /// values = sigma * d^2 f + sum_j lambda_j d^2 g_j on hessian_pattern().
   virtual bool eval_hessian(const double* x, double sigma, const double* lambda,
                             double* values) = 0;
+  /// The same problem as residual and constraint blocks over these variables
+  /// and bounds, or nullptr when the problem has no such form.
+  virtual const LeastSquaresForm* least_squares_form() const { return nullptr; }
   /// Called once with the solver's final point and multipliers.
   virtual void finalize(const double* x, const double* lambda, const double* z_l,
                         const double* z_u) {

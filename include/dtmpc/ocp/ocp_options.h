@@ -28,10 +28,10 @@ struct OcpOptions {
   DriveCost drive;
   ComfortCost comfort;
   MpccCost mpcc;
-  double collision_weight = 50.0;  ///< w_coll
+  double collision_weight = 200.0;  ///< w_coll
   /// Spread floor [m] added in quadrature to every projected object sigma in
   /// J_coll, so the erf terms have a usable slope around near-certain objects.
-  double collision_sigma_floor_m = 0.5;
+  double collision_sigma_floor_m = 1.0;
   /// dtmpc regularisation (not in the paper): w ((delta_i - delta_{i-1}) / t_s)^2.
   /// It keeps the steering well defined at standstill, where a_lat no longer
   /// depends on delta.
@@ -50,7 +50,7 @@ struct OcpOptions {
 
   // Safety constraints on 0..2k (Section IV-C, V-A).
   double risk_alpha = 0.05;        ///< alpha; quantile phi^-1(1 - alpha)
-  double standstill_gap_m = 2.0;   ///< s_min
+  double standstill_gap_m = 1.0;   ///< s_min
   StopUncertainty ego_stop;        ///< Z-plan of the ego (Lemma 1-2)
   double ellipse_epsilon_m = 0.2;  ///< epsilon of eq:collision_ellipse
   /// Exact-penalty weight on the slack of each safety row (g_crc, g_chn):

@@ -42,7 +42,7 @@ enum class ConstraintFamily {
   kContouring,    ///< g_cnt
   kCollision,     ///< g_crc on 0..2k
   kChance,        ///< g_chn on 0..2k
-  kManeuver,      ///< stop line of a yield branch (ManeuverBranch::stop_before_s_m)
+  kManeuver,      ///< a branch's own stop constraints beyond 0..2k (yield, follow)
 };
 inline constexpr int kNumCostFamilies = 5;
 inline constexpr int kNumConstraintFamilies = 6;

@@ -41,10 +41,11 @@ struct ManeuverBranch {
   std::string name;
   double weight = 1.0;            ///< preference w_m from F_DT
   std::vector<int> cost_objects;  ///< objects in this branch's J_coll
-  /// A yield maneuver: the branch's front bumper stays s_min before this
-  /// position [m, along the ego route] on every support point of the branch
-  /// (soft rows, family kManeuver). The shared prefix is protected by the
-  /// Z-plan chance constraint (OcpScene::yield_stop_s) instead.
+  /// A yield maneuver: on every support point of the branch the ego keeps its
+  /// Z-plan before this position [m, along the ego route]
+  /// (eq:chance_constraints_braking_MP_general, soft rows of family
+  /// kManeuver); the shared prefix has the same constraint through
+  /// OcpScene::yield_stop_s.
   std::optional<double> stop_before_s_m;
 };
 

@@ -72,7 +72,9 @@ struct Drive {
 };
 
 /// J_comf (eq:cost_comfort_terms): z = [x_i (nx), u_i (nu), a_{i-1}], with
-/// a_lat from the vehicle model and the jerk by finite differences.
+/// a_lat from the vehicle model and the jerk by finite differences. The cost
+/// is quadratic in a_lat, hence nonlinear in every entry a_lat depends on
+/// (Model::kLateralSupport), also where a_lat is affine.
 template <class Model>
 struct Comfort {
   static constexpr int nx = Model::kStateDim;
@@ -82,7 +84,7 @@ struct Comfort {
   static constexpr int kNumVars = nx + nu + 1;
   static constexpr int kNumOutputs = 1;
   static constexpr auto kNonlinear =
-      concat(Model::kLateralNonlinear, std::array<int, 2>{kAccel, kAccelPrev});
+      concat(Model::kLateralSupport, std::array<int, 2>{kAccel, kAccelPrev});
   Model model;
   ComfortCost cost;
   double dt = 0.1;
@@ -182,24 +184,6 @@ struct CircleEllipse {
       ego_circle_center(z[0], z[1], z[2], circles, k, &cx, &cy);
       out[k] = collision_ellipse_constraint(cx, cy, circles.radius_m, ellipse, epsilon);
     }
-  }
-};
-
-/// Stop line of a yield branch: z = [x_i, y_i, s_i];
-/// out = front + s_min - s_stop [m] (<= 0 holds).
-struct StopLine {
-  static constexpr int kNumVars = 3;
-  static constexpr int kNumOutputs = 1;
-  static constexpr std::array<int, 3> kNonlinear = {0, 1, 2};
-  const Route* route = nullptr;
-  double ego_half_length_m = 2.25;
-  double standstill_gap_m = 2.0;
-  double stop_s_m = 0.0;
-  template <typename T>
-  void operator()(const T* z, T* out) const {
-    T s, d;
-    projected_position(*route, z[0], z[1], z[2], &s, &d);
-    out[0] = s + (ego_half_length_m + standstill_gap_m - stop_s_m);
   }
 };
 

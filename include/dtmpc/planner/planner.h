@@ -52,7 +52,7 @@ struct PlannerStep {
   double setup_ms = 0.0;         ///< scene, OCP and NLP construction
 };
 
-/// Creates a solver backend by name ("ipopt"; throws std::invalid_argument
+/// Creates a solver backend by name ("ipopt", "slsqp", "ceres"; throws std::invalid_argument
 /// naming unknown or unavailable backends).
 std::unique_ptr<Solver> make_solver(const std::string& name, const RunConfig& config);
 
@@ -79,8 +79,16 @@ class Planner {
   const std::optional<Plan>& last_plan() const { return last_plan_; }
   /// A steady input holding the current speed and following the route at s.
   std::vector<double> hold_input(const std::vector<double>& x) const;
-  /// Full-braking input (Z-plan) keeping the steering of `previous`.
-  std::vector<double> brake_input(const std::vector<double>& previous) const;
+  /// An input following the route from MPCC state x (curvature feed-forward
+  /// plus lateral and heading feedback) with longitudinal acceleration
+  /// `accel`, clipped so the vehicle stops at standstill.
+  std::vector<double> route_following_input(const std::vector<double>& x, double accel) const;
+  /// `count` Z-plan inputs (full braking, following the route) from MPCC
+  /// state x, concatenated ({delta, a, s_dot} each).
+  std::vector<double> z_plan_inputs(std::vector<double> x, int count) const;
+  /// The MPCC state after applying `inputs` from x with the planner's model.
+  std::vector<double> predict_state(std::vector<double> x,
+                                    const std::vector<std::vector<double>>& inputs) const;
 
  private:
   OcpScene build_scene(const std::vector<double>& x0, const Perception& perception,

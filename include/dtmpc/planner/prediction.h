@@ -10,13 +10,16 @@
 
 namespace dtmpc {
 
-/// Constant-speed prediction along the object's route for support points
-/// i = 0..N (t_i = i t_s). The position covariance grows along the route:
+/// Prediction along the object's route for support points i = 0..N
+/// (t_i = i t_s): constant speed, or, when the object is decelerating
+/// (`accel_mps2` < 0, e.g. from a tracker), constant deceleration until
+/// standstill. The position covariance grows along the route:
 /// sigma_lon(t)^2 = sigma_0^2 + (g t)^2 with g = PredictionConfig::sigma_growth_mps;
 /// sigma_lat stays sigma_0. Each sample is projected on the ego route with
 /// the previous sample's s as the branch hint; `follow` marks samples in the
 /// ego lane ahead of the ego (`ego_s_m`) and roughly aligned with it.
 ObjectPrediction predict_object(const PerceivedObject& object, const Scenario& scenario,
-                                double ego_s_m, int num_steps, double sample_time_s);
+                                double ego_s_m, int num_steps, double sample_time_s,
+                                double accel_mps2 = 0.0);
 
 }  // namespace dtmpc

@@ -19,10 +19,10 @@ namespace dtmpc {
 /// (Lemma 1 and Lemma 2): measurement noise on position, speed and on the
 /// achievable full-braking deceleration.
 struct StopUncertainty {
-  double decel_mps2 = 9.0;        ///< full-braking deceleration a > 0 [m/s^2]
+  double decel_mps2 = 9.5;        ///< full-braking deceleration a > 0 [m/s^2]
   double sigma_decel_mps2 = 0.5;  ///< sigma_a [m/s^2]
-  double sigma_s_m = 0.3;         ///< sigma_s of the position along the route [m]
-  double sigma_v_mps = 0.2;       ///< sigma_v [m/s]
+  double sigma_s_m = 0.2;         ///< sigma_s of the position along the route [m]
+  double sigma_v_mps = 0.1;       ///< sigma_v [m/s]
 };
 
 /// Mean of the stop position F_stop(s, v, a) [m] under `u` (Lemma 2).

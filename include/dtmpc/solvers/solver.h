@@ -5,6 +5,12 @@
 //
 // A solver failure is a status, never an exception: backends catch their
 // library's exceptions and report them in SolveSummary::message.
+//
+// Backends are interchangeable for the planner: it asks the solver for its
+// transcription of the OcpProblem (Solver::transcribe), solves that Nlp and
+// reads the plan back through OcpTranscription::solution_plan(). A backend
+// that cannot express an Nlp (e.g. Ceres without a least-squares form)
+// reports kInvalidProblem with a message saying why.
 
 #include <memory>
 #include <string>
@@ -12,6 +18,7 @@
 #include <vector>
 
 #include "dtmpc/ocp/nlp.h"
+#include "dtmpc/ocp/transcription.h"
 
 namespace dtmpc {
 
@@ -81,9 +88,16 @@ class Solver {
   /// Solves `nlp` from its initial guess; writes the final point to *x
   /// (also when the status is not usable). Never throws for solver failures.
   virtual SolveSummary solve(Nlp& nlp, const SolverOptions& options, std::vector<double>* x) = 0;
+  /// This backend's transcription of `problem` (which must outlive it). The
+  /// default is the sparse multiple-shooting NLP (ocp/multiple_shooting.h).
+  virtual std::unique_ptr<OcpTranscription> transcribe(const OcpProblem& problem) const;
 };
 
 /// The Ipopt backend (exact sparse Hessian, MUMPS).
 std::unique_ptr<Solver> make_ipopt_solver();
+/// NLopt LD_SLSQP on the condensed single-shooting NLP (dense; solvers/backend_options.h).
+std::unique_ptr<Solver> make_slsqp_solver();
+/// Ceres on the least-squares form with an augmented-Lagrangian outer loop.
+std::unique_ptr<Solver> make_ceres_solver();
 
 }  // namespace dtmpc

@@ -14,6 +14,10 @@
 // taken with respect to kNonlinear only (tests/vehicle verify the claim).
 // kLateralNonlinear lists the entries of z that enter lateral_acceleration()
 // nonlinearly (it is affine with constant coefficients in all others).
+// kLateralSupport lists the entries lateral_acceleration() depends on at all
+// (it is constant in all others): a cost c(a_lat) has the Hessian
+// c'' grad a_lat grad a_lat^T + c' d^2 a_lat, nonlinear in every entry of
+// the support even where a_lat itself is affine (the linear model).
 
 #include <array>
 #include <cmath>
@@ -35,6 +39,7 @@ struct PointMass {
   static constexpr int kInputDim = 2;
   static constexpr std::array<int, 4> kNonlinear = {2, 3, 4, 5};   // psi, v, delta, a
   static constexpr std::array<int, 2> kLateralNonlinear = {3, 4};  // v, delta
+  static constexpr std::array<int, 2> kLateralSupport = {3, 4};
   VehicleParams params;
 
   template <typename T>
@@ -63,6 +68,7 @@ struct KinematicBicycle {
   static constexpr int kInputDim = 2;
   static constexpr std::array<int, 4> kNonlinear = {2, 3, 4, 5};   // psi, v, delta, a
   static constexpr std::array<int, 2> kLateralNonlinear = {3, 4};  // v, delta
+  static constexpr std::array<int, 2> kLateralSupport = {3, 4};
   VehicleParams params;
 
   /// beta(delta); for Jets differentiated once in 1-D and lifted (exact to
@@ -114,6 +120,9 @@ struct LinearKinematicBicycle {
   static constexpr int kInputDim = 2;
   static constexpr std::array<int, 0> kNonlinear = {};
   static constexpr std::array<int, 0> kLateralNonlinear = {};
+  /// v and delta: the kinematic a_lat does not depend on x, y, psi or a, so
+  /// those entries of lat_jacobian are exactly zero.
+  static constexpr std::array<int, 2> kLateralSupport = {3, 4};
   VehicleParams params;
   Eigen::Vector4d x_ref = Eigen::Vector4d::Zero();
   Eigen::Vector2d u_ref = Eigen::Vector2d::Zero();
@@ -162,6 +171,7 @@ struct DynamicBicycle {
   static constexpr int kInputDim = 2;
   static constexpr std::array<int, 6> kNonlinear = {2, 3, 4, 5, 6, 7};
   static constexpr std::array<int, 4> kLateralNonlinear = {3, 4, 5, 6};  // v_x, v_y, r, delta
+  static constexpr std::array<int, 4> kLateralSupport = {3, 4, 5, 6};
   VehicleParams params;
 
   template <typename T>
@@ -219,6 +229,7 @@ struct Mpcc {
   }
   static constexpr auto kNonlinear = shifted(Base::kNonlinear);
   static constexpr auto kLateralNonlinear = shifted(Base::kLateralNonlinear);
+  static constexpr auto kLateralSupport = shifted(Base::kLateralSupport);
   Base base;
 
   template <typename T>

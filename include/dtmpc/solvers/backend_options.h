@@ -1,0 +1,59 @@
+#pragma once
+// Settings specific to the NLopt SLSQP and Ceres backends (the common ones
+// are SolverOptions in solvers/solver.h; Ipopt's are in ipopt_options.h).
+// docs/solvers.md explains the formulations and the measured comparison.
+
+#include <memory>
+#include <string>
+
+namespace dtmpc {
+
+class Solver;
+
+struct SlsqpOptions {
+  /// Relative objective and step tolerances (NLopt ftol_rel, xtol_rel),
+  /// checked between line searches at feasible points. SolverOptions::tolerance
+  /// is not used: a relative-decrease test at 1e-5 stops SLSQP far from the
+  /// optimum on the OCP (its quasi-Newton steps are short there).
+  double ftol_rel = 1e-10;
+  double xtol_rel = 1e-10;
+  /// Scale of the slack variables of the single-shooting NLP
+  /// (SingleShootingNlp): variable = slack_scale * slack.
+  double slack_scale = 100.0;
+  /// NLopt counts evaluations, not SQP iterations: the evaluation limit is
+  /// evaluations_per_iteration * SolverOptions::max_iterations.
+  int evaluations_per_iteration = 3;
+};
+
+struct CeresOptions {
+  /// Cost residuals of the OCP transcription (ocp/least_squares_ocp.h): true
+  /// gives every value-type residual the block Hessian's curvature
+  /// (CostResiduals::kCurvature); false keeps the plain rank-one derivative
+  /// of sqrt(2 w J) (CostResiduals::kValue).
+  bool curvature_residuals = true;
+  /// Augmented Lagrangian (PHR) outer loop: penalty rho_0, its growth when
+  /// the violation does not shrink by `violation_decrease`, and its ceiling;
+  /// a run still violating at the ceiling is reported as kInfeasible.
+  double initial_penalty = 1000.0;
+  double penalty_growth = 10.0;
+  double max_penalty = 1e9;
+  double violation_decrease = 0.25;
+  int max_outer_iterations = 15;
+  /// Variable bounds as augmented-Lagrangian rows (true) or as Ceres'
+  /// parameter bounds (false: projected steps, which stall Levenberg-Marquardt
+  /// when the unconstrained step leaves an active bound, e.g. HS071's x1 = 1).
+  /// The final point is projected onto the bounds either way.
+  bool bounds_as_constraints = true;
+  /// "auto" (dense QR up to 50 variables, sparse normal Cholesky above),
+  /// "dense_qr" or "sparse_normal_cholesky".
+  std::string linear_solver = "auto";
+  /// Inner (Levenberg-Marquardt) tolerances.
+  double function_tolerance = 1e-10;
+  double gradient_tolerance = 1e-10;
+  double parameter_tolerance = 1e-10;
+};
+
+std::unique_ptr<Solver> make_slsqp_solver(SlsqpOptions options);
+std::unique_ptr<Solver> make_ceres_solver(CeresOptions options);
+
+}  // namespace dtmpc

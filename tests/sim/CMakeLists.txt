@@ -1,0 +1,6 @@
+# Closed-loop behaviour tests (paper Section VII). Each runs scenarios from
+# scenarios/ through the simulator; they take seconds, not milliseconds.
+dtmpc_test(sim_phantom_test phantom_test.cc)
+dtmpc_test(sim_two_groups_test two_groups_test.cc)
+dtmpc_test(sim_intersection_test intersection_test.cc)
+dtmpc_test(sim_fallback_test fallback_test.cc)

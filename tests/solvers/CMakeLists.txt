@@ -1,0 +1,1 @@
+dtmpc_test(solvers_backend_test backend_test.cc)
