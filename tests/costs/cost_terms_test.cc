@@ -34,14 +34,16 @@ TEST(Jerk, IsBackwardDifferenceOfAcceleration) {
 }
 
 TEST(ComfortCost, IsValueTermsInsideTheRanges) {
-  const ComfortCost c;  // weights 1, 1, 0.1; ranges [-3, 2], [-3, 3], [-3, 3]
+  ComfortCost c;  // weights 1, 1, w_j; ranges [-3, 2], [-3, 3], [-3, 3]
+  c.weight_jerk = 0.1;  // explicit, so the test does not track the default
   EXPECT_NEAR(comfort_cost(1.0, 2.0, 0.5, c), 1.0 + 4.0 + 0.1 * 0.25, 1e-15);
   EXPECT_NEAR(comfort_cost(-3.0, -3.0, 3.0, c), 9.0 + 9.0 + 0.9, 1e-15);
   EXPECT_EQ(comfort_cost(0.0, 0.0, 0.0, c), 0.0);
 }
 
 TEST(ComfortCost, AddsRangeTermsOutsideEachRange) {
-  const ComfortCost c;  // weight_range 10
+  ComfortCost c;  // weight_range 10
+  c.weight_jerk = 0.1;
   // a = 2.5 exceeds its upper bound 2 by 0.5.
   EXPECT_NEAR(comfort_cost(2.5, 0.0, 0.0, c), 6.25 + 10.0 * 0.25, 1e-12);
   // a_lat = -4 is 1 below -3.

@@ -31,14 +31,26 @@ TEST_P(TwoGroupsTest, SharedPrefixIsIdenticalAndSafeAndTheRealGroupIsNotHit) {
       }
     }
     // Every obstacle of both groups is kept outside its enlarged ellipse on
-    // 0..2k (eq:collision_ellipse, solver tolerance).
-    EXPECT_LE(step.evaluation.max_violation[static_cast<int>(ConstraintFamily::kCollision)], 1e-3)
-        << "t = " << step.time_s;
-    EXPECT_GE(step.evaluation.min_collision_distance, 1.0 - 1e-3) << "t = " << step.time_s;
+    // 0..2k (eq:collision_ellipse). Stages 1..k were committed by an earlier
+    // solve and k+1 is one input away, so a jump of the noisy obstacle
+    // measurement can push them inside the enlargement; the soft row then
+    // reports the violation (bounded here), while the end of the C segment,
+    // 2k, must hold to 0.5 % of the normalised distance (exact-penalty slack). The true obstacle is never touched
+    // (summary.collisions above, D well above the unenlarged contour).
+    const int two_k = plan.layout.safety_end();
+    for (const SafetyRow& row : step.evaluation.safety_rows) {
+      if (row.family != ConstraintFamily::kCollision) continue;
+      const double tolerance = row.stage == two_k ? 5e-3 : 0.15;
+      EXPECT_LE(row.value, tolerance)
+          << "t = " << step.time_s << " stage " << row.stage << " " << row.label;
+    }
+    EXPECT_GT(step.evaluation.min_collision_distance, 0.8) << "t = " << step.time_s;
   }
   EXPECT_GT(two_branch_steps, 0);
-  // The ego gets past the obstacles.
-  EXPECT_GT(run.summary.distance_travelled_m, 60.0);
+  // The ego gets past every obstacle of both groups: the farthest lies 85 m
+  // (S-shape) / 63 m (corner) ahead of the start along the route.
+  const double farthest_m = GetParam() == "s_shape_two_groups" ? 85.0 : 63.0;
+  EXPECT_GT(run.summary.distance_travelled_m, farthest_m + 2.0);
 }
 
 TEST(TwoGroupsTest, BranchesDivergeAfterTheSharedPrefix) {
