@@ -6,6 +6,7 @@
 #include <chrono>
 #include <cmath>
 #include <cstdio>
+#include <filesystem>
 #include <iomanip>
 #include <iostream>
 #include <limits>
@@ -30,6 +31,9 @@ namespace dtmpc::cli {
 namespace {
 
 const std::vector<std::string> kBackends = {"ipopt", "slsqp", "ceres"};
+/// Single-instance horizons: the paper's N = 60 with half and twice it, so
+/// that the tables show how each method grows with the problem size.
+constexpr const char* kDefaultHorizons = "30,60,120";
 constexpr double kInf = std::numeric_limits<double>::infinity();
 
 std::vector<std::string> split(const std::string& s) {
@@ -141,11 +145,69 @@ nlohmann::json summary_json(const SolveSummary& s) {
           {"backend_max_violation", number(s.max_constraint_violation)}};
 }
 
+/// One backend's single-instance solves over the horizons, smallest N first.
+struct GrowthPoint {
+  int num_steps = 0;
+  int num_variables = 0;
+  double time_ms = 0.0;
+  double ms_per_iteration = kInf;
+  bool usable = false;
+  std::string status;
+};
+struct GrowthRow {
+  std::string backend;
+  std::vector<GrowthPoint> points;
+  double exponent_time = kInf;           ///< p of t ~ N^p (both ends usable), else inf
+  double exponent_per_iteration = kInf;  ///< the same for the time per iteration
+};
+
+/// log(b / a) / log(N_b / N_a), or inf when it is undefined.
+double exponent(double a, double b, int na, int nb) {
+  if (!(a > 0.0) || !(b > 0.0) || !std::isfinite(a) || !std::isfinite(b) || na == nb) return kInf;
+  return std::log(b / a) / std::log(static_cast<double>(nb) / na);
+}
+
+/// Rows only when there are at least two horizons.
+std::vector<GrowthRow> growth_rows(const std::vector<InstanceResult>& instances,
+                                   const std::vector<std::string>& backends,
+                                   const std::vector<int>& horizons) {
+  std::vector<GrowthRow> rows;
+  if (horizons.size() < 2) return rows;
+  for (const std::string& b : backends) {
+    GrowthRow row;
+    row.backend = b;
+    for (int N : horizons) {
+      for (const InstanceResult& r : instances) {
+        if (r.backend != b || r.num_steps != N) continue;
+        const SolveSummary& s = r.step.summary;
+        GrowthPoint q;
+        q.num_steps = N;
+        q.num_variables = r.num_variables;
+        q.time_ms = s.wall_time_s * 1e3;
+        if (s.iterations > 0) q.ms_per_iteration = q.time_ms / s.iterations;
+        q.usable = s.usable();
+        q.status = std::string(to_string(s.status));
+        row.points.push_back(q);
+      }
+    }
+    if (row.points.size() >= 2) {
+      const GrowthPoint& a = row.points.front();
+      const GrowthPoint& z = row.points.back();
+      if (a.usable && z.usable)
+        row.exponent_time = exponent(a.time_ms, z.time_ms, a.num_steps, z.num_steps);
+      row.exponent_per_iteration =
+          exponent(a.ms_per_iteration, z.ms_per_iteration, a.num_steps, z.num_steps);
+    }
+    rows.push_back(std::move(row));
+  }
+  return rows;
+}
+
 struct LoopResult {
   std::string backend;
   RunSummary summary;
-  double cost_median = 0.0;    ///< evaluator cost of the accepted plans
-  double max_violation = 0.0;  ///< evaluator, over the accepted plans
+  double cost_median = 0.0;    ///< evaluator cost of the accepted plans (inf: none)
+  double max_violation = 0.0;  ///< evaluator, over the accepted plans (inf: none)
   int accepted_over_tolerance = 0;
   int accepted = 0;
   bool safe = false;
@@ -171,7 +233,8 @@ int compare_command(int argc, char** argv, int first) {
   p.option("duration", "SECONDS", "closed-loop duration (default: the scenario's)");
   p.option("instance-budget", "SECONDS", "time budget of the single-instance solves", "10");
   p.option("horizons", "LIST",
-           "horizon lengths N of the single-instance solves (default: the scenario's N)");
+           "horizon lengths N of the single-instance solves (default: 30,60,120 and the "
+           "scenario's N: the growth of each method with the problem size)");
   p.option("tolerance", "VALUE",
            "violation above which an accepted plan makes a run unsafe (default: "
            "solver.constraint_tolerance)");
@@ -196,20 +259,36 @@ int compare_command(int argc, char** argv, int first) {
   const double instance_budget = p.get_double("instance-budget");
   if (!(instance_budget > 0.0)) throw UsageError("--instance-budget must be > 0");
   std::vector<int> horizons;
-  if (auto h = p.maybe("horizons")) {
-    for (const std::string& s : split(*h)) {
-      try {
-        horizons.push_back(std::stoi(s));
-      } catch (const std::exception&) {
-        throw UsageError("--horizons expects integers, got '" + s + "'");
-      }
+  for (const std::string& s : split(p.maybe("horizons").value_or(kDefaultHorizons))) {
+    size_t used = 0;
+    int N = 0;
+    try {
+      N = std::stoi(s, &used);
+    } catch (const std::exception&) {
+      used = 0;
     }
-  } else {
+    if (used != s.size() || N < 1) {
+      throw UsageError("--horizons expects positive integers, got '" + s + "'");
+    }
+    if (std::find(horizons.begin(), horizons.end(), N) == horizons.end()) horizons.push_back(N);
+  }
+  if (horizons.empty()) throw UsageError("--horizons is empty");
+  if (!p.has("horizons") && std::find(horizons.begin(), horizons.end(),
+                                      scenario.config.ocp.num_steps) == horizons.end()) {
     horizons.push_back(scenario.config.ocp.num_steps);
   }
+  std::sort(horizons.begin(), horizons.end());
   const double tolerance =
       p.has("tolerance") ? p.get_double("tolerance") : scenario.config.solver.constraint_tolerance;
   if (!(tolerance > 0.0)) throw UsageError("--tolerance must be > 0");
+
+  if (auto out = p.maybe("json")) {
+    // Fail before minutes of solving, not after them.
+    const std::filesystem::path dir = std::filesystem::absolute(*out).parent_path();
+    if (!std::filesystem::is_directory(dir)) {
+      throw UsageError("--json " + *out + ": directory " + dir.string() + " does not exist");
+    }
+  }
 
   std::cout << "dtmpc compare: " << scenario.name << " (" << to_string(scenario.config.loop.planner)
             << " planner, " << to_string(scenario.config.loop.planner_model)
@@ -217,7 +296,11 @@ int compare_command(int argc, char** argv, int first) {
             << scenario.config.solver.time_budget_s * 1e3 << " ms budget; instances at "
             << instance_budget << " s)\n";
 
-  // Single instances.
+  // Single instances. Progress goes to stderr: a full comparison takes
+  // minutes (up to --instance-budget per instance on the dense method).
+  std::fprintf(stderr, "dtmpc compare %s: %zu single instances, %zu closed loops\n",
+               scenario.name.c_str(), horizons.size() * backends.size(),
+               p.has("no-closed-loop") ? size_t{0} : backends.size());
   std::vector<InstanceResult> instances;
   for (int N : horizons) {
     Scenario s = scenario;
@@ -265,10 +348,11 @@ int compare_command(int argc, char** argv, int first) {
         r.max_violation = std::max(r.max_violation, v);
         if (!(v <= tolerance)) ++r.accepted_over_tolerance;
       }
-      r.cost_median = median(costs);
+      r.cost_median = costs.empty() ? kInf : median(costs);  // n/a: no plan was accepted
+      if (r.accepted == 0) r.max_violation = kInf;
       r.safe = run.summary.collisions == 0 && r.accepted_over_tolerance == 0;
-      std::fprintf(stderr, " s: %d replans, %d failed, %s\n", run.summary.replans,
-                   run.summary.solver_failures, r.safe ? "safe" : "UNSAFE");
+      std::fprintf(stderr, " s: %d replans, %d failed, %s (%.1f s wall)\n", run.summary.replans,
+                   run.summary.solver_failures, r.safe ? "safe" : "UNSAFE", r.wall_s);
       loops.push_back(r);
     }
   }
@@ -289,13 +373,37 @@ int compare_command(int argc, char** argv, int first) {
               << fmt(e.total_cost, 2) << " | " << sci(e.max_violation_overall()) << " | "
               << fmt(e.min_chance_margin_m, 2) << " | " << fmt(r.step.min_clearance_m, 2) << " |\n";
   }
+  const std::vector<GrowthRow> growth = growth_rows(instances, backends, horizons);
+  if (!growth.empty()) {
+    std::string ns;
+    for (size_t i = 0; i < horizons.size(); ++i)
+      ns += (i ? " / " : "") + std::to_string(horizons[i]);
+    std::cout << "\nGrowth with the horizon (single instance, N = " << ns
+              << "; p: exponent of t ~ N^p from N = " << horizons.front() << " to "
+              << horizons.back() << ", total time only when both solves are usable):\n\n"
+              << "| backend | variables n | time ms | ms / iteration | p (time) | "
+                 "p (ms / iteration) |\n"
+              << "|---|---|---|---|---|---|\n";
+    for (const GrowthRow& g : growth) {
+      std::string n, t, it;
+      for (size_t i = 0; i < g.points.size(); ++i) {
+        const GrowthPoint& q = g.points[i];
+        const std::string sep = i ? " / " : "";
+        n += sep + std::to_string(q.num_variables);
+        t += sep + fmt(q.time_ms, 1) + (q.usable ? "" : " (" + q.status + ")");
+        it += sep + fmt(q.ms_per_iteration, 2);
+      }
+      std::cout << "| " << g.backend << " | " << n << " | " << t << " | " << it << " | "
+                << fmt(g.exponent_time, 2) << " | " << fmt(g.exponent_per_iteration, 2) << " |\n";
+    }
+  }
   if (!loops.empty()) {
     std::cout << "\nClosed loop (" << scenario.config.loop.duration_s << " s, budget "
               << scenario.config.solver.time_budget_s * 1e3 << " ms per replan):\n\n"
               << "| backend | solve ms median / max | iterations median | cost median | "
                  "max violation | min chance margin m | min clearance m | collisions | "
-                 "failed replans | fallback ticks | safe |\n"
-              << "|---|---|---|---|---|---|---|---|---|---|---|\n";
+                 "failed replans | fallback ticks | distance m | safe |\n"
+              << "|---|---|---|---|---|---|---|---|---|---|---|---|\n";
     for (const LoopResult& r : loops) {
       const RunSummary& s = r.summary;
       std::cout << "| " << r.backend << " | " << fmt(s.solve_ms_median, 1) << " / "
@@ -303,7 +411,8 @@ int compare_command(int argc, char** argv, int first) {
                 << fmt(r.cost_median, 2) << " | " << sci(r.max_violation) << " | "
                 << fmt(s.min_chance_margin_m, 2) << " | " << fmt(s.min_clearance_m, 2) << " | "
                 << s.collisions << " | " << s.solver_failures << " / " << s.replans << " | "
-                << s.fallback_steps << " | " << (r.safe ? "yes" : "no") << " |\n";
+                << s.fallback_steps << " | " << fmt(s.distance_travelled_m, 1) << " | "
+                << (r.safe ? "yes" : "no") << " |\n";
     }
   }
 
@@ -331,6 +440,23 @@ int compare_command(int argc, char** argv, int first) {
                       {"note", r.step.note}});
     }
     doc["instances"] = inst;
+    nlohmann::json gr = nlohmann::json::array();
+    for (const GrowthRow& g : growth) {
+      nlohmann::json pts = nlohmann::json::array();
+      for (const GrowthPoint& q : g.points) {
+        pts.push_back({{"num_steps", q.num_steps},
+                       {"num_variables", q.num_variables},
+                       {"time_ms", q.time_ms},
+                       {"ms_per_iteration", number(q.ms_per_iteration)},
+                       {"usable", q.usable},
+                       {"status", q.status}});
+      }
+      gr.push_back({{"backend", g.backend},
+                    {"points", pts},
+                    {"exponent_time", number(g.exponent_time)},
+                    {"exponent_per_iteration", number(g.exponent_per_iteration)}});
+    }
+    doc["growth"] = gr;
     nlohmann::json cl = nlohmann::json::array();
     for (const LoopResult& r : loops) {
       const RunSummary& s = r.summary;

@@ -4,6 +4,7 @@
 #include <iostream>
 #include <string>
 
+#include "dtmpc/solvers/solver.h"
 #include "dtmpc/version.h"
 
 #include "args.h"
@@ -50,6 +51,7 @@ void print_help() {
 }  // namespace
 
 int main(int argc, char** argv) {
+  dtmpc::tune_allocator_for_repeated_solves();
   if (argc < 2) {
     print_help();
     return 2;

@@ -116,6 +116,11 @@ nlohmann::json step_to_json(const PlannerStep& p, int nx) {
                  {"derivative_ms", num(s.derivative_time_s * 1e3)},
                  {"function_ms", num(s.function_time_s * 1e3)},
                  {"kkt_factorizations", s.kkt_factorizations},
+                 {"kkt_solves", s.kkt_solves},
+                 {"linear_solver_ms",
+                  s.linear_solver_time_s < 0.0 ? nlohmann::json() : num(s.linear_solver_time_s * 1e3)},
+                 {"variables", s.num_variables},
+                 {"constraints", s.num_constraints},
                  {"objective", num(s.objective)},
                  {"max_violation", num(p.evaluation.max_violation_overall())}};
   return j;

@@ -121,6 +121,7 @@ MultipleShootingNlp::MultipleShootingNlp(const OcpProblem& problem, SoftRows sof
         }
       }
     }
+    ref.num_slacks = slacked ? slack - (ref.first_slack - p.num_variables) : 0;
     ref.hess_pos = hessian_positions(*term.block, var);
     term_row_[t] = row;
     row += R;
@@ -327,6 +328,102 @@ void MultipleShootingNlp::finalize(const double* x, const double* lambda, const 
   lambda_final_.assign(lambda, lambda + num_rows_);
   zl_final_.assign(z_l, z_l + num_vars_);
   zu_final_.assign(z_u, z_u + num_vars_);
+}
+
+std::optional<DualWarmStart> MultipleShootingNlp::final_duals() const {
+  if (lambda_final_.empty()) return std::nullopt;
+  const OcpProblem& p = problem_;
+  DualWarmStart d;
+  d.num_steps = p.layout.num_steps;
+  d.nx = p.nx;
+  d.nu = p.nu;
+  d.maneuver_names = p.maneuver_names;
+  for (const RowRef& ref : row_refs_) {
+    const ConstraintTerm& term = p.constraints[ref.term];
+    const DualWarmStart::Key key{term.label, term.branch, term.stage};
+    const int R = term.block->num_outputs();
+    d.row_lambda[key].assign(lambda_final_.begin() + ref.first_row,
+                             lambda_final_.begin() + ref.first_row + R);
+    if (ref.num_slacks > 0) {
+      d.slack_z[key].assign(zl_final_.begin() + ref.first_slack,
+                            zl_final_.begin() + ref.first_slack + ref.num_slacks);
+    }
+  }
+  d.storage_z_l.assign(p.storage_size(), 0.0);
+  d.storage_z_u.assign(p.storage_size(), 0.0);
+  for (int o = 0; o < p.storage_size(); ++o) {
+    const int v = p.variable_id[o];
+    if (v < 0) continue;
+    d.storage_z_l[o] = zl_final_[v];
+    d.storage_z_u[o] = zu_final_[v];
+  }
+  return d;
+}
+
+bool MultipleShootingNlp::start_duals_from(const DualWarmStart& d, int shift) {
+  const OcpProblem& p = problem_;
+  const int N = p.layout.num_steps;
+  if (d.num_steps != N || d.nx != p.nx || d.nu != p.nu || shift < 0) return false;
+  const int old_branches = static_cast<int>(d.maneuver_names.size());
+  // Branch of the old problem that carried the same maneuver (by name).
+  auto old_branch = [&](int b) {
+    if (b < 0) return -1;
+    const std::string& name = p.maneuver_names[b];
+    for (int j = 0; j < old_branches; ++j) {
+      if (d.maneuver_names[j] == name) return j;
+    }
+    return std::min(b, old_branches - 1);
+  };
+  auto find = [&](const std::map<DualWarmStart::Key, std::vector<double>>& map,
+                  const ConstraintTerm& t) -> const std::vector<double>* {
+    const int stage = t.stage + shift;
+    const int ob = old_branch(t.branch);
+    // A stage that was branch-specific can be shared now and vice versa.
+    for (int b : {ob, ob < 0 ? 0 : -1}) {
+      auto it = map.find({t.label, b, stage});
+      if (it != map.end()) return &it->second;
+    }
+    return nullptr;
+  };
+  std::vector<double> lambda(num_rows_, 0.0), z_l(num_vars_, 0.0), z_u(num_vars_, 0.0);
+  for (const RowRef& ref : row_refs_) {
+    const ConstraintTerm& term = p.constraints[ref.term];
+    const int R = term.block->num_outputs();
+    if (const auto* l = find(d.row_lambda, term); l != nullptr && static_cast<int>(l->size()) == R) {
+      std::copy(l->begin(), l->end(), lambda.begin() + ref.first_row);
+    }
+    if (ref.num_slacks > 0) {
+      if (const auto* z = find(d.slack_z, term);
+          z != nullptr && static_cast<int>(z->size()) == ref.num_slacks) {
+        std::copy(z->begin(), z->end(), z_l.begin() + ref.first_slack);
+      }
+    }
+  }
+  // Bound multipliers: storage entry (branch b, stage i) <- old (b', i + shift).
+  const int stride = p.branch_stride();
+  const int states = (N + 1) * p.nx;
+  for (int o = 0; o < p.storage_size(); ++o) {
+    const int v = p.variable_id[o];
+    if (v < 0) continue;
+    const int b = o / stride;
+    const int r = o % stride;
+    const int ob = std::max(0, old_branch(b));
+    int old_r = -1;
+    if (r < states) {
+      const int i = r / p.nx + shift;
+      if (i <= N) old_r = i * p.nx + r % p.nx;
+    } else {
+      const int i = (r - states) / p.nu + shift;
+      if (i < N) old_r = states + i * p.nu + (r - states) % p.nu;
+    }
+    if (old_r < 0) continue;
+    const int old_o = ob * stride + old_r;
+    if (old_o >= static_cast<int>(d.storage_z_l.size())) continue;
+    z_l[v] = d.storage_z_l[old_o];
+    z_u[v] = d.storage_z_u[old_o];
+  }
+  set_initial_multipliers(std::move(lambda), std::move(z_l), std::move(z_u));
+  return true;
 }
 
 double MultipleShootingNlp::max_slack() const {

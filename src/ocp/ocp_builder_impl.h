@@ -18,6 +18,10 @@
 
 namespace dtmpc::internal {
 
+/// Stages after the safety horizon 2k on which g_cnt stays soft (see the
+/// state-stage loop of the builder).
+inline constexpr int kSoftContouringStagesAfterSafety = 5;
+
 /// The model used at one support point. Nonlinear models are the same
 /// everywhere; the linear kinematic model is linearised about the initial
 /// guess of that support point.
@@ -247,6 +251,12 @@ OcpProblem build_typed(const Model& model, VehicleModelKind kind, const OcpOptio
   };
 
   // State stages i = 1..N: contouring bounds, drive, MPCC and collision costs.
+  // g_cnt is soft (exact-penalty slack) on 1..2k + kSoftContouringStagesAfterSafety:
+  // the measured state may lie outside the corridor (localization noise, a
+  // swerve), and those stages cannot be steered back in time. Later stages are
+  // hard rows: every slack costs the KKT system two variables and Ipopt an
+  // extra inequality slack, which on N = 60 with two branches was ~30 % of
+  // the linear-solver time.
   for (int i = 1; i <= N; ++i) {
     const bool shared = p.layout.state_segment(i) != Segment::kBranch;
     for (int m = 0; m < (shared ? 1 : M); ++m) {
@@ -256,7 +266,8 @@ OcpProblem build_typed(const Model& model, VehicleModelKind kind, const OcpOptio
       add_constraint(
           terms::Contouring{route}, state_src(sb, i, {StateIndex::kX, StateIndex::kY, kS}),
           {-o.corridor_half_width_m, -o.max_lag_m}, {o.corridor_half_width_m, o.max_lag_m},
-          ConstraintFamily::kContouring, true, b, i, "contouring");
+          ConstraintFamily::kContouring, i <= 2 * k + kSoftContouringStagesAfterSafety, b, i,
+          "contouring");
       add_cost(terms::Drive{drive}, state_src(sb, i, {StateIndex::kV}), w, CostFamily::kDrive, b,
                i);
       std::vector<int> mp = state_src(sb, i, {StateIndex::kX, StateIndex::kY, kS});

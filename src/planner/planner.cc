@@ -117,6 +117,37 @@ std::vector<double> Planner::predict_state(std::vector<double> x,
   return x;
 }
 
+PerceivedObject Planner::smooth_position(const PerceivedObject& measured, double time_s) {
+  // Exponential smoothing of the position along the constant-speed motion
+  // the object is measured to have: x <- x + v dt (predict), x <- x + a (z - x)
+  // (correct). For independent measurements of standard deviation sigma the
+  // estimate's steady-state deviation is sigma sqrt(a / (2 - a)) = 0.42 sigma
+  // at a = 0.3, so a replan no longer sees a static obstacle jump by the full
+  // measurement noise next to a path that was planned (and pinned) against
+  // the previous estimate. The covariance handed on is the measurement's
+  // (conservative).
+  constexpr double kGain = 0.3;
+  PositionTrack& t = position_tracks_[measured.id];
+  PerceivedObject p = measured;
+  const double dt = time_s - t.time_s;
+  if (!t.valid || dt <= 0.0 || dt > 1.0) {
+    t = {true, time_s, measured.x_m, measured.y_m, measured.s_on_route_m};
+    return p;
+  }
+  const double step = measured.speed_mps * dt;
+  t.x_m += step * std::cos(measured.heading_rad);
+  t.y_m += step * std::sin(measured.heading_rad);
+  t.s_m += step;
+  t.x_m += kGain * (measured.x_m - t.x_m);
+  t.y_m += kGain * (measured.y_m - t.y_m);
+  t.s_m += kGain * (measured.s_on_route_m - t.s_m);
+  t.time_s = time_s;
+  p.x_m = t.x_m;
+  p.y_m = t.y_m;
+  p.s_on_route_m = t.s_m;
+  return p;
+}
+
 double Planner::track_acceleration(const std::string& id, double time_s, double speed_mps) {
   // Least-squares slope of the measured speed over the last second: the
   // noise of differenced speed measurements (sigma_v sqrt(2) / t_pin) would
@@ -151,8 +182,9 @@ OcpScene Planner::build_scene(const std::vector<double>& x0, const Perception& p
   const double v0 = x0[StateIndex::kV];
   std::vector<PerceivedObject> objects;
   std::vector<double> accel;
-  for (const PerceivedObject& p : perception.objects) {
-    if (p.existence_probability < config_.decision.existence_threshold) continue;
+  for (const PerceivedObject& measured : perception.objects) {
+    if (measured.existence_probability < config_.decision.existence_threshold) continue;
+    const PerceivedObject p = smooth_position(measured, perception.time_s);
     objects.push_back(p);
     accel.push_back(track_acceleration(p.id, perception.time_s, p.speed_mps));
     // Decelerations below the tracker's noise level (~0.5 m/s^2) are not
@@ -299,23 +331,33 @@ Plan Planner::initial_guess(const std::vector<double>& x0, const std::vector<dou
       step_vehicle(config_.loop.planner_model, o, b.state(i), b.input(i), b.state(i + 1));
     }
   }
-  // Dynamically consistent warm start: roll the shifted inputs out from x0.
-  rollout_plan(config_.loop.planner_model, config_.ocp, &plan);
-  for (BranchTrajectory& b : plan.branches) {
-    for (int i = 0; i < N; ++i) {
-      b.input(i)[InputIndex::kSDot] = std::max(0.0, b.state(i)[StateIndex::kV]);
+  // The NLP shares stages 0..2k between the branches (eq:parameters_homotopy_free_planning);
+  // give every branch the prefix inputs of the most preferred one, or the
+  // shared states would not match the branches' own rollouts (a dynamics
+  // violation at 2k that costs Ipopt a wasted first iteration).
+  {
+    const int ref = plan.preferred_branch();
+    for (int m = 0; m < M; ++m) {
+      if (m == ref) continue;
+      for (int i = k; i < plan.layout.safety_end(); ++i) {
+        std::copy_n(plan.branches[ref].input(i), kMpccInputDim, plan.branches[m].input(i));
+      }
     }
   }
+  // Dynamically consistent warm start: roll the shifted inputs out from x0.
+  rollout_plan(config_.loop.planner_model, config_.ocp, &plan);
   // Progress s_dot is not part of the vehicle model's rollout: keep s on the
-  // route by setting it to the projection of each rolled-out position.
+  // route by setting it to the projection of each rolled-out position. The
+  // pinned inputs (s_dot included) are fixed in the NLP, so stages 0..k keep
+  // the rollout's s.
   for (BranchTrajectory& b : plan.branches) {
-    double hint = x0[nx_ - 1];
-    for (int i = 1; i <= N; ++i) {
+    double hint = b.state(k)[nx_ - 1];
+    for (int i = k + 1; i <= N; ++i) {
       double* x = b.state(i);
       hint = route_->cartesian_to_frenet(x[0], x[1], hint, 10.0).s;
       x[nx_ - 1] = hint;
     }
-    for (int i = 0; i < N; ++i) {
+    for (int i = k; i < N; ++i) {
       b.input(i)[InputIndex::kSDot] =
           std::max(0.0, (b.state(i + 1)[nx_ - 1] - b.state(i)[nx_ - 1]) / o.sample_time_s);
     }
@@ -406,6 +448,7 @@ PlannerStep Planner::replan(double time_s, const std::vector<double>& x0,
     return step;
   }
   const std::unique_ptr<OcpTranscription> nlp = solver_->transcribe(problem);
+  if (last_duals_ && last_plan_) nlp->start_duals_from(*last_duals_, o.pinned_steps);
   step.setup_ms = ms_since(t0);
   std::vector<double> x;
   step.summary = solver_->solve(*nlp, config_.solver, &x);
@@ -420,7 +463,12 @@ PlannerStep Planner::replan(double time_s, const std::vector<double>& x0,
   }
   step.z_plan = make_z_plan(step.plan);
   step.min_clearance_m = committed_clearance(step.plan, step.scene);
-  if (step.solved) last_plan_ = step.plan;
+  if (step.solved) {
+    last_plan_ = step.plan;
+    last_duals_ = nlp->final_duals();
+  } else {
+    last_duals_.reset();
+  }
   return step;
 }
 

@@ -20,10 +20,17 @@
 // kInfeasible when rho reached its ceiling, kTimeLimit or kMaxIterations when
 // a budget ran out first.
 //
-// Variable bounds are Ceres parameter bounds (projected, exact).
+// Variable bounds are augmented-Lagrangian rows by default
+// (CeresOptions::bounds_as_constraints) or Ceres parameter bounds; either way
+// the final point is projected onto them.
 // SolverOptions::max_iterations bounds the inner iterations of all outer
 // iterations together; the time budget is max_solver_time_in_seconds of each
 // inner solve plus a check in the outer loop.
+//
+// The raw status is the TerminationType of the last inner solve; the message
+// adds the outer loop's outcome. Costs and violations in the summary are the
+// backend's own; `dtmpc compare` and the planner judge the plan with
+// evaluate_plan().
 
 #include <algorithm>
 #include <chrono>
@@ -476,10 +483,21 @@ class CeresSolver final : public Solver {
         last_message = "non-finite constraint value at the inner solution";
         break;
       }
-      const bool feasible = meas.hard <= options.constraint_tolerance && meas.soft_settled;
+      // Judged where the answer will be: projected onto the variable bounds
+      // (bound rows hold to the tolerance only; projecting moves the other rows).
+      std::vector<double> projected(p);
+      for (int i = 0; i < n; ++i) projected[i] = std::clamp(projected[i], x_l[i], x_u[i]);
+      const Measure at = measure(cons, al, projected.data(), options.constraint_tolerance, false);
+      const bool feasible =
+          at.finite && at.hard <= options.constraint_tolerance && meas.soft_settled;
       if (last == ceres::NO_CONVERGENCE) {
-        outcome = seconds_since(start) >= options.time_budget_s ? Outcome::kOutOfTime
-                                                                : Outcome::kOutOfIterations;
+        // Ceres ran into its iteration limit or its time limit
+        // (max_solver_time_in_seconds, measured from its own start).
+        const int inner = cs.num_successful_steps + cs.num_unsuccessful_steps;
+        const bool timed_out = inner < so.max_num_iterations &&
+                               (seconds_since(start) >= options.time_budget_s ||
+                                cs.message.find("time") != std::string::npos);
+        outcome = timed_out ? Outcome::kOutOfTime : Outcome::kOutOfIterations;
         break;
       }
       if (feasible) {

@@ -26,8 +26,8 @@ double seconds_since(Clock::time_point t0) {
 
 class TnlpAdapter final : public Ipopt::TNLP {
  public:
-  TnlpAdapter(Nlp& nlp, double budget_s, Clock::time_point start)
-      : nlp_(nlp), budget_s_(budget_s), start_(start) {}
+  TnlpAdapter(Nlp& nlp, double budget_s, Clock::time_point start, double warm_mu)
+      : nlp_(nlp), budget_s_(budget_s), start_(start), warm_mu_(warm_mu) {}
 
   bool get_nlp_info(Ipopt::Index& n, Ipopt::Index& m, Ipopt::Index& nnz_jac_g,
                     Ipopt::Index& nnz_h_lag, IndexStyleEnum& index_style) override {
@@ -62,6 +62,22 @@ class TnlpAdapter final : public Ipopt::TNLP {
       if (init_z) {
         std::copy(zl.begin(), zl.end(), z_L);
         std::copy(zu.begin(), zu.end(), z_U);
+        // A bound multiplier far below the central path (z (x - x_L) << mu),
+        // e.g. 0 for a variable that had no counterpart in the previous
+        // replan, makes the first Newton step for x of size mu / z and the
+        // fraction-to-boundary rule then cuts every step to ~1e-8. Lift each
+        // one to the central-path value mu / (x - x_L) of the warm point.
+        if (warm_mu_ > 0.0) {
+          std::vector<double> xl(n), xu(n), gl(m), gu(m), x0(n);
+          nlp_.get_bounds(xl.data(), xu.data(), gl.data(), gu.data());
+          nlp_.get_initial_guess(x0.data());
+          for (int i = 0; i < n; ++i) {
+            if (std::isfinite(xl[i]) && xl[i] > -1e19)
+              z_L[i] = std::max(z_L[i], warm_mu_ / std::max(x0[i] - xl[i], 1e-8));
+            if (std::isfinite(xu[i]) && xu[i] < 1e19)
+              z_U[i] = std::max(z_U[i], warm_mu_ / std::max(xu[i] - x0[i], 1e-8));
+          }
+        }
       }
     }
     return true;
@@ -153,6 +169,7 @@ class TnlpAdapter final : public Ipopt::TNLP {
   Nlp& nlp_;
   double budget_s_;
   Clock::time_point start_;
+  double warm_mu_ = 0.0;  ///< barrier parameter of a warm start (0: no lifting)
 };
 
 const char* ipopt_status_name(Ipopt::ApplicationReturnStatus s) {
@@ -256,7 +273,7 @@ class IpoptSolver final : public Solver {
       nlp_initial_guess(nlp, x);
       return summary;
     }
-    Ipopt::SmartPtr<TnlpAdapter> tnlp = new TnlpAdapter(nlp, options.time_budget_s, start);
+    Ipopt::SmartPtr<TnlpAdapter> tnlp = new TnlpAdapter(nlp, options.time_budget_s, start, ipopt_.warm_mu_init);
     Ipopt::SmartPtr<Ipopt::IpoptApplication> app = IpoptApplicationFactory();
     configure(*app, options, nlp);
     internal::reset_mumps_counts();

@@ -63,5 +63,13 @@ extern "C" void dmumps_c(DMUMPS_STRUC_C* id) {
   }
   const auto t0 = std::chrono::steady_clock::now();
   real_dmumps()(id);
-  g_counts.seconds += std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
+  const double dt = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
+  g_counts.seconds += dt;
+  // DTMPC_MUMPS_TRACE=1 prints every MUMPS call (job, order, nonzeros, entries
+  // in the factors INFOG(9), elimination flops RINFOG(3), wall time).
+  static const bool trace = std::getenv("DTMPC_MUMPS_TRACE") != nullptr;
+  if (trace) {
+    std::fprintf(stderr, "mumps job %d n %d nz %d factors %d flops %.3g: %.3f ms\n", id->job, id->n,
+                 id->nz, id->infog[8], id->rinfog[2], dt * 1e3);
+  }
 }

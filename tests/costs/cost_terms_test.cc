@@ -105,7 +105,8 @@ TEST(CollisionCost, SumsProductsOfLongitudinalAndLateralOverlap) {
 }
 
 TEST(MpccCost, IsValueTermsOnErrorsAndProgress) {
-  const MpccCost c;  // weights 1, 10, 0.1; desired progress 12.5
+  MpccCost c;  // weights 1, w_lat, 0.1; desired progress 12.5
+  c.weight_e_lat = 10.0;  // explicit, so the test does not track the default
   EXPECT_NEAR(mpcc_cost(1.0, 2.0, 10.0, c), 1.0 + 40.0 + 0.1 * 6.25, 1e-13);
   EXPECT_EQ(mpcc_cost(0.0, 0.0, 12.5, c), 0.0);
 }

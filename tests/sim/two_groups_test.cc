@@ -11,10 +11,25 @@
 namespace dtmpc {
 namespace {
 
-class TwoGroupsTest : public ::testing::TestWithParam<std::string> {};
+struct TwoGroupsCase {
+  std::string scenario;
+  bool noise_free;
+};
+
+std::string case_name(const ::testing::TestParamInfo<TwoGroupsCase>& info) {
+  return info.param.scenario + (info.param.noise_free ? "_noise_free" : "_noisy");
+}
+
+class TwoGroupsTest : public ::testing::TestWithParam<TwoGroupsCase> {};
 
 TEST_P(TwoGroupsTest, SharedPrefixIsIdenticalAndSafeAndTheRealGroupIsNotHit) {
-  const RunResult run = testing::run_planner(GetParam(), "dt");
+  const TwoGroupsCase& c = GetParam();
+  std::vector<std::string> overrides;
+  if (c.noise_free) {
+    overrides = {"sensor.sigma_position_m=0", "sensor.sigma_speed_mps=0",
+                 "sensor.ego_sigma_position_m=0", "sensor.ego_sigma_speed_mps=0"};
+  }
+  const RunResult run = testing::run_planner(c.scenario, "dt", overrides);
   EXPECT_EQ(run.summary.collisions, 0);
   EXPECT_EQ(run.summary.solver_failures, 0);
   int two_branch_steps = 0;
@@ -25,31 +40,32 @@ TEST_P(TwoGroupsTest, SharedPrefixIsIdenticalAndSafeAndTheRealGroupIsNotHit) {
     // The C segment (and the pinned one) is one motion for both maneuvers.
     for (int m = 1; m < plan.num_branches(); ++m) {
       for (int i = 0; i <= plan.layout.safety_end(); ++i) {
-        for (int c = 0; c < plan.branches[0].nx; ++c) {
-          ASSERT_EQ(plan.state(0, i)[c], plan.state(m, i)[c]) << "stage " << i;
+        for (int x = 0; x < plan.branches[0].nx; ++x) {
+          ASSERT_EQ(plan.state(0, i)[x], plan.state(m, i)[x]) << "stage " << i;
         }
       }
     }
     // Every obstacle of both groups is kept outside its enlarged ellipse on
-    // 0..2k (eq:collision_ellipse). Stages 1..k were committed by an earlier
-    // solve and k+1 is one input away, so a jump of the noisy obstacle
-    // measurement can push them inside the enlargement; the soft row then
-    // reports the violation (bounded here), while the end of the C segment,
-    // 2k, must hold to 0.5 % of the normalised distance (exact-penalty slack). The true obstacle is never touched
-    // (summary.collisions above, D well above the unenlarged contour).
+    // 0..2k (eq:collision_ellipse). With exact perception this holds to
+    // solver tolerance on every support point. With measurement noise a
+    // replan can see an obstacle displaced next to stages that an earlier
+    // solve committed (1..k) or that one input cannot move (k+1..2k); the
+    // soft rows then report the violation, bounded here, and the true
+    // obstacle is never touched (collisions above, D well above 0).
     const int two_k = plan.layout.safety_end();
     for (const SafetyRow& row : step.evaluation.safety_rows) {
       if (row.family != ConstraintFamily::kCollision) continue;
-      const double tolerance = row.stage == two_k ? 5e-3 : 0.15;
+      const double tolerance = c.noise_free ? 1e-3 : (row.stage == two_k ? 0.05 : 0.15);
       EXPECT_LE(row.value, tolerance)
           << "t = " << step.time_s << " stage " << row.stage << " " << row.label;
     }
-    EXPECT_GT(step.evaluation.min_collision_distance, 0.8) << "t = " << step.time_s;
+    EXPECT_GT(step.evaluation.min_collision_distance, c.noise_free ? 1.0 - 1e-3 : 0.8)
+        << "t = " << step.time_s;
   }
   EXPECT_GT(two_branch_steps, 0);
   // The ego gets past every obstacle of both groups: the farthest lies 85 m
-  // (S-shape) / 63 m (corner) ahead of the start along the route.
-  const double farthest_m = GetParam() == "s_shape_two_groups" ? 85.0 : 63.0;
+  // (S-shape) / 71.4 m (corner) ahead of the start along the route.
+  const double farthest_m = c.scenario == "s_shape_two_groups" ? 85.0 : 71.4;
   EXPECT_GT(run.summary.distance_travelled_m, farthest_m + 2.0);
 }
 
@@ -67,7 +83,11 @@ TEST(TwoGroupsTest, BranchesDivergeAfterTheSharedPrefix) {
 }
 
 INSTANTIATE_TEST_SUITE_P(Scenarios, TwoGroupsTest,
-                         ::testing::Values("s_shape_two_groups", "corner_180_two_groups"));
+                         ::testing::Values(TwoGroupsCase{"s_shape_two_groups", false},
+                                           TwoGroupsCase{"s_shape_two_groups", true},
+                                           TwoGroupsCase{"corner_180_two_groups", false},
+                                           TwoGroupsCase{"corner_180_two_groups", true}),
+                         case_name);
 
 }  // namespace
 }  // namespace dtmpc

@@ -1,6 +1,7 @@
 // The shared test problems, solved by every backend (ipopt, slsqp, ceres)
 // with per-backend tolerances; OCP answers judged by evaluate_plan().
 
+#include <algorithm>
 #include <chrono>
 #include <cmath>
 #include <iostream>
@@ -115,6 +116,21 @@ TEST_P(BackendTest, ZeroBudgetReportsTimeLimit) {
   ASSERT_EQ(x.size(), 4u);
 }
 
+TEST_P(BackendTest, RawStatusIsKeptBesideTheCommonStatus) {
+  for (const bool infeasible : {false, true}) {
+    testing::Hs071 hs071;
+    testing::Infeasible bad;
+    Nlp& nlp = infeasible ? static_cast<Nlp&>(bad) : static_cast<Nlp&>(hs071);
+    std::vector<double> x;
+    const SolveSummary s = solver_->solve(nlp, generous(), &x);
+    EXPECT_EQ(s.solver, GetParam().name);
+    EXPECT_FALSE(s.raw_status_name.empty()) << s.message;
+    // The message names the backend's own status, so a user can look it up.
+    EXPECT_NE(s.message.find(s.raw_status_name), std::string::npos) << s.message;
+    EXPECT_NE(s.status, SolveStatus::kNotRun);
+  }
+}
+
 /// The small DT-MPC instance of tests/ocp: straight road, two branches, a
 /// static obstacle beside the lane, a yield branch and a visibility limit;
 /// N = 15 keeps the dense SLSQP solve at a few seconds.
@@ -189,6 +205,31 @@ TEST_P(BackendTest, SmallDtMpcMatchesIpoptThroughTheEvaluator) {
     EXPECT_LE(e.max_violation[f], 1e-3) << to_string(static_cast<ConstraintFamily>(f));
   }
   EXPECT_GT(e.min_collision_distance, 1.0);
+}
+
+TEST_P(BackendTest, EarlyStopsThatViolateAreNeverUsable) {
+  // Stopped after a few iterations, a backend may return any point; the
+  // evaluator judges it, and a plan that violates a hard constraint family
+  // must not come back as usable (penalty methods hide violation otherwise).
+  DtMpcInstance inst;
+  for (const int iterations : {2, 8, 30}) {
+    auto nlp = solver_->transcribe(inst.problem);
+    SolverOptions o = generous();
+    o.max_iterations = iterations;
+    std::vector<double> x;
+    const SolveSummary s = solver_->solve(*nlp, o, &x);
+    const OcpEvaluation e = evaluate_plan(inst.problem, nlp->solution_plan());
+    double hard = 0.0;
+    for (const ConstraintFamily f : {ConstraintFamily::kDynamics, ConstraintFamily::kAcceleration,
+                                     ConstraintFamily::kContouring}) {
+      hard = std::max(hard, e.max_violation[static_cast<int>(f)]);
+    }
+    std::cout << iterations << " iterations: " << s.BriefReport() << "; evaluator hard violation "
+              << hard << "\n";
+    if (s.usable()) {
+      EXPECT_LE(hard, 1e-3) << iterations << ": " << s.message;
+    }
+  }
 }
 
 INSTANTIATE_TEST_SUITE_P(AllBackends, BackendTest,

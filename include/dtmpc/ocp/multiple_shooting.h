@@ -40,6 +40,9 @@ class MultipleShootingNlp final : public OcpTranscription {
   void finalize(const double* x, const double* lambda, const double* z_l,
                 const double* z_u) override;
 
+  std::optional<DualWarmStart> final_duals() const override;
+  bool start_duals_from(const DualWarmStart& duals, int shift_steps) override;
+
   /// Sets multipliers to start from (sizes num_constraints / num_variables).
   void set_initial_multipliers(std::vector<double> lambda, std::vector<double> z_l,
                                std::vector<double> z_u);
@@ -72,6 +75,7 @@ class MultipleShootingNlp final : public OcpTranscription {
     int term;
     int first_row;
     int first_slack;    // -1 for hard rows
+    int num_slacks = 0;
     bool soft = false;  // has slack variables
     std::vector<int> var;
     std::vector<int> jac_pos;  // per (output, local), -1 for fixed locals

@@ -28,7 +28,7 @@ struct OcpOptions {
   DriveCost drive;
   ComfortCost comfort;
   MpccCost mpcc;
-  double collision_weight = 200.0;  ///< w_coll
+  double collision_weight = 100.0;  ///< w_coll
   /// Spread floor [m] added in quadrature to every projected object sigma in
   /// J_coll, so the erf terms have a usable slope around near-certain objects.
   double collision_sigma_floor_m = 1.0;

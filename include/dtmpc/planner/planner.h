@@ -18,6 +18,7 @@
 #include "dtmpc/ocp/evaluator.h"
 #include "dtmpc/ocp/ocp_problem.h"
 #include "dtmpc/ocp/scene.h"
+#include "dtmpc/ocp/transcription.h"
 #include "dtmpc/planner/decision.h"
 #include "dtmpc/scenario/scenario.h"
 #include "dtmpc/sim/perception.h"
@@ -98,6 +99,8 @@ class Planner {
   Plan cold_guess(const std::vector<double>& x0, const std::vector<double>& pinned,
                   const OcpScene& scene) const;
   ZPlan make_z_plan(const Plan& plan) const;
+  /// Smoothed position of a tracked object (see the definition for the filter).
+  PerceivedObject smooth_position(const PerceivedObject& measured, double time_s);
   double track_acceleration(const std::string& id, double time_s, double speed_mps);
   double committed_clearance(const Plan& plan, const OcpScene& scene) const;
 
@@ -109,9 +112,18 @@ class Planner {
   double speed_limit_mps_ = 0.0;
   int nx_ = 0;
   std::optional<Plan> last_plan_;
+  /// Multipliers of the last accepted solve (the next replan starts from
+  /// them shifted by k, like the primal warm start).
+  std::optional<DualWarmStart> last_duals_;
   std::vector<bool> intersection_known_;  ///< merge point has come into sensor range
   /// Speed history per object id for the acceleration estimate.
   std::map<std::string, std::deque<std::pair<double, double>>> tracks_;
+  struct PositionTrack {
+    bool valid = false;
+    double time_s = 0.0;
+    double x_m = 0.0, y_m = 0.0, s_m = 0.0;
+  };
+  std::map<std::string, PositionTrack> position_tracks_;
 };
 
 }  // namespace dtmpc

@@ -41,9 +41,13 @@ T stop_position_variance(const T& v, const StopUncertainty& u) {
 /// eq:cumulative_distribution_func — deterministic equivalent of
 /// P(z <= theta) >= 1 - alpha for z ~ N(mean, variance):
 ///   g = mean + sqrt(variance) phi^-1(1 - alpha) - theta <= 0.
+/// A zero variance (perfect perception, a standing ego) gives the
+/// deterministic constraint mean - theta with a finite derivative (sqrt's
+/// derivative is unbounded at 0, and 0 * inf would poison every Jet).
 template <typename T>
 T gaussian_chance_constraint(const T& mean, const T& variance, double quantile, const T& theta) {
   using std::sqrt;
+  if (!(value_of(variance) > 0.0)) return mean - theta;
   return mean + sqrt(variance) * quantile - theta;
 }
 

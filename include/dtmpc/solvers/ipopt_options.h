@@ -15,7 +15,7 @@ class Solver;
 struct IpoptOptions {
   std::string mu_strategy = "monotone";
   double cold_mu_init = 1e-1;
-  double warm_mu_init = 1e-4;
+  double warm_mu_init = 1e-3;
   /// Warm starts (primal and dual) when the NLP provides multipliers.
   bool warm_start = true;
   double warm_bound_push = 1e-6;
