@@ -16,6 +16,14 @@
 
 namespace dtmpc {
 namespace {
+/// Largest constraint violation of the primal warm start (natural units of
+/// each family) for which the previous replan's multipliers are reused.
+constexpr double kDualWarmStartMaxViolation = 0.5;
+/// Largest position drift [m] of the rolled-out warm start from the previous
+/// solution before the shifted states are used instead.
+constexpr double kRolloutDriftM = 1.0;
+}  // namespace
+namespace {
 
 using Clock = std::chrono::steady_clock;
 double ms_since(Clock::time_point t0) {
@@ -287,11 +295,13 @@ Plan Planner::initial_guess(const std::vector<double>& x0, const std::vector<dou
   Plan plan;
   plan.layout = HorizonLayout{N, k, M};
   plan.sample_time_s = o.sample_time_s;
+  std::vector<int> source(M);
   for (int m = 0; m < M; ++m) {
     int src = old.preferred_branch();
     for (int j = 0; j < old.num_branches(); ++j) {
       if (old.maneuver_names[j] == scene.maneuvers[m].name) src = j;
     }
+    source[m] = src;
     const BranchTrajectory& ob = old.branches[src];
     BranchTrajectory b(N, nx_, kMpccInputDim);
     std::copy(x0.begin(), x0.end(), b.state(0));
@@ -346,6 +356,36 @@ Plan Planner::initial_guess(const std::vector<double>& x0, const std::vector<dou
   }
   // Dynamically consistent warm start: roll the shifted inputs out from x0.
   rollout_plan(config_.loop.planner_model, config_.ocp, &plan);
+  // An open-loop rollout can drift far from the previous optimum (the dynamic
+  // bicycle in a corner: 10 m/s^2 of lateral acceleration in the guess, and
+  // Ipopt then fails). Where it strays by more than kRolloutDriftM, the branch
+  // keeps the previous solution's states shifted by k instead (multiple
+  // shooting accepts the small defect at stage k + 1) and rolls out only the
+  // last k steps.
+  const int ref = plan.preferred_branch();
+  for (int m = 0; m < M; ++m) {
+    const BranchTrajectory& ob = old.branches[source[m]];
+    BranchTrajectory& b = plan.branches[m];
+    double drift = 0.0;
+    for (int i = k; i + k <= N; ++i) {
+      drift = std::max(drift, std::hypot(b.state(i)[0] - ob.state(i + k)[0],
+                                         b.state(i)[1] - ob.state(i + k)[1]));
+    }
+    if (drift <= kRolloutDriftM) continue;
+    for (int i = k + 1; i <= N; ++i) {
+      if (i + k <= N) {
+        std::copy_n(ob.state(i + k), nx_, b.state(i));
+      } else {
+        step_vehicle(config_.loop.planner_model, o, b.state(i - 1), b.input(i - 1), b.state(i));
+      }
+    }
+  }
+  for (int m = 0; m < M; ++m) {
+    if (m == ref) continue;
+    for (int i = k + 1; i <= plan.layout.safety_end(); ++i) {
+      std::copy_n(plan.branches[ref].state(i), nx_, plan.branches[m].state(i));
+    }
+  }
   // Progress s_dot is not part of the vehicle model's rollout: keep s on the
   // route by setting it to the projection of each rolled-out position. The
   // pinned inputs (s_dot included) are fixed in the NLP, so stages 0..k keep
@@ -448,7 +488,13 @@ PlannerStep Planner::replan(double time_s, const std::vector<double>& x0,
     return step;
   }
   const std::unique_ptr<OcpTranscription> nlp = solver_->transcribe(problem);
-  if (last_duals_ && last_plan_) nlp->start_duals_from(*last_duals_, o.pinned_steps);
+  // The previous multipliers only help near the previous optimum: when the
+  // shifted warm start violates a constraint noticeably (an open-loop rollout
+  // of the dynamic bicycle can drift far off in a corner), Ipopt starts cold.
+  if (last_duals_ && last_plan_ &&
+      evaluate_plan(problem, guess).max_violation_overall() <= kDualWarmStartMaxViolation) {
+    nlp->start_duals_from(*last_duals_, o.pinned_steps);
+  }
   step.setup_ms = ms_since(t0);
   std::vector<double> x;
   step.summary = solver_->solve(*nlp, config_.solver, &x);

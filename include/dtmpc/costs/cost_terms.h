@@ -122,7 +122,7 @@ T collision_cost(const T& s, const T& d, const CollisionCostObject* objects, int
 /// with desired values 0, 0 and the desired progress speed.
 struct MpccCost {
   double weight_e_lon = 1.0;
-  double weight_e_lat = 3.0;
+  double weight_e_lat = 10.0;
   double weight_progress = 0.1;
   double desired_progress_mps = 12.5;
 };
