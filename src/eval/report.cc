@@ -660,14 +660,24 @@ void phantom_section(Document& doc, const RunRecord& dt_cleared, const RunRecord
                fixed(s.final_speed_mps, 2), std::to_string(s.collisions)});
   }
   md += t.to_markdown() + "\n";
-  // The paper's claim: DT-MPC reacts more comfortably than the conventional planner.
-  const double dt_decel = dt_cleared.result.summary.max_decel_mps2;
-  const double cv_decel = cv_cleared.result.summary.max_decel_mps2;
-  if (!(dt_decel < cv_decel)) {
-    doc.claim("phantom_cleared: DT-MPC's max deceleration (" + fixed(dt_decel, 2) +
-              " m/s²) is not below the conventional planner's (" + fixed(cv_decel, 2) +
-              " m/s²); the paper's Fig. 7a shows DT-MPC braking less.");
-  }
+  // The paper's claim (Fig. 7a and 7b): DT-MPC reacts more comfortably than
+  // the conventional planner, i.e. brakes less and keeps more speed.
+  auto check = [&doc](const RunRecord& dt, const RunRecord& cv, const char* figure) {
+    const RunSummary& d = dt.result.summary;
+    const RunSummary& c = cv.result.summary;
+    if (!(d.max_decel_mps2 < c.max_decel_mps2)) {
+      doc.claim(dt.scenario.name + ": DT-MPC's max deceleration (" + fixed(d.max_decel_mps2, 2) +
+                " m/s²) is not below the conventional planner's (" + fixed(c.max_decel_mps2, 2) +
+                " m/s²); the paper's " + figure + " shows DT-MPC braking less.");
+    }
+    if (!(d.min_speed_mps > c.min_speed_mps)) {
+      doc.claim(dt.scenario.name + ": DT-MPC's minimum speed (" + fixed(d.min_speed_mps, 2) +
+                " m/s) is not above the conventional planner's (" + fixed(c.min_speed_mps, 2) +
+                " m/s); the paper's " + figure + " shows DT-MPC keeping more speed.");
+    }
+  };
+  check(dt_cleared, cv_cleared, "Fig. 7a");
+  check(dt_persistent, cv_persistent, "Fig. 7b");
 }
 
 // ---------------------------------------------------------------------------
