@@ -500,7 +500,10 @@ class Runner {
     const auto t0 = std::chrono::steady_clock::now();
     r.result = run_closed_loop(r.scenario);
     r.wall_time_s = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
-    for (const PlannerStep& p : r.result.steps) {
+    // The first solve is made before the ego engages and has its own budget
+    // (loop.initial_time_budget_s); only the replans count against t_pin.
+    for (size_t i = 1; i < r.result.steps.size(); ++i) {
+      const PlannerStep& p = r.result.steps[i];
       if (p.summary.wall_time_s + 1e-3 * p.setup_ms > r.realtime_budget_s) ++r.over_realtime_budget;
     }
     if (progress_) {

@@ -92,11 +92,13 @@ nlohmann::json step_to_json(const PlannerStep& p, int nx) {
     if (!inserted) it->second = std::min(it->second, 1.0 - r.value);
   }
   nlohmann::json crc_rows = nlohmann::json::array();
-  for (const auto& [stage, dist] : crc) crc_rows.push_back({{"index", stage}, {"min_distance", num(dist)}});
+  for (const auto& [stage, dist] : crc)
+    crc_rows.push_back({{"index", stage}, {"min_distance", num(dist)}});
   j["collision_distance"] = crc_rows;
   nlohmann::json viol = nlohmann::json::object();
   for (int f = 0; f < kNumConstraintFamilies; ++f) {
-    viol[std::string(to_string(static_cast<ConstraintFamily>(f)))] = num(p.evaluation.max_violation[f]);
+    viol[std::string(to_string(static_cast<ConstraintFamily>(f)))] =
+        num(p.evaluation.max_violation[f]);
   }
   j["max_violation_by_family"] = viol;
   j["min_chance_margin_m"] = num(p.evaluation.min_chance_margin_m);
@@ -106,23 +108,24 @@ nlohmann::json step_to_json(const PlannerStep& p, int nx) {
       p.scene.visible_until_s ? num(*p.scene.visible_until_s) : nlohmann::json();
   j["yield_stop_s_m"] = p.scene.yield_stop_s ? num(*p.scene.yield_stop_s) : nlohmann::json();
   const SolveSummary& s = p.summary;
-  j["solver"] = {{"name", s.solver},
-                 {"status", std::string(to_string(s.status))},
-                 {"raw_status", s.raw_status_name},
-                 {"message", s.message},
-                 {"iterations", s.iterations},
-                 {"solve_ms", num(s.wall_time_s * 1e3)},
-                 {"setup_ms", num(p.setup_ms)},
-                 {"derivative_ms", num(s.derivative_time_s * 1e3)},
-                 {"function_ms", num(s.function_time_s * 1e3)},
-                 {"kkt_factorizations", s.kkt_factorizations},
-                 {"kkt_solves", s.kkt_solves},
-                 {"linear_solver_ms",
-                  s.linear_solver_time_s < 0.0 ? nlohmann::json() : num(s.linear_solver_time_s * 1e3)},
-                 {"variables", s.num_variables},
-                 {"constraints", s.num_constraints},
-                 {"objective", num(s.objective)},
-                 {"max_violation", num(p.evaluation.max_violation_overall())}};
+  j["solver"] = {
+      {"name", s.solver},
+      {"status", std::string(to_string(s.status))},
+      {"raw_status", s.raw_status_name},
+      {"message", s.message},
+      {"iterations", s.iterations},
+      {"solve_ms", num(s.wall_time_s * 1e3)},
+      {"setup_ms", num(p.setup_ms)},
+      {"derivative_ms", num(s.derivative_time_s * 1e3)},
+      {"function_ms", num(s.function_time_s * 1e3)},
+      {"kkt_factorizations", s.kkt_factorizations},
+      {"kkt_solves", s.kkt_solves},
+      {"linear_solver_ms",
+       s.linear_solver_time_s < 0.0 ? nlohmann::json() : num(s.linear_solver_time_s * 1e3)},
+      {"variables", s.num_variables},
+      {"constraints", s.num_constraints},
+      {"objective", num(s.objective)},
+      {"max_violation", num(p.evaluation.max_violation_overall())}};
   return j;
 }
 

@@ -23,20 +23,7 @@ MultipleShootingNlp::MultipleShootingNlp(const OcpProblem& problem, SoftRows sof
   num_vars_ = p.num_variables;
   store_ = p.storage;
 
-  // Variable -> storage offsets (shared variables appear once per branch).
-  std::vector<int> count(p.num_variables, 0);
-  for (int v : p.variable_id) {
-    if (v >= 0) ++count[v];
-  }
-  var_store_begin_.assign(p.num_variables + 1, 0);
-  for (int v = 0; v < p.num_variables; ++v)
-    var_store_begin_[v + 1] = var_store_begin_[v] + count[v];
-  var_store_.resize(var_store_begin_.back());
-  std::vector<int> fill(var_store_begin_.begin(), var_store_begin_.end() - 1);
-  for (int off = 0; off < static_cast<int>(p.variable_id.size()); ++off) {
-    const int v = p.variable_id[off];
-    if (v >= 0) var_store_[fill[v]++] = off;
-  }
+  variable_storage_csr(p, &var_store_begin_, &var_store_);
 
   std::unordered_map<std::int64_t, int> hess_map;
   auto hess_pos = [&](int r, int c) {
@@ -389,7 +376,8 @@ bool MultipleShootingNlp::start_duals_from(const DualWarmStart& d, int shift) {
   for (const RowRef& ref : row_refs_) {
     const ConstraintTerm& term = p.constraints[ref.term];
     const int R = term.block->num_outputs();
-    if (const auto* l = find(d.row_lambda, term); l != nullptr && static_cast<int>(l->size()) == R) {
+    if (const auto* l = find(d.row_lambda, term);
+        l != nullptr && static_cast<int>(l->size()) == R) {
       std::copy(l->begin(), l->end(), lambda.begin() + ref.first_row);
     }
     if (ref.num_slacks > 0) {

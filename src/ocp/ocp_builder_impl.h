@@ -263,11 +263,11 @@ OcpProblem build_typed(const Model& model, VehicleModelKind kind, const OcpOptio
       const int b = shared ? -1 : m;
       const int sb = shared ? 0 : m;
       const double w = shared ? 1.0 : p.weights[m];
-      add_constraint(
-          terms::Contouring{route}, state_src(sb, i, {StateIndex::kX, StateIndex::kY, kS}),
-          {-o.corridor_half_width_m, -o.max_lag_m}, {o.corridor_half_width_m, o.max_lag_m},
-          ConstraintFamily::kContouring, i <= 2 * k + kSoftContouringStagesAfterSafety, b, i,
-          "contouring");
+      add_constraint(terms::Contouring{route},
+                     state_src(sb, i, {StateIndex::kX, StateIndex::kY, kS}),
+                     {-o.corridor_half_width_m, -o.max_lag_m},
+                     {o.corridor_half_width_m, o.max_lag_m}, ConstraintFamily::kContouring,
+                     i <= 2 * k + kSoftContouringStagesAfterSafety, b, i, "contouring");
       add_cost(terms::Drive{drive}, state_src(sb, i, {StateIndex::kV}), w, CostFamily::kDrive, b,
                i);
       std::vector<int> mp = state_src(sb, i, {StateIndex::kX, StateIndex::kY, kS});

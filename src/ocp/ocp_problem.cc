@@ -129,6 +129,21 @@ OcpProblem build_ocp_problem(VehicleModelKind model, const OcpOptions& options,
   throw std::invalid_argument("unknown vehicle model");
 }
 
+void variable_storage_csr(const OcpProblem& p, std::vector<int>* begin, std::vector<int>* offsets) {
+  std::vector<int> count(p.num_variables, 0);
+  for (int v : p.variable_id) {
+    if (v >= 0) ++count[v];
+  }
+  begin->assign(p.num_variables + 1, 0);
+  for (int v = 0; v < p.num_variables; ++v) (*begin)[v + 1] = (*begin)[v] + count[v];
+  offsets->resize(begin->back());
+  std::vector<int> fill(begin->begin(), begin->end() - 1);
+  for (int off = 0; off < static_cast<int>(p.variable_id.size()); ++off) {
+    const int v = p.variable_id[off];
+    if (v >= 0) (*offsets)[fill[v]++] = off;
+  }
+}
+
 void rollout_plan(VehicleModelKind model, const OcpOptions& options, Plan* plan) {
   switch (model) {
     case VehicleModelKind::kPointMass:

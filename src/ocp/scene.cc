@@ -12,7 +12,8 @@ EllipseObstacle occupancy_ellipse(const ObjectPrediction& object,
   const double c = std::cos(sample.heading_rad);
   const double s = std::sin(sample.heading_rad);
   const double sigma_along = std::sqrt(std::max(0.0, projected_variance(c, s, sample.covariance)));
-  const double sigma_across = std::sqrt(std::max(0.0, projected_variance(-s, c, sample.covariance)));
+  const double sigma_across =
+      std::sqrt(std::max(0.0, projected_variance(-s, c, sample.covariance)));
   EllipseObstacle e;
   e.x_m = sample.x_m;
   e.y_m = sample.y_m;

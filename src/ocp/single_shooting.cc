@@ -27,22 +27,7 @@ SingleShootingNlp::SingleShootingNlp(const OcpProblem& problem, double slack_sca
   const OcpProblem& p = problem_;
   store_ = p.storage;
 
-  // Variable -> storage offsets (shared variables appear once per branch).
-  std::vector<int> count(p.num_variables, 0);
-  for (int v : p.variable_id) {
-    if (v >= 0) ++count[v];
-  }
-  var_store_begin_.assign(p.num_variables + 1, 0);
-  for (int v = 0; v < p.num_variables; ++v)
-    var_store_begin_[v + 1] = var_store_begin_[v] + count[v];
-  var_store_.resize(var_store_begin_.back());
-  {
-    std::vector<int> fill(var_store_begin_.begin(), var_store_begin_.end() - 1);
-    for (int off = 0; off < static_cast<int>(p.variable_id.size()); ++off) {
-      const int v = p.variable_id[off];
-      if (v >= 0) var_store_[fill[v]++] = off;
-    }
-  }
+  variable_storage_csr(p, &var_store_begin_, &var_store_);
 
   // 1. Dynamics terms that define a free x_{i+1}: its components become
   //    eliminated states, in rollout order.

@@ -497,7 +497,11 @@ PlannerStep Planner::replan(double time_s, const std::vector<double>& x0,
   }
   step.setup_ms = ms_since(t0);
   std::vector<double> x;
-  step.summary = solver_->solve(*nlp, config_.solver, &x);
+  SolverOptions solve_options = config_.solver;
+  solve_options.time_budget_s = next_time_budget_s();
+  step.time_budget_s = solve_options.time_budget_s;
+  replanned_ = true;
+  step.summary = solver_->solve(*nlp, solve_options, &x);
   step.plan = nlp->solution_plan();
   step.evaluation = evaluate_plan(problem, step.plan);
   step.solved = step.summary.usable();

@@ -184,6 +184,7 @@ void visit_config(V& v, C& c) {
     v.optional_enumeration("sim_model", l.sim_model, parse_vehicle_model);
     v.choice("solver", l.solver, kSolverNames);
     v.number("duration_s", l.duration_s, positive());
+    v.number("initial_time_budget_s", l.initial_time_budget_s, positive());
     v.integer("dynamic_substeps", l.dynamic_substeps, at_least(1));
   });
 }

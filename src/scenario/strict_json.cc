@@ -10,7 +10,7 @@
 namespace dtmpc {
 
 ScenarioError::ScenarioError(std::string file_in, std::string path_in, std::string reason_in)
-    : std::runtime_error(file_in + ": " + path_in + ": " + reason_in),
+    : std::runtime_error(file_in + ": " + (path_in.empty() ? "" : path_in + ": ") + reason_in),
       file(std::move(file_in)),
       path(std::move(path_in)),
       reason(std::move(reason_in)) {}

@@ -170,7 +170,7 @@ RunResult run_closed_loop(const Scenario& scenario, const ProgressCallback& prog
     std::vector<double> pinned;
     for (int i = 0; i < k; ++i) pinned.insert(pinned.end(), queue[i].begin(), queue[i].end());
     PlannerStep step = planner.replan(t, x0, pinned, perception);
-    if (step.solved && step.summary.wall_time_s + step.setup_ms * 1e-3 > cfg.solver.time_budget_s) {
+    if (step.solved && step.summary.wall_time_s + step.setup_ms * 1e-3 > step.time_budget_s) {
       step.solved = false;
       step.note = "over the time budget";
     }

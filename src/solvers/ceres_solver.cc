@@ -494,9 +494,9 @@ class CeresSolver final : public Solver {
         // Ceres ran into its iteration limit or its time limit
         // (max_solver_time_in_seconds, measured from its own start).
         const int inner = cs.num_successful_steps + cs.num_unsuccessful_steps;
-        const bool timed_out = inner < so.max_num_iterations &&
-                               (seconds_since(start) >= options.time_budget_s ||
-                                cs.message.find("time") != std::string::npos);
+        const bool timed_out =
+            inner < so.max_num_iterations && (seconds_since(start) >= options.time_budget_s ||
+                                              cs.message.find("time") != std::string::npos);
         outcome = timed_out ? Outcome::kOutOfTime : Outcome::kOutOfIterations;
         break;
       }

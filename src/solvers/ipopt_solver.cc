@@ -273,7 +273,8 @@ class IpoptSolver final : public Solver {
       nlp_initial_guess(nlp, x);
       return summary;
     }
-    Ipopt::SmartPtr<TnlpAdapter> tnlp = new TnlpAdapter(nlp, options.time_budget_s, start, ipopt_.warm_mu_init);
+    Ipopt::SmartPtr<TnlpAdapter> tnlp =
+        new TnlpAdapter(nlp, options.time_budget_s, start, ipopt_.warm_mu_init);
     Ipopt::SmartPtr<Ipopt::IpoptApplication> app = IpoptApplicationFactory();
     configure(*app, options, nlp);
     internal::reset_mumps_counts();

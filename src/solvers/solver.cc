@@ -1,11 +1,11 @@
 #include "dtmpc/solvers/solver.h"
 
-#include <malloc.h>
-
 #include <cmath>
 #include <sstream>
 
 #include "dtmpc/ocp/multiple_shooting.h"
+
+#include <malloc.h>
 
 namespace dtmpc {
 

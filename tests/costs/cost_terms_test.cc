@@ -34,7 +34,7 @@ TEST(Jerk, IsBackwardDifferenceOfAcceleration) {
 }
 
 TEST(ComfortCost, IsValueTermsInsideTheRanges) {
-  ComfortCost c;  // weights 1, 1, w_j; ranges [-3, 2], [-3, 3], [-3, 3]
+  ComfortCost c;        // weights 1, 1, w_j; ranges [-3, 2], [-3, 3], [-3, 3]
   c.weight_jerk = 0.1;  // explicit, so the test does not track the default
   EXPECT_NEAR(comfort_cost(1.0, 2.0, 0.5, c), 1.0 + 4.0 + 0.1 * 0.25, 1e-15);
   EXPECT_NEAR(comfort_cost(-3.0, -3.0, 3.0, c), 9.0 + 9.0 + 0.9, 1e-15);
@@ -105,7 +105,7 @@ TEST(CollisionCost, SumsProductsOfLongitudinalAndLateralOverlap) {
 }
 
 TEST(MpccCost, IsValueTermsOnErrorsAndProgress) {
-  MpccCost c;  // weights 1, w_lat, 0.1; desired progress 12.5
+  MpccCost c;             // weights 1, w_lat, 0.1; desired progress 12.5
   c.weight_e_lat = 10.0;  // explicit, so the test does not track the default
   EXPECT_NEAR(mpcc_cost(1.0, 2.0, 10.0, c), 1.0 + 40.0 + 0.1 * 6.25, 1e-13);
   EXPECT_EQ(mpcc_cost(0.0, 0.0, 12.5, c), 0.0);

@@ -191,7 +191,7 @@ TEST(ScenarioFromJson, UnknownKeysNameTheirPath) {
 TEST(ScenarioFromJson, MissingRequiredKeys) {
   json doc = minimal_scenario();
   doc.erase("name");
-  EXPECT_STREQ(load_error(doc).what(), "s.json: : missing required key \"name\"");
+  EXPECT_STREQ(load_error(doc).what(), "s.json: missing required key \"name\"");
   doc = minimal_scenario();
   doc["ego"].erase("speed_mps");
   EXPECT_STREQ(load_error(doc).what(), "s.json: /ego: missing required key \"speed_mps\"");
@@ -437,7 +437,7 @@ TEST(ScenarioFromJson, DefaultsMustBeCompleteAndValid) {
   EXPECT_EQ(e.path, "/config/sensor/range_m");
   e = expect_scenario_error(
       [&] { scenario_from_json(minimal_scenario(), json::object(), "s.json", "d.json"); });
-  EXPECT_STREQ(e.what(), "d.json: : missing required key \"config\"");
+  EXPECT_STREQ(e.what(), "d.json: missing required key \"config\"");
 }
 
 // ---------------------------------------------------------------------------
@@ -453,7 +453,7 @@ TEST_F(ReadJsonFile, ReadsAValidFile) {
 TEST_F(ReadJsonFile, MissingFileAndDirectory) {
   const std::string missing = path("missing.json");
   EXPECT_EQ(std::string(expect_scenario_error([&] { read_json_file(missing); }).what()),
-            missing + ": : no such file");
+            missing + ": no such file");
   EXPECT_EQ(expect_scenario_error([&] { read_json_file(dir_.string()); }).reason,
             "is a directory, not a file");
 }

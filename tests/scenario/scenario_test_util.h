@@ -149,6 +149,7 @@ inline void expect_config_eq(const RunConfig& a, const RunConfig& b) {
   EXPECT_EQ(a.loop.sim_model, b.loop.sim_model);
   EXPECT_EQ(a.loop.solver, b.loop.solver);
   EXPECT_EQ(a.loop.duration_s, b.loop.duration_s);
+  EXPECT_EQ(a.loop.initial_time_budget_s, b.loop.initial_time_budget_s);
   EXPECT_EQ(a.loop.dynamic_substeps, b.loop.dynamic_substeps);
 
   expect_stop_eq(a.object_stop, b.object_stop, "object_stop");

@@ -222,8 +222,8 @@ TEST(Structs, SizesAreThoseTheLoaderKnows) {
   EXPECT_EQ(sizeof(SensorConfig), 56u);
   EXPECT_EQ(sizeof(PredictionConfig), 16u);
   EXPECT_EQ(sizeof(DecisionConfig), 40u);
-  EXPECT_EQ(sizeof(LoopConfig), 64u);
-  EXPECT_EQ(sizeof(RunConfig), 920u);
+  EXPECT_EQ(sizeof(LoopConfig), 72u);
+  EXPECT_EQ(sizeof(RunConfig), 928u);
   EXPECT_EQ(sizeof(RouteSpec), 64u);
   EXPECT_EQ(sizeof(EgoSpec), 56u);
   EXPECT_EQ(sizeof(AgentBehavior), 56u);

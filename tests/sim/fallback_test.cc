@@ -1,13 +1,14 @@
 // A solver failure is a status, never a crash: the planner falls back to the
 // previous plan's committed segment and then its Z-plan (full braking).
 
-#include <gtest/gtest.h>
-
 #include <cmath>
 #include <limits>
 
+#include <gtest/gtest.h>
+
 #include "dtmpc/planner/planner.h"
 #include "dtmpc/sim/perception.h"
+
 #include "sim/closed_loop_test_util.h"
 
 namespace dtmpc {

@@ -1,8 +1,8 @@
 // Paper Sec. VII-A (limited field of view) and VII-D (rule-violating vehicle).
 
-#include <gtest/gtest.h>
-
 #include <map>
+
+#include <gtest/gtest.h>
 
 #include "sim/closed_loop_test_util.h"
 
@@ -24,7 +24,8 @@ TEST(LimitedFovIntersection, ZPlanStaysFeasibleAndShorterRangesBrakeHarder) {
     // The ego gets through the intersection (merge point at s = 100 m).
     EXPECT_GT(run.ticks.back().s_m, 110.0) << range << " m";
   }
-  EXPECT_GT(peak_decel[20], peak_decel[70]) << "20 m: " << peak_decel[20] << ", 70 m: " << peak_decel[70];
+  EXPECT_GT(peak_decel[20], peak_decel[70])
+      << "20 m: " << peak_decel[20] << ", 70 m: " << peak_decel[70];
   EXPECT_GE(peak_decel[20], peak_decel[30] - 0.05);
   EXPECT_GE(peak_decel[30], peak_decel[50] - 0.05);
 }
@@ -49,7 +50,8 @@ TEST(TIntersectionRuleViolation, SlowsWhileCrossingIsLikelyThenReleasesAndPasses
   double v_at_high = 0.0, v_min_after = 1e9;
   for (const Tick& t : run.ticks) {
     if (t.time_s <= first_high + 1e-9) v_at_high = t.ego[3];
-    if (t.time_s > first_high && t.time_s <= last_stop + 1.0) v_min_after = std::min(v_min_after, t.ego[3]);
+    if (t.time_s > first_high && t.time_s <= last_stop + 1.0)
+      v_min_after = std::min(v_min_after, t.ego[3]);
   }
   EXPECT_LT(v_min_after, v_at_high - 2.0) << "no slow-down while crossing was likely";
   // ... the stop constraint was released before the end, and the ego passed

@@ -2,9 +2,9 @@
 // only one exists, the motion is optimised for both maneuvers on the shared
 // prefix and keeps a safe distance from every obstacle there.
 
-#include <gtest/gtest.h>
-
 #include <cmath>
+
+#include <gtest/gtest.h>
 
 #include "sim/closed_loop_test_util.h"
 

@@ -74,7 +74,7 @@ class MultipleShootingNlp final : public OcpTranscription {
   struct RowRef {
     int term;
     int first_row;
-    int first_slack;    // -1 for hard rows
+    int first_slack;  // -1 for hard rows
     int num_slacks = 0;
     bool soft = false;  // has slack variables
     std::vector<int> var;

@@ -113,6 +113,12 @@ struct OcpInitialState {
   std::vector<double> pinned;  ///< k * nu inputs u_0..u_{k-1} executed during the solve
 };
 
+/// The inverse of OcpProblem::variable_id as a CSR map: the plan-storage
+/// offsets that hold NLP variable v are offsets[begin[v] .. begin[v + 1])
+/// (a variable of the shared prefix appears once per branch).
+void variable_storage_csr(const OcpProblem& problem, std::vector<int>* begin,
+                          std::vector<int>* offsets);
+
 /// Builds the OCP for `scene` from `initial` with the given initial guess
 /// (its free entries; its pinned entries are recomputed by rollout from x0).
 /// The initial guess also is the linearisation point of the linear kinematic

@@ -8,6 +8,7 @@
 // reported in PlannerStep (solved = false) and the caller keeps executing its
 // previous plan, then that plan's Z-plan (sim/closed_loop.h).
 
+#include <algorithm>
 #include <deque>
 #include <map>
 #include <memory>
@@ -51,6 +52,7 @@ struct PlannerStep {
   std::vector<double> pinned;    ///< the k inputs executed during the solve
   double min_clearance_m = 0.0;  ///< circle-ellipse clearance of the committed states
   double setup_ms = 0.0;         ///< scene, OCP and NLP construction
+  double time_budget_s = 0.0;    ///< wall-clock budget this solve was given
 };
 
 /// Creates a solver backend by name ("ipopt", "slsqp", "ceres"; throws std::invalid_argument
@@ -78,6 +80,13 @@ class Planner {
 
   /// The last accepted plan, if any.
   const std::optional<Plan>& last_plan() const { return last_plan_; }
+  /// Budget [s] of the next solve: loop.initial_time_budget_s for the first
+  /// one (before the ego engages), solver.time_budget_s afterwards; a zero
+  /// solver budget stays zero (fallback tests).
+  double next_time_budget_s() const {
+    if (replanned_ || !(config_.solver.time_budget_s > 0.0)) return config_.solver.time_budget_s;
+    return std::max(config_.solver.time_budget_s, config_.loop.initial_time_budget_s);
+  }
   /// A steady input holding the current speed and following the route at s.
   std::vector<double> hold_input(const std::vector<double>& x) const;
   /// An input following the route from MPCC state x (curvature feed-forward
@@ -112,6 +121,7 @@ class Planner {
   double speed_limit_mps_ = 0.0;
   int nx_ = 0;
   std::optional<Plan> last_plan_;
+  bool replanned_ = false;  ///< a solve has been attempted (the ego is engaged)
   /// Multipliers of the last accepted solve (the next replan starts from
   /// them shifted by k, like the primal warm start).
   std::optional<DualWarmStart> last_duals_;

@@ -67,6 +67,11 @@ struct LoopConfig {
   std::optional<VehicleModelKind> sim_model;
   std::string solver = "ipopt";
   double duration_s = 10.0;
+  /// Wall-clock budget [s] of the first solve, made before the ego engages:
+  /// there is no plan to fall back on yet, and a cold start needs several
+  /// times the iterations of a warm replan. Later replans get
+  /// solver.time_budget_s.
+  double initial_time_budget_s = 2.0;
   /// Substeps of the dynamic bicycle (stiff at low speed) in planner and sim.
   int dynamic_substeps = 4;
 };
