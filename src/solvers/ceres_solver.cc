@@ -47,6 +47,8 @@
 #include "dtmpc/solvers/backend_options.h"
 #include "dtmpc/solvers/solver.h"
 
+#include "solve_start.h"
+
 namespace dtmpc {
 namespace {
 
@@ -298,19 +300,9 @@ class CeresSolver final : public Solver {
   SolveSummary solve(Nlp& nlp, const SolverOptions& options, std::vector<double>* x) override {
     const auto start = Clock::now();
     SolveSummary summary;
-    summary.solver = "ceres";
+    if (!internal::start_solve("ceres", nlp, options, x, &summary)) return summary;
     const int n = nlp.num_variables();
     const int m = nlp.num_constraints();
-    summary.num_variables = n;
-    summary.num_constraints = m;
-    x->assign(n, 0.0);
-    nlp.get_initial_guess(x->data());
-    std::string error;
-    if (!options.IsValid(&error)) {
-      summary.status = SolveStatus::kInvalidProblem;
-      summary.message = "invalid solver options: " + error;
-      return summary;
-    }
     const LeastSquaresForm* form = nlp.least_squares_form();
     if (form == nullptr) {
       summary.status = SolveStatus::kInvalidProblem;
@@ -319,17 +311,13 @@ class CeresSolver final : public Solver {
                         "backend only solves objectives given as residuals";
       return summary;
     }
-    error = form->validate(n);
+    std::string error = form->validate(n);
     if (!error.empty()) {
       summary.status = SolveStatus::kInvalidProblem;
       summary.message = "ceres: invalid least-squares form: " + error;
       return summary;
     }
-    if (options.time_budget_s <= 0.0) {
-      summary.status = SolveStatus::kTimeLimit;
-      summary.message = "time budget is zero: no iteration was attempted";
-      return summary;
-    }
+    if (internal::budget_is_zero(options, &summary)) return summary;
     std::vector<double> x_l(n), x_u(n), g_l(m), g_u(m);
     nlp.get_bounds(x_l.data(), x_u.data(), g_l.data(), g_u.data());
     std::vector<double>& p = *x;  // Ceres' parameter blocks point into *x

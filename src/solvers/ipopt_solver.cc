@@ -11,6 +11,7 @@
 #include "dtmpc/solvers/solver.h"
 
 #include "mumps_counter.h"
+#include "solve_start.h"
 #include <IpIpoptApplication.hpp>
 #include <IpIpoptData.hpp>
 #include <IpSolveStatistics.hpp>
@@ -258,21 +259,8 @@ class IpoptSolver final : public Solver {
   SolveSummary solve(Nlp& nlp, const SolverOptions& options, std::vector<double>* x) override {
     const auto start = Clock::now();
     SolveSummary summary;
-    summary.solver = "ipopt";
-    summary.num_variables = nlp.num_variables();
-    summary.num_constraints = nlp.num_constraints();
-    std::string error;
-    if (!options.IsValid(&error)) {
-      summary.status = SolveStatus::kInvalidProblem;
-      summary.message = "invalid solver options: " + error;
-      return summary;
-    }
-    if (options.time_budget_s <= 0.0) {
-      summary.status = SolveStatus::kTimeLimit;
-      summary.message = "time budget is zero: no iteration was attempted";
-      nlp_initial_guess(nlp, x);
-      return summary;
-    }
+    if (!internal::start_solve("ipopt", nlp, options, x, &summary)) return summary;
+    if (internal::budget_is_zero(options, &summary)) return summary;
     Ipopt::SmartPtr<TnlpAdapter> tnlp =
         new TnlpAdapter(nlp, options.time_budget_s, start, ipopt_.warm_mu_init);
     Ipopt::SmartPtr<Ipopt::IpoptApplication> app = IpoptApplicationFactory();

@@ -26,6 +26,8 @@
 #include "dtmpc/solvers/backend_options.h"
 #include "dtmpc/solvers/solver.h"
 
+#include "solve_start.h"
+
 namespace dtmpc {
 namespace {
 
@@ -209,24 +211,10 @@ class SlsqpSolver final : public Solver {
   SolveSummary solve(Nlp& nlp, const SolverOptions& options, std::vector<double>* x) override {
     const auto start = Clock::now();
     SolveSummary summary;
-    summary.solver = "slsqp";
+    if (!internal::start_solve("slsqp", nlp, options, x, &summary)) return summary;
+    if (internal::budget_is_zero(options, &summary)) return summary;
     const int n = nlp.num_variables();
     const int m = nlp.num_constraints();
-    summary.num_variables = n;
-    summary.num_constraints = m;
-    x->assign(n, 0.0);
-    nlp.get_initial_guess(x->data());
-    std::string error;
-    if (!options.IsValid(&error)) {
-      summary.status = SolveStatus::kInvalidProblem;
-      summary.message = "invalid solver options: " + error;
-      return summary;
-    }
-    if (options.time_budget_s <= 0.0) {
-      summary.status = SolveStatus::kTimeLimit;
-      summary.message = "time budget is zero: no iteration was attempted";
-      return summary;
-    }
 
     Context c;
     c.nlp = &nlp;
