@@ -148,6 +148,7 @@ void visit_config(V& v, C& c) {
     v.number("acceptable_tolerance", p.acceptable_tolerance, positive());
     v.integer("acceptable_iterations", p.acceptable_iterations, at_least(0));
     v.number("acceptable_constraint_tolerance", p.acceptable_constraint_tolerance, positive());
+    v.number("complementarity_tolerance", p.complementarity_tolerance, positive());
     v.choice("nlp_scaling_method", p.nlp_scaling_method, kScalingMethods);
     v.integer("mumps_mem_percent", p.mumps_mem_percent, at_least(0));
     v.integer("max_soc", p.max_soc, at_least(0));

@@ -334,6 +334,7 @@ class IpoptSolver final : public Solver {
     opt.SetNumericValue("acceptable_tol", ipopt_.acceptable_tolerance);
     opt.SetIntegerValue("acceptable_iter", ipopt_.acceptable_iterations);
     opt.SetNumericValue("acceptable_constr_viol_tol", ipopt_.acceptable_constraint_tolerance);
+    opt.SetNumericValue("compl_inf_tol", ipopt_.complementarity_tolerance);
     opt.SetStringValue("nlp_scaling_method", ipopt_.nlp_scaling_method);
     opt.SetIntegerValue("mumps_mem_percent", ipopt_.mumps_mem_percent);
     opt.SetIntegerValue("max_soc", ipopt_.max_soc);

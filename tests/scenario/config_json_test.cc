@@ -93,6 +93,7 @@ RunConfig non_default_config() {
   c.ipopt.acceptable_tolerance = 1e-2;
   c.ipopt.acceptable_iterations = 7;
   c.ipopt.acceptable_constraint_tolerance = 1e-2;
+  c.ipopt.complementarity_tolerance = 3e-3;
   c.ipopt.nlp_scaling_method = "none";
   c.ipopt.mumps_mem_percent = 500;
   c.ipopt.max_soc = 2;

@@ -117,6 +117,7 @@ inline void expect_config_eq(const RunConfig& a, const RunConfig& b) {
   EXPECT_EQ(p.acceptable_tolerance, q.acceptable_tolerance);
   EXPECT_EQ(p.acceptable_iterations, q.acceptable_iterations);
   EXPECT_EQ(p.acceptable_constraint_tolerance, q.acceptable_constraint_tolerance);
+  EXPECT_EQ(p.complementarity_tolerance, q.complementarity_tolerance);
   EXPECT_EQ(p.nlp_scaling_method, q.nlp_scaling_method);
   EXPECT_EQ(p.mumps_mem_percent, q.mumps_mem_percent);
   EXPECT_EQ(p.max_soc, q.max_soc);

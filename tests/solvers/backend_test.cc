@@ -15,6 +15,7 @@
 #include "dtmpc/ocp/multiple_shooting.h"
 #include "dtmpc/ocp/single_shooting.h"
 #include "dtmpc/solvers/backend_options.h"
+#include "dtmpc/solvers/ipopt_options.h"
 #include "dtmpc/solvers/solver.h"
 
 #include "ocp/ocp_test_util.h"
@@ -32,7 +33,13 @@ struct Backend {
 };
 
 std::unique_ptr<Solver> make(const std::string& name) {
-  if (name == "ipopt") return make_ipopt_solver();
+  if (name == "ipopt") {
+    // These problems check accuracy against known optima: ask for a tight
+    // complementarity (the default 1e-2 is in cost units of dtmpc's OCP).
+    IpoptOptions tight;
+    tight.complementarity_tolerance = 1e-8;
+    return make_ipopt_solver(tight);
+  }
   if (name == "slsqp") return make_slsqp_solver();
   return make_ceres_solver();
 }

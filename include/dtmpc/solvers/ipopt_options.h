@@ -26,6 +26,14 @@ struct IpoptOptions {
   double acceptable_tolerance = 1e-3;
   int acceptable_iterations = 5;
   double acceptable_constraint_tolerance = 1e-3;
+  /// Ipopt's compl_inf_tol: the largest unscaled complementarity s_i z_i at
+  /// termination, in units of the cost (z_i is the cost per unit of inequality
+  /// i). An inequality with multiplier z_i then ends at most
+  /// complementarity_tolerance / z_i inside its bound: loosening it makes a
+  /// plan more conservative, never infeasible. Ipopt's default 1e-4 forced one
+  /// or two extra barrier steps per replan (to mu ~1e-7) that changed the
+  /// cost of a plan by < 0.1 %.
+  double complementarity_tolerance = 1e-2;
   std::string nlp_scaling_method = "gradient-based";
   int mumps_mem_percent = 1000;
   int max_soc = 4;

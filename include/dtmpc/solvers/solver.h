@@ -44,7 +44,10 @@ struct SolverOptions {
   /// reports kTimeLimit. <= 0 means the solve fails immediately with kTimeLimit.
   double time_budget_s = 0.2;
   int max_iterations = 200;
-  double tolerance = 1e-5;             ///< optimality (scaled, backend-specific meaning)
+  /// Optimality tolerance (backend-specific meaning). Ipopt: its `tol` on the
+  /// scaled NLP error; with the gradient-based objective scaling (~1e-2 on
+  /// dtmpc's problems) 1e-4 is a dual infeasibility of ~1e-2 cost units.
+  double tolerance = 1e-4;
   double constraint_tolerance = 1e-4;  ///< max constraint violation at success
   bool exact_hessian = true;           ///< false: limited-memory quasi-Newton
   int print_level = 0;                 ///< backend verbosity; 0 is silent
