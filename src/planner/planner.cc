@@ -284,13 +284,15 @@ Plan Planner::cold_guess(const std::vector<double>& x0, const std::vector<double
 Plan Planner::initial_guess(const std::vector<double>& x0, const std::vector<double>& pinned,
                             const OcpScene& scene) const {
   const OcpOptions& o = config_.ocp;
-  if (!last_plan_ || last_plan_->layout.num_steps != o.num_steps ||
-      last_plan_->branches[0].nx != nx_) {
-    return cold_guess(x0, pinned, scene);
-  }
-  const Plan& old = *last_plan_;
   const int N = o.num_steps;
   const int k = o.pinned_steps;
+  // Steps that have passed since the warm plan's stage 0.
+  const int shift = k * warm_age_;
+  if (!warm_plan_ || warm_plan_->layout.num_steps != N || warm_plan_->branches[0].nx != nx_ ||
+      shift >= N - k) {
+    return cold_guess(x0, pinned, scene);
+  }
+  const Plan& old = *warm_plan_;
   const int M = static_cast<int>(scene.maneuvers.size());
   Plan plan;
   plan.layout = HorizonLayout{N, k, M};
@@ -308,8 +310,8 @@ Plan Planner::initial_guess(const std::vector<double>& x0, const std::vector<dou
     for (int i = 0; i < N; ++i) {
       if (i < k) {
         std::copy_n(pinned.begin() + i * kMpccInputDim, kMpccInputDim, b.input(i));
-      } else if (i + k < N) {
-        std::copy_n(ob.input(i + k), kMpccInputDim, b.input(i));
+      } else if (i + shift < N) {
+        std::copy_n(ob.input(i + shift), kMpccInputDim, b.input(i));
       } else {
         std::copy_n(ob.input(N - 1), kMpccInputDim, b.input(i));
         b.input(i)[InputIndex::kAccel] = 0.0;
@@ -359,7 +361,7 @@ Plan Planner::initial_guess(const std::vector<double>& x0, const std::vector<dou
   // An open-loop rollout can drift far from the previous optimum (the dynamic
   // bicycle in a corner: 10 m/s^2 of lateral acceleration in the guess, and
   // Ipopt then fails). Where it strays by more than kRolloutDriftM, the branch
-  // keeps the previous solution's states shifted by k instead (multiple
+  // keeps the previous solution's states shifted instead (multiple
   // shooting accepts the small defect at stage k + 1) and rolls out only the
   // last k steps.
   const int ref = plan.preferred_branch();
@@ -367,14 +369,14 @@ Plan Planner::initial_guess(const std::vector<double>& x0, const std::vector<dou
     const BranchTrajectory& ob = old.branches[source[m]];
     BranchTrajectory& b = plan.branches[m];
     double drift = 0.0;
-    for (int i = k; i + k <= N; ++i) {
-      drift = std::max(drift, std::hypot(b.state(i)[0] - ob.state(i + k)[0],
-                                         b.state(i)[1] - ob.state(i + k)[1]));
+    for (int i = k; i + shift <= N; ++i) {
+      drift = std::max(drift, std::hypot(b.state(i)[0] - ob.state(i + shift)[0],
+                                         b.state(i)[1] - ob.state(i + shift)[1]));
     }
     if (drift <= kRolloutDriftM) continue;
     for (int i = k + 1; i <= N; ++i) {
-      if (i + k <= N) {
-        std::copy_n(ob.state(i + k), nx_, b.state(i));
+      if (i + shift <= N) {
+        std::copy_n(ob.state(i + shift), nx_, b.state(i));
       } else {
         step_vehicle(config_.loop.planner_model, o, b.state(i - 1), b.input(i - 1), b.state(i));
       }
@@ -491,9 +493,9 @@ PlannerStep Planner::replan(double time_s, const std::vector<double>& x0,
   // The previous multipliers only help near the previous optimum: when the
   // shifted warm start violates a constraint noticeably (an open-loop rollout
   // of the dynamic bicycle can drift far off in a corner), Ipopt starts cold.
-  if (last_duals_ && last_plan_ &&
+  if (warm_duals_ && warm_plan_ &&
       evaluate_plan(problem, guess).max_violation_overall() <= kDualWarmStartMaxViolation) {
-    nlp->start_duals_from(*last_duals_, o.pinned_steps);
+    nlp->start_duals_from(*warm_duals_, o.pinned_steps * warm_age_);
   }
   step.setup_ms = ms_since(t0);
   std::vector<double> x;
@@ -513,11 +515,22 @@ PlannerStep Planner::replan(double time_s, const std::vector<double>& x0,
   }
   step.z_plan = make_z_plan(step.plan);
   step.min_clearance_m = committed_clearance(step.plan, step.scene);
-  if (step.solved) {
-    last_plan_ = step.plan;
-    last_duals_ = nlp->final_duals();
-  } else {
-    last_duals_.reset();
+  if (step.solved) last_plan_ = step.plan;
+  // The next warm start: this solution, or the last iterate of a solve that
+  // stopped early (time or iteration limit) if it is finite and nearly
+  // dynamically consistent; otherwise the older warm start, one replan older.
+  const bool stopped_early = step.summary.status == SolveStatus::kTimeLimit ||
+                             step.summary.status == SolveStatus::kMaxIterations;
+  if (step.solved ||
+      (stopped_early && step.plan.num_branches() == problem.layout.num_branches &&
+       std::isfinite(step.evaluation.max_violation_overall()) &&
+       step.evaluation.max_violation[static_cast<int>(ConstraintFamily::kDynamics)] <=
+           kDualWarmStartMaxViolation)) {
+    warm_plan_ = step.plan;
+    warm_duals_ = nlp->final_duals();
+    warm_age_ = 1;
+  } else if (warm_plan_) {
+    ++warm_age_;
   }
   return step;
 }

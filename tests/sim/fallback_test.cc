@@ -68,5 +68,30 @@ TEST(Fallback, FailedReplanMidRunKeepsTheCommittedSegmentThenBrakes) {
   }
 }
 
+TEST(Fallback, ReplansStoppedByTheIterationLimitHandTheirIterateToTheNextReplan) {
+  // Five iterations are too few for the first replans of the corner (before
+  // the change every replan failed, each starting from the same stale plan).
+  // A replan that stops at the limit is not executed, but its last iterate
+  // (shifted by k) warm-starts the next one, so the replans catch up.
+  const Scenario scenario = load_scenario("corner_180_two_groups",
+                                          {"solver.max_iterations=5", "solver.time_budget_s=2.0"});
+  const RunResult run = run_closed_loop(scenario);
+  ASSERT_GT(run.summary.replans, 20);
+  int failed = 0, recovered = 0;
+  for (size_t i = 0; i < run.steps.size(); ++i) {
+    const PlannerStep& step = run.steps[i];
+    if (!step.solved) {
+      ++failed;
+      EXPECT_EQ(step.summary.status, SolveStatus::kMaxIterations) << "t = " << step.time_s;
+    } else if (i > 0 && !run.steps[i - 1].solved) {
+      ++recovered;
+    }
+  }
+  EXPECT_GT(failed, 0) << "the limit must bite for this test to mean anything";
+  EXPECT_GT(recovered, 0);
+  EXPECT_LT(failed, run.summary.replans / 2);
+  EXPECT_EQ(run.summary.collisions, 0);
+}
+
 }  // namespace
 }  // namespace dtmpc

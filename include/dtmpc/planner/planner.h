@@ -122,9 +122,14 @@ class Planner {
   int nx_ = 0;
   std::optional<Plan> last_plan_;
   bool replanned_ = false;  ///< a solve has been attempted (the ego is engaged)
-  /// Multipliers of the last accepted solve (the next replan starts from
-  /// them shifted by k, like the primal warm start).
-  std::optional<DualWarmStart> last_duals_;
+  /// Warm start of the next solve: the last accepted plan, or the last
+  /// iterate of a solve that ran out of time or iterations (not executed, but
+  /// closer to the current problem than an older plan), with its multipliers.
+  /// `warm_age_` is the number of replans between the one that computed it
+  /// and the next: the next replan shifts it by k * warm_age_ steps.
+  std::optional<Plan> warm_plan_;
+  std::optional<DualWarmStart> warm_duals_;
+  int warm_age_ = 0;
   std::vector<bool> intersection_known_;  ///< merge point has come into sensor range
   /// Speed history per object id for the acceleration estimate.
   std::map<std::string, std::deque<std::pair<double, double>>> tracks_;
