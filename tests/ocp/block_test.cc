@@ -129,6 +129,21 @@ void ExpectBlockMatchesFunctor(const F& f, const std::array<double, F::kNumVars>
       EXPECT_PRED3(within, jac[r * K + c], fd[r][c], scale) << "d out_" << r << " / d z_" << c;
     }
   }
+  // Later calls differentiate only kNonlinear and take the other columns from
+  // the first call: they must give the same Jacobian.
+  {
+    std::array<double, R> again_value{};
+    std::array<double, R * K> again{};
+    block.jacobian(z.data(), again_value.data(), again.data());
+    for (int r = 0; r < R; ++r) {
+      EXPECT_EQ(again_value[r], jet_value[r]) << "output " << r;
+      const double scale = std::max(std::abs(expected[r]), zmax);
+      for (int c = 0; c < K; ++c) {
+        EXPECT_NEAR(again[r * K + c], jac[r * K + c], 1e-14 * (1.0 + scale))
+            << "cached d out_" << r << " / d z_" << c;
+      }
+    }
+  }
 
   // Central differences of the block Jacobian along every local:
   // d2[r][i][c] = d^2 out_r / dz_i dz_c.

@@ -20,6 +20,7 @@
 //   static constexpr std::array<int, KNL> kNonlinear;   // ascending local indices
 //   template <typename T> void operator()(const T* z, T* out) const;
 
+#include <algorithm>
 #include <array>
 #include <memory>
 
@@ -74,7 +75,28 @@ class FunctorBlock final : public Block {
   // (measured 5-7x slower).
   [[gnu::flatten]] void value(const double* z, double* out) const override { f_(z, out); }
 
+  // The columns of the locals outside kNonlinear are constant (the functor
+  // is affine in them with constant coefficients): the first call takes the
+  // full Jet<K> and keeps them; later calls differentiate only the KNL
+  // nonlinear locals (Jet<KNL>: 13 -> 4 directions for the kinematic
+  // dynamics) and copy the constant columns.
   [[gnu::flatten]] void jacobian(const double* z, double* out, double* jac) const override {
+    if constexpr (KNL > 0 && KNL < K) {
+      if (have_constant_columns_) {
+        using J = ceres::Jet<double, KNL>;
+        J zj[K];
+        for (int i = 0; i < K; ++i) zj[i] = J(z[i]);
+        for (int a = 0; a < KNL; ++a) zj[F::kNonlinear[a]].v[a] = 1.0;
+        J oj[R];
+        f_(zj, oj);
+        std::copy(constant_jacobian_.begin(), constant_jacobian_.end(), jac);
+        for (int r = 0; r < R; ++r) {
+          out[r] = oj[r].a;
+          for (int a = 0; a < KNL; ++a) jac[r * K + F::kNonlinear[a]] = oj[r].v[a];
+        }
+        return;
+      }
+    }
     using J = ceres::Jet<double, K>;
     J zj[K];
     for (int i = 0; i < K; ++i) zj[i] = J(z[i], i);
@@ -83,6 +105,12 @@ class FunctorBlock final : public Block {
     for (int r = 0; r < R; ++r) {
       out[r] = oj[r].a;
       for (int c = 0; c < K; ++c) jac[r * K + c] = oj[r].v[c];
+    }
+    if constexpr (KNL > 0 && KNL < K) {
+      // Only the constant columns are read from the cache; the nonlinear ones
+      // are overwritten on every later call.
+      std::copy(jac, jac + R * K, constant_jacobian_.begin());
+      have_constant_columns_ = true;
     }
   }
 
@@ -115,6 +143,10 @@ class FunctorBlock final : public Block {
 
  private:
   F f_;
+  // Cache of the constant Jacobian columns (see jacobian()). A block is
+  // evaluated by one thread at a time (each NLP owns its blocks).
+  mutable std::array<double, R * K> constant_jacobian_{};
+  mutable bool have_constant_columns_ = false;
 };
 
 template <class F>
