@@ -372,24 +372,69 @@ bool MultipleShootingNlp::start_duals_from(const DualWarmStart& d, int shift) {
     }
     return nullptr;
   };
+  // A shared row (stages k..2k) whose stage i + shift was branch-specific in
+  // the old problem: summing the old branches' stationarity conditions at
+  // that stage gives the shared one (the branch costs there carry the weights
+  // w_m, which add up to the shared weight 1), so the shared multiplier starts
+  // from the sum over the old branches, not from one branch's share of it.
+  std::vector<double> branch_sum;
+  auto find_row = [&](const ConstraintTerm& t) -> const std::vector<double>* {
+    if (t.branch >= 0) return find(d.row_lambda, t);
+    const int stage = t.stage + shift;
+    if (auto it = d.row_lambda.find({t.label, -1, stage}); it != d.row_lambda.end()) {
+      return &it->second;
+    }
+    bool any = false;
+    for (int j = 0; j < old_branches; ++j) {
+      auto it = d.row_lambda.find({t.label, j, stage});
+      if (it == d.row_lambda.end()) continue;
+      if (!any) branch_sum.assign(it->second.size(), 0.0);
+      if (it->second.size() != branch_sum.size()) return nullptr;
+      for (size_t r = 0; r < branch_sum.size(); ++r) branch_sum[r] += it->second[r];
+      any = true;
+    }
+    return any ? &branch_sum : nullptr;
+  };
   std::vector<double> lambda(num_rows_, 0.0), z_l(num_vars_, 0.0), z_u(num_vars_, 0.0);
+  const double rho = p.options.safety_slack_weight;
   for (const RowRef& ref : row_refs_) {
     const ConstraintTerm& term = p.constraints[ref.term];
     const int R = term.block->num_outputs();
-    if (const auto* l = find(d.row_lambda, term);
-        l != nullptr && static_cast<int>(l->size()) == R) {
+    if (const auto* l = find_row(term); l != nullptr && static_cast<int>(l->size()) == R) {
       std::copy(l->begin(), l->end(), lambda.begin() + ref.first_row);
     }
     if (ref.num_slacks > 0) {
-      if (const auto* z = find(d.slack_z, term);
-          z != nullptr && static_cast<int>(z->size()) == ref.num_slacks) {
+      // A slack's multiplier does not scale with the branch weights (its
+      // penalty rho is unweighted): copied only from the same kind of row.
+      const std::vector<double>* z = nullptr;
+      if (term.branch >= 0) {
+        z = find(d.slack_z, term);
+      } else if (auto it = d.slack_z.find({term.label, -1, term.stage + shift});
+                 it != d.slack_z.end()) {
+        z = &it->second;
+      }
+      if (z != nullptr && static_cast<int>(z->size()) == ref.num_slacks) {
         std::copy(z->begin(), z->end(), z_l.begin() + ref.first_slack);
+      } else {
+        // No slack counterpart (a row that was hard or absent at stage
+        // i + shift: g_cnt at 2k + 4..2k + 5, g_crc and g_chn at k + 1..2k):
+        // start from the slack's stationarity rho + sign lambda - z = 0
+        // (z = rho for an inactive row) instead of 0, which the solver's
+        // central-path lift only raises to mu / s = 1e3 (a dual infeasibility
+        // of 9e3 in every replan).
+        const int first = ref.first_slack - p.num_variables;
+        for (int j = first; j < first + ref.num_slacks; ++j) {
+          z_l[slack_var_[j]] = std::max(0.0, rho + slack_sign_[j] * lambda[slack_row_[j]]);
+        }
       }
     }
   }
-  // Bound multipliers: storage entry (branch b, stage i) <- old (b', i + shift).
+  // Bound multipliers: storage entry (branch b, stage i) <- old (b', i + shift);
+  // a shared variable whose old stage was branch-specific takes the sum over
+  // the old branches (as the shared rows above).
   const int stride = p.branch_stride();
   const int states = (N + 1) * p.nx;
+  const int old_size = static_cast<int>(d.storage_z_l.size());
   for (int o = 0; o < p.storage_size(); ++o) {
     const int v = p.variable_id[o];
     if (v < 0) continue;
@@ -397,16 +442,30 @@ bool MultipleShootingNlp::start_duals_from(const DualWarmStart& d, int shift) {
     const int r = o % stride;
     const int ob = std::max(0, old_branch(b));
     int old_r = -1;
+    bool newly_shared = false;
     if (r < states) {
-      const int i = r / p.nx + shift;
-      if (i <= N) old_r = i * p.nx + r % p.nx;
+      const int i = r / p.nx;
+      if (i + shift <= N) old_r = (i + shift) * p.nx + r % p.nx;
+      newly_shared = p.layout.state_segment(i) == Segment::kShared &&
+                     p.layout.state_segment(i + shift) == Segment::kBranch;
     } else {
-      const int i = (r - states) / p.nu + shift;
-      if (i < N) old_r = states + i * p.nu + (r - states) % p.nu;
+      const int i = (r - states) / p.nu;
+      if (i + shift < N) old_r = states + (i + shift) * p.nu + (r - states) % p.nu;
+      newly_shared = p.layout.input_segment(i) == Segment::kShared &&
+                     p.layout.input_segment(i + shift) == Segment::kBranch;
     }
     if (old_r < 0) continue;
+    if (newly_shared) {
+      if (b != 0) continue;  // one sum per shared variable
+      z_l[v] = z_u[v] = 0.0;
+      for (int j = 0; j < old_branches && j * stride + old_r < old_size; ++j) {
+        z_l[v] += d.storage_z_l[j * stride + old_r];
+        z_u[v] += d.storage_z_u[j * stride + old_r];
+      }
+      continue;
+    }
     const int old_o = ob * stride + old_r;
-    if (old_o >= static_cast<int>(d.storage_z_l.size())) continue;
+    if (old_o >= old_size) continue;
     z_l[v] = d.storage_z_l[old_o];
     z_u[v] = d.storage_z_u[old_o];
   }

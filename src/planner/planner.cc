@@ -19,6 +19,12 @@ namespace {
 /// Largest constraint violation of the primal warm start (natural units of
 /// each family) for which the previous replan's multipliers are reused.
 constexpr double kDualWarmStartMaxViolation = 0.5;
+/// A dual-warm-started solve that needs more iterations than this (ordinary
+/// warm replans need 3-6, a cold start ~10) hands no multipliers on: the next
+/// replan starts Ipopt's duals cold. Measured (iteration sums over the closed
+/// loops of both two-group scenarios, kinematic and dynamic): 12 beat 8 and
+/// 10 and never handing them on.
+constexpr int kDualWarmStartMaxIterations = 12;
 /// Largest position drift [m] of the rolled-out warm start from the previous
 /// solution before the shifted states are used instead.
 constexpr double kRolloutDriftM = 1.0;
@@ -493,9 +499,10 @@ PlannerStep Planner::replan(double time_s, const std::vector<double>& x0,
   // The previous multipliers only help near the previous optimum: when the
   // shifted warm start violates a constraint noticeably (an open-loop rollout
   // of the dynamic bicycle can drift far off in a corner), Ipopt starts cold.
+  bool warm_duals = false;
   if (warm_duals_ && warm_plan_ &&
       evaluate_plan(problem, guess).max_violation_overall() <= kDualWarmStartMaxViolation) {
-    nlp->start_duals_from(*warm_duals_, o.pinned_steps * warm_age_);
+    warm_duals = nlp->start_duals_from(*warm_duals_, o.pinned_steps * warm_age_);
   }
   step.setup_ms = ms_since(t0);
   std::vector<double> x;
@@ -527,8 +534,20 @@ PlannerStep Planner::replan(double time_s, const std::vector<double>& x0,
        step.evaluation.max_violation[static_cast<int>(ConstraintFamily::kDynamics)] <=
            kDualWarmStartMaxViolation)) {
     warm_plan_ = step.plan;
-    warm_duals_ = nlp->final_duals();
     warm_age_ = 1;
+    // A dual warm start that took longer than a cold start tracks an optimum
+    // that is moving away from the previous one, and the next shift will not
+    // do better: corner_180_two_groups from 5.8 s kept the group_a branch in
+    // its stop-before-the-obstacle local minimum (v = 0 on its bound for ~20
+    // stages) at 13-29 iterations per replan, while Ipopt's own start on the
+    // same NLPs mostly lands in the cheaper passing minimum (objective 432
+    // vs 482 at 6.8 s). The replan after such a solve starts Ipopt's duals
+    // cold; the one after that is warm again.
+    if (warm_duals && step.summary.iterations > kDualWarmStartMaxIterations) {
+      warm_duals_.reset();
+    } else {
+      warm_duals_ = nlp->final_duals();
+    }
   } else if (warm_plan_) {
     ++warm_age_;
   }

@@ -27,8 +27,8 @@ double seconds_since(Clock::time_point t0) {
 
 class TnlpAdapter final : public Ipopt::TNLP {
  public:
-  TnlpAdapter(Nlp& nlp, double budget_s, Clock::time_point start, double warm_mu)
-      : nlp_(nlp), budget_s_(budget_s), start_(start), warm_mu_(warm_mu) {}
+  TnlpAdapter(Nlp& nlp, double budget_s, Clock::time_point start, double warm_mu, double warm_push)
+      : nlp_(nlp), budget_s_(budget_s), start_(start), warm_mu_(warm_mu), warm_push_(warm_push) {}
 
   bool get_nlp_info(Ipopt::Index& n, Ipopt::Index& m, Ipopt::Index& nnz_jac_g,
                     Ipopt::Index& nnz_h_lag, IndexStyleEnum& index_style) override {
@@ -68,15 +68,23 @@ class TnlpAdapter final : public Ipopt::TNLP {
         // replan, makes the first Newton step for x of size mu / z and the
         // fraction-to-boundary rule then cuts every step to ~1e-8. Lift each
         // one to the central-path value mu / (x - x_L) of the warm point.
+        // The distance is the one Ipopt starts from: a guess on (or past) a
+        // bound is pushed warm_start_bound_push * max(1, |bound|) inside, so
+        // a floor of 1e-8 would lift z to 1e5 there (z (x - x_L) = 100 mu,
+        // a dual infeasibility of 1e5: s_dot = 0 of a stopping branch).
         if (warm_mu_ > 0.0) {
           std::vector<double> xl(n), xu(n), gl(m), gu(m), x0(n);
           nlp_.get_bounds(xl.data(), xu.data(), gl.data(), gu.data());
           nlp_.get_initial_guess(x0.data());
           for (int i = 0; i < n; ++i) {
-            if (std::isfinite(xl[i]) && xl[i] > -1e19)
-              z_L[i] = std::max(z_L[i], warm_mu_ / std::max(x0[i] - xl[i], 1e-8));
-            if (std::isfinite(xu[i]) && xu[i] < 1e19)
-              z_U[i] = std::max(z_U[i], warm_mu_ / std::max(xu[i] - x0[i], 1e-8));
+            if (std::isfinite(xl[i]) && xl[i] > -1e19) {
+              const double push = warm_push_ * std::max(1.0, std::abs(xl[i]));
+              z_L[i] = std::max(z_L[i], warm_mu_ / std::max(x0[i] - xl[i], push));
+            }
+            if (std::isfinite(xu[i]) && xu[i] < 1e19) {
+              const double push = warm_push_ * std::max(1.0, std::abs(xu[i]));
+              z_U[i] = std::max(z_U[i], warm_mu_ / std::max(xu[i] - x0[i], push));
+            }
           }
         }
       }
@@ -170,7 +178,8 @@ class TnlpAdapter final : public Ipopt::TNLP {
   Nlp& nlp_;
   double budget_s_;
   Clock::time_point start_;
-  double warm_mu_ = 0.0;  ///< barrier parameter of a warm start (0: no lifting)
+  double warm_mu_ = 0.0;    ///< barrier parameter of a warm start (0: no lifting)
+  double warm_push_ = 0.0;  ///< Ipopt's warm_start_bound_push
 };
 
 const char* ipopt_status_name(Ipopt::ApplicationReturnStatus s) {
@@ -262,7 +271,8 @@ class IpoptSolver final : public Solver {
     if (!internal::start_solve("ipopt", nlp, options, x, &summary)) return summary;
     if (internal::budget_is_zero(options, &summary)) return summary;
     Ipopt::SmartPtr<TnlpAdapter> tnlp =
-        new TnlpAdapter(nlp, options.time_budget_s, start, ipopt_.warm_mu_init);
+        new TnlpAdapter(nlp, options.time_budget_s, start, ipopt_.warm_mu_init,
+                        std::max(ipopt_.warm_bound_push, 1e-8));
     Ipopt::SmartPtr<Ipopt::IpoptApplication> app = IpoptApplicationFactory();
     configure(*app, options, nlp);
     internal::reset_mumps_counts();
