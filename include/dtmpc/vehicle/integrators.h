@@ -16,20 +16,33 @@ std::string_view to_string(Integrator integrator);
 /// Parses "rk4" or "euler"; throws std::invalid_argument naming the value.
 Integrator parse_integrator(std::string_view name);
 
+/// RK4 of x' = g(x) (the input already bound into g).
+template <int n, class G, typename T>
+void rk4_step_autonomous(const G& g, const T* x, double dt, T* x_next) {
+  T k1[n], k2[n], k3[n], k4[n], tmp[n];
+  g(x, k1);
+  for (int i = 0; i < n; ++i) tmp[i] = x[i] + (0.5 * dt) * k1[i];
+  g(tmp, k2);
+  for (int i = 0; i < n; ++i) tmp[i] = x[i] + (0.5 * dt) * k2[i];
+  g(tmp, k3);
+  for (int i = 0; i < n; ++i) tmp[i] = x[i] + dt * k3[i];
+  g(tmp, k4);
+  for (int i = 0; i < n; ++i)
+    x_next[i] = x[i] + (dt / 6.0) * (k1[i] + 2.0 * (k2[i] + k3[i]) + k4[i]);
+}
+
 /// One classic RK4 step of length dt [s]: x_next = x + dt/6 (k1 + 2 k2 + 2 k3 + k4).
+/// A model with `freeze(u)` (the input-only terms of its right-hand side,
+/// e.g. the kinematic bicycle's slip angle) evaluates those once per step
+/// instead of once per stage; the result is the same function.
 template <class Model, typename T>
 void rk4_step(const Model& model, const T* x, const T* u, double dt, T* x_next) {
   constexpr int n = Model::kStateDim;
-  T k1[n], k2[n], k3[n], k4[n], tmp[n];
-  model(x, u, k1);
-  for (int i = 0; i < n; ++i) tmp[i] = x[i] + (0.5 * dt) * k1[i];
-  model(tmp, u, k2);
-  for (int i = 0; i < n; ++i) tmp[i] = x[i] + (0.5 * dt) * k2[i];
-  model(tmp, u, k3);
-  for (int i = 0; i < n; ++i) tmp[i] = x[i] + dt * k3[i];
-  model(tmp, u, k4);
-  for (int i = 0; i < n; ++i)
-    x_next[i] = x[i] + (dt / 6.0) * (k1[i] + 2.0 * (k2[i] + k3[i]) + k4[i]);
+  if constexpr (requires { model.freeze(u); }) {
+    rk4_step_autonomous<n>(model.freeze(u), x, dt, x_next);
+  } else {
+    rk4_step_autonomous<n>([&](const T* xx, T* xdot) { model(xx, u, xdot); }, x, dt, x_next);
+  }
 }
 
 /// One explicit Euler step of length dt [s]: x_next = x + dt g(x, u).

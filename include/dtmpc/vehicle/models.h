@@ -90,15 +90,31 @@ struct KinematicBicycle {
     using std::tan;
     return atan(params.lr_m / params.wheelbase_m() * tan(delta));
   }
+  /// The right-hand side with the input bound: beta and sin(beta) / lr
+  /// depend on delta only, so an integrator evaluates them once per step.
   template <typename T>
-  void operator()(const T* x, const T* u, T* xdot) const {
-    using std::cos;
+  struct Frozen {
+    T beta;
+    T sin_beta_over_lr;
+    T accel;
+    void operator()(const T* x, T* xdot) const {
+      using std::cos;
+      using std::sin;
+      xdot[0] = x[3] * cos(x[2] + beta);
+      xdot[1] = x[3] * sin(x[2] + beta);
+      xdot[2] = x[3] * sin_beta_over_lr;
+      xdot[3] = accel;
+    }
+  };
+  template <typename T>
+  Frozen<T> freeze(const T* u) const {
     using std::sin;
     const T beta = slip_angle(u[0]);
-    xdot[0] = x[3] * cos(x[2] + beta);
-    xdot[1] = x[3] * sin(x[2] + beta);
-    xdot[2] = x[3] * sin(beta) / params.lr_m;
-    xdot[3] = u[1];
+    return {beta, sin(beta) / params.lr_m, u[1]};
+  }
+  template <typename T>
+  void operator()(const T* x, const T* u, T* xdot) const {
+    freeze(u)(x, xdot);
   }
   template <typename T>
   T lateral_acceleration(const T* x, const T* u) const {
@@ -236,6 +252,15 @@ struct Mpcc {
   void operator()(const T* x, const T* u, T* xdot) const {
     base(x, u, xdot);
     xdot[kS] = u[kSDot];
+  }
+  /// Base::freeze with s' = s_dot appended (see rk4_step).
+  template <typename T>
+  requires requires(const Base& b, const T* u) { b.freeze(u); }
+  auto freeze(const T* u) const {
+    return [f = base.freeze(u), s_dot = u[kSDot]](const T* x, T* xdot) {
+      f(x, xdot);
+      xdot[kS] = s_dot;
+    };
   }
   template <typename T>
   T lateral_acceleration(const T* x, const T* u) const {
