@@ -3,6 +3,7 @@
 add_library(dtmpc_lib
   core/version.cc
   eval/bench.cc
+  environment/perception.cc
   eval/report.cc
   io/atomic_file.cc
   io/run_log.cc
@@ -13,7 +14,7 @@ add_library(dtmpc_lib
   planner/prediction.cc
   sim/closed_loop.cc
   sim/geometry.cc
-  sim/perception.cc
+  sim/sensor.cc
   sim/world.cc
   ocp/least_squares_form.cc
   ocp/least_squares_ocp.cc

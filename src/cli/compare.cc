@@ -19,7 +19,7 @@
 #include "dtmpc/io/atomic_file.h"
 #include "dtmpc/planner/planner.h"
 #include "dtmpc/sim/closed_loop.h"
-#include "dtmpc/sim/perception.h"
+#include "dtmpc/sim/sensor.h"
 #include "dtmpc/sim/world.h"
 #include "dtmpc/version.h"
 

@@ -6,7 +6,7 @@
 #include <limits>
 #include <numeric>
 
-#include "dtmpc/sim/perception.h"
+#include "dtmpc/sim/sensor.h"
 #include "dtmpc/sim/world.h"
 #include "dtmpc/vehicle/integrators.h"
 #include "dtmpc/vehicle/models.h"

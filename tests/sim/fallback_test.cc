@@ -6,8 +6,8 @@
 
 #include <gtest/gtest.h>
 
+#include "dtmpc/environment/perception.h"
 #include "dtmpc/planner/planner.h"
-#include "dtmpc/sim/perception.h"
 
 #include "sim/closed_loop_test_util.h"
 

@@ -13,9 +13,9 @@
 #include <string>
 #include <vector>
 
+#include "dtmpc/environment/perception.h"
 #include "dtmpc/ocp/scene.h"
 #include "dtmpc/scenario/scenario.h"
-#include "dtmpc/sim/perception.h"
 
 namespace dtmpc {
 

@@ -16,13 +16,13 @@
 #include <string>
 #include <vector>
 
+#include "dtmpc/environment/perception.h"
 #include "dtmpc/ocp/evaluator.h"
 #include "dtmpc/ocp/ocp_problem.h"
 #include "dtmpc/ocp/scene.h"
 #include "dtmpc/ocp/transcription.h"
 #include "dtmpc/planner/decision.h"
 #include "dtmpc/scenario/scenario.h"
-#include "dtmpc/sim/perception.h"
 #include "dtmpc/solvers/solver.h"
 
 namespace dtmpc {
@@ -69,7 +69,7 @@ class Planner {
   int state_dim() const { return nx_; }
   static constexpr int input_dim() { return kMpccInputDim; }
 
-  /// The MPCC state of a measured ego state (`ego_state` as EgoTruth) with s
+  /// The MPCC state of a measured ego state (layout of Perception::ego_state) with s
   /// projected on the ego route near `s_hint`.
   std::vector<double> mpcc_state(const std::vector<double>& ego_state, double s_hint) const;
 

@@ -4,9 +4,9 @@
 
 #include <vector>
 
+#include "dtmpc/environment/perception.h"
 #include "dtmpc/ocp/scene.h"
 #include "dtmpc/scenario/scenario.h"
-#include "dtmpc/sim/perception.h"
 
 namespace dtmpc {
 

@@ -1,4 +1,4 @@
-#include "dtmpc/sim/perception.h"
+#include "dtmpc/sim/sensor.h"
 
 #include <algorithm>
 #include <cmath>
@@ -22,6 +22,7 @@ double Sensor::visible_distance(const Route& route, double s_start, int dir, dou
 
 Perception Sensor::sense(const World& world, const EgoTruth& ego, double ego_s_m) {
   Perception out;
+  object_agents_.clear();
   out.time_s = world.time_s();
   out.ego_state = ego.state;
   out.ego_state[0] += config_.ego_sigma_position_m * normal_(rng_);
@@ -52,7 +53,6 @@ Perception Sensor::sense(const World& world, const EgoTruth& ego, double ego_s_m
     if (!seen) continue;
     PerceivedObject o;
     o.id = spec.id;
-    o.agent = i;
     o.route = spec.route;
     o.group = spec.group.empty() ? spec.id : spec.group;
     o.x_m = box.centre.x() + config_.sigma_position_m * normal_(rng_);
@@ -68,6 +68,7 @@ Perception Sensor::sense(const World& world, const EgoTruth& ego, double ego_s_m
     o.length_m = spec.length_m;
     o.width_m = spec.width_m;
     out.objects.push_back(o);
+    object_agents_.push_back(i);
   }
   return out;
 }

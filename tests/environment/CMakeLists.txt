@@ -1,0 +1,1 @@
+dtmpc_test(environment_perception_test perception_test.cc)
