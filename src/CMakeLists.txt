@@ -3,7 +3,6 @@
 add_library(dtmpc_lib
   core/version.cc
   eval/bench.cc
-  eval/report.cc
   io/atomic_file.cc
   io/run_log.cc
   ocp/evaluator.cc
@@ -29,7 +28,8 @@ add_library(dtmpc_lib
   solvers/mumps_counter.cc
   solvers/nlopt_solver.cc
   solvers/solver.cc
-  report/svg_plot.cc
+  plot/svg_plot.cc
+  results/generate_report.cc
   route/route.cc
   safety/collision_ellipse.cc
   scenario/config_json.cc

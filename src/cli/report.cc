@@ -1,6 +1,6 @@
-// dtmpc report — regenerates docs/results.md and its figures (dtmpc/eval/report.h).
+// dtmpc report — regenerates docs/results.md and its figures (dtmpc/results/generate_report.h).
 
-#include "dtmpc/eval/report.h"
+#include "dtmpc/results/generate_report.h"
 
 #include <iostream>
 #include <string>

@@ -1,4 +1,4 @@
-#include "report/xml_check.h"
+#include "test_util/xml_check.h"
 
 #include <charconv>
 #include <cstdint>

@@ -1,4 +1,4 @@
-#include "dtmpc/report/svg_plot.h"
+#include "dtmpc/plot/svg_plot.h"
 
 #include <algorithm>
 #include <array>

@@ -1,9 +1,7 @@
-// Tests of `dtmpc report` (include/dtmpc/eval/report.h): the equation-label
+// Tests of `dtmpc report` (include/dtmpc/results/generate_report.h): the equation-label
 // scanner on the real headers and on synthetic text, the bench JSON reader and
 // tables, and a quick report into a temporary directory whose figures must
 // exist and be well-formed SVG.
-
-#include "dtmpc/eval/report.h"
 
 #include <algorithm>
 #include <filesystem>
@@ -17,7 +15,9 @@
 
 #include <gtest/gtest.h>
 
-#include "report/xml_check.h"
+#include "dtmpc/results/generate_report.h"
+
+#include "test_util/xml_check.h"
 #include <unistd.h>
 
 #ifndef DTMPC_SOURCE_DIR
@@ -205,7 +205,7 @@ TEST(EquationScanner, FindsKnownLabelsInTheRealHeaders) {
   EXPECT_TRUE(find_ref(refs, "eq:braking_dist", "braking_distance")->leading);
   // The report's own header describes the label syntax with placeholders only.
   for (const EquationRef& r : refs) {
-    EXPECT_NE(r.header, "include/dtmpc/eval/report.h") << r.label << " -> " << r.name;
+    EXPECT_NE(r.header, "include/dtmpc/results/generate_report.h") << r.label << " -> " << r.name;
   }
   // Every declaration's line holds (the last component of) its name.
   for (const EquationRef& r : refs) {

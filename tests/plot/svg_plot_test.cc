@@ -1,8 +1,8 @@
-// Tests of the report figure library (include/dtmpc/report/svg_plot.h). The
+// Tests of the report figure library (include/dtmpc/plot/svg_plot.h). The
 // SVG output is checked structurally with the small XML checker in
 // xml_check.h, and pixel positions against Figure::layout().
 
-#include "dtmpc/report/svg_plot.h"
+#include "dtmpc/plot/svg_plot.h"
 
 #include <algorithm>
 #include <cctype>
@@ -18,7 +18,7 @@
 
 #include <gtest/gtest.h>
 
-#include "report/xml_check.h"
+#include "test_util/xml_check.h"
 #include <stdlib.h>
 
 namespace dtmpc::report {

@@ -1,4 +1,4 @@
-#include "dtmpc/eval/report.h"
+#include "dtmpc/results/generate_report.h"
 
 #include <algorithm>
 #include <cctype>
@@ -18,7 +18,7 @@
 #include <utility>
 
 #include "dtmpc/io/atomic_file.h"
-#include "dtmpc/report/svg_plot.h"
+#include "dtmpc/plot/svg_plot.h"
 #include "dtmpc/scenario/scenario_loader.h"
 #include "dtmpc/sim/closed_loop.h"
 #include "dtmpc/sim/geometry.h"

@@ -12,9 +12,9 @@
 
 #include <gtest/gtest.h>
 
-#include "dtmpc/report/svg_plot.h"
+#include "dtmpc/plot/svg_plot.h"
 
-#include "report/xml_check.h"
+#include "test_util/xml_check.h"
 
 #ifndef DTMPC_REPORT_SAMPLE_DIR
 #error "DTMPC_REPORT_SAMPLE_DIR must name the directory for the sample figures"
