@@ -142,9 +142,8 @@ nlohmann::json bench_row_to_json(const BenchRow& r) {
 }
 
 std::string bench_table_markdown(const std::vector<BenchRow>& rows) {
-  report::Table t({"case", "scenario", "model", "N", "objects", "n", "replans", "median ms",
-                   "avg ms", "max ms", "iters", "deriv %", "MUMPS %", "fact/it", "> t_pin",
-                   "fail"});
+  plot::Table t({"case", "scenario", "model", "N", "objects", "n", "replans", "median ms", "avg ms",
+                 "max ms", "iters", "deriv %", "MUMPS %", "fact/it", "> t_pin", "fail"});
   auto f = [](double v, int prec) {
     std::ostringstream o;
     o.setf(std::ios::fixed);

@@ -19,7 +19,7 @@
 #include <fcntl.h>
 #include <unistd.h>
 
-namespace dtmpc::report {
+namespace dtmpc::plot {
 namespace {
 
 // Largest data magnitude that takes part in automatic ranges [data units].
@@ -1335,4 +1335,4 @@ std::string Table::to_markdown() const {
   return out;
 }
 
-}  // namespace dtmpc::report
+}  // namespace dtmpc::plot

@@ -28,12 +28,12 @@ namespace dtmpc {
 namespace {
 
 namespace fs = std::filesystem;
-using report::Figure;
-using report::format_fixed;
-using report::Point;
-using report::Series;
-using report::ShapeStyle;
-using report::Table;
+using plot::Figure;
+using plot::format_fixed;
+using plot::Point;
+using plot::Series;
+using plot::ShapeStyle;
+using plot::Table;
 
 constexpr double kNaN = std::numeric_limits<double>::quiet_NaN();
 
@@ -475,11 +475,11 @@ class Runner {
     r.realtime_budget_s = r.scenario.config.solver.time_budget_s;
     if (options_.quick && r.scenario.config.loop.duration_s > ReportOptions::kQuickDuration) {
       r.spec.overrides.push_back("loop.duration_s=" +
-                                 report::format_number(ReportOptions::kQuickDuration, 6));
+                                 plot::format_number(ReportOptions::kQuickDuration, 6));
     }
     if (options_.time_budget_s > 0.0 && options_.time_budget_s != r.realtime_budget_s) {
       r.spec.overrides.push_back("solver.time_budget_s=" +
-                                 report::format_number(options_.time_budget_s, 6));
+                                 plot::format_number(options_.time_budget_s, 6));
     }
     if (r.spec.overrides.size() != spec.overrides.size()) {
       r.scenario = load_scenario(spec.scenario, r.spec.overrides);
@@ -495,7 +495,7 @@ class Runner {
     if (progress_) {
       progress_("[" + std::to_string(index_) + "/" + std::to_string(total_) + "] " +
                 r.command.substr(std::string("dtmpc run ").size()) + " (" +
-                report::format_number(r.scenario.config.loop.duration_s, 4) + " s simulated) ...");
+                plot::format_number(r.scenario.config.loop.duration_s, 4) + " s simulated) ...");
     }
     const auto t0 = std::chrono::steady_clock::now();
     r.result = run_closed_loop(r.scenario);
@@ -532,8 +532,7 @@ std::string planner_label(const RunRecord& r) {
 }
 
 std::string planner_color(const RunRecord& r) {
-  return std::string(is_conventional(r) ? report::okabe_ito::kBlue
-                                        : report::okabe_ito::kVermillion);
+  return std::string(is_conventional(r) ? plot::okabe_ito::kBlue : plot::okabe_ito::kVermillion);
 }
 
 /// Executed speed over time, starting with the initial state at t = 0.
@@ -620,7 +619,7 @@ void phantom_section(Document& doc, const RunRecord& dt_cleared, const RunRecord
     fig.set_title(title)
         .set_x_label("t", "s")
         .set_y_label("v", "m/s")
-        .set_legend(report::LegendPosition::kBottomLeft)
+        .set_legend(plot::LegendPosition::kBottomLeft)
         .set_x_range(0.0, std::max(duration_of(dt), duration_of(cv)));
     for (const RunRecord* r : {&dt, &cv}) {
       Series s;
@@ -644,7 +643,7 @@ void phantom_section(Document& doc, const RunRecord& dt_cleared, const RunRecord
       "phantom_cleared speed profiles",
       "Executed speed of DT-MPC and the conventional planner, phantom resolved as not "
       "real" +
-          std::string(resolved ? " at t = " + report::format_number(*resolved, 3) + " s" : "") +
+          std::string(resolved ? " at t = " + plot::format_number(*resolved, 3) + " s" : "") +
           " (paper Fig. 7a). Scenario `phantom_cleared`; produced by `dtmpc report` "
           "from " +
           run_list({&dt_cleared, &cv_cleared}) + ".");
@@ -693,7 +692,7 @@ class GroupColors {
     std::set<std::string> groups;
     for (const AgentSpec& a : sc.agents) groups.insert(a.group.empty() ? a.id : a.group);
     size_t i = 0;
-    for (const std::string& g : groups) colors_[g] = std::string(report::palette_color(i++));
+    for (const std::string& g : groups) colors_[g] = std::string(plot::palette_color(i++));
   }
   std::string group(const std::string& g) const {
     auto it = colors_.find(g);
@@ -704,7 +703,7 @@ class GroupColors {
     auto it = colors_.find(name);
     if (it != colors_.end()) return it->second;
     if (starts_with(name, "no_")) return "#888888";
-    return std::string(report::okabe_ito::kBlack);
+    return std::string(plot::okabe_ito::kBlack);
   }
 
  private:
@@ -749,8 +748,8 @@ int map_height(const Extent& e, int width = 720) {
 /// The corner of `view` whose legend-sized box (42 % x 38 % of the view)
 /// covers the fewest of `occupied` (ties: top left, top right, bottom right,
 /// bottom left).
-report::LegendPosition emptiest_corner(const std::vector<Point>& occupied, const Extent& view) {
-  using report::LegendPosition;
+plot::LegendPosition emptiest_corner(const std::vector<Point>& occupied, const Extent& view) {
+  using plot::LegendPosition;
   const double w = 0.42 * (view.xmax - view.xmin), h = 0.38 * (view.ymax - view.ymin);
   struct Candidate {
     LegendPosition position;
@@ -778,7 +777,7 @@ report::LegendPosition emptiest_corner(const std::vector<Point>& occupied, const
 /// Puts the legend of `fig` (rendered at width x height) into the corner of
 /// its axes where it hides the fewest `occupied` points.
 void place_legend(Figure& fig, const std::vector<Point>& occupied, int width, int height) {
-  const report::PlotLayout layout = fig.layout(width, height);
+  const plot::PlotLayout layout = fig.layout(width, height);
   Extent view;
   view.add(layout.x.min, layout.y.min);
   view.add(layout.x.max, layout.y.max);
@@ -817,10 +816,9 @@ Extent draw_road_and_obstacles(Figure& fig, const Scenario& sc, const RunConfig&
       occupied->push_back({q.x(), q.y()});
     }
   }
-  fig.add_polygon(band,
-                  {.fill = "#EEEEEE",
-                   .stroke = "#BBBBBB",
-                   .label = legend ? "corridor (±" + report::format_number(w, 3) + " m)" : ""});
+  fig.add_polygon(band, {.fill = "#EEEEEE",
+                         .stroke = "#BBBBBB",
+                         .label = legend ? "corridor (±" + plot::format_number(w, 3) + " m)" : ""});
   fig.add_line({.label = legend ? "centreline" : "",
                 .x = cx,
                 .y = cy,
@@ -898,7 +896,7 @@ void obstacle_section(Document& doc, const RunRecord& r, const std::string& pape
     fig.add_line({.label = "executed path (" + planner_label(r) + ")",
                   .x = px,
                   .y = py,
-                  .color = std::string(report::okabe_ito::kBlack),
+                  .color = std::string(plot::okabe_ito::kBlack),
                   .width = 1.5});
     place_legend(fig, occupied, 720, map_height(extent));
     doc.figure(sc.name + "_map.svg", fig, sc.name + " map",
@@ -906,8 +904,8 @@ void obstacle_section(Document& doc, const RunRecord& r, const std::string& pape
                    "): corridor, obstacles in their group colours (filled: real, dashed "
                    "outline: not real; the perception reports every obstacle with existence "
                    "0.5) and the executed path over " +
-                   report::format_number(duration_of(r), 4) +
-                   " s. Produced by `dtmpc report` from " + md_code(r.command) + ".",
+                   plot::format_number(duration_of(r), 4) + " s. Produced by `dtmpc report` from " +
+                   md_code(r.command) + ".",
                720, map_height(extent));
   }
   // Three replan instants: early, middle, late in the run.
@@ -969,7 +967,7 @@ void obstacle_section(Document& doc, const RunRecord& r, const std::string& pape
       weights << (m > 0 ? ", " : "") << name << " " << format_fixed(w, 2);
     }
     Series prefix{.label = "shared prefix 0..2k",
-                  .color = std::string(report::okabe_ito::kBlack),
+                  .color = std::string(plot::okabe_ito::kBlack),
                   .width = 3.5,
                   .markers = true};
     for (int i = 0; i <= prefix_end; ++i) {
@@ -980,7 +978,7 @@ void obstacle_section(Document& doc, const RunRecord& r, const std::string& pape
     // Z-plan: full braking from support point 2k.
     if (!step.z_plan.path.empty()) {
       Series z{.label = "Z-plan (full braking from 2k)",
-               .color = std::string(report::okabe_ito::kReddishPurple),
+               .color = std::string(plot::okabe_ito::kReddishPurple),
                .width = 2.5};
       for (const Eigen::Vector2d& p : step.z_plan.path) {
         z.x.push_back(p.x());
@@ -1060,7 +1058,7 @@ void fov_section(Document& doc, const std::vector<const RunRecord*>& runs,
   speed.set_title(sc.name + ": speed over path position")
       .set_x_label("s − s_MP", "m")
       .set_y_label("v", "m/s")
-      .set_legend(report::LegendPosition::kBottomLeft);
+      .set_legend(plot::LegendPosition::kBottomLeft);
   Figure map;
   map.set_title(sc.name + ": map")
       .set_x_label("x", "m")
@@ -1104,8 +1102,8 @@ void fov_section(Document& doc, const std::vector<const RunRecord*>& runs,
   bool marker_in_legend = false;
   for (size_t i = 0; i < runs.size(); ++i) {
     const RunRecord& r = *runs[i];
-    const std::string color(report::palette_color(i));
-    const std::string label = report::format_number(ranges[i], 4) + " m";
+    const std::string color(plot::palette_color(i));
+    const std::string label = plot::format_number(ranges[i], 4) + " m";
     Series s{.label = label, .color = color, .width = 2.0};
     s.x.push_back(r.scenario.ego.s_m - merge);
     s.y.push_back(r.scenario.ego.speed_mps);
@@ -1136,7 +1134,7 @@ void fov_section(Document& doc, const std::vector<const RunRecord*>& runs,
         speed.add_line({.label = marker_in_legend ? "" : "yield constraint first active",
                         .x = {first},
                         .y = {p.x0[StateIndex::kV]},
-                        .color = std::string(report::okabe_ito::kBlack),
+                        .color = std::string(plot::okabe_ito::kBlack),
                         .width = 1.0,
                         .markers = true});
         const Eigen::Vector2d at =
@@ -1152,7 +1150,7 @@ void fov_section(Document& doc, const std::vector<const RunRecord*>& runs,
     map.add_line({.label = "path, range " + label, .x = px, .y = py, .color = color, .width = 2.0});
     const RunSummary& sum = r.result.summary;
     decels.push_back(sum.max_decel_mps2);
-    t.add_row({report::format_number(ranges[i], 4), fixed(first, 1), fixed(sum.max_decel_mps2, 2),
+    t.add_row({plot::format_number(ranges[i], 4), fixed(first, 1), fixed(sum.max_decel_mps2, 2),
                fixed(sum.min_speed_mps, 2), fixed(v_at_mp, 2), peak >= 0.0 ? fixed(peak, 2) : "—",
                fixed(peak_at, 1), std::to_string(sum.collisions)});
   }
@@ -1165,7 +1163,7 @@ void fov_section(Document& doc, const std::vector<const RunRecord*>& runs,
              "Executed speed over the path position relative to the merge point for four "
              "sensor ranges (paper Fig. 8, right); dots: where the yield constraint first became "
              "active. All runs cover the same time (" +
-                 report::format_number(duration_of(*runs.front()), 4) +
+                 plot::format_number(duration_of(*runs.front()), 4) +
                  " s). Scenario `limited_fov_intersection`; produced by `dtmpc report` from " +
                  run_list(runs) + ".");
   place_legend(map, occupied, 720, map_height(extent));
@@ -1181,8 +1179,8 @@ void fov_section(Document& doc, const std::vector<const RunRecord*>& runs,
       doc.claim(
           "limited_fov_intersection: max deceleration does not fall with the sensor "
           "range (" +
-          report::format_number(ranges[i - 1], 4) + " m: " + fixed(decels[i - 1], 2) + " m/s², " +
-          report::format_number(ranges[i], 4) + " m: " + fixed(decels[i], 2) +
+          plot::format_number(ranges[i - 1], 4) + " m: " + fixed(decels[i - 1], 2) + " m/s², " +
+          plot::format_number(ranges[i], 4) + " m: " + fixed(decels[i], 2) +
           " m/s²); the paper reports harsher braking for shorter ranges.");
       break;
     }
@@ -1190,7 +1188,7 @@ void fov_section(Document& doc, const std::vector<const RunRecord*>& runs,
   for (size_t i = 0; i < first_seen.size(); ++i) {
     if (std::isnan(first_seen[i]) && runs[i]->result.ticks.size() > 0 &&
         runs[i]->result.ticks.back().s_m > merge) {
-      doc.claim("limited_fov_intersection, range " + report::format_number(ranges[i], 4) +
+      doc.claim("limited_fov_intersection, range " + plot::format_number(ranges[i], 4) +
                 " m: the ego passed the merge point without the yield constraint ever active.");
     }
   }
@@ -1201,9 +1199,9 @@ void fov_section(Document& doc, const std::vector<const RunRecord*>& runs,
 
 /// A shaded band over the time intervals [t_i, t_{i+1}) of the steps where
 /// `active(step)` holds, spanning [lo, hi].
-report::Band step_band(const RunResult& run, const std::function<bool(const PlannerStep&)>& active,
-                       double lo, double hi, const std::string& label, const std::string& color) {
-  report::Band b{.label = label, .color = color, .opacity = 0.18};
+plot::Band step_band(const RunResult& run, const std::function<bool(const PlannerStep&)>& active,
+                     double lo, double hi, const std::string& label, const std::string& color) {
+  plot::Band b{.label = label, .color = color, .opacity = 0.18};
   const double end = run.config.loop.duration_s;
   bool open = false;
   for (size_t i = 0; i < run.steps.size(); ++i) {
@@ -1260,9 +1258,9 @@ void t_intersection_section(Document& doc, const RunRecord& dt, const RunRecord&
       .set_y_label("v", "m/s")
       .set_x_range(0.0, D)
       .set_y_range(0.0, v_top)
-      .set_legend(report::LegendPosition::kBottomLeft);
+      .set_legend(plot::LegendPosition::kBottomLeft);
   speed.add_band(step_band(dt.result, active, 0.0, v_top, "yield constraint active (DT-MPC)",
-                           std::string(report::okabe_ito::kOrange)));
+                           std::string(plot::okabe_ito::kOrange)));
   for (const RunRecord* r : {&dt, &cv}) {
     Series s{.label = planner_label(*r),
              .color = planner_color(*r),
@@ -1277,15 +1275,15 @@ void t_intersection_section(Document& doc, const RunRecord& dt, const RunRecord&
       .set_y_label("probability / weight")
       .set_x_range(0.0, D)
       .set_y_range(0.0, 1.05)
-      .set_legend(report::LegendPosition::kTopRight);
+      .set_legend(plot::LegendPosition::kTopRight);
   weights.add_band(step_band(dt.result, active, 0.0, 1.05, "yield constraint active",
-                             std::string(report::okabe_ito::kOrange)));
+                             std::string(plot::okabe_ito::kOrange)));
   Series p{.label = "crossing probability P",
-           .color = std::string(report::okabe_ito::kReddishPurple),
+           .color = std::string(plot::okabe_ito::kReddishPurple),
            .width = 2.0,
            .markers = true};
   Series w{.label = "weight of the yield branch",
-           .color = std::string(report::okabe_ito::kBluishGreen),
+           .color = std::string(plot::okabe_ito::kBluishGreen),
            .width = 2.0,
            .dashed = true};
   int active_steps = 0;
@@ -1374,7 +1372,7 @@ int int_at(const nlohmann::json& row, size_t i, const char* key) {
   const double v = number_at(row, i, key);
   if (!row.at(key).is_number_integer()) {
     throw std::runtime_error("rows[" + std::to_string(i) + "]/" + key +
-                             ": expected an integer, got " + report::format_number(v, 17));
+                             ": expected an integer, got " + plot::format_number(v, 17));
   }
   return row.at(key).get<int>();
 }
@@ -1453,7 +1451,7 @@ std::string run_summary_table(const std::vector<const RunRecord*>& runs) {
        "replans", "solver failures", "fallback ticks", "median solve [ms]",
        "replans over " +
            (runs.empty() ? std::string("budget")
-                         : report::format_number(1e3 * runs.front()->realtime_budget_s, 4) + " ms"),
+                         : plot::format_number(1e3 * runs.front()->realtime_budget_s, 4) + " ms"),
        "wall [s]"});
   for (const RunRecord* r : runs) {
     const RunSummary& s = r->result.summary;
@@ -1868,7 +1866,7 @@ ReportSummary generate_report(const ReportOptions& options, const ReportProgress
                                 {"s_shape_two_groups", {dt}}, {"corner_180_two_groups", {dt}}};
   for (double r : ranges) {
     specs.push_back(
-        {"limited_fov_intersection", {dt, "sensor.range_m=" + report::format_number(r, 6)}});
+        {"limited_fov_intersection", {dt, "sensor.range_m=" + plot::format_number(r, 6)}});
   }
   specs.push_back({"t_intersection_rule_violation", {dt}});
   specs.push_back({"t_intersection_rule_violation", {cv}});
@@ -1903,11 +1901,10 @@ ReportSummary generate_report(const ReportOptions& options, const ReportProgress
     }
     bench_source =
         "run by this report (`dtmpc bench` equivalent" +
-        std::string(
-            options.quick
-                ? ", quick: " + report::format_number(ReportOptions::kQuickBenchDuration, 3) +
-                      " s per case"
-                : "") +
+        std::string(options.quick
+                        ? ", quick: " + plot::format_number(ReportOptions::kQuickBenchDuration, 3) +
+                              " s per case"
+                        : "") +
         ")";
     bench_build = build_info();
   }
@@ -1945,7 +1942,7 @@ ReportSummary generate_report(const ReportOptions& options, const ReportProgress
   if (over_budget > 0 && options.time_budget_s > 0.0) {
     doc.note(std::to_string(over_budget) + " of " + std::to_string(replans) +
              " replans took longer than the scenarios' real-time budget (" +
-             report::format_number(1e3 * dt_cleared.realtime_budget_s, 4) +
+             plot::format_number(1e3 * dt_cleared.realtime_budget_s, 4) +
              " ms) on this machine; with that budget (`--time-budget 0`) they would have been "
              "rejected and the vehicle would have braked on its Z-plan instead.");
   }
@@ -1982,19 +1979,19 @@ ReportSummary generate_report(const ReportOptions& options, const ReportProgress
         "the equivalent `dtmpc run` command. Planner model " +
         md_code(std::string(to_string(dt_cleared.result.config.loop.planner_model))) + ", solver " +
         md_code(dt_cleared.result.config.loop.solver) +
-        ", t_s = " + report::format_number(dt_cleared.result.config.ocp.sample_time_s, 3) +
+        ", t_s = " + plot::format_number(dt_cleared.result.config.ocp.sample_time_s, 3) +
         " s, N = " + std::to_string(dt_cleared.result.config.ocp.num_steps) + ".\n\n";
   if (options.time_budget_s > 0.0) {
-    md += "The runs use a replanning budget of " + report::format_number(options.time_budget_s, 4) +
+    md += "The runs use a replanning budget of " + plot::format_number(options.time_budget_s, 4) +
           " s (`--set solver.time_budget_s`) instead of the scenarios' real-time " +
-          report::format_number(1e3 * dt_cleared.realtime_budget_s, 4) +
+          plot::format_number(1e3 * dt_cleared.realtime_budget_s, 4) +
           " ms, so that the load of the machine does not change the figures (a replan over the "
           "budget is rejected and the vehicle brakes on its Z-plan); the table of all runs at "
           "the end counts the replans that exceeded the real-time budget.\n\n";
   }
   if (options.quick) {
     md += "> **Quick report** (`--quick`): every run is cut to at most " +
-          report::format_number(ReportOptions::kQuickDuration, 3) +
+          plot::format_number(ReportOptions::kQuickDuration, 3) +
           " s of simulated time, so the curves end early. Rerun without `--quick` for the full "
           "document.\n\n";
   }
@@ -2017,7 +2014,7 @@ ReportSummary generate_report(const ReportOptions& options, const ReportProgress
   // Write: figures first, results.md last.
   for (const FigureFile& f : doc.figures()) {
     const fs::path p = fig_dir / f.name;
-    report::write_svg_atomically(p.string(), f.svg);
+    plot::write_svg_atomically(p.string(), f.svg);
     summary.files.push_back(p.string());
   }
   const fs::path results = out_dir / "results.md";

@@ -20,7 +20,7 @@
 #error "DTMPC_REPORT_SAMPLE_DIR must name the directory for the sample figures"
 #endif
 
-namespace dtmpc::report {
+namespace dtmpc::plot {
 namespace {
 
 std::string sample_path(const char* name) {
@@ -102,4 +102,4 @@ TEST(SampleFigure, WritesEqualAspectMap) {
 }
 
 }  // namespace
-}  // namespace dtmpc::report
+}  // namespace dtmpc::plot

@@ -21,7 +21,7 @@
 #include "test_util/xml_check.h"
 #include <stdlib.h>
 
-namespace dtmpc::report {
+namespace dtmpc::plot {
 namespace {
 
 using testing::parse_points;
@@ -737,4 +737,4 @@ TEST(MarkdownTable, CellLineBreaksBecomeSpaces) {
 }
 
 }  // namespace
-}  // namespace dtmpc::report
+}  // namespace dtmpc::plot

@@ -350,7 +350,7 @@ TEST(Report, QuickReportWritesResultsAndWellFormedFigures) {
   for (const std::string& f : referenced) {
     const fs::path p = fs::path(o.out_dir) / f;
     ASSERT_TRUE(fs::exists(p)) << f;
-    const auto parsed = report::testing::parse_xml(read_file(p));
+    const auto parsed = plot::testing::parse_xml(read_file(p));
     EXPECT_TRUE(parsed.ok) << f << ": " << parsed.error;
     EXPECT_EQ(parsed.root.name, "svg") << f;
   }

@@ -3,7 +3,7 @@
 #include <charconv>
 #include <cstdint>
 
-namespace dtmpc::report::testing {
+namespace dtmpc::plot::testing {
 namespace {
 
 bool name_start(char c) {
@@ -258,4 +258,4 @@ bool parse_points(std::string_view points, std::vector<std::pair<double, double>
   return !out->empty();
 }
 
-}  // namespace dtmpc::report::testing
+}  // namespace dtmpc::plot::testing

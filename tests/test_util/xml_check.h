@@ -13,7 +13,7 @@
 #include <utility>
 #include <vector>
 
-namespace dtmpc::report::testing {
+namespace dtmpc::plot::testing {
 
 struct XmlElement {
   std::string name;
@@ -43,4 +43,4 @@ XmlParseResult parse_xml(std::string_view document);
 /// error.
 bool parse_points(std::string_view points, std::vector<std::pair<double, double>>* out);
 
-}  // namespace dtmpc::report::testing
+}  // namespace dtmpc::plot::testing

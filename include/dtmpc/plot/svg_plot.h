@@ -44,7 +44,7 @@
 #include <variant>
 #include <vector>
 
-namespace dtmpc::report {
+namespace dtmpc::plot {
 
 // ---------------------------------------------------------------------------
 // Colours
@@ -382,4 +382,4 @@ class Table {
   std::vector<std::vector<std::string>> rows_;
 };
 
-}  // namespace dtmpc::report
+}  // namespace dtmpc::plot
