@@ -28,7 +28,15 @@ add_library(dtmpc_lib
   solvers/mumps_counter.cc
   solvers/nlopt_solver.cc
   solvers/solver.cc
-  plot/svg_plot.cc
+  plot/axis.cc
+  plot/clip.cc
+  plot/figure.cc
+  plot/figure_layout.cc
+  plot/figure_svg.cc
+  plot/format.cc
+  plot/palette.cc
+  plot/svg_text.cc
+  plot/table.cc
   results/generate_report.cc
   route/route.cc
   safety/collision_ellipse.cc

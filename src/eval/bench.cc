@@ -5,7 +5,7 @@
 #include <numeric>
 #include <sstream>
 
-#include "dtmpc/plot/svg_plot.h"
+#include "dtmpc/plot/table.h"
 #include "dtmpc/scenario/scenario_loader.h"
 #include "dtmpc/sim/closed_loop.h"
 

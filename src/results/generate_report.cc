@@ -18,7 +18,10 @@
 #include <utility>
 
 #include "dtmpc/io/atomic_file.h"
-#include "dtmpc/plot/svg_plot.h"
+#include "dtmpc/plot/figure.h"
+#include "dtmpc/plot/format.h"
+#include "dtmpc/plot/palette.h"
+#include "dtmpc/plot/table.h"
 #include "dtmpc/scenario/scenario_loader.h"
 #include "dtmpc/sim/closed_loop.h"
 #include "dtmpc/sim/geometry.h"

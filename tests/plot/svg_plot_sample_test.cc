@@ -12,7 +12,8 @@
 
 #include <gtest/gtest.h>
 
-#include "dtmpc/plot/svg_plot.h"
+#include "dtmpc/plot/figure.h"
+#include "dtmpc/plot/palette.h"
 
 #include "test_util/xml_check.h"
 

@@ -1,8 +1,6 @@
-// Tests of the report figure library (include/dtmpc/plot/svg_plot.h). The
+// Tests of the figure and table library (include/dtmpc/plot/). The
 // SVG output is checked structurally with the small XML checker in
 // xml_check.h, and pixel positions against Figure::layout().
-
-#include "dtmpc/plot/svg_plot.h"
 
 #include <algorithm>
 #include <cctype>
@@ -17,6 +15,11 @@
 #include <vector>
 
 #include <gtest/gtest.h>
+
+#include "dtmpc/plot/figure.h"
+#include "dtmpc/plot/format.h"
+#include "dtmpc/plot/palette.h"
+#include "dtmpc/plot/table.h"
 
 #include "test_util/xml_check.h"
 #include <stdlib.h>

@@ -1,6 +1,7 @@
 #pragma once
-// Figures and tables for `dtmpc report` (docs/results.md): a small, dependency
-// free SVG plotting library and a GitHub-markdown table helper.
+// Figures for `dtmpc report` (docs/results.md): a small, dependency-free SVG
+// plotting library (colours: palette.h, numbers and escaping: format.h, axes:
+// axis.h; Markdown tables: table.h).
 //
 // A Figure collects data elements in data coordinates (units are whatever the
 // axis labels say: s, m, m/s, ...) and renders them with to_svg() into one
@@ -40,99 +41,13 @@
 
 #include <cstddef>
 #include <string>
-#include <string_view>
 #include <variant>
 #include <vector>
 
+#include "dtmpc/plot/axis.h"
+#include "dtmpc/plot/palette.h"
+
 namespace dtmpc::plot {
-
-// ---------------------------------------------------------------------------
-// Colours
-
-/// The Okabe-Ito palette (Okabe & Ito 2008), distinguishable under the common
-/// forms of colour-vision deficiency. Hex strings usable as SVG colours.
-namespace okabe_ito {
-inline constexpr std::string_view kBlack = "#000000";
-inline constexpr std::string_view kOrange = "#E69F00";
-inline constexpr std::string_view kSkyBlue = "#56B4E9";
-inline constexpr std::string_view kBluishGreen = "#009E73";
-inline constexpr std::string_view kYellow = "#F0E442";
-inline constexpr std::string_view kBlue = "#0072B2";
-inline constexpr std::string_view kVermillion = "#D55E00";
-inline constexpr std::string_view kReddishPurple = "#CC79A7";
-}  // namespace okabe_ito
-
-/// Number of colours in the default cycle.
-inline constexpr std::size_t kPaletteSize = 8;
-
-/// The default colour cycle: Okabe-Ito ordered for lines on white (blue,
-/// vermillion, bluish green, reddish purple, orange, sky blue, black, and the
-/// low-contrast yellow last). `index` wraps around modulo kPaletteSize.
-std::string_view palette_color(std::size_t index);
-
-// ---------------------------------------------------------------------------
-// Number formatting
-
-/// `value` rounded to `significant` significant digits (clamped to [1, 17]) and
-/// printed in the shortest plain form: trailing zeros and a trailing '.' are
-/// removed, a result that rounds to zero prints "0" (never "-0"), so
-/// format_number(0.1 + 0.2, 6) == "0.3". Fixed notation is used while the
-/// rounded decimal exponent is in [-4, 5] (0.0001 .. 999999), otherwise a
-/// compact scientific form without '+' or leading exponent zeros ("1.5e-7",
-/// "2e9"). Non-finite values print "nan", "inf", "-inf".
-std::string format_number(double value, int significant);
-
-/// `value` with exactly `decimals` digits after the point (clamped to
-/// [0, 17]; 0 prints no point), "-0.00" normalised to "0.00". Non-finite
-/// values print "nan", "inf", "-inf". For table cells and tick labels.
-std::string format_fixed(double value, int decimals);
-
-/// `text` escaped for XML character data and attribute values: & < > " ' become
-/// entities; C0 control characters other than tab, newline and carriage return
-/// (not allowed in XML 1.0) and bytes that are not valid UTF-8 become U+FFFD.
-std::string xml_escape(std::string_view text);
-
-// ---------------------------------------------------------------------------
-// Axes
-
-/// One axis: its range [min, max] in data units, tick positions (ascending,
-/// all within [min, max]), the tick step and the tick labels.
-struct AxisScale {
-  double min = 0.0;
-  double max = 1.0;
-  double step = 0.2;
-  std::vector<double> ticks{};
-  std::vector<std::string> labels{};  ///< one per tick, see tick_label()
-};
-
-/// Automatic axis for data in [data_min, data_max]: the tick step is the
-/// smallest of 1, 2, 5 x 10^k that is at least (data_max - data_min) /
-/// (target_ticks - 1), and the range is widened outwards to the nearest
-/// multiples of the step, which are the first and last ticks (data within
-/// 1e-9 of a step beyond a multiple, i.e. rounding noise, does not add a
-/// tick). So [0, 9.8] with
-/// 6 target ticks gives 0, 2, ..., 10 and [8, 10.4] gives 8, 8.5, ..., 10.5.
-/// Tick values are computed as integer multiples of the step and rounded once,
-/// so a tick at 0.3 is the double nearest 0.3 and 0 is exactly 0.
-/// Arguments in either order are accepted. Degenerate input is widened first:
-/// an empty or nearly empty range (width <= 1e-12 of the magnitude) becomes
-/// value +- 10 % (+-1 around 0); non-finite bounds give [0, 1].
-/// `target_ticks` is clamped to [2, 20]; the result has at most
-/// target_ticks + 1 ticks.
-AxisScale nice_axis(double data_min, double data_max, int target_ticks = 6);
-
-/// Axis with the exact range [min, max] (swapped if given reversed) and nice
-/// ticks inside it: the step is the one nice_axis() would choose or the next
-/// smaller 1/2/5 x 10^k step, whichever puts a number of ticks inside the range
-/// closer to target_ticks (the larger step on a tie).
-/// Throws std::invalid_argument unless both bounds are finite and differ.
-AxisScale fixed_axis(double min, double max, int target_ticks = 6);
-
-/// Label for tick `value` on an axis with tick spacing `step`: fixed notation
-/// with the number of decimals the step needs (step 0.5 -> "8.0", "8.5"; step
-/// 2 -> "4"), or format_number() scientific form when the axis magnitude is
-/// below 1e-4 or at least 1e6.
-std::string tick_label(double value, double step, double axis_magnitude);
 
 /// A point in data coordinates.
 struct Point {
@@ -297,6 +212,8 @@ class Figure {
   std::string to_svg(int width_px = 720, int height_px = 420) const;
 
  private:
+  class SvgRenderer;  // figure_svg.cc: to_svg()
+
   struct Polygon {
     std::vector<Point> vertices;
     ShapeStyle style;
@@ -343,43 +260,5 @@ class Figure {
 /// removed, an existing `path` is untouched, and std::runtime_error is thrown
 /// with a message naming `path` and the system error.
 void write_svg_atomically(const std::string& path, const std::string& svg);
-
-// ---------------------------------------------------------------------------
-// Tables
-
-/// A GitHub-flavoured markdown table, e.g. for the Table II analogue:
-///   | Planner | Mean speed [m/s] |
-///   | :------ | ---------------: |
-///   | DT-MPC  |             8.42 |
-/// Columns are padded to equal width (counted in UTF-8 code points). With
-/// Align::kAuto a column is right-aligned when every body cell is numeric
-/// (an optional sign, digits with optional fraction and exponent, optionally
-/// "± <number>" and a trailing '%'; empty cells and "-", "—", "n/a" are
-/// ignored) and at least one cell is a number, otherwise left-aligned.
-/// '|' in cells is escaped as "\|" and line breaks become spaces.
-class Table {
- public:
-  enum class Align { kAuto, kLeft, kRight, kCenter };
-
-  /// Throws std::invalid_argument for an empty header.
-  explicit Table(std::vector<std::string> header);
-
-  /// Throws std::out_of_range for a column >= columns().
-  Table& set_align(std::size_t column, Align align);
-  /// Throws std::invalid_argument unless cells.size() == columns().
-  Table& add_row(std::vector<std::string> cells);
-
-  std::size_t columns() const { return header_.size(); }
-  std::size_t rows() const { return rows_.size(); }
-
-  /// The table: header line, alignment line, one line per row, each ending
-  /// in '\n'.
-  std::string to_markdown() const;
-
- private:
-  std::vector<std::string> header_;
-  std::vector<Align> align_;
-  std::vector<std::vector<std::string>> rows_;
-};
 
 }  // namespace dtmpc::plot
