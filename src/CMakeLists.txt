@@ -37,7 +37,17 @@ add_library(dtmpc_lib
   plot/palette.cc
   plot/svg_text.cc
   plot/table.cc
+  results/bench_section.cc
+  results/bench_tables.cc
+  results/cpp_declarations.cc
+  results/equation_map.cc
+  results/fov_section.cc
   results/generate_report.cc
+  results/map_drawing.cc
+  results/obstacle_section.cc
+  results/phantom_section.cc
+  results/run_record.cc
+  results/t_intersection_section.cc
   route/route.cc
   safety/collision_ellipse.cc
   scenario/config_json.cc

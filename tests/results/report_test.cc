@@ -1,4 +1,4 @@
-// Tests of `dtmpc report` (include/dtmpc/results/generate_report.h): the equation-label
+// Tests of `dtmpc report` (include/dtmpc/results/): the equation-label
 // scanner on the real headers and on synthetic text, the bench JSON reader and
 // tables, and a quick report into a temporary directory whose figures must
 // exist and be well-formed SVG.
@@ -15,6 +15,8 @@
 
 #include <gtest/gtest.h>
 
+#include "dtmpc/results/bench_tables.h"
+#include "dtmpc/results/equation_map.h"
 #include "dtmpc/results/generate_report.h"
 
 #include "test_util/xml_check.h"
@@ -203,9 +205,10 @@ TEST(EquationScanner, FindsKnownLabelsInTheRealHeaders) {
     EXPECT_EQ(r->kind, k.kind) << k.label;
   }
   EXPECT_TRUE(find_ref(refs, "eq:braking_dist", "braking_distance")->leading);
-  // The report's own header describes the label syntax with placeholders only.
+  // The report's own headers describe the label syntax with placeholders only.
   for (const EquationRef& r : refs) {
     EXPECT_NE(r.header, "include/dtmpc/results/generate_report.h") << r.label << " -> " << r.name;
+    EXPECT_NE(r.header, "include/dtmpc/results/equation_map.h") << r.label << " -> " << r.name;
   }
   // Every declaration's line holds (the last component of) its name.
   for (const EquationRef& r : refs) {

@@ -22,6 +22,8 @@
 //      the JSON that `dtmpc bench --json FILE` wrote;
 //   6. the map from paper equation labels (eq:..., equ:..., Lemma N) to the
 //      declarations whose doc comments cite them, scanned from the headers.
+// Sections 5 and 6 are made by bench_tables.h and equation_map.h, which can
+// be used on their own.
 //
 // Failure behaviour: everything is computed in memory first; the SVG files are
 // then written atomically one by one and results.md last, so a failed report
@@ -30,106 +32,9 @@
 
 #include <functional>
 #include <string>
-#include <string_view>
 #include <vector>
 
-#include <nlohmann/json.hpp>
-
-#include "dtmpc/eval/bench.h"
-
 namespace dtmpc {
-
-// ---------------------------------------------------------------------------
-// Paper equations in the code
-
-/// One declaration (or header comment) that cites a paper label.
-struct EquationRef {
-  enum class Kind {
-    kFunction,       ///< a free or member function (template or not)
-    kType,           ///< struct, class, union or enum
-    kVariable,       ///< a field, constant or variable
-    kEnumerator,     ///< an enumerator (documented with a trailing ///<)
-    kAlias,          ///< using X = ...;
-    kHeaderComment,  ///< a plain // comment at the top of the file (no declaration)
-  };
-  /// As the paper writes it: eq:<name>, equ:<name> or "Lemma <n>".
-  std::string label;
-  /// Qualified by the enclosing classes ("Route::frenet_to_cartesian"); several
-  /// declarators of one declaration are joined ("s_m, d_m"); empty for
-  /// kHeaderComment.
-  std::string name;
-  Kind kind = Kind::kFunction;
-  std::string header;  ///< path relative to the scanned source tree, '/' separated
-  int line = 0;        ///< 1-based line of the declared name (of the comment for kHeaderComment)
-  /// The doc comment opens with the label ("/// eq:<name> — ..."): the
-  /// declaration is the label's implementation rather than a mention.
-  bool leading = false;
-};
-
-std::string_view to_string(EquationRef::Kind kind);
-
-/// The paper labels cited in `text`, in order of appearance, without
-/// duplicates: eq:<name> and equ:<name> ([A-Za-z0-9_] names), and lemmas:
-/// "Lemma <n>" gives "Lemma <n>"; a range "Lemma <a>-<b>" and the pairs
-/// "Lemma <a> and Lemma <b>", "Lemma <a> and <b>" give each lemma from a to b.
-/// (Doc comments cite labels literally, so examples here use placeholders.)
-std::vector<std::string> equation_labels_in(std::string_view text);
-
-/// Scans one header's source text. A doc comment is a run of lines starting
-/// with "///" (not "///<"); it belongs to the declaration that starts on the
-/// next line (a template header is skipped). A trailing "///<" comment
-/// belongs to the declaration on its own line. The leading block of plain "//"
-/// comments of the file gives kHeaderComment entries. Comments, string and
-/// character literals are skipped when tracking the enclosing classes.
-/// `header` labels the results.
-std::vector<EquationRef> scan_header_equations(std::string_view text, const std::string& header);
-
-/// Scans every *.h below `source_dir`/include/dtmpc (recursively). Header
-/// paths are relative to `source_dir` ("include/dtmpc/uncertainty/braking.h").
-/// Sorted by label (eq/equ labels by name, then lemmas by number), header and
-/// line. Throws std::runtime_error if the directory does not exist or a header
-/// cannot be read.
-std::vector<EquationRef> scan_equation_labels(const std::string& source_dir);
-
-/// The eq:/equ: labels defined with \label{...} in a LaTeX source and the
-/// lemmas ("Lemma <n>", numbered by \begin{lemma} in order), in
-/// order of appearance.
-std::vector<std::string> paper_equation_labels(std::string_view tex);
-
-/// The markdown section body: one table row per (label, declaration), with
-/// links `link_prefix` + header + "#L" + line (e.g. link_prefix "../" from
-/// docs/). Labels that only header comments cite are listed after the table;
-/// when `paper_labels` is not empty, the paper labels that no header cites are
-/// listed as well.
-std::string equation_map_markdown(const std::vector<EquationRef>& refs,
-                                  const std::string& link_prefix,
-                                  const std::vector<std::string>& paper_labels = {});
-
-// ---------------------------------------------------------------------------
-// Replanning-time tables
-
-/// The inverse of bench_row_to_json() for a document {"rows": [...], ...} as
-/// `dtmpc bench --json` writes it. Every key bench_row_to_json() writes is
-/// required (BenchRow::bench.duration_s is not stored and reads as 0). Throws
-/// std::runtime_error naming the row index and key on a missing key or a
-/// value of the wrong type, and when "rows" is missing or not an array.
-std::vector<BenchRow> bench_rows_from_json(const nlohmann::json& document);
-
-/// The paper's Table II layout: one row per vehicle model (point mass,
-/// kinematic, linear kinematic, dynamic), per scenario (S-shaped free,
-/// S-shaped, 180-degree corner) the average and maximum warm replanning time
-/// [ms]; a second table gives the medians and median iterations of the same
-/// cells. Only rows labelled "table2" are used; missing cells print "—", and
-/// without any such row the result is one sentence saying so.
-std::string table2_markdown(const std::vector<BenchRow>& rows);
-
-/// The scaling rows (every label other than "table2"): horizon N and number
-/// of objects against NLP size, median / avg / max ms, iterations, replans
-/// over t_pin and failures. Empty without such rows.
-std::string scaling_markdown(const std::vector<BenchRow>& rows);
-
-// ---------------------------------------------------------------------------
-// The report
 
 struct ReportOptions {
   /// Directory of results.md; figures go to <out_dir>/figures/. Both are
