@@ -1,8 +1,16 @@
+// The strict JSON reader (read_json_file, declared in scenario_loader.h) and
+// the typed, range-checked reads of the loader (strict_json.h).
+
 #include "strict_json.h"
 
 #include <algorithm>
+#include <cerrno>
 #include <cmath>
+#include <cstring>
+#include <filesystem>
+#include <fstream>
 #include <limits>
+#include <optional>
 #include <utility>
 
 #include "dtmpc/scenario/scenario_loader.h"
@@ -34,9 +42,9 @@ std::size_t edit_distance(std::string_view a, std::string_view b) {
   return row[b.size()];
 }
 
-std::string json_quoted(std::string_view s) { return json(std::string(s)).dump(); }
-
 }  // namespace
+
+std::string json_quoted(std::string_view s) { return json(std::string(s)).dump(); }
 
 std::string pointer_child(const std::string& path, std::string_view key) {
   std::string out = path;
@@ -299,4 +307,164 @@ bool ObjectReader::boolean(std::string_view key, bool fallback) const {
 }
 
 }  // namespace internal
+
+namespace {
+
+namespace fs = std::filesystem;
+using internal::fail;
+using internal::json;
+using internal::json_quoted;
+using internal::pointer_child;
+
+constexpr int kMaxDepth = 64;
+
+// ---------------------------------------------------------------------------
+// Parsing with duplicate-key detection: nlohmann's DOM parser silently keeps
+// the last of two equal keys, so the DOM is built here from SAX events.
+
+class StrictDomBuilder final : public nlohmann::json_sax<json> {
+ public:
+  StrictDomBuilder(const std::string& file, const std::string& text) : file_(file), text_(text) {}
+
+  bool null() override { return add(json(nullptr)); }
+  bool boolean(bool v) override { return add(json(v)); }
+  bool number_integer(number_integer_t v) override { return add(json(v)); }
+  bool number_unsigned(number_unsigned_t v) override { return add(json(v)); }
+  bool number_float(number_float_t v, const string_t&) override { return add(json(v)); }
+  bool string(string_t& v) override { return add(json(std::move(v))); }
+  bool binary(binary_t&) override { return false; }  // not produced by JSON text
+  bool start_object(std::size_t) override { return open(json::object()); }
+  bool start_array(std::size_t) override { return open(json::array()); }
+  bool end_object() override { return close(); }
+  bool end_array() override { return close(); }
+
+  bool key(string_t& k) override {
+    Frame& top = stack_.back();
+    if (top.value->contains(k)) {
+      error_ = ScenarioError(file_, pointer_child(top.path, k), "duplicate key " + json_quoted(k));
+      return false;
+    }
+    top.key = std::move(k);
+    return true;
+  }
+
+  bool parse_error(std::size_t position, const std::string& last_token,
+                   const json::exception& ex) override {
+    if (ex.id == 406) {  // number overflow: the lexer read the whole token
+      const std::size_t start = position >= last_token.size() ? position - last_token.size() : 0;
+      error_ = ScenarioError(file_, next_path(),
+                             "number " + last_token + " at " + line_column(start) +
+                                 " overflows a double (numbers must be finite)");
+    } else {
+      std::string message = ex.what();
+      const std::size_t prefix = message.find("] ");
+      if (prefix != std::string::npos) message.erase(0, prefix + 2);
+      error_ = ScenarioError(file_, "", message);
+    }
+    return false;
+  }
+
+  json& result() { return root_; }
+  const std::optional<ScenarioError>& error() const { return error_; }
+
+ private:
+  struct Frame {
+    json* value;
+    std::string path;
+    std::string key;  // the current key of an object
+  };
+
+  // Path of the next value to be added.
+  std::string next_path() const {
+    if (stack_.empty()) return "";
+    const Frame& top = stack_.back();
+    return top.value->is_object() ? pointer_child(top.path, top.key)
+                                  : pointer_child(top.path, top.value->size());
+  }
+
+  json* insert(json v) {
+    if (stack_.empty()) {
+      root_ = std::move(v);
+      return &root_;
+    }
+    Frame& top = stack_.back();
+    if (top.value->is_object()) return &((*top.value)[top.key] = std::move(v));
+    top.value->push_back(std::move(v));
+    return &top.value->back();
+  }
+
+  bool add(json v) {
+    insert(std::move(v));
+    return true;
+  }
+
+  bool open(json container) {
+    std::string path = next_path();
+    if (static_cast<int>(stack_.size()) >= kMaxDepth) {
+      error_ = ScenarioError(file_, path,
+                             "nesting deeper than " + std::to_string(kMaxDepth) + " levels");
+      return false;
+    }
+    json* value = insert(std::move(container));
+    stack_.push_back({value, std::move(path), {}});
+    return true;
+  }
+
+  bool close() {
+    stack_.pop_back();
+    return true;
+  }
+
+  std::string line_column(std::size_t offset) const {
+    offset = std::min(offset, text_.size());
+    const std::size_t line = 1 + std::count(text_.begin(), text_.begin() + offset, '\n');
+    const std::size_t last_newline = text_.rfind('\n', offset == 0 ? 0 : offset - 1);
+    const std::size_t column =
+        last_newline == std::string::npos || offset == 0 ? offset + 1 : offset - last_newline;
+    return "line " + std::to_string(line) + ", column " + std::to_string(column);
+  }
+
+  const std::string& file_;
+  const std::string& text_;
+  json root_;
+  std::vector<Frame> stack_;
+  std::optional<ScenarioError> error_;
+};
+
+}  // namespace
+
+nlohmann::json read_json_file(const std::string& path) {
+  std::error_code ec;
+  const fs::file_status status = fs::status(path, ec);
+  if (!fs::exists(status)) fail(path, "", "no such file");
+  if (fs::is_directory(status)) fail(path, "", "is a directory, not a file");
+  const std::string limit = " (the limit is " + std::to_string(kMaxJsonFileBytes) + " bytes)";
+  if (fs::is_regular_file(status)) {
+    const std::uintmax_t size = fs::file_size(path, ec);
+    if (!ec && size > kMaxJsonFileBytes) {
+      fail(path, "", "oversized: " + std::to_string(size) + " bytes" + limit);
+    }
+  }
+  std::ifstream in(path, std::ios::binary);
+  if (!in) fail(path, "", std::string("cannot open: ") + std::strerror(errno));
+  std::string text;
+  char buffer[1 << 16];
+  while (in) {
+    in.read(buffer, sizeof buffer);
+    text.append(buffer, static_cast<std::size_t>(in.gcount()));
+    if (text.size() > kMaxJsonFileBytes) {
+      fail(path, "",
+           "oversized: more than " + std::to_string(kMaxJsonFileBytes) + " bytes" + limit);
+    }
+  }
+  if (in.bad()) fail(path, "", std::string("read error: ") + std::strerror(errno));
+
+  StrictDomBuilder builder(path, text);
+  if (!json::sax_parse(text, &builder)) {
+    if (builder.error()) throw *builder.error();
+    fail(path, "", "invalid JSON");
+  }
+  return std::move(builder.result());
+}
+
 }  // namespace dtmpc

@@ -2,6 +2,8 @@
 // Internal building blocks of the strict loader: JSON pointers, typed and
 // range-checked reads, and objects with a fixed key set. Every failure throws
 // ScenarioError naming the file and the JSON pointer of the value.
+// strict_json.cc also holds the strict file reader read_json_file()
+// (scenario_loader.h): size limit, duplicate keys, number overflow, depth.
 
 #include <cstdint>
 #include <functional>
@@ -29,6 +31,8 @@ std::string pointer_child(const std::string& path, std::size_t index);
 std::string format_number(double v);
 /// "a, b, c".
 std::string join(const std::vector<std::string>& items);
+/// `s` as a JSON string literal, for messages: "\"key\"".
+std::string json_quoted(std::string_view s);
 
 [[noreturn]] void fail(const std::string& file, const std::string& path, const std::string& reason);
 
