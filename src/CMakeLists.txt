@@ -51,7 +51,9 @@ add_library(dtmpc_lib
   route/route.cc
   safety/collision_ellipse.cc
   scenario/config_json.cc
+  scenario/config_layering.cc
   scenario/scenario_loader.cc
+  scenario/scene_json.cc
   scenario/strict_json.cc
   vehicle/integrators.cc
   vehicle/models.cc
