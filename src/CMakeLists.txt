@@ -4,7 +4,6 @@ add_library(dtmpc_lib
   core/version.cc
   eval/bench.cc
   environment/perception.cc
-  eval/report.cc
   io/atomic_file.cc
   io/run_log.cc
   ocp/evaluator.cc
@@ -30,11 +29,32 @@ add_library(dtmpc_lib
   solvers/mumps_counter.cc
   solvers/nlopt_solver.cc
   solvers/solver.cc
-  report/svg_plot.cc
+  plot/axis.cc
+  plot/clip.cc
+  plot/figure.cc
+  plot/figure_layout.cc
+  plot/figure_svg.cc
+  plot/format.cc
+  plot/palette.cc
+  plot/svg_text.cc
+  plot/table.cc
+  results/bench_section.cc
+  results/bench_tables.cc
+  results/cpp_declarations.cc
+  results/equation_map.cc
+  results/fov_section.cc
+  results/generate_report.cc
+  results/map_drawing.cc
+  results/obstacle_section.cc
+  results/phantom_section.cc
+  results/run_record.cc
+  results/t_intersection_section.cc
   route/route.cc
   safety/collision_ellipse.cc
   scenario/config_json.cc
+  scenario/config_layering.cc
   scenario/scenario_loader.cc
+  scenario/scene_json.cc
   scenario/strict_json.cc
   vehicle/integrators.cc
   vehicle/models.cc

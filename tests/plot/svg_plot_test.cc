@@ -1,8 +1,6 @@
-// Tests of the report figure library (include/dtmpc/report/svg_plot.h). The
+// Tests of the figure and table library (include/dtmpc/plot/). The
 // SVG output is checked structurally with the small XML checker in
 // xml_check.h, and pixel positions against Figure::layout().
-
-#include "dtmpc/report/svg_plot.h"
 
 #include <algorithm>
 #include <cctype>
@@ -18,10 +16,15 @@
 
 #include <gtest/gtest.h>
 
-#include "report/xml_check.h"
+#include "dtmpc/plot/figure.h"
+#include "dtmpc/plot/format.h"
+#include "dtmpc/plot/palette.h"
+#include "dtmpc/plot/table.h"
+
+#include "test_util/xml_check.h"
 #include <stdlib.h>
 
-namespace dtmpc::report {
+namespace dtmpc::plot {
 namespace {
 
 using testing::parse_points;
@@ -737,4 +740,4 @@ TEST(MarkdownTable, CellLineBreaksBecomeSpaces) {
 }
 
 }  // namespace
-}  // namespace dtmpc::report
+}  // namespace dtmpc::plot

@@ -12,15 +12,16 @@
 
 #include <gtest/gtest.h>
 
-#include "dtmpc/report/svg_plot.h"
+#include "dtmpc/plot/figure.h"
+#include "dtmpc/plot/palette.h"
 
-#include "report/xml_check.h"
+#include "test_util/xml_check.h"
 
 #ifndef DTMPC_REPORT_SAMPLE_DIR
 #error "DTMPC_REPORT_SAMPLE_DIR must name the directory for the sample figures"
 #endif
 
-namespace dtmpc::report {
+namespace dtmpc::plot {
 namespace {
 
 std::string sample_path(const char* name) {
@@ -102,4 +103,4 @@ TEST(SampleFigure, WritesEqualAspectMap) {
 }
 
 }  // namespace
-}  // namespace dtmpc::report
+}  // namespace dtmpc::plot

@@ -1,0 +1,311 @@
+// `dtmpc report` (generate_report.h): the runs, the benchmark, the document
+// and its atomic writing, figures first and results.md last.
+
+#include "dtmpc/results/generate_report.h"
+
+#include <chrono>
+#include <ctime>
+#include <filesystem>
+#include <fstream>
+#include <sstream>
+#include <stdexcept>
+#include <string>
+#include <vector>
+
+#include "dtmpc/eval/bench.h"
+#include "dtmpc/io/atomic_file.h"
+#include "dtmpc/plot/figure.h"
+#include "dtmpc/plot/format.h"
+#include "dtmpc/plot/table.h"
+#include "dtmpc/results/bench_tables.h"
+#include "dtmpc/results/equation_map.h"
+#include "dtmpc/scenario/scenario_loader.h"
+#include "dtmpc/version.h"
+
+#include "document.h"
+#include "markdown_cells.h"
+#include "run_record.h"
+#include "sections.h"
+
+namespace dtmpc {
+namespace {
+
+namespace fs = std::filesystem;
+using plot::format_fixed;
+using plot::Table;
+using results::bench_section;
+using results::Document;
+using results::FigureFile;
+using results::fixed;
+using results::fov_section;
+using results::md_code;
+using results::obstacle_section;
+using results::phantom_section;
+using results::Runner;
+using results::RunRecord;
+using results::RunSpec;
+using results::t_intersection_section;
+
+std::string today_utc() {
+  const std::time_t now = std::time(nullptr);
+  std::tm tm{};
+  gmtime_r(&now, &tm);
+  char buf[32];
+  std::strftime(buf, sizeof buf, "%Y-%m-%d", &tm);
+  return buf;
+}
+
+std::string run_summary_table(const std::vector<const RunRecord*>& runs) {
+  Table t(
+      {"run", "collisions", "min true gap [m]", "min chance margin [m]", "max decel [m/s²]",
+       "replans", "solver failures", "fallback ticks", "median solve [ms]",
+       "replans over " +
+           (runs.empty() ? std::string("budget")
+                         : plot::format_number(1e3 * runs.front()->realtime_budget_s, 4) + " ms"),
+       "wall [s]"});
+  for (const RunRecord* r : runs) {
+    const RunSummary& s = r->result.summary;
+    t.add_row({md_code(r->command), std::to_string(s.collisions), fixed(s.min_true_gap_m, 2),
+               fixed(s.min_chance_margin_m, 2), fixed(s.max_decel_mps2, 2),
+               std::to_string(s.replans), std::to_string(s.solver_failures),
+               std::to_string(s.fallback_steps), fixed(s.solve_ms_median, 1),
+               std::to_string(r->over_realtime_budget), fixed(r->wall_time_s, 1)});
+  }
+  return t.to_markdown();
+}
+
+/// Relative path from `from_dir` to `to` ('/' separated, ending in '/' for
+/// directories), for links in results.md.
+std::string relative_link(const fs::path& to, const fs::path& from_dir) {
+  std::error_code ec;
+  const fs::path a = fs::weakly_canonical(fs::absolute(to), ec);
+  const fs::path b = fs::weakly_canonical(fs::absolute(from_dir), ec);
+  std::string rel = a.lexically_relative(b).generic_string();
+  if (rel.empty() || rel == ".") return "";
+  return rel + "/";
+}
+
+}  // namespace
+
+ReportSummary generate_report(const ReportOptions& options, const ReportProgress& progress) {
+  if (options.source_dir.empty()) {
+    throw std::invalid_argument("report: source_dir (the tree with include/dtmpc) is required");
+  }
+  if (options.skip_bench && !options.bench_json.empty()) {
+    throw std::invalid_argument("report: skip_bench and bench_json exclude each other");
+  }
+  const auto t_start = std::chrono::steady_clock::now();
+  auto say = [&](const std::string& s) {
+    if (progress) progress(s);
+  };
+
+  // Everything that can fail cheaply first: equation scan, bench file, paper,
+  // and the output directories.
+  const std::vector<EquationRef> equations = scan_equation_labels(options.source_dir);
+  std::vector<std::string> paper_labels;
+  if (!options.paper_tex.empty()) {
+    std::ifstream in(options.paper_tex, std::ios::binary);
+    if (!in) throw std::runtime_error("report: cannot read the paper " + options.paper_tex);
+    std::ostringstream text;
+    text << in.rdbuf();
+    paper_labels = paper_equation_labels(text.str());
+  }
+  std::vector<BenchRow> bench_rows;
+  std::string bench_source, bench_build;
+  if (!options.bench_json.empty()) {
+    const nlohmann::json doc = read_json_file(options.bench_json);
+    try {
+      bench_rows = bench_rows_from_json(doc);
+    } catch (const std::exception& e) {
+      throw std::runtime_error(options.bench_json + ": " + e.what());
+    }
+    if (doc.contains("build") && doc.at("build").is_string()) {
+      bench_build = doc.at("build").get<std::string>();
+    }
+    bench_source = "rows read from " + md_code(options.bench_json) + " (written by " +
+                   md_code("dtmpc bench --json") + ")";
+  }
+  const fs::path out_dir(options.out_dir);
+  const fs::path fig_dir = out_dir / "figures";
+  {
+    std::error_code ec;
+    fs::create_directories(fig_dir, ec);
+    if (ec || !fs::is_directory(fig_dir)) {
+      throw std::runtime_error("report: cannot create " + fig_dir.string() +
+                               (ec ? ": " + ec.message() : ""));
+    }
+  }
+
+  // The runs.
+  const std::vector<double> ranges = {20.0, 30.0, 50.0, 70.0};
+  const int total_runs = 4 + 2 + static_cast<int>(ranges.size()) + 2;
+  Runner runner(options, progress, total_runs);
+  const std::string dt = "loop.planner=dt";
+  const std::string cv = "loop.planner=conventional";
+  std::vector<RunSpec> specs = {{"phantom_cleared", {dt}},    {"phantom_cleared", {cv}},
+                                {"phantom_persistent", {dt}}, {"phantom_persistent", {cv}},
+                                {"s_shape_two_groups", {dt}}, {"corner_180_two_groups", {dt}}};
+  for (double r : ranges) {
+    specs.push_back(
+        {"limited_fov_intersection", {dt, "sensor.range_m=" + plot::format_number(r, 6)}});
+  }
+  specs.push_back({"t_intersection_rule_violation", {dt}});
+  specs.push_back({"t_intersection_rule_violation", {cv}});
+  // Every scenario (and defaults.json) is read before the first run, so all
+  // runs of one report share one configuration even if the files change.
+  std::vector<RunRecord> records;
+  for (const RunSpec& spec : specs) records.push_back(runner.prepare(spec));
+  for (RunRecord& r : records) runner.execute(r);
+  const RunRecord& dt_cleared = records[0];
+  const RunRecord& cv_cleared = records[1];
+  const RunRecord& dt_persistent = records[2];
+  const RunRecord& cv_persistent = records[3];
+  const RunRecord& s_shape = records[4];
+  const RunRecord& corner = records[5];
+  std::vector<const RunRecord*> fov;
+  for (size_t i = 0; i < ranges.size(); ++i) fov.push_back(&records[6 + i]);
+  const RunRecord& dt_t = records[6 + ranges.size()];
+  const RunRecord& cv_t = records[7 + ranges.size()];
+
+  // The benchmark.
+  if (!options.skip_bench && options.bench_json.empty()) {
+    std::vector<BenchCase> cases = default_bench_cases();
+    for (size_t i = 0; i < cases.size(); ++i) {
+      BenchCase c = cases[i];
+      if (options.quick) c.duration_s = ReportOptions::kQuickBenchDuration;
+      say("[bench " + std::to_string(i + 1) + "/" + std::to_string(cases.size()) + "] " + c.label +
+          " " + c.scenario + " " + c.model + " N=" + std::to_string(c.num_steps) +
+          (c.objects >= 0 ? " objects=" + std::to_string(c.objects) : "") + " ...");
+      bench_rows.push_back(run_bench_case(c));
+      say("      median " + format_fixed(bench_rows.back().median_ms, 1) + " ms, max " +
+          format_fixed(bench_rows.back().max_ms, 1) + " ms");
+    }
+    bench_source =
+        "run by this report (`dtmpc bench` equivalent" +
+        std::string(options.quick
+                        ? ", quick: " + plot::format_number(ReportOptions::kQuickBenchDuration, 3) +
+                              " s per case"
+                        : "") +
+        ")";
+    bench_build = build_info();
+  }
+
+  // The document.
+  Document doc(options.quick);
+  phantom_section(doc, dt_cleared, cv_cleared, dt_persistent, cv_persistent);
+  doc.md() += "## 2. Postponing decisions: two groups of uncertain obstacles\n\n";
+  doc.md() +=
+      "Paper Sec. VII-B, appendix Figs. 10-11. Only group_a exists; the perception "
+      "reports every obstacle with existence 0.5, so F_DT weights one branch per group "
+      "equally. All obstacles are in g_crc on the shared prefix 0..2k, after which each "
+      "branch considers only its own group.\n\n";
+  obstacle_section(doc, s_shape, "paper Fig. 10");
+  obstacle_section(doc, corner, "paper Fig. 11");
+  fov_section(doc, fov, ranges);
+  t_intersection_section(doc, dt_t, cv_t);
+  bench_section(doc, options, bench_rows, bench_source, bench_build);
+  doc.md() += "## 6. Paper equations in the code\n\n";
+  doc.md() +=
+      "Generated by scanning the doc comments of `include/dtmpc/**/*.h` for paper labels "
+      "(`eq:...`, `equ:...`, `Lemma N`); each row names the declaration that follows the "
+      "comment.\n\n";
+  doc.md() += equation_map_markdown(equations, relative_link(fs::path(options.source_dir), out_dir),
+                                    paper_labels);
+
+  std::vector<const RunRecord*> all;
+  for (const RunRecord& r : records) all.push_back(&r);
+  ReportSummary summary;
+  int over_budget = 0, replans = 0;
+  for (const RunRecord* r : all) {
+    over_budget += r->over_realtime_budget;
+    replans += r->result.summary.replans;
+  }
+  if (over_budget > 0 && options.time_budget_s > 0.0) {
+    doc.note(std::to_string(over_budget) + " of " + std::to_string(replans) +
+             " replans took longer than the scenarios' real-time budget (" +
+             plot::format_number(1e3 * dt_cleared.realtime_budget_s, 4) +
+             " ms) on this machine; with that budget (`--time-budget 0`) they would have been "
+             "rejected and the vehicle would have braked on its Z-plan instead.");
+  }
+  for (const RunRecord* r : all) {
+    const RunSummary& s = r->result.summary;
+    summary.runs.push_back({r->command, s.collisions, s.solver_failures, s.fallback_steps,
+                            s.min_true_gap_m, s.min_chance_margin_m, s.max_decel_mps2,
+                            s.solve_ms_median, r->over_realtime_budget, r->wall_time_s});
+    if (s.collisions > 0) {
+      doc.note(md_code(r->command) + ": " + std::to_string(s.collisions) + " collision(s).");
+    }
+    if (s.collisions == 0 && s.min_true_gap_m < ReportOptions::kNearMissGap) {
+      doc.note(md_code(r->command) + ": near miss, the ego came within " +
+               fixed(s.min_true_gap_m, 2) + " m of a real agent.");
+    }
+    if (s.min_chance_margin_m < -0.01) {
+      doc.note(md_code(r->command) +
+               ": an accepted plan violated a chance constraint on its "
+               "committed segment (min margin " +
+               fixed(s.min_chance_margin_m, 2) + " m; the slack of the exact penalty was used).");
+    }
+    if (s.solver_failures > 0 || s.fallback_steps > 0) {
+      doc.note(md_code(r->command) + ": " + std::to_string(s.solver_failures) +
+               " failed replans, " + std::to_string(s.fallback_steps) + " ticks on the Z-plan.");
+    }
+  }
+
+  std::string md;
+  md += "# dtmpc results\n\n";
+  md += "<!-- Generated by `dtmpc report`; do not edit by hand: rerun it instead. -->\n\n";
+  md += "Generated by " + md_code(options.command_line) + " on " + today_utc() + " with dtmpc " +
+        kVersion + ". Every figure comes from closed-loop runs of the shipped scenarios " +
+        "(perception noise, scripted agents, replanning every k steps); the caption of each gives "
+        "the equivalent `dtmpc run` command. Planner model " +
+        md_code(std::string(to_string(dt_cleared.result.config.loop.planner_model))) + ", solver " +
+        md_code(dt_cleared.result.config.loop.solver) +
+        ", t_s = " + plot::format_number(dt_cleared.result.config.ocp.sample_time_s, 3) +
+        " s, N = " + std::to_string(dt_cleared.result.config.ocp.num_steps) + ".\n\n";
+  if (options.time_budget_s > 0.0) {
+    md += "The runs use a replanning budget of " + plot::format_number(options.time_budget_s, 4) +
+          " s (`--set solver.time_budget_s`) instead of the scenarios' real-time " +
+          plot::format_number(1e3 * dt_cleared.realtime_budget_s, 4) +
+          " ms, so that the load of the machine does not change the figures (a replan over the "
+          "budget is rejected and the vehicle brakes on its Z-plan); the table of all runs at "
+          "the end counts the replans that exceeded the real-time budget.\n\n";
+  }
+  if (options.quick) {
+    md += "> **Quick report** (`--quick`): every run is cut to at most " +
+          plot::format_number(ReportOptions::kQuickDuration, 3) +
+          " s of simulated time, so the curves end early. Rerun without `--quick` for the full "
+          "document.\n\n";
+  }
+  md += "## Observations\n\n";
+  if (doc.notes().empty()) {
+    md +=
+        "No anomalies were detected: no collisions, no failed replans and the qualitative "
+        "checks against the paper hold.\n\n";
+  } else {
+    md += "Automatic checks against the paper's qualitative claims and the runs' health:\n\n";
+    for (const std::string& n : doc.notes()) md += "- " + n + "\n";
+    md += "\n";
+  }
+  md += doc.md();
+  md += "## All runs\n\n" + run_summary_table(all) + "\n";
+  const double elapsed =
+      std::chrono::duration<double>(std::chrono::steady_clock::now() - t_start).count();
+  md += "Report generated in " + format_fixed(elapsed, 0) + " s.\n";
+
+  // Write: figures first, results.md last.
+  for (const FigureFile& f : doc.figures()) {
+    const fs::path p = fig_dir / f.name;
+    plot::write_svg_atomically(p.string(), f.svg);
+    summary.files.push_back(p.string());
+  }
+  const fs::path results = out_dir / "results.md";
+  write_file_atomically(results.string(), md);
+  summary.files.push_back(results.string());
+  summary.bench_rows = static_cast<int>(bench_rows.size());
+  summary.notes = doc.notes();
+  summary.wall_time_s = elapsed;
+  say("wrote " + std::to_string(doc.figures().size()) + " figures and " + results.string());
+  return summary;
+}
+
+}  // namespace dtmpc
