@@ -1,17 +1,22 @@
-// Scene objects <-> JSON (scene_json.h): the reader of routes, ego, agents,
-// occluders and intersections, and the writer.
+// Scene objects <-> JSON (scene_json.h): the field visitors, the reader that
+// checks and reads, and the writer.
 
 #include "scene_json.h"
 
 #include <algorithm>
 #include <cmath>
+#include <cstddef>
+#include <functional>
 #include <map>
 #include <memory>
 #include <numbers>
+#include <optional>
 #include <stdexcept>
 #include <string>
 #include <utility>
 #include <vector>
+
+#include <Eigen/Core>
 
 #include "dtmpc/route/route.h"
 
@@ -22,54 +27,271 @@ namespace {
 
 constexpr double kDegToRad = std::numbers::pi / 180.0;
 
-struct Reader {
-  const std::string& file;
+enum class Presence { kRequired, kOptional };
+constexpr Presence kRequired = Presence::kRequired;
+constexpr Presence kOptional = Presence::kOptional;
 
-  // Unique ids within one list.
-  void check_unique(const std::string& id, const std::string& path,
-                    std::map<std::string, std::string>* seen) const {
-    if (id.empty()) fail(file, path, "must not be empty");
-    const auto [it, inserted] = seen->emplace(id, path);
-    if (!inserted) {
-      fail(file, path, "duplicate id " + json_quoted(id) + " (also " + it->second + ")");
+/// Checks of a string, a referenced route and a point list: "" when the value
+/// is acceptable, else the reason.
+using TextCheck = std::function<std::string(const std::string&)>;
+using RouteCheck = std::function<std::string(const RouteSpec&)>;
+using PointsCheck = std::function<std::string(const std::vector<Eigen::Vector2d>&)>;
+
+/// The JSON names of an enumeration that selects an object's type, and the
+/// reason given for a key that only other types take.
+template <class K>
+struct KindNames {
+  std::vector<std::pair<std::string, K>> names;
+  /// (key, the object's type, the keys that type takes, the types that take
+  /// `key`) -> reason.
+  std::string (*not_applicable)(const std::string& key, const std::string& type,
+                                const std::vector<std::string>& type_keys,
+                                const std::vector<std::string>& takers);
+
+  const std::string& name_of(K kind) const {
+    for (const auto& [name, k] : names) {
+      if (k == kind) return name;
     }
+    throw std::logic_error("KindNames: a value without a name");
+  }
+};
+
+const KindNames<AgentBehavior::Kind> kBehaviorKinds = {
+    {{"constant_speed", AgentBehavior::Kind::kConstantSpeed},
+     {"static", AgentBehavior::Kind::kStatic},
+     {"brake_at_time", AgentBehavior::Kind::kBrakeAtTime},
+     {"brake_at_last_moment", AgentBehavior::Kind::kBrakeAtLastMoment}},
+    [](const std::string& key, const std::string& type, const std::vector<std::string>& type_keys,
+       const std::vector<std::string>&) {
+      return json_quoted(key) + " does not apply to behavior " + json_quoted(type) +
+             (type_keys.empty() ? " (it takes no parameters)"
+                                : " (its keys: " + join(type_keys) + ")");
+    }};
+
+const KindNames<IntersectionSpec::Kind> kIntersectionKinds = {
+    {{"yield", IntersectionSpec::Kind::kYield},
+     {"right_of_way", IntersectionSpec::Kind::kRightOfWay}},
+    [](const std::string&, const std::string&, const std::vector<std::string>&,
+       const std::vector<std::string>& takers) {
+      return "applies only to " + join(takers) + " intersections";
+    }};
+
+// ---------------------------------------------------------------------------
+// Every field of the scene, in file order. `V` is SceneReader or SceneWriter;
+// the objects are mutable when reading and const when writing. Checks are
+// run by the reader only.
+
+template <class V, class R>
+void visit_route(V& v, R& r) {
+  v.text("id", r.id, kRequired);
+  v.number("speed_limit_mps", r.speed_limit_mps, kRequired, positive());
+  v.number("lane_half_width_m", r.lane_half_width_m, kOptional, positive());
+  v.geometry(r);
+}
+
+template <class V, class E>
+void visit_ego(V& v, E& ego) {
+  const RouteSpec* route = v.route("route", ego.route);
+  v.along("s_m", ego.s_m, route);
+  v.number("d_m", ego.d_m, kOptional, any_finite());
+  v.number("speed_mps", ego.speed_mps, kRequired, non_negative());
+}
+
+template <class V, class B>
+void visit_behavior(V& v, B& b, const AgentSpec& agent, const RouteSpec* route) {
+  using Kind = AgentBehavior::Kind;
+  v.kind("type", b.kind, kBehaviorKinds);
+  v.when(b.kind, Kind::kStatic, [&] {
+    v.relation(agent.speed_mps == 0.0,
+               "a static agent needs speed_mps 0, got " + format_number(agent.speed_mps));
+  });
+  v.when(b.kind, Kind::kBrakeAtTime, [&] {
+    v.number("time_s", b.time_s, kRequired, non_negative());
+    v.number("decel_mps2", b.decel_mps2, kRequired, positive());
+  });
+  v.when(b.kind, Kind::kBrakeAtLastMoment, [&] {
+    v.along("stop_s_m", b.stop_s_m, route, agent.s_m);
+    v.number("decel_mps2", b.decel_mps2, kRequired, positive());
+    v.optional_number("resume_after_ego_s_m", b.resume_after_ego_s_m, non_negative());
+    v.number("resume_accel_mps2", b.resume_accel_mps2, kOptional, positive());
+  });
+}
+
+template <class V, class A>
+void visit_agent(V& v, A& a) {
+  v.text("id", a.id, kRequired);
+  const RouteSpec* route = v.route("route", a.route);
+  v.along("s_m", a.s_m, route);
+  v.number("d_m", a.d_m, kOptional, any_finite());
+  v.number("speed_mps", a.speed_mps, kRequired, non_negative());
+  v.number("length_m", a.length_m, kOptional, positive());
+  v.number("width_m", a.width_m, kOptional, positive());
+  v.object("behavior", kOptional, [&] { visit_behavior(v, a.behavior, a, route); });
+  v.boolean("real", a.real);
+  v.number("existence_probability", a.existence_probability, kOptional, probability());
+  v.optional_number("resolved_at_s", a.resolved_at_s, non_negative());
+  v.text("group", a.group, kOptional);
+}
+
+template <class V, class O>
+void visit_occluder(V& v, O& o) {
+  v.text("id", o.id, kRequired);
+  v.points("polygon", o.polygon, 3, [](const std::vector<Eigen::Vector2d>& polygon) {
+    double twice_area = 0.0;
+    for (std::size_t i = 0; i < polygon.size(); ++i) {
+      const Eigen::Vector2d& p = polygon[i];
+      const Eigen::Vector2d& q = polygon[(i + 1) % polygon.size()];
+      twice_area += p.x() * q.y() - q.x() * p.y();
+    }
+    return std::abs(twice_area) > 1e-9 ? std::string() : "polygon has zero area";
+  });
+}
+
+template <class V, class X>
+void visit_intersection(V& v, X& x, const EgoSpec& ego) {
+  using Kind = IntersectionSpec::Kind;
+  v.text("id", x.id, kRequired);
+  v.kind("type", x.kind, kIntersectionKinds);
+  const RouteSpec* crossing = v.route("crossing_route", x.crossing_route, [&](const RouteSpec& r) {
+    return r.id == ego.route ? "must differ from the ego route " + json_quoted(r.id)
+                             : std::string();
+  });
+  v.along("ego_merge_s_m", x.ego_merge_s_m, v.route_named(ego.route));
+  v.along("crossing_merge_s_m", x.crossing_merge_s_m, crossing);
+  v.when(x.kind, Kind::kRightOfWay, [&] {
+    v.along("crossing_stop_s_m", x.crossing_stop_s_m, crossing, 0.0, [&](double stop) {
+      return stop > x.crossing_merge_s_m
+                 ? "the stop line must not lie beyond the merge point (crossing_merge_s_m " +
+                       format_number(x.crossing_merge_s_m) + "), got " + format_number(stop)
+                 : std::string();
+    });
+  });
+  v.optional_number("crossing_speed_mps", x.crossing_speed_mps, positive());
+}
+
+template <class V, class S>
+void visit_scene(V& v, S& s) {
+  v.text("name", s.name, kRequired,
+         [](const std::string& name) { return name.empty() ? "must not be empty" : ""; });
+  v.text("description", s.description, kOptional);
+  v.editor_hint("$schema");
+  v.external("duration_s");  // config_layering.h
+  v.list("routes", s.routes, kRequired, [&](auto& r) { visit_route(v, r); });
+  v.object("ego", kRequired, [&] { visit_ego(v, s.ego); });
+  v.list("agents", s.agents, kOptional, [&](auto& a) { visit_agent(v, a); });
+  v.list("occluders", s.occluders, kOptional, [&](auto& o) { visit_occluder(v, o); });
+  v.list("intersections", s.intersections, kOptional,
+         [&](auto& x) { visit_intersection(v, x, s.ego); });
+  v.external("config");  // config_layering.h
+}
+
+// ---------------------------------------------------------------------------
+// Reading.
+
+// Each object is visited twice: once to collect its key set (so an unknown
+// key is reported as such before any value is read) and which keys only some
+// types take, once to read. References resolve against the routes read so
+// far, so routes come first in visit_scene().
+class SceneReader {
+ public:
+  SceneReader(const std::string& file, const Scenario& scenario)
+      : file_(file), scenario_(scenario) {}
+
+  template <class Body>
+  void read_object(const json& j, const std::string& path, Body&& body) {
+    stack_.emplace_back();
+    stack_.back().j = &j;
+    stack_.back().path = path;
+    body();
+    {
+      Frame& f = stack_.back();
+      f.reader = std::make_unique<ObjectReader>(j, file_, path, f.keys);
+      f.collecting = false;
+    }
+    body();
+    stack_.pop_back();
   }
 
-  const RouteSpec& route_ref(const Scenario& s, const ObjectReader& r, const char* key) const {
-    const std::string id = r.required_string(key);
-    for (const RouteSpec& route : s.routes) {
-      if (route.id == id) return route;
+  void text(const char* key, std::string& out, Presence presence, const TextCheck& check = {}) {
+    if (collect(key)) return;
+    const ObjectReader& r = reader();
+    out = presence == kRequired ? r.required_string(key) : r.string(key, out);
+    if (check) fail_unless(check(out), r.path(key));
+  }
+
+  void number(const char* key, double& out, Presence presence, const Check& check) {
+    if (collect(key)) return;
+    const ObjectReader& r = reader();
+    out = presence == kRequired ? r.required_number(key, check) : r.number(key, out, check);
+  }
+
+  void optional_number(const char* key, std::optional<double>& out, const Check& check) {
+    if (collect(key)) return;
+    const ObjectReader& r = reader();
+    if (const json* j = r.find_optional(key)) out = read_number(*j, file_, r.path(key), check);
+  }
+
+  void boolean(const char* key, bool& out) {
+    if (collect(key)) return;
+    out = reader().boolean(key, out);
+  }
+
+  /// The route whose id the member `key` names.
+  const RouteSpec* route(const char* key, std::string& id, const RouteCheck& check = {}) {
+    if (collect(key)) return nullptr;
+    const ObjectReader& r = reader();
+    id = r.required_string(key);
+    for (const RouteSpec& route : scenario_.routes) {
+      if (route.id != id) continue;
+      if (check) fail_unless(check(route), r.path(key));
+      return &route;
     }
     std::vector<std::string> ids;
-    for (const RouteSpec& route : s.routes) ids.push_back(route.id);
-    fail(file, r.path(key), "unknown route " + json_quoted(id) + " (routes: " + join(ids) + ")");
+    for (const RouteSpec& route : scenario_.routes) ids.push_back(route.id);
+    fail(file_, r.path(key), "unknown route " + json_quoted(id) + " (routes: " + join(ids) + ")");
   }
 
-  // A position along `route` within [lo, route length].
-  double along(const ObjectReader& r, const char* key, const RouteSpec& route,
-               double lo = 0.0) const {
+  /// A route already read (e.g. the ego's).
+  const RouteSpec* route_named(const std::string& id) const {
+    return stack_.back().collecting ? nullptr : &scenario_.route(id);
+  }
+
+  /// A position along `route` within [lo, route length] [m].
+  void along(const char* key, double& out, const RouteSpec* route, double lo = 0.0,
+             const Check& check = {}) {
+    if (collect(key)) return;
+    const ObjectReader& r = reader();
     const double s = r.required_number(key, any_finite());
-    const double length = route.route->length();
+    const double length = route->route->length();
     if (s < lo || s > length) {
-      fail(file, r.path(key),
+      fail(file_, r.path(key),
            "must lie within [" + format_number(lo) + ", " + format_number(length) + "] on route " +
-               json_quoted(route.id) + ", got " + format_number(s));
+               json_quoted(route->id) + ", got " + format_number(s));
     }
-    return s;
+    if (check) fail_unless(check(s), r.path(key));
+    out = s;
   }
 
-  RouteSpec route(const json& j, const std::string& path) const {
-    const ObjectReader r(
-        j, file, path,
-        {"id", "speed_limit_mps", "lane_half_width_m", "points", "start", "spacing_m", "segments"});
-    RouteSpec spec;
-    spec.id = r.required_string("id");
-    spec.speed_limit_mps = r.required_number("speed_limit_mps", positive());
-    spec.lane_half_width_m = r.number("lane_half_width_m", spec.lane_half_width_m, positive());
+  void points(const char* key, std::vector<Eigen::Vector2d>& out, std::size_t min_size,
+              const PointsCheck& check = {}) {
+    if (collect(key)) return;
+    const ObjectReader& r = reader();
+    out = read_points(r.require(key), file_, r.path(key), min_size);
+    if (check) fail_unless(check(out), r.path(key));
+  }
+
+  /// A route's geometry: its vertices "points", or built from "start",
+  /// "spacing_m" and "segments" (straights and arcs).
+  void geometry(RouteSpec& spec) {
+    if (stack_.back().collecting) {
+      for (const char* key : {"points", "start", "spacing_m", "segments"}) collect(key);
+      return;
+    }
+    const ObjectReader& r = reader();
     const bool has_points = r.find("points") != nullptr;
     const bool has_segments = r.find("start") != nullptr || r.find("segments") != nullptr;
     if (has_points == has_segments) {
-      fail(file, path,
+      fail(file_, r.path(),
            has_points ? "give either \"points\" or \"start\" + \"segments\", not both"
                       : "needs \"points\" or \"start\" + \"segments\"");
     }
@@ -77,10 +299,10 @@ struct Reader {
     std::string geometry_path;
     if (has_points) {
       if (r.find("spacing_m")) {
-        fail(file, r.path("spacing_m"), "applies only to \"start\" + \"segments\" routes");
+        fail(file_, r.path("spacing_m"), "applies only to \"start\" + \"segments\" routes");
       }
       geometry_path = r.path("points");
-      vertices = read_points(r.require("points"), file, geometry_path, 2);
+      vertices = read_points(r.require("points"), file_, geometry_path, 2);
     } else {
       geometry_path = r.path("segments");
       vertices = built_vertices(r);
@@ -88,13 +310,154 @@ struct Reader {
     try {
       spec.route = std::make_shared<const Route>(std::move(vertices));
     } catch (const std::invalid_argument& e) {
-      fail(file, geometry_path, e.what());
+      fail(file_, geometry_path, e.what());
     }
-    return spec;
   }
 
+  /// The type of the object; a key that only other types take is an error.
+  template <class K>
+  void kind(const char* key, K& out, const KindNames<K>& kinds) {
+    if (collect(key)) return;
+    const ObjectReader& r = reader();
+    std::vector<std::string> names;
+    for (const auto& [name, k] : kinds.names) names.push_back(name);
+    const std::string name = read_choice(r.require(key), file_, r.path(key), names);
+    for (const auto& [n, k] : kinds.names) {
+      if (n == name) out = k;
+    }
+    const Frame& f = stack_.back();
+    const int type = static_cast<int>(out);
+    for (const auto& [present, value] : f.j->items()) {
+      const auto takers = f.kinds_of_key.find(present);
+      if (takers == f.kinds_of_key.end()) continue;  // every type takes it
+      if (std::find(takers->second.begin(), takers->second.end(), type) != takers->second.end()) {
+        continue;
+      }
+      std::vector<std::string> taker_names;
+      for (int k : takers->second) taker_names.push_back(kinds.name_of(static_cast<K>(k)));
+      const auto own = f.keys_of_kind.find(type);
+      fail(
+          file_, r.path(present),
+          kinds.not_applicable(
+              present, name, own == f.keys_of_kind.end() ? std::vector<std::string>() : own->second,
+              taker_names));
+    }
+  }
+
+  /// Fields that only objects of type `k` have.
+  template <class K, class Body>
+  void when(K type, K k, Body&& body) {
+    Frame& f = stack_.back();
+    if (!f.collecting) {
+      if (type == k) body();
+      return;
+    }
+    const int saved = f.kind_scope;
+    f.kind_scope = static_cast<int>(k);
+    f.keys_of_kind[f.kind_scope];  // a type may take no keys
+    body();
+    stack_.back().kind_scope = saved;
+  }
+
+  template <class Body>
+  void object(const char* key, Presence presence, Body&& body) {
+    if (collect(key)) return;
+    const ObjectReader& r = reader();
+    const json* j = presence == kRequired ? &r.require(key) : r.find(key);
+    if (j != nullptr) read_object(*j, r.path(key), body);
+  }
+
+  /// An array of objects with unique, non-empty ids.
+  template <class T, class Body>
+  void list(const char* key, std::vector<T>& out, Presence presence, Body&& body) {
+    if (collect(key)) return;
+    const ObjectReader& r = reader();
+    const json* items = presence == kRequired ? &r.require(key) : r.find(key);
+    if (items == nullptr) return;
+    const std::string path = r.path(key);
+    expect_array(*items, file_, path);
+    if (presence == kRequired && items->empty()) fail(file_, path, "needs at least one element");
+    std::map<std::string, std::string> ids;
+    for (std::size_t i = 0; i < items->size(); ++i) {
+      const std::string element_path = pointer_child(path, i);
+      out.emplace_back();
+      read_object((*items)[i], element_path, [&] { body(out.back()); });
+      check_unique(out.back().id, pointer_child(element_path, "id"), &ids);
+      check_element(out, path);
+    }
+  }
+
+  /// A relation between fields of the object; its path names the object.
+  void relation(bool holds, const std::string& reason) {
+    if (!stack_.back().collecting && !holds) fail(file_, stack_.back().path, reason);
+  }
+
+  /// A key for editors: accepted, only its type (string) is checked.
+  void editor_hint(const char* key) {
+    if (collect(key)) return;
+    reader().string(key, "");
+  }
+
+  /// A key that the caller reads.
+  void external(const char* key) { collect(key); }
+
+ private:
+  struct Frame {
+    const json* j = nullptr;
+    std::string path;
+    bool collecting = true;
+    std::vector<std::string> keys;
+    int kind_scope = -1;                                   ///< collecting inside when(): the type
+    std::map<std::string, std::vector<int>> kinds_of_key;  ///< keys only some types take
+    std::map<int, std::vector<std::string>> keys_of_kind;  ///< in visit order
+    std::unique_ptr<ObjectReader> reader;
+  };
+
+  bool collect(const char* key) {
+    Frame& f = stack_.back();
+    if (!f.collecting) return false;
+    if (std::find(f.keys.begin(), f.keys.end(), key) == f.keys.end()) f.keys.emplace_back(key);
+    if (f.kind_scope >= 0) {
+      f.kinds_of_key[key].push_back(f.kind_scope);
+      f.keys_of_kind[f.kind_scope].emplace_back(key);
+    }
+    return true;
+  }
+
+  const ObjectReader& reader() const { return *stack_.back().reader; }
+
+  void fail_unless(const std::string& why, const std::string& path) const {
+    if (!why.empty()) fail(file_, path, why);
+  }
+
+  void check_unique(const std::string& id, const std::string& path,
+                    std::map<std::string, std::string>* seen) const {
+    if (id.empty()) fail(file_, path, "must not be empty");
+    const auto [it, inserted] = seen->emplace(id, path);
+    if (!inserted) {
+      fail(file_, path, "duplicate id " + json_quoted(id) + " (also " + it->second + ")");
+    }
+  }
+
+  // Agents of one group are real or not together.
+  void check_element(const std::vector<AgentSpec>& agents, const std::string& path) const {
+    const AgentSpec& a = agents.back();
+    if (a.group.empty()) return;
+    for (std::size_t i = 0; i + 1 < agents.size(); ++i) {
+      if (agents[i].group != a.group) continue;
+      if (agents[i].real != a.real) {
+        fail(file_, pointer_child(pointer_child(path, agents.size() - 1), "real"),
+             "agents of group " + json_quoted(a.group) + " are real or not together, but " +
+                 pointer_child(path, i) + " has real " + (agents[i].real ? "true" : "false"));
+      }
+      return;
+    }
+  }
+  template <class T>
+  void check_element(const std::vector<T>&, const std::string&) const {}
+
   std::vector<Eigen::Vector2d> built_vertices(const ObjectReader& r) const {
-    const ObjectReader start(r.require("start"), file, r.path("start"),
+    const ObjectReader start(r.require("start"), file_, r.path("start"),
                              {"x_m", "y_m", "heading_deg"});
     const double spacing = r.number("spacing_m", 1.0, positive());
     RouteBuilder builder(start.required_number("x_m", any_finite()),
@@ -102,19 +465,19 @@ struct Reader {
                          start.required_number("heading_deg", any_finite()) * kDegToRad, spacing);
     const json& segments = r.require("segments");
     const std::string segments_path = r.path("segments");
-    expect_array(segments, file, segments_path);
-    if (segments.empty()) fail(file, segments_path, "needs at least one segment");
+    expect_array(segments, file_, segments_path);
+    if (segments.empty()) fail(file_, segments_path, "needs at least one segment");
     for (std::size_t i = 0; i < segments.size(); ++i) {
       const std::string seg_path = pointer_child(segments_path, i);
-      const ObjectReader seg(segments[i], file, seg_path, {"straight_m", "arc"});
+      const ObjectReader seg(segments[i], file_, seg_path, {"straight_m", "arc"});
       const bool straight = seg.find("straight_m") != nullptr;
       if (straight == (seg.find("arc") != nullptr)) {
-        fail(file, seg_path, "needs exactly one of \"straight_m\" and \"arc\"");
+        fail(file_, seg_path, "needs exactly one of \"straight_m\" and \"arc\"");
       }
       if (straight) {
         builder.straight(seg.required_number("straight_m", positive()));
       } else {
-        const ObjectReader arc(seg.require("arc"), file, seg.path("arc"),
+        const ObjectReader arc(seg.require("arc"), file_, seg.path("arc"),
                                {"radius_m", "angle_deg"});
         const double radius = arc.required_number("radius_m", positive());
         const double angle = arc.required_number("angle_deg", [](double a) {
@@ -126,281 +489,98 @@ struct Reader {
     return builder.vertices();
   }
 
-  EgoSpec ego(const json& j, const Scenario& s) const {
-    const ObjectReader r(j, file, "/ego", {"route", "s_m", "d_m", "speed_mps"});
-    EgoSpec ego;
-    const RouteSpec& route = route_ref(s, r, "route");
-    ego.route = route.id;
-    ego.s_m = along(r, "s_m", route);
-    ego.d_m = r.number("d_m", ego.d_m, any_finite());
-    ego.speed_mps = r.required_number("speed_mps", non_negative());
-    return ego;
-  }
-
-  AgentBehavior behavior(const json& j, const std::string& path, const AgentSpec& agent,
-                         const RouteSpec& route) const {
-    const ObjectReader r(
-        j, file, path,
-        {"type", "time_s", "decel_mps2", "stop_s_m", "resume_after_ego_s_m", "resume_accel_mps2"});
-    struct Type {
-      const char* name;
-      AgentBehavior::Kind kind;
-      std::vector<std::string> keys;
-    };
-    static const std::vector<Type> kTypes = {
-        {"constant_speed", AgentBehavior::Kind::kConstantSpeed, {}},
-        {"static", AgentBehavior::Kind::kStatic, {}},
-        {"brake_at_time", AgentBehavior::Kind::kBrakeAtTime, {"time_s", "decel_mps2"}},
-        {"brake_at_last_moment",
-         AgentBehavior::Kind::kBrakeAtLastMoment,
-         {"stop_s_m", "decel_mps2", "resume_after_ego_s_m", "resume_accel_mps2"}},
-    };
-    std::vector<std::string> names;
-    for (const Type& t : kTypes) names.push_back(t.name);
-    const std::string name = read_choice(r.require("type"), file, r.path("type"), names);
-    const Type& type =
-        *std::find_if(kTypes.begin(), kTypes.end(), [&](const Type& t) { return name == t.name; });
-    for (const auto& [key, value] : j.items()) {
-      if (key == "type" || key == kCommentKey) continue;
-      if (std::find(type.keys.begin(), type.keys.end(), key) == type.keys.end()) {
-        fail(file, r.path(key),
-             json_quoted(key) + " does not apply to behavior " + json_quoted(name) +
-                 (type.keys.empty() ? " (it takes no parameters)"
-                                    : " (its keys: " + join(type.keys) + ")"));
-      }
-    }
-    AgentBehavior b;
-    b.kind = type.kind;
-    switch (b.kind) {
-      case AgentBehavior::Kind::kConstantSpeed:
-        break;
-      case AgentBehavior::Kind::kStatic:
-        if (agent.speed_mps != 0.0) {
-          fail(file, path,
-               "a static agent needs speed_mps 0, got " + format_number(agent.speed_mps));
-        }
-        break;
-      case AgentBehavior::Kind::kBrakeAtTime:
-        b.time_s = r.required_number("time_s", non_negative());
-        b.decel_mps2 = r.required_number("decel_mps2", positive());
-        break;
-      case AgentBehavior::Kind::kBrakeAtLastMoment:
-        b.stop_s_m = along(r, "stop_s_m", route, agent.s_m);
-        b.decel_mps2 = r.required_number("decel_mps2", positive());
-        if (const json* resume = r.find_optional("resume_after_ego_s_m")) {
-          b.resume_after_ego_s_m =
-              read_number(*resume, file, r.path("resume_after_ego_s_m"), non_negative());
-        }
-        b.resume_accel_mps2 = r.number("resume_accel_mps2", b.resume_accel_mps2, positive());
-        break;
-    }
-    return b;
-  }
-
-  AgentSpec agent(const json& j, const std::string& path, const Scenario& s) const {
-    const ObjectReader r(j, file, path,
-                         {"id", "route", "s_m", "d_m", "speed_mps", "length_m", "width_m",
-                          "behavior", "real", "existence_probability", "resolved_at_s", "group"});
-    AgentSpec a;
-    a.id = r.required_string("id");
-    const RouteSpec& route = route_ref(s, r, "route");
-    a.route = route.id;
-    a.s_m = along(r, "s_m", route);
-    a.d_m = r.number("d_m", a.d_m, any_finite());
-    a.speed_mps = r.required_number("speed_mps", non_negative());
-    a.length_m = r.number("length_m", a.length_m, positive());
-    a.width_m = r.number("width_m", a.width_m, positive());
-    if (const json* b = r.find("behavior")) a.behavior = behavior(*b, r.path("behavior"), a, route);
-    a.real = r.boolean("real", a.real);
-    a.existence_probability =
-        r.number("existence_probability", a.existence_probability, probability());
-    if (const json* t = r.find_optional("resolved_at_s")) {
-      a.resolved_at_s = read_number(*t, file, r.path("resolved_at_s"), non_negative());
-    }
-    a.group = r.string("group", a.group);
-    return a;
-  }
-
-  OccluderSpec occluder(const json& j, const std::string& path) const {
-    const ObjectReader r(j, file, path, {"id", "polygon"});
-    OccluderSpec o;
-    o.id = r.required_string("id");
-    o.polygon = read_points(r.require("polygon"), file, r.path("polygon"), 3);
-    double twice_area = 0.0;
-    for (std::size_t i = 0; i < o.polygon.size(); ++i) {
-      const Eigen::Vector2d& p = o.polygon[i];
-      const Eigen::Vector2d& q = o.polygon[(i + 1) % o.polygon.size()];
-      twice_area += p.x() * q.y() - q.x() * p.y();
-    }
-    if (!(std::abs(twice_area) > 1e-9)) fail(file, r.path("polygon"), "polygon has zero area");
-    return o;
-  }
-
-  IntersectionSpec intersection(const json& j, const std::string& path, const Scenario& s) const {
-    const ObjectReader r(j, file, path,
-                         {"id", "type", "crossing_route", "ego_merge_s_m", "crossing_merge_s_m",
-                          "crossing_stop_s_m", "crossing_speed_mps"});
-    IntersectionSpec x;
-    x.id = r.required_string("id");
-    const std::string type =
-        read_choice(r.require("type"), file, r.path("type"), {"yield", "right_of_way"});
-    x.kind = type == "yield" ? IntersectionSpec::Kind::kYield : IntersectionSpec::Kind::kRightOfWay;
-    const RouteSpec& crossing = route_ref(s, r, "crossing_route");
-    if (crossing.id == s.ego.route) {
-      fail(file, r.path("crossing_route"),
-           "must differ from the ego route " + json_quoted(crossing.id));
-    }
-    x.crossing_route = crossing.id;
-    x.ego_merge_s_m = along(r, "ego_merge_s_m", s.route(s.ego.route));
-    x.crossing_merge_s_m = along(r, "crossing_merge_s_m", crossing);
-    if (x.kind == IntersectionSpec::Kind::kRightOfWay) {
-      const double stop = along(r, "crossing_stop_s_m", crossing);
-      if (stop > x.crossing_merge_s_m) {
-        fail(file, r.path("crossing_stop_s_m"),
-             "the stop line must not lie beyond the merge point (crossing_merge_s_m " +
-                 format_number(x.crossing_merge_s_m) + "), got " + format_number(stop));
-      }
-      x.crossing_stop_s_m = stop;
-    } else if (r.find("crossing_stop_s_m")) {
-      fail(file, r.path("crossing_stop_s_m"), "applies only to right_of_way intersections");
-    }
-    if (const json* v = r.find_optional("crossing_speed_mps")) {
-      x.crossing_speed_mps = read_number(*v, file, r.path("crossing_speed_mps"), positive());
-    }
-    return x;
-  }
+  const std::string& file_;
+  const Scenario& scenario_;
+  std::vector<Frame> stack_;
 };
 
-// Iterates an array member (optional unless `required`), calling f(element, path).
-template <class F>
-void for_each_element(const ObjectReader& r, const char* key, bool required, F f) {
-  const json* list = required ? &r.require(key) : r.find(key);
-  if (list == nullptr) return;
-  const std::string path = r.path(key);
-  expect_array(*list, r.file(), path);
-  if (required && list->empty()) fail(r.file(), path, "needs at least one element");
-  for (std::size_t i = 0; i < list->size(); ++i) f((*list)[i], pointer_child(path, i));
+// ---------------------------------------------------------------------------
+// Writing.
+
+json points_json(const std::vector<Eigen::Vector2d>& points) {
+  json out = json::array();
+  for (const Eigen::Vector2d& p : points) out.push_back(json::array({p.x(), p.y()}));
+  return out;
 }
 
-json point_json(const Eigen::Vector2d& p) { return json::array({p.x(), p.y()}); }
+class SceneWriter {
+ public:
+  explicit SceneWriter(json* root) : current_(root) {}
+
+  void text(const char* key, const std::string& v, Presence, const TextCheck& = {}) { set(key, v); }
+  void number(const char* key, const double& v, Presence, const Check&) { set(key, v); }
+  void optional_number(const char* key, const std::optional<double>& v, const Check&) {
+    if (v) set(key, *v);
+  }
+  void boolean(const char* key, const bool& v) { set(key, v); }
+  const RouteSpec* route(const char* key, const std::string& id, const RouteCheck& = {}) {
+    set(key, id);
+    return nullptr;
+  }
+  const RouteSpec* route_named(const std::string&) const { return nullptr; }
+  void along(const char* key, const double& v, const RouteSpec*, double = 0.0, const Check& = {}) {
+    set(key, v);
+  }
+  void points(const char* key, const std::vector<Eigen::Vector2d>& v, std::size_t,
+              const PointsCheck& = {}) {
+    set(key, points_json(v));
+  }
+  void geometry(const RouteSpec& spec) {
+    if (!spec.route) {
+      throw std::invalid_argument("scenario_to_json: route '" + spec.id + "' is null");
+    }
+    set("points", points_json(spec.route->vertices()));
+  }
+  template <class K>
+  void kind(const char* key, const K& v, const KindNames<K>& kinds) {
+    set(key, kinds.name_of(v));
+  }
+  template <class K, class Body>
+  void when(K type, K k, Body&& body) {
+    if (type == k) body();
+  }
+  template <class Body>
+  void object(const char* key, Presence, Body&& body) {
+    json* outer = current_;
+    current_ = &((*current_)[key] = json::object());
+    body();
+    current_ = outer;
+  }
+  template <class T, class Body>
+  void list(const char* key, const std::vector<T>& items, Presence, Body&& body) {
+    json* outer = current_;
+    json& array = (*current_)[key] = json::array();
+    for (const T& item : items) {
+      array.push_back(json::object());
+      current_ = &array.back();
+      body(item);
+    }
+    current_ = outer;
+  }
+  void relation(bool, const std::string&) {}
+  void editor_hint(const char*) {}
+  void external(const char*) {}
+
+ private:
+  template <class T>
+  void set(const char* key, T&& v) {
+    (*current_)[key] = std::forward<T>(v);
+  }
+
+  json* current_;
+};
 
 }  // namespace
 
-void read_scene(const json& doc, const std::string& file, Scenario* scenario) {
-  const ObjectReader top(doc, file, "",
-                         {"$schema", "name", "description", "duration_s", "routes", "ego", "agents",
-                          "occluders", "intersections", "config"});
-  const Reader read{file};
-  Scenario& s = *scenario;
-  s.name = top.required_string("name");
-  if (s.name.empty()) fail(file, "/name", "must not be empty");
-  s.description = top.string("description", "");
-  top.string("$schema", "");  // for editors; only its type is checked
-
-  std::map<std::string, std::string> ids;
-  for_each_element(top, "routes", true, [&](const json& j, const std::string& path) {
-    s.routes.push_back(read.route(j, path));
-    read.check_unique(s.routes.back().id, pointer_child(path, "id"), &ids);
-  });
-  s.ego = read.ego(top.require("ego"), s);
-  ids.clear();
-  std::map<std::string, std::pair<bool, std::string>> groups;  // group -> (real, first path)
-  for_each_element(top, "agents", false, [&](const json& j, const std::string& path) {
-    s.agents.push_back(read.agent(j, path, s));
-    const AgentSpec& a = s.agents.back();
-    read.check_unique(a.id, pointer_child(path, "id"), &ids);
-    if (a.group.empty()) return;
-    const auto [it, inserted] = groups.emplace(a.group, std::make_pair(a.real, path));
-    if (!inserted && it->second.first != a.real) {
-      fail(file, pointer_child(path, "real"),
-           "agents of group " + json_quoted(a.group) + " are real or not together, but " +
-               it->second.second + " has real " + (it->second.first ? "true" : "false"));
-    }
-  });
-  ids.clear();
-  for_each_element(top, "occluders", false, [&](const json& j, const std::string& path) {
-    s.occluders.push_back(read.occluder(j, path));
-    read.check_unique(s.occluders.back().id, pointer_child(path, "id"), &ids);
-  });
-  ids.clear();
-  for_each_element(top, "intersections", false, [&](const json& j, const std::string& path) {
-    s.intersections.push_back(read.intersection(j, path, s));
-    read.check_unique(s.intersections.back().id, pointer_child(path, "id"), &ids);
-  });
+void read_scene(const json& doc, const std::string& file, Scenario* s) {
+  SceneReader reader(file, *s);
+  reader.read_object(doc, "", [&] { visit_scene(reader, *s); });
 }
 
 json scene_to_json(const Scenario& s) {
   json doc = json::object();
-  doc["name"] = s.name;
-  doc["description"] = s.description;
-  doc["routes"] = json::array();
-  for (const RouteSpec& r : s.routes) {
-    if (!r.route) throw std::invalid_argument("scenario_to_json: route '" + r.id + "' is null");
-    json points = json::array();
-    for (const Eigen::Vector2d& p : r.route->vertices()) points.push_back(point_json(p));
-    doc["routes"].push_back({{"id", r.id},
-                             {"speed_limit_mps", r.speed_limit_mps},
-                             {"lane_half_width_m", r.lane_half_width_m},
-                             {"points", std::move(points)}});
-  }
-  doc["ego"] = {{"route", s.ego.route},
-                {"s_m", s.ego.s_m},
-                {"d_m", s.ego.d_m},
-                {"speed_mps", s.ego.speed_mps}};
-  doc["agents"] = json::array();
-  for (const AgentSpec& a : s.agents) {
-    const AgentBehavior& b = a.behavior;
-    json behavior;
-    switch (b.kind) {
-      case AgentBehavior::Kind::kConstantSpeed:
-        behavior = {{"type", "constant_speed"}};
-        break;
-      case AgentBehavior::Kind::kStatic:
-        behavior = {{"type", "static"}};
-        break;
-      case AgentBehavior::Kind::kBrakeAtTime:
-        behavior = {{"type", "brake_at_time"}, {"time_s", b.time_s}, {"decel_mps2", b.decel_mps2}};
-        break;
-      case AgentBehavior::Kind::kBrakeAtLastMoment:
-        behavior = {{"type", "brake_at_last_moment"},
-                    {"stop_s_m", b.stop_s_m},
-                    {"decel_mps2", b.decel_mps2},
-                    {"resume_accel_mps2", b.resume_accel_mps2}};
-        if (b.resume_after_ego_s_m) behavior["resume_after_ego_s_m"] = *b.resume_after_ego_s_m;
-        break;
-    }
-    json agent = {{"id", a.id},
-                  {"route", a.route},
-                  {"s_m", a.s_m},
-                  {"d_m", a.d_m},
-                  {"speed_mps", a.speed_mps},
-                  {"length_m", a.length_m},
-                  {"width_m", a.width_m},
-                  {"behavior", std::move(behavior)},
-                  {"real", a.real},
-                  {"existence_probability", a.existence_probability},
-                  {"group", a.group}};
-    if (a.resolved_at_s) agent["resolved_at_s"] = *a.resolved_at_s;
-    doc["agents"].push_back(std::move(agent));
-  }
-  doc["occluders"] = json::array();
-  for (const OccluderSpec& o : s.occluders) {
-    json polygon = json::array();
-    for (const Eigen::Vector2d& p : o.polygon) polygon.push_back(point_json(p));
-    doc["occluders"].push_back({{"id", o.id}, {"polygon", std::move(polygon)}});
-  }
-  doc["intersections"] = json::array();
-  for (const IntersectionSpec& x : s.intersections) {
-    const bool right_of_way = x.kind == IntersectionSpec::Kind::kRightOfWay;
-    json j = {{"id", x.id},
-              {"type", right_of_way ? "right_of_way" : "yield"},
-              {"crossing_route", x.crossing_route},
-              {"ego_merge_s_m", x.ego_merge_s_m},
-              {"crossing_merge_s_m", x.crossing_merge_s_m}};
-    if (right_of_way) j["crossing_stop_s_m"] = x.crossing_stop_s_m;
-    if (x.crossing_speed_mps) j["crossing_speed_mps"] = *x.crossing_speed_mps;
-    doc["intersections"].push_back(std::move(j));
-  }
+  SceneWriter writer(&doc);
+  visit_scene(writer, s);
   return doc;
 }
 

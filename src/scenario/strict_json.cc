@@ -260,6 +260,12 @@ ObjectReader::ObjectReader(const json& j, std::string file, std::string path,
   check_keys(j_, file_, path_, keys_);
 }
 
+ObjectReader::ObjectReader(const json& j, std::string file, std::string path,
+                           std::vector<std::string> keys)
+    : j_(j), file_(std::move(file)), path_(std::move(path)), keys_(std::move(keys)) {
+  check_keys(j_, file_, path_, keys_);
+}
+
 void ObjectReader::check_declared(std::string_view key) const {
   if (std::find(keys_.begin(), keys_.end(), key) == keys_.end()) {
     throw std::logic_error("ObjectReader: key '" + std::string(key) + "' was not declared");

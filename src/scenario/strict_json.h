@@ -78,6 +78,7 @@ class ObjectReader {
  public:
   ObjectReader(const json& j, std::string file, std::string path,
                std::initializer_list<const char*> keys);
+  ObjectReader(const json& j, std::string file, std::string path, std::vector<std::string> keys);
 
   /// The member `key` (which must be one of the declared keys), nullptr if
   /// absent.

@@ -8,7 +8,9 @@
 #include <cstdlib>
 #include <filesystem>
 #include <limits>
+#include <memory>
 #include <numbers>
+#include <regex>
 #include <string>
 #include <vector>
 
@@ -140,6 +142,144 @@ TEST(ScenarioFromJson, RoundTripThroughJsonIsExact) {
   // Routes are written as their vertices.
   EXPECT_EQ(written["routes"][0]["points"].size(), s.routes[0].route->vertices().size());
   EXPECT_FALSE(written["routes"][0].contains("segments"));
+}
+
+// A scenario built in code in which every field the file format carries
+// differs from its C++ default: one agent per behaviour type, one
+// intersection per type, every optional value set, and the configuration of
+// non_default_config(). (A behaviour's fields that its type does not take
+// keep their defaults: the format has no place for them.)
+Scenario every_field_scenario() {
+  Scenario s;
+  s.name = "every_field";
+  s.description = "every field set";
+  s.source = "s.json";
+  RouteSpec main;
+  main.id = "main";
+  main.route = std::make_shared<const Route>(
+      std::vector<Eigen::Vector2d>{{0.0, 0.0}, {40.0, 0.5}, {80.0, 3.25}, {120.0, 3.5}});
+  main.speed_limit_mps = 12.5;
+  main.lane_half_width_m = 2.25;
+  RouteSpec cross;
+  cross.id = "cross";
+  cross.route = std::make_shared<const Route>(
+      std::vector<Eigen::Vector2d>{{60.0, -40.0}, {60.5, 0.0}, {61.0, 40.0}});
+  cross.speed_limit_mps = 8.5;
+  cross.lane_half_width_m = 1.5;
+  s.routes = {main, cross};
+  s.ego = {.route = "main", .s_m = 2.5, .d_m = 0.25, .speed_mps = 9.5};
+
+  AgentSpec agent;
+  agent.route = "main";
+  agent.d_m = -0.75;
+  agent.length_m = 5.5;
+  agent.width_m = 2.1;
+  agent.real = false;
+  agent.existence_probability = 0.4;
+  agent.resolved_at_s = 3.5;
+  agent.group = "group_a";
+  AgentSpec constant = agent;
+  constant.id = "constant";
+  constant.s_m = 30.0;
+  constant.speed_mps = 7.5;
+  AgentSpec parked = agent;
+  parked.id = "parked";
+  parked.s_m = 45.0;
+  parked.behavior.kind = AgentBehavior::Kind::kStatic;
+  AgentSpec braking = agent;
+  braking.id = "braking";
+  braking.s_m = 50.0;
+  braking.speed_mps = 6.5;
+  braking.behavior.kind = AgentBehavior::Kind::kBrakeAtTime;
+  braking.behavior.decel_mps2 = 3.5;
+  braking.behavior.time_s = 1.5;
+  AgentSpec crossing = agent;
+  crossing.id = "crossing";
+  crossing.route = "cross";
+  crossing.s_m = 5.0;
+  crossing.speed_mps = 8.0;
+  crossing.behavior = {.kind = AgentBehavior::Kind::kBrakeAtLastMoment,
+                       .decel_mps2 = 6.5,
+                       .stop_s_m = 33.0,
+                       .resume_after_ego_s_m = 70.0,
+                       .resume_accel_mps2 = 1.25};
+  s.agents = {constant, parked, braking, crossing};
+
+  s.occluders = {{.id = "house", .polygon = {{63.0, -20.0}, {75.0, -20.0}, {75.0, -5.0}}}};
+  IntersectionSpec yield;
+  yield.id = "yield_junction";
+  yield.kind = IntersectionSpec::Kind::kYield;
+  yield.crossing_route = "cross";
+  yield.ego_merge_s_m = 60.5;
+  yield.crossing_merge_s_m = 40.5;
+  yield.crossing_speed_mps = 9.5;
+  IntersectionSpec priority = yield;
+  priority.id = "priority_junction";
+  priority.kind = IntersectionSpec::Kind::kRightOfWay;
+  priority.crossing_stop_s_m = 35.5;
+  s.intersections = {yield, priority};
+  s.config = testing::non_default_config();
+  return s;
+}
+
+// The same structure (ids, routes, references, types) with every other field
+// at its C++ default, to show that every_field_scenario() changes them all.
+Scenario default_twin(const Scenario& s) {
+  Scenario t;
+  for (const RouteSpec& r : s.routes) t.routes.push_back({.id = r.id, .route = r.route});
+  t.ego.route = s.ego.route;
+  for (const AgentSpec& a : s.agents) {
+    AgentSpec d;
+    d.id = a.id;
+    d.route = a.route;
+    d.behavior.kind = a.behavior.kind;
+    t.agents.push_back(d);
+  }
+  for (const OccluderSpec& o : s.occluders) t.occluders.push_back({.id = o.id, .polygon = {}});
+  for (const IntersectionSpec& x : s.intersections) {
+    IntersectionSpec d;
+    d.id = x.id;
+    d.kind = x.kind;
+    d.crossing_route = x.crossing_route;
+    t.intersections.push_back(d);
+  }
+  return t;
+}
+
+TEST(ScenarioToJson, LoadWriteLoadKeepsEveryField) {
+  const Scenario s = every_field_scenario();
+  const json written = scenario_to_json(s);
+  // Other defaults: the written document carries the whole configuration.
+  json other_defaults = defaults_document();
+  other_defaults["config"]["costs"]["drive"]["weight"] = 7.0;
+  other_defaults["config"]["sensor"]["seed"] = 99;
+  const Scenario loaded = scenario_from_json(written, other_defaults, "s.json");
+  expect_scenario_eq(loaded, s);
+  expect_scenario_eq(scenario_from_json(json::parse(written.dump()), other_defaults, "s.json"), s);
+  // Written again, the loaded scenario gives the same document.
+  EXPECT_EQ(scenario_to_json(loaded), written);
+
+  // Every written value differs from the one a default-valued scenario of the
+  // same structure writes, so a field that is not written, or read into the
+  // wrong place, changes the loaded scenario and fails the comparison above.
+  const json flat = written.flatten();
+  const json twin = scenario_to_json(default_twin(s)).flatten();
+  const std::regex structure(R"(.*/(id|route|crossing_route|type)$|^/routes/\d+/points/.*)");
+  int compared = 0;
+  for (const auto& [pointer, value] : flat.items()) {
+    if (std::regex_match(pointer, structure)) continue;
+    if (pointer == "/agents/1/speed_mps") continue;  // a static agent's speed is 0 by its type
+    ++compared;
+    if (twin.contains(pointer)) {
+      EXPECT_NE(value, twin.at(pointer)) << pointer;
+    }
+  }
+  EXPECT_GT(compared, 150);
+  // Every key a scene object's type takes is written.
+  EXPECT_TRUE(written.at("agents").at(2).at("behavior").contains("time_s"));
+  EXPECT_TRUE(written.at("agents").at(3).at("behavior").contains("resume_after_ego_s_m"));
+  EXPECT_TRUE(written.at("intersections").at(1).contains("crossing_stop_s_m"));
+  EXPECT_FALSE(written.at("intersections").at(0).contains("crossing_stop_s_m"));
 }
 
 TEST(ScenarioFromJson, CommentKeysAreIgnoredEverywhere) {

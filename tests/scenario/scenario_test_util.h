@@ -1,10 +1,12 @@
 #pragma once
 // Shared helpers of the scenario loader tests: field-by-field comparison of
-// configurations and scenarios, a per-test temporary directory, and small
-// documents.
+// configurations and scenarios, a configuration with every field changed, a
+// per-test temporary directory, and small documents.
 
+#include <cstdint>
 #include <filesystem>
 #include <fstream>
+#include <limits>
 #include <string>
 
 #include <gtest/gtest.h>
@@ -215,6 +217,68 @@ inline void expect_scenario_eq(const Scenario& a, const Scenario& b) {
     EXPECT_EQ(x.crossing_speed_mps, y.crossing_speed_mps);
   }
   expect_config_eq(a.config, b.config);
+}
+
+// Every configurable field changed from its default, to values that do not
+// print exactly in decimal.
+inline RunConfig non_default_config() {
+  RunConfig c;
+  OcpOptions& o = c.ocp;
+  o.sample_time_s = 0.05;
+  o.num_steps = 41;
+  o.pinned_steps = 3;
+  o.integrator = Integrator::kEuler;
+  o.substeps = 3;
+  o.vehicle = {4.1, 1.7, 1.1, 1.4, 1234.5, 2222.2, 7.5e4, 9.1e4, 0.55, 0.7};
+  o.drive.weight = 1.0 / 3.0;
+  o.drive.desired_speed_fraction = 0.8;
+  o.comfort = {0.3, 0.7, 0.11, {-2.5, 1.5}, {-2.0, 2.5}, {-4.0, 4.5}, 12.0};
+  o.mpcc.weight_e_lon = 2.0 / 3.0;
+  o.mpcc.weight_e_lat = 7.0;
+  o.mpcc.weight_progress = 0.2;
+  o.collision_weight = 33.3;
+  o.collision_sigma_floor_m = 0.25;
+  o.steering_rate_weight = 0.1 + 0.2;  // 0.30000000000000004
+  o.accel_min_mps2 = -7.5;
+  o.accel_max_mps2 = 2.5;
+  o.lat_accel_max_mps2 = 4.5;
+  o.max_progress_mps = 30.0;
+  o.corridor_half_width_m = 2.5;
+  o.max_lag_m = 1.5;
+  o.risk_alpha = 0.01;
+  o.standstill_gap_m = 3.0;
+  o.ego_stop = {7.0, 0.4, 0.25, 0.15};
+  o.ellipse_epsilon_m = 0.3;
+  o.safety_slack_weight = 5e3;
+  c.solver = {0.1, 150, 1e-6, 1e-5, false, 5};
+  c.ipopt.mu_strategy = "adaptive";
+  c.ipopt.cold_mu_init = 0.2;
+  c.ipopt.warm_mu_init = 1e-5;
+  c.ipopt.warm_start = false;
+  c.ipopt.warm_bound_push = 1e-7;
+  c.ipopt.constr_mult_init_max = 1e3;
+  c.ipopt.acceptable_tolerance = 1e-2;
+  c.ipopt.acceptable_iterations = 7;
+  c.ipopt.acceptable_constraint_tolerance = 1e-2;
+  c.ipopt.complementarity_tolerance = 3e-3;
+  c.ipopt.nlp_scaling_method = "none";
+  c.ipopt.mumps_mem_percent = 500;
+  c.ipopt.max_soc = 2;
+  c.ipopt.min_refinement_steps = 1;
+  c.ipopt.mumps_scaling = 77;
+  c.ipopt.mumps_pivot_order = 5;
+  c.sensor = {80.0, 0.3, 0.25, 0.07, 0.06, 0.25, std::numeric_limits<std::uint64_t>::max()};
+  c.prediction = {0.4, 9.5};
+  c.decision = {0.03, 0.02, 2.5, 1.5, 0.1};
+  c.loop.planner = PlannerKind::kConventional;
+  c.loop.planner_model = VehicleModelKind::kDynamic;
+  c.loop.sim_model = VehicleModelKind::kLinearKinematic;
+  c.loop.solver = "slsqp";
+  c.loop.duration_s = 12.5;
+  c.loop.initial_time_budget_s = 3.5;
+  c.loop.dynamic_substeps = 6;
+  c.object_stop = {6.5, 0.6, 0.35, 0.25};
+  return c;
 }
 
 /// A fresh directory per test, removed afterwards.

@@ -207,7 +207,7 @@ TEST(DocsExample, Loads) {
 }
 
 // A field added to a configuration or scenario struct changes its size: then
-// config_json.cc / scenario_loader.cc, schema.json, defaults.json,
+// config_json.cc / scene_json.cc, schema.json, defaults.json,
 // docs/scenarios.md and scenario_test_util.h need the field too.
 TEST(Structs, SizesAreThoseTheLoaderKnows) {
 #if defined(__x86_64__) && defined(__GLIBCXX__)
