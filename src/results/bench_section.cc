@@ -21,12 +21,6 @@
 
 namespace dtmpc::results {
 
-using plot::Figure;
-using plot::format_fixed;
-using plot::Point;
-using plot::Series;
-using plot::Table;
-
 void bench_section(Document& doc, const ReportOptions& options, const std::vector<BenchRow>& rows,
                    const std::string& source, const std::string& build) {
   std::string& md = doc.md();

@@ -37,16 +37,24 @@ const BenchRow* find_table2(const std::vector<BenchRow>& rows, const std::string
   return nullptr;
 }
 
-double number_at(const nlohmann::json& row, size_t i, const char* key) {
+// The member `key` of rows[i]; throws naming the row and key when it is
+// missing or `is_type` does not hold ("expected a <what>").
+const nlohmann::json& member_at(const nlohmann::json& row, size_t i, const char* key,
+                                bool (nlohmann::json::*is_type)() const noexcept,
+                                const char* what) {
   if (!row.contains(key)) {
     throw std::runtime_error("rows[" + std::to_string(i) + "]: missing key \"" + key + "\"");
   }
   const nlohmann::json& v = row.at(key);
-  if (!v.is_number()) {
-    throw std::runtime_error("rows[" + std::to_string(i) + "]/" + key +
-                             ": expected a number, got " + v.type_name());
+  if (!(v.*is_type)()) {
+    throw std::runtime_error("rows[" + std::to_string(i) + "]/" + key + ": expected a " + what +
+                             ", got " + v.type_name());
   }
-  return v.get<double>();
+  return v;
+}
+
+double number_at(const nlohmann::json& row, size_t i, const char* key) {
+  return member_at(row, i, key, &nlohmann::json::is_number, "number").get<double>();
 }
 
 int int_at(const nlohmann::json& row, size_t i, const char* key) {
@@ -59,15 +67,7 @@ int int_at(const nlohmann::json& row, size_t i, const char* key) {
 }
 
 std::string string_at(const nlohmann::json& row, size_t i, const char* key) {
-  if (!row.contains(key)) {
-    throw std::runtime_error("rows[" + std::to_string(i) + "]: missing key \"" + key + "\"");
-  }
-  const nlohmann::json& v = row.at(key);
-  if (!v.is_string()) {
-    throw std::runtime_error("rows[" + std::to_string(i) + "]/" + key +
-                             ": expected a string, got " + v.type_name());
-  }
-  return v.get<std::string>();
+  return member_at(row, i, key, &nlohmann::json::is_string, "string").get<std::string>();
 }
 
 }  // namespace

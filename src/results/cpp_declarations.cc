@@ -141,16 +141,10 @@ std::vector<LineScope> scan_scopes(const std::vector<std::string>& lines) {
           }
           continue;
         case State::kString:
-          if (c == '\\') {
-            ++i;
-          } else if (c == '"') {
-            state = State::kCode;
-          }
-          continue;
         case State::kChar:
           if (c == '\\') {
             ++i;
-          } else if (c == '\'') {
+          } else if (c == (state == State::kString ? '"' : '\'')) {
             state = State::kCode;
           }
           continue;

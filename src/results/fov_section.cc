@@ -21,12 +21,6 @@
 
 namespace dtmpc::results {
 
-using plot::Figure;
-using plot::format_fixed;
-using plot::Point;
-using plot::Series;
-using plot::Table;
-
 void fov_section(Document& doc, const std::vector<const RunRecord*>& runs,
                  const std::vector<double>& ranges) {
   std::string& md = doc.md();

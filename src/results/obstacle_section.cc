@@ -22,12 +22,6 @@
 
 namespace dtmpc::results {
 
-using plot::Figure;
-using plot::format_fixed;
-using plot::Point;
-using plot::Series;
-using plot::Table;
-
 namespace {
 
 /// Index of the solved step nearest to `t` among those with the most branches

@@ -22,12 +22,6 @@
 
 namespace dtmpc::results {
 
-using plot::Figure;
-using plot::format_fixed;
-using plot::Point;
-using plot::Series;
-using plot::Table;
-
 void phantom_section(Document& doc, const RunRecord& dt_cleared, const RunRecord& cv_cleared,
                      const RunRecord& dt_persistent, const RunRecord& cv_persistent) {
   std::string& md = doc.md();

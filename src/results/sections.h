@@ -10,12 +10,22 @@
 #include <vector>
 
 #include "dtmpc/eval/bench.h"
+#include "dtmpc/plot/figure.h"
+#include "dtmpc/plot/format.h"
+#include "dtmpc/plot/table.h"
 #include "dtmpc/results/generate_report.h"
 
 #include "document.h"
 #include "run_record.h"
 
 namespace dtmpc::results {
+
+// The plot names every section draws with.
+using plot::Figure;
+using plot::format_fixed;
+using plot::Point;
+using plot::Series;
+using plot::Table;
 
 /// A missing value: a gap in a figure, "—" in a table.
 inline constexpr double kNaN = std::numeric_limits<double>::quiet_NaN();

@@ -21,12 +21,6 @@
 
 namespace dtmpc::results {
 
-using plot::Figure;
-using plot::format_fixed;
-using plot::Point;
-using plot::Series;
-using plot::Table;
-
 namespace {
 
 /// A shaded band over the time intervals [t_i, t_{i+1}) of the steps where
