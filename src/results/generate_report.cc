@@ -85,67 +85,69 @@ std::string relative_link(const fs::path& to, const fs::path& from_dir) {
   return rel + "/";
 }
 
-}  // namespace
-
-ReportSummary generate_report(const ReportOptions& options, const ReportProgress& progress) {
-  if (options.source_dir.empty()) {
-    throw std::invalid_argument("report: source_dir (the tree with include/dtmpc) is required");
-  }
-  if (options.skip_bench && !options.bench_json.empty()) {
-    throw std::invalid_argument("report: skip_bench and bench_json exclude each other");
-  }
-  const auto t_start = std::chrono::steady_clock::now();
-  auto say = [&](const std::string& s) {
-    if (progress) progress(s);
-  };
-
-  // Everything that can fail cheaply first: equation scan, bench file, paper,
-  // and the output directories.
-  const std::vector<EquationRef> equations = scan_equation_labels(options.source_dir);
+// What is read before any run, so that a bad input fails in seconds: the
+// equation scan, the paper's labels and the bench file; and the output
+// directories, created.
+struct Inputs {
+  std::vector<EquationRef> equations;
   std::vector<std::string> paper_labels;
-  if (!options.paper_tex.empty()) {
-    std::ifstream in(options.paper_tex, std::ios::binary);
-    if (!in) throw std::runtime_error("report: cannot read the paper " + options.paper_tex);
-    std::ostringstream text;
-    text << in.rdbuf();
-    paper_labels = paper_equation_labels(text.str());
-  }
   std::vector<BenchRow> bench_rows;
-  std::string bench_source, bench_build;
+  std::string bench_source;  ///< where the rows come from, for the document
+  std::string bench_build;   ///< build of the benchmarked binary
+  fs::path out_dir;
+  fs::path fig_dir;
+};
+
+Inputs read_inputs(const ReportOptions& options) {
+  Inputs in;
+  in.equations = scan_equation_labels(options.source_dir);
+  if (!options.paper_tex.empty()) {
+    std::ifstream file(options.paper_tex, std::ios::binary);
+    if (!file) throw std::runtime_error("report: cannot read the paper " + options.paper_tex);
+    std::ostringstream text;
+    text << file.rdbuf();
+    in.paper_labels = paper_equation_labels(text.str());
+  }
   if (!options.bench_json.empty()) {
     const nlohmann::json doc = read_json_file(options.bench_json);
     try {
-      bench_rows = bench_rows_from_json(doc);
+      in.bench_rows = bench_rows_from_json(doc);
     } catch (const std::exception& e) {
       throw std::runtime_error(options.bench_json + ": " + e.what());
     }
     if (doc.contains("build") && doc.at("build").is_string()) {
-      bench_build = doc.at("build").get<std::string>();
+      in.bench_build = doc.at("build").get<std::string>();
     }
-    bench_source = "rows read from " + md_code(options.bench_json) + " (written by " +
-                   md_code("dtmpc bench --json") + ")";
+    in.bench_source = "rows read from " + md_code(options.bench_json) + " (written by " +
+                      md_code("dtmpc bench --json") + ")";
   }
-  const fs::path out_dir(options.out_dir);
-  const fs::path fig_dir = out_dir / "figures";
-  {
-    std::error_code ec;
-    fs::create_directories(fig_dir, ec);
-    if (ec || !fs::is_directory(fig_dir)) {
-      throw std::runtime_error("report: cannot create " + fig_dir.string() +
-                               (ec ? ": " + ec.message() : ""));
-    }
+  in.out_dir = fs::path(options.out_dir);
+  in.fig_dir = in.out_dir / "figures";
+  std::error_code ec;
+  fs::create_directories(in.fig_dir, ec);
+  if (ec || !fs::is_directory(in.fig_dir)) {
+    throw std::runtime_error("report: cannot create " + in.fig_dir.string() +
+                             (ec ? ": " + ec.message() : ""));
   }
+  return in;
+}
 
-  // The runs.
-  const std::vector<double> ranges = {20.0, 30.0, 50.0, 70.0};
-  const int total_runs = 4 + 2 + static_cast<int>(ranges.size()) + 2;
+// Sensor ranges of the limited field-of-view runs [m].
+const std::vector<double> kFovRanges = {20.0, 30.0, 50.0, 70.0};
+
+// The report's closed-loop runs in document order: phantom cleared and
+// persistent (DT-MPC, conventional each), the two obstacle-group scenarios,
+// one limited-fov run per kFovRanges, the T intersection (DT-MPC,
+// conventional).
+std::vector<RunRecord> run_scenarios(const ReportOptions& options, const ReportProgress& progress) {
+  const int total_runs = 4 + 2 + static_cast<int>(kFovRanges.size()) + 2;
   Runner runner(options, progress, total_runs);
   const std::string dt = "loop.planner=dt";
   const std::string cv = "loop.planner=conventional";
   std::vector<RunSpec> specs = {{"phantom_cleared", {dt}},    {"phantom_cleared", {cv}},
                                 {"phantom_persistent", {dt}}, {"phantom_persistent", {cv}},
                                 {"s_shape_two_groups", {dt}}, {"corner_180_two_groups", {dt}}};
-  for (double r : ranges) {
+  for (double r : kFovRanges) {
     specs.push_back(
         {"limited_fov_intersection", {dt, "sensor.range_m=" + plot::format_number(r, 6)}});
   }
@@ -156,65 +158,67 @@ ReportSummary generate_report(const ReportOptions& options, const ReportProgress
   std::vector<RunRecord> records;
   for (const RunSpec& spec : specs) records.push_back(runner.prepare(spec));
   for (RunRecord& r : records) runner.execute(r);
-  const RunRecord& dt_cleared = records[0];
-  const RunRecord& cv_cleared = records[1];
-  const RunRecord& dt_persistent = records[2];
-  const RunRecord& cv_persistent = records[3];
-  const RunRecord& s_shape = records[4];
-  const RunRecord& corner = records[5];
-  std::vector<const RunRecord*> fov;
-  for (size_t i = 0; i < ranges.size(); ++i) fov.push_back(&records[6 + i]);
-  const RunRecord& dt_t = records[6 + ranges.size()];
-  const RunRecord& cv_t = records[7 + ranges.size()];
+  return records;
+}
 
-  // The benchmark.
-  if (!options.skip_bench && options.bench_json.empty()) {
-    std::vector<BenchCase> cases = default_bench_cases();
-    for (size_t i = 0; i < cases.size(); ++i) {
-      BenchCase c = cases[i];
-      if (options.quick) c.duration_s = ReportOptions::kQuickBenchDuration;
-      say("[bench " + std::to_string(i + 1) + "/" + std::to_string(cases.size()) + "] " + c.label +
-          " " + c.scenario + " " + c.model + " N=" + std::to_string(c.num_steps) +
-          (c.objects >= 0 ? " objects=" + std::to_string(c.objects) : "") + " ...");
-      bench_rows.push_back(run_bench_case(c));
-      say("      median " + format_fixed(bench_rows.back().median_ms, 1) + " ms, max " +
-          format_fixed(bench_rows.back().max_ms, 1) + " ms");
-    }
-    bench_source =
-        "run by this report (`dtmpc bench` equivalent" +
-        std::string(options.quick
-                        ? ", quick: " + plot::format_number(ReportOptions::kQuickBenchDuration, 3) +
-                              " s per case"
-                        : "") +
-        ")";
-    bench_build = build_info();
+// Runs default_bench_cases() (unless skipped or read from a file) into `in`.
+void run_benchmark(const ReportOptions& options, const ReportProgress& progress, Inputs* in) {
+  if (options.skip_bench || !options.bench_json.empty()) return;
+  auto say = [&](const std::string& s) {
+    if (progress) progress(s);
+  };
+  std::vector<BenchCase> cases = default_bench_cases();
+  for (size_t i = 0; i < cases.size(); ++i) {
+    BenchCase c = cases[i];
+    if (options.quick) c.duration_s = ReportOptions::kQuickBenchDuration;
+    say("[bench " + std::to_string(i + 1) + "/" + std::to_string(cases.size()) + "] " + c.label +
+        " " + c.scenario + " " + c.model + " N=" + std::to_string(c.num_steps) +
+        (c.objects >= 0 ? " objects=" + std::to_string(c.objects) : "") + " ...");
+    in->bench_rows.push_back(run_bench_case(c));
+    say("      median " + format_fixed(in->bench_rows.back().median_ms, 1) + " ms, max " +
+        format_fixed(in->bench_rows.back().max_ms, 1) + " ms");
   }
+  in->bench_source =
+      "run by this report (`dtmpc bench` equivalent" +
+      std::string(options.quick
+                      ? ", quick: " + plot::format_number(ReportOptions::kQuickBenchDuration, 3) +
+                            " s per case"
+                      : "") +
+      ")";
+  in->bench_build = build_info();
+}
 
-  // The document.
-  Document doc(options.quick);
-  phantom_section(doc, dt_cleared, cv_cleared, dt_persistent, cv_persistent);
+// Sections 1-6 in order (records as run_scenarios() returns them).
+void write_sections(Document& doc, const std::vector<RunRecord>& records,
+                    const ReportOptions& options, const Inputs& in) {
+  std::vector<const RunRecord*> fov;
+  for (size_t i = 0; i < kFovRanges.size(); ++i) fov.push_back(&records[6 + i]);
+  phantom_section(doc, records[0], records[1], records[2], records[3]);
   doc.md() += "## 2. Postponing decisions: two groups of uncertain obstacles\n\n";
   doc.md() +=
       "Paper Sec. VII-B, appendix Figs. 10-11. Only group_a exists; the perception "
       "reports every obstacle with existence 0.5, so F_DT weights one branch per group "
       "equally. All obstacles are in g_crc on the shared prefix 0..2k, after which each "
       "branch considers only its own group.\n\n";
-  obstacle_section(doc, s_shape, "paper Fig. 10");
-  obstacle_section(doc, corner, "paper Fig. 11");
-  fov_section(doc, fov, ranges);
-  t_intersection_section(doc, dt_t, cv_t);
-  bench_section(doc, options, bench_rows, bench_source, bench_build);
+  obstacle_section(doc, records[4], "paper Fig. 10");
+  obstacle_section(doc, records[5], "paper Fig. 11");
+  fov_section(doc, fov, kFovRanges);
+  t_intersection_section(doc, records[6 + kFovRanges.size()], records[7 + kFovRanges.size()]);
+  bench_section(doc, options, in.bench_rows, in.bench_source, in.bench_build);
   doc.md() += "## 6. Paper equations in the code\n\n";
   doc.md() +=
       "Generated by scanning the doc comments of `include/dtmpc/**/*.h` for paper labels "
       "(`eq:...`, `equ:...`, `Lemma N`); each row names the declaration that follows the "
       "comment.\n\n";
-  doc.md() += equation_map_markdown(equations, relative_link(fs::path(options.source_dir), out_dir),
-                                    paper_labels);
+  doc.md() += equation_map_markdown(
+      in.equations, relative_link(fs::path(options.source_dir), in.out_dir), in.paper_labels);
+}
 
-  std::vector<const RunRecord*> all;
-  for (const RunRecord& r : records) all.push_back(&r);
-  ReportSummary summary;
+// Notes on the runs' health (replans over the real-time budget, collisions,
+// near misses, violated chance constraints, failed replans) and the runs'
+// summaries. `budget_ms` is the scenarios' real-time budget.
+void health_notes(Document& doc, const std::vector<const RunRecord*>& all,
+                  const ReportOptions& options, double budget_ms, ReportSummary* summary) {
   int over_budget = 0, replans = 0;
   for (const RunRecord* r : all) {
     over_budget += r->over_realtime_budget;
@@ -223,15 +227,15 @@ ReportSummary generate_report(const ReportOptions& options, const ReportProgress
   if (over_budget > 0 && options.time_budget_s > 0.0) {
     doc.note(std::to_string(over_budget) + " of " + std::to_string(replans) +
              " replans took longer than the scenarios' real-time budget (" +
-             plot::format_number(1e3 * dt_cleared.realtime_budget_s, 4) +
+             plot::format_number(budget_ms, 4) +
              " ms) on this machine; with that budget (`--time-budget 0`) they would have been "
              "rejected and the vehicle would have braked on its Z-plan instead.");
   }
   for (const RunRecord* r : all) {
     const RunSummary& s = r->result.summary;
-    summary.runs.push_back({r->command, s.collisions, s.solver_failures, s.fallback_steps,
-                            s.min_true_gap_m, s.min_chance_margin_m, s.max_decel_mps2,
-                            s.solve_ms_median, r->over_realtime_budget, r->wall_time_s});
+    summary->runs.push_back({r->command, s.collisions, s.solver_failures, s.fallback_steps,
+                             s.min_true_gap_m, s.min_chance_margin_m, s.max_decel_mps2,
+                             s.solve_ms_median, r->over_realtime_budget, r->wall_time_s});
     if (s.collisions > 0) {
       doc.note(md_code(r->command) + ": " + std::to_string(s.collisions) + " collision(s).");
     }
@@ -250,7 +254,13 @@ ReportSummary generate_report(const ReportOptions& options, const ReportProgress
                " failed replans, " + std::to_string(s.fallback_steps) + " ticks on the Z-plan.");
     }
   }
+}
 
+// Title, provenance, budget and quick-report paragraphs and the
+// Observations section; `first` is a run whose configuration is quoted.
+std::string document_head(const ReportOptions& options, const RunRecord& first,
+                          const std::vector<std::string>& notes) {
+  const RunConfig& config = first.result.config;
   std::string md;
   md += "# dtmpc results\n\n";
   md += "<!-- Generated by `dtmpc report`; do not edit by hand: rerun it instead. -->\n\n";
@@ -258,14 +268,14 @@ ReportSummary generate_report(const ReportOptions& options, const ReportProgress
         kVersion + ". Every figure comes from closed-loop runs of the shipped scenarios " +
         "(perception noise, scripted agents, replanning every k steps); the caption of each gives "
         "the equivalent `dtmpc run` command. Planner model " +
-        md_code(std::string(to_string(dt_cleared.result.config.loop.planner_model))) + ", solver " +
-        md_code(dt_cleared.result.config.loop.solver) +
-        ", t_s = " + plot::format_number(dt_cleared.result.config.ocp.sample_time_s, 3) +
-        " s, N = " + std::to_string(dt_cleared.result.config.ocp.num_steps) + ".\n\n";
+        md_code(std::string(to_string(config.loop.planner_model))) + ", solver " +
+        md_code(config.loop.solver) +
+        ", t_s = " + plot::format_number(config.ocp.sample_time_s, 3) +
+        " s, N = " + std::to_string(config.ocp.num_steps) + ".\n\n";
   if (options.time_budget_s > 0.0) {
     md += "The runs use a replanning budget of " + plot::format_number(options.time_budget_s, 4) +
           " s (`--set solver.time_budget_s`) instead of the scenarios' real-time " +
-          plot::format_number(1e3 * dt_cleared.realtime_budget_s, 4) +
+          plot::format_number(1e3 * first.realtime_budget_s, 4) +
           " ms, so that the load of the machine does not change the figures (a replan over the "
           "budget is rejected and the vehicle brakes on its Z-plan); the table of all runs at "
           "the end counts the replans that exceeded the real-time budget.\n\n";
@@ -277,15 +287,43 @@ ReportSummary generate_report(const ReportOptions& options, const ReportProgress
           "document.\n\n";
   }
   md += "## Observations\n\n";
-  if (doc.notes().empty()) {
+  if (notes.empty()) {
     md +=
         "No anomalies were detected: no collisions, no failed replans and the qualitative "
         "checks against the paper hold.\n\n";
   } else {
     md += "Automatic checks against the paper's qualitative claims and the runs' health:\n\n";
-    for (const std::string& n : doc.notes()) md += "- " + n + "\n";
+    for (const std::string& n : notes) md += "- " + n + "\n";
     md += "\n";
   }
+  return md;
+}
+
+}  // namespace
+
+ReportSummary generate_report(const ReportOptions& options, const ReportProgress& progress) {
+  if (options.source_dir.empty()) {
+    throw std::invalid_argument("report: source_dir (the tree with include/dtmpc) is required");
+  }
+  if (options.skip_bench && !options.bench_json.empty()) {
+    throw std::invalid_argument("report: skip_bench and bench_json exclude each other");
+  }
+  const auto t_start = std::chrono::steady_clock::now();
+
+  // Everything that can fail cheaply first, then the runs and the benchmark.
+  Inputs in = read_inputs(options);
+  const std::vector<RunRecord> records = run_scenarios(options, progress);
+  run_benchmark(options, progress, &in);
+
+  // The document.
+  Document doc(options.quick);
+  write_sections(doc, records, options, in);
+  std::vector<const RunRecord*> all;
+  for (const RunRecord& r : records) all.push_back(&r);
+  ReportSummary summary;
+  const RunRecord& first = records.front();
+  health_notes(doc, all, options, 1e3 * first.realtime_budget_s, &summary);
+  std::string md = document_head(options, first, doc.notes());
   md += doc.md();
   md += "## All runs\n\n" + run_summary_table(all) + "\n";
   const double elapsed =
@@ -294,17 +332,19 @@ ReportSummary generate_report(const ReportOptions& options, const ReportProgress
 
   // Write: figures first, results.md last.
   for (const FigureFile& f : doc.figures()) {
-    const fs::path p = fig_dir / f.name;
+    const fs::path p = in.fig_dir / f.name;
     plot::write_svg_atomically(p.string(), f.svg);
     summary.files.push_back(p.string());
   }
-  const fs::path results = out_dir / "results.md";
+  const fs::path results = in.out_dir / "results.md";
   write_file_atomically(results.string(), md);
   summary.files.push_back(results.string());
-  summary.bench_rows = static_cast<int>(bench_rows.size());
+  summary.bench_rows = static_cast<int>(in.bench_rows.size());
   summary.notes = doc.notes();
   summary.wall_time_s = elapsed;
-  say("wrote " + std::to_string(doc.figures().size()) + " figures and " + results.string());
+  if (progress) {
+    progress("wrote " + std::to_string(doc.figures().size()) + " figures and " + results.string());
+  }
   return summary;
 }
 
