@@ -21,6 +21,11 @@ class Document {
   std::string& md() { return md_; }
   std::vector<FigureFile>& figures() { return figures_; }
 
+  /// Adds a section heading ("## `title`") and its opening paragraph.
+  void section(const std::string& title, const std::string& intro) {
+    md_ += "## " + title + "\n\n" + intro + "\n\n";
+  }
+
   /// Adds an image paragraph and its caption.
   void figure(const std::string& name, const plot::Figure& fig, const std::string& alt,
               const std::string& caption, int width = 720, int height = 420) {

@@ -23,13 +23,13 @@ namespace dtmpc::results {
 
 void fov_section(Document& doc, const std::vector<const RunRecord*>& runs,
                  const std::vector<double>& ranges) {
-  std::string& md = doc.md();
-  md += "## 3. Limited field of view at a yield intersection\n\n";
-  md +=
+  doc.section(
+      "3. Limited field of view at a yield intersection",
       "Paper Sec. VII-A, Fig. 8. The ego learns of the intersection when its merge point comes "
       "into sensor range and must then be able to stop before it while the crossing road is "
       "hidden by the buildings. The path axis is the position along the ego route relative to "
-      "the merge point (the intersection centre is 0).\n\n";
+      "the merge point (the intersection centre is 0).");
+  std::string& md = doc.md();
   const Scenario& sc = runs.front()->scenario;
   double merge = 0.0;
   for (const IntersectionSpec& x : sc.intersections) {

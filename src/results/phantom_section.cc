@@ -24,13 +24,13 @@ namespace dtmpc::results {
 
 void phantom_section(Document& doc, const RunRecord& dt_cleared, const RunRecord& cv_cleared,
                      const RunRecord& dt_persistent, const RunRecord& cv_persistent) {
-  std::string& md = doc.md();
-  md += "## 1. Chance-constrained contingency planning: the phantom detection\n\n";
-  md +=
+  doc.section(
+      "1. Chance-constrained contingency planning: the phantom detection",
       "Paper Sec. VII-C, Fig. 7. A detection with existence probability 0.5 appears 15 m "
       "ahead in a corridor too narrow to swerve (k = 4). DT-MPC weights the braking and the "
       "driving-on branch by the existence probability; the conventional planner commits to "
-      "the defensive branch (the phantom is real).\n\n";
+      "the defensive branch (the phantom is real).");
+  std::string& md = doc.md();
   auto speed_figure = [&](const RunRecord& dt, const RunRecord& cv, const std::string& title,
                           std::optional<double> cleared_at) {
     Figure fig;

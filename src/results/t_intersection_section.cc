@@ -69,14 +69,14 @@ double crossing_probability(const PlannerStep& p) {
 }  // namespace
 
 void t_intersection_section(Document& doc, const RunRecord& dt, const RunRecord& cv) {
-  std::string& md = doc.md();
-  md += "## 4. Right-of-way intersection with a rule-violating vehicle\n\n";
-  md +=
+  doc.section(
+      "4. Right-of-way intersection with a rule-violating vehicle",
       "Paper Sec. VII-D. The ego has the right of way; a vehicle on the side road approaches "
       "too fast to stop comfortably at its stop line and brakes at the last moment. The "
       "crossing probability P from F_DT weights the yield branch (w = P) against the go "
       "branch; while P exceeds the threshold the stop constraint before the merge point "
-      "(eq:chance_constraints_braking_MP_general) stays active.\n\n";
+      "(eq:chance_constraints_braking_MP_general) stays active.");
+  std::string& md = doc.md();
   const auto active = [](const PlannerStep& p) { return p.scene.yield_stop_s.has_value(); };
   const double D = std::max(duration_of(dt), duration_of(cv));
   const double v_top = std::ceil(std::max(max_speed(dt), max_speed(cv)) + 1.0);
