@@ -1,10 +1,9 @@
 // dtmpc report — regenerates docs/results.md and its figures (dtmpc/results/generate_report.h).
 
-#include "dtmpc/results/generate_report.h"
-
 #include <iostream>
 #include <string>
 
+#include "dtmpc/results/generate_report.h"
 #include "dtmpc/scenario/scenario_loader.h"
 
 #include "args.h"
