@@ -464,6 +464,18 @@ nlohmann::json read_json_file(const std::string& path) {
     }
   }
   if (in.bad()) fail(path, "", std::string("read error: ") + std::strerror(errno));
+  // JSON text never holds a NUL byte, and nlohmann's lexer takes one for the
+  // end of input ("unexpected end of input" at line 1, column 1 for a binary
+  // file): name the file as not text instead.
+  if (const std::size_t nul = text.find('\0'); nul != std::string::npos) {
+    const std::size_t line = 1 + std::count(text.begin(), text.begin() + nul, '\n');
+    const std::size_t newline = nul == 0 ? std::string::npos : text.rfind('\n', nul - 1);
+    const std::size_t column = newline == std::string::npos ? nul + 1 : nul - newline;
+    fail(path, "",
+         "not a text file: NUL byte at line " + std::to_string(line) + ", column " +
+             std::to_string(column) + " (byte " + std::to_string(nul) +
+             "); a scenario is UTF-8 JSON text");
+  }
 
   StrictDomBuilder builder(path, text);
   if (!json::sax_parse(text, &builder)) {

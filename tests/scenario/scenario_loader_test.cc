@@ -633,6 +633,26 @@ TEST_F(ReadJsonFile, SyntaxErrorsGiveLineAndColumn) {
             std::string::npos);
 }
 
+TEST_F(ReadJsonFile, BinaryFilesAreNamedAsNotText) {
+  // Binary garbage starting with a NUL byte used to be reported as
+  // "unexpected end of input" at line 1, column 1.
+  const std::string garbage(
+      "\0\x7f"
+      "ELF\x02\x01\xff\xfe",
+      9);
+  const ScenarioError e =
+      expect_scenario_error([&] { read_json_file(write("bin.json", garbage)); });
+  EXPECT_EQ(e.path, "");
+  EXPECT_EQ(e.reason,
+            "not a text file: NUL byte at line 1, column 1 (byte 0); a scenario is UTF-8 JSON "
+            "text");
+  // A NUL later in otherwise valid text (e.g. UTF-16) is named where it is.
+  const std::string late("{\n  \"a\": 1\0}", 12);
+  EXPECT_EQ(expect_scenario_error([&] { read_json_file(write("late.json", late)); }).reason,
+            "not a text file: NUL byte at line 2, column 9 (byte 10); a scenario is UTF-8 JSON "
+            "text");
+}
+
 TEST_F(ReadJsonFile, NumberOverflowIsRejectedWithItsPosition) {
   const std::string p = write("inf.json", std::string("{\n  \"a\": [0, 1e400]\n}"));
   const ScenarioError e = expect_scenario_error([&] { read_json_file(p); });
