@@ -100,10 +100,13 @@ Scenario load_scenario(const std::string& name_or_path, const std::vector<std::s
   const fs::path parent = fs::path(file).parent_path();
   const std::string defaults_file =
       (parent.empty() ? fs::path("defaults.json") : parent / "defaults.json").string();
+  // A scenario in a folder of its own (saved from the dashboard, imported,
+  // written by hand) has no defaults.json beside it: the built-in defaults,
+  // which equal scenarios/defaults.json, stand in for one.
   std::error_code ec;
   if (!fs::exists(defaults_file, ec)) {
-    fail(defaults_file, "",
-         "no such file (the defaults next to the scenario " + file + " are required)");
+    return build_scenario(doc, json{{"config", config_to_json(RunConfig{})}}, file,
+                          kBuiltInDefaults, overrides);
   }
   const json defaults = read_json_file(defaults_file);
   return build_scenario(doc, defaults, file, defaults_file, overrides);

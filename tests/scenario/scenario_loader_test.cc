@@ -702,12 +702,30 @@ TEST_F(LoadScenario, ByPathWithTheDefaultsNextToIt) {
   expect_config_eq(s.config, RunConfig{});
 }
 
-TEST_F(LoadScenario, MissingDefaultsAreNamed) {
+TEST_F(LoadScenario, WithoutDefaultsBesideItTheBuiltInDefaultsApply) {
+  // A scenario in a user's own folder used to need a defaults.json beside it.
   std::filesystem::remove(path("defaults.json"));
-  const ScenarioError e = expect_scenario_error([&] { load_scenario(file_); });
-  EXPECT_EQ(e.file, path("defaults.json"));
-  EXPECT_EQ(e.reason,
-            "no such file (the defaults next to the scenario " + file_ + " are required)");
+  json doc = minimal_scenario();
+  doc["config"] = {{"costs", {{"drive", {{"weight", 2.5}}}}}};
+  const std::string own = write("own/my.json", doc);
+  const Scenario s = load_scenario(own, {"sensor.range_m=30"});
+  RunConfig expected;
+  expected.ocp.drive.weight = 2.5;
+  expected.sensor.range_m = 30.0;
+  expect_config_eq(s.config, expected);
+  EXPECT_EQ(s.source, own);
+  // Overrides of unknown keys are still refused, naming the scenario file.
+  const ScenarioError e = expect_scenario_error([&] { load_scenario(own, {"sensor.rnage_m=1"}); });
+  EXPECT_EQ(e.file, own);
+  // A defaults.json beside the scenario still overrides the built-in ones,
+  // and an incomplete one is still an error naming it.
+  json defaults = defaults_document();
+  defaults["config"]["sensor"]["seed"] = 42;
+  write("own/defaults.json", defaults);
+  EXPECT_EQ(load_scenario(own).config.sensor.seed, 42u);
+  defaults["config"]["sensor"].erase("seed");
+  write("own/defaults.json", defaults);
+  EXPECT_EQ(expect_scenario_error([&] { load_scenario(own); }).file, path("own/defaults.json"));
 }
 
 TEST_F(LoadScenario, ErrorsInTheScenarioFileNameIt) {

@@ -16,7 +16,9 @@
 //   "scenarios/phantom.json: /agents/2/behavior/decel_mps2: must be > 0, got -3"
 //
 // Layering of the run configuration, last wins:
-//   1. <scenario directory>/defaults.json, which sets every key;
+//   1. the defaults.json next to the scenario file, which sets every key, or
+//      the built-in defaults (config_to_json(RunConfig{}), equal to
+//      scenarios/defaults.json) when there is none;
 //   2. the scenario's "config" object, deep-merged over it (objects merge key
 //      by key, arrays and scalars replace);
 //   3. the scenario's top-level "duration_s" (= config.loop.duration_s);
@@ -87,9 +89,13 @@ nlohmann::json scenario_to_json(const Scenario& scenario);
 /// scenarios/ directory (fixed at compile time).
 std::string scenario_directory();
 
+/// Label of the built-in defaults in errors ("built-in defaults: ...").
+inline constexpr const char* kBuiltInDefaults = "built-in defaults";
+
 /// Loads a scenario by name ("phantom" -> <scenario_directory()>/phantom.json;
 /// a name is anything without '/' that does not end in ".json") or by path.
-/// The defaults are the defaults.json next to the scenario file (required).
+/// The defaults are the defaults.json next to the scenario file when there is
+/// one (it must set every key), else the built-in defaults.
 /// `overrides` are "dotted.path=value" strings into the merged config, e.g.
 /// "costs.drive.weight=2.5", "loop.planner=conventional",
 /// "costs.comfort.accel_range_mps2=[-2,1]" or "costs.comfort.accel_range_mps2.0=-2";
