@@ -425,7 +425,11 @@ ZPlan Planner::make_z_plan(const Plan& plan) const {
   z.stop_sigma_m = std::sqrt(stop_position_variance(z.start_speed_mps, o.ego_stop));
   const double a = o.ego_stop.decel_mps2;
   const double t_stop = z.start_speed_mps / a;
-  for (double t = 0.0;; t += o.sample_time_s) {
+  // Drawn every t_s; the sample count is capped so that a wild speed from a
+  // failed solve cannot make this loop long (at 40 m/s: 43 samples).
+  constexpr double kMaxSamples = 1000.0;
+  const double dt = std::max(o.sample_time_s, t_stop / kMaxSamples);
+  for (double t = 0.0;; t += dt) {
     const double tt = std::min(t, t_stop);
     const double s = z.start_s_m + z.start_speed_mps * tt - 0.5 * a * tt * tt;
     z.path.push_back(route_->frenet_to_cartesian(s, 0.0));

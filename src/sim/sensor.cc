@@ -11,13 +11,26 @@ Sensor::Sensor(const Scenario& scenario, const SensorConfig& config)
 double Sensor::visible_distance(const Route& route, double s_start, int dir, double max_m,
                                 const Eigen::Vector2d& eye, const World& world) const {
   const double step = config_.visibility_step_m;
+  const double limit = max_m + 1e-9;
+  // The samples d = i * step walk the mapped route only, so their number is
+  // at most length / step whatever max_m (the sensor range) is: the straight
+  // continuation past the route's end is not map, and no hidden road user
+  // can come from there. A walk that reaches the end unobstructed and within
+  // range therefore sees max_m.
+  const double mapped = dir > 0 ? route.length() - s_start : s_start;
+  if (!(mapped >= 0.0) || !std::isfinite(limit) || !(step > 0.0)) return 0.0;
+  const double last = std::min(limit, mapped + 1e-9);
+  const long long samples = static_cast<long long>(std::floor(last / step));
   double visible = 0.0;
-  for (double d = step; d <= max_m + 1e-9; d += step) {
+  for (long long i = 1; i <= samples; ++i) {
+    const double d = static_cast<double>(i) * step;
     const Eigen::Vector2d p = route.frenet_to_cartesian(s_start + dir * d, 0.0);
-    if ((p - eye).norm() > config_.range_m || !line_of_sight(eye, p, world.occluders())) break;
+    if ((p - eye).norm() > config_.range_m || !line_of_sight(eye, p, world.occluders())) {
+      return visible;
+    }
     visible = d;
   }
-  return visible;
+  return limit > mapped ? max_m : visible;
 }
 
 Perception Sensor::sense(const World& world, const EgoTruth& ego, double ego_s_m) {

@@ -37,7 +37,13 @@ class Sensor {
   const std::vector<int>& object_agents() const { return object_agents_; }
 
   /// Visible distance [m] along `route` from `s_start` in direction `dir`
-  /// (+1 / -1), up to `max_m`, seen from `eye`.
+  /// (+1 / -1), up to `max_m`, seen from `eye`: the last of the samples
+  /// s_start + dir i visibility_step_m before the first one that is out of
+  /// range or occluded. The samples cover the mapped route [0, length()]
+  /// only, so the cost is bounded by the route (at most length /
+  /// visibility_step_m samples), not by max_m; a walk that reaches the
+  /// route's end unobstructed returns max_m (nothing hidden can come from
+  /// beyond the map). 0 when s_start lies beyond the end in direction `dir`.
   double visible_distance(const Route& route, double s_start, int dir, double max_m,
                           const Eigen::Vector2d& eye, const World& world) const;
 
