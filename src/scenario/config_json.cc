@@ -8,6 +8,7 @@
 #include <vector>
 
 #include "dtmpc/scenario/config.h"
+#include "dtmpc/scenario/limits.h"
 #include "dtmpc/scenario/scenario_loader.h"
 
 #include "strict_json.h"
@@ -34,6 +35,7 @@ PlannerKind parse_planner(std::string_view name) {
 namespace {
 
 using internal::at_least;
+using internal::both;
 using internal::Check;
 using internal::closed_interval;
 using internal::json;
@@ -45,6 +47,9 @@ using internal::probability;
 using internal::sigma;
 
 const std::vector<std::string> kSolverNames = {"ipopt", "slsqp", "ceres"};
+
+Check above(const limits::Limit& l) { return internal::limited_above(l.value, l.reason); }
+Check below(const limits::Limit& l) { return internal::limited_below(l.value, l.reason); }
 const std::vector<std::string> kMuStrategies = {"monotone", "adaptive"};
 const std::vector<std::string> kScalingMethods = {"gradient-based", "equilibration-based",
                                                   "user-scaling", "none"};
@@ -63,13 +68,13 @@ template <class V, class C>
 void visit_config(V& v, C& c) {
   auto& o = c.ocp;
   v.object("horizon", [&] {
-    v.number("sample_time_s", o.sample_time_s, positive());
-    v.integer("num_steps", o.num_steps, at_least(3));
+    v.number("sample_time_s", o.sample_time_s, both(positive(), below(limits::kMinSampleTimeS)));
+    v.integer("num_steps", o.num_steps, both(at_least(3), above(limits::kMaxNumSteps)));
     v.integer("pinned_steps", o.pinned_steps, at_least(1));
   });
   v.object("integrator", [&] {
     v.enumeration("method", o.integrator, parse_integrator);
-    v.integer("substeps", o.substeps, at_least(1));
+    v.integer("substeps", o.substeps, both(at_least(1), above(limits::kMaxSubsteps)));
   });
   v.object("vehicle", [&] {
     auto& p = o.vehicle;
@@ -130,8 +135,9 @@ void visit_config(V& v, C& c) {
   });
   v.object("solver", [&] {
     auto& s = c.solver;
-    v.number("time_budget_s", s.time_budget_s, non_negative());
-    v.integer("max_iterations", s.max_iterations, at_least(1));
+    v.number("time_budget_s", s.time_budget_s,
+             both(non_negative(), above(limits::kMaxTimeBudgetS)));
+    v.integer("max_iterations", s.max_iterations, both(at_least(1), above(limits::kMaxIterations)));
     v.number("tolerance", s.tolerance, positive());
     v.number("constraint_tolerance", s.constraint_tolerance, positive());
     v.boolean("exact_hessian", s.exact_hessian);
@@ -158,12 +164,13 @@ void visit_config(V& v, C& c) {
   });
   v.object("sensor", [&] {
     auto& s = c.sensor;
-    v.number("range_m", s.range_m, positive());
+    v.number("range_m", s.range_m, both(positive(), above(limits::kMaxSensorRangeM)));
     v.number("sigma_position_m", s.sigma_position_m, sigma());
     v.number("sigma_speed_mps", s.sigma_speed_mps, sigma());
     v.number("ego_sigma_position_m", s.ego_sigma_position_m, sigma());
     v.number("ego_sigma_speed_mps", s.ego_sigma_speed_mps, sigma());
-    v.number("visibility_step_m", s.visibility_step_m, positive());
+    v.number("visibility_step_m", s.visibility_step_m,
+             both(positive(), below(limits::kMinVisibilityStepM)));
     v.unsigned_integer("seed", s.seed);
   });
   v.object("prediction", [&] {
@@ -184,9 +191,11 @@ void visit_config(V& v, C& c) {
     v.enumeration("planner_model", l.planner_model, parse_vehicle_model);
     v.optional_enumeration("sim_model", l.sim_model, parse_vehicle_model);
     v.choice("solver", l.solver, kSolverNames);
-    v.number("duration_s", l.duration_s, positive());
-    v.number("initial_time_budget_s", l.initial_time_budget_s, positive());
-    v.integer("dynamic_substeps", l.dynamic_substeps, at_least(1));
+    v.number("duration_s", l.duration_s, both(positive(), above(limits::kMaxDurationS)));
+    v.number("initial_time_budget_s", l.initial_time_budget_s,
+             both(positive(), above(limits::kMaxTimeBudgetS)));
+    v.integer("dynamic_substeps", l.dynamic_substeps,
+              both(at_least(1), above(limits::kMaxSubsteps)));
   });
 }
 

@@ -8,6 +8,7 @@
 #include <string>
 #include <vector>
 
+#include "dtmpc/scenario/limits.h"
 #include "dtmpc/scenario/scenario_loader.h"
 
 #include "strict_json.h"
@@ -124,7 +125,9 @@ RunConfig layered_config(const json& scenario, const json& defaults, const std::
   const bool has_config = scenario_config != scenario.end();
   if (has_config) deep_merge(config, *scenario_config);
   if (const auto duration = scenario.find("duration_s"); duration != scenario.end()) {
-    const double d = read_number(*duration, file, "/duration_s", positive());
+    const double d = read_number(
+        *duration, file, "/duration_s",
+        both(positive(), limited_above(limits::kMaxDurationS.value, limits::kMaxDurationS.reason)));
     if (has_config && scenario_config->contains("loop") &&
         scenario_config->at("loop").contains("duration_s")) {
       fail(file, "/duration_s", "also set as /config/loop/duration_s; give it once");

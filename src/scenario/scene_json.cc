@@ -13,12 +13,14 @@
 #include <optional>
 #include <stdexcept>
 #include <string>
+#include <string_view>
 #include <utility>
 #include <vector>
 
 #include <Eigen/Core>
 
 #include "dtmpc/route/route.h"
+#include "dtmpc/scenario/limits.h"
 
 #include "strict_json.h"
 
@@ -26,6 +28,25 @@ namespace dtmpc::internal {
 namespace {
 
 constexpr double kDegToRad = std::numbers::pi / 180.0;
+
+// "at most 64 <what> (limit: <reason>), got 65".
+[[noreturn]] void fail_count(const std::string& file, const std::string& path,
+                             const std::string& what, const limits::Limit& limit,
+                             std::size_t count) {
+  fail(file, path,
+       "at most " + format_number(limit.value) + " " + what + " (limit: " + limit.reason +
+           "), got " + std::to_string(count));
+}
+
+// The limit on the number of elements of a top-level list (limits.h), or
+// nullptr.
+const limits::Limit* list_limit(std::string_view key) {
+  if (key == "routes") return &limits::kMaxRoutes;
+  if (key == "agents") return &limits::kMaxAgents;
+  if (key == "occluders") return &limits::kMaxOccluders;
+  if (key == "intersections") return &limits::kMaxIntersections;
+  return nullptr;
+}
 
 enum class Presence { kRequired, kOptional };
 constexpr Presence kRequired = Presence::kRequired;
@@ -307,10 +328,20 @@ class SceneReader {
       geometry_path = r.path("segments");
       vertices = built_vertices(r);
     }
+    if (vertices.size() > limits::kMaxRouteVertices.value) {
+      fail_count(file_, geometry_path, "route vertices", limits::kMaxRouteVertices,
+                 vertices.size());
+    }
     try {
       spec.route = std::make_shared<const Route>(std::move(vertices));
     } catch (const std::invalid_argument& e) {
       fail(file_, geometry_path, e.what());
+    }
+    if (spec.route->length() > limits::kMaxRouteLengthM.value) {
+      fail(file_, geometry_path,
+           "the route must be at most " + format_number(limits::kMaxRouteLengthM.value) +
+               " m long (limit: " + limits::kMaxRouteLengthM.reason + "), got " +
+               format_number(spec.route->length()) + " m");
     }
   }
 
@@ -377,6 +408,9 @@ class SceneReader {
     const std::string path = r.path(key);
     expect_array(*items, file_, path);
     if (presence == kRequired && items->empty()) fail(file_, path, "needs at least one element");
+    if (const limits::Limit* limit = list_limit(key); limit && items->size() > limit->value) {
+      fail_count(file_, path, key, *limit, items->size());
+    }
     std::map<std::string, std::string> ids;
     for (std::size_t i = 0; i < items->size(); ++i) {
       const std::string element_path = pointer_child(path, i);
@@ -439,9 +473,28 @@ class SceneReader {
     }
   }
 
-  // Agents of one group are real or not together.
+  // Agents of one group are real or not together; at most
+  // kMaxHypothesisGroups groups (an agent without a group is its own) of
+  // uncertain agents (existence_probability < 1), the maneuver branches.
   void check_element(const std::vector<AgentSpec>& agents, const std::string& path) const {
     const AgentSpec& a = agents.back();
+    if (a.existence_probability < 1.0) {
+      std::vector<std::string> hypotheses;
+      for (const AgentSpec& b : agents) {
+        if (b.existence_probability >= 1.0) continue;
+        const std::string h = b.group.empty() ? "agent " + b.id : "group " + b.group;
+        if (std::find(hypotheses.begin(), hypotheses.end(), h) == hypotheses.end()) {
+          hypotheses.push_back(h);
+        }
+      }
+      if (hypotheses.size() > limits::kMaxHypothesisGroups.value) {
+        fail_count(file_,
+                   pointer_child(pointer_child(path, agents.size() - 1), "existence_probability"),
+                   "hypothesis groups of uncertain agents (existence_probability < 1; an agent "
+                   "without a group is its own)",
+                   limits::kMaxHypothesisGroups, hypotheses.size());
+      }
+    }
     if (a.group.empty()) return;
     for (std::size_t i = 0; i + 1 < agents.size(); ++i) {
       if (agents[i].group != a.group) continue;
@@ -451,6 +504,16 @@ class SceneReader {
                  pointer_child(path, i) + " has real " + (agents[i].real ? "true" : "false"));
       }
       return;
+    }
+  }
+  // At most kMaxOccluderVertices vertices in all polygons together.
+  void check_element(const std::vector<OccluderSpec>& occluders, const std::string& path) const {
+    std::size_t vertices = 0;
+    for (const OccluderSpec& o : occluders) vertices += o.polygon.size();
+    if (vertices > limits::kMaxOccluderVertices.value) {
+      fail_count(file_, pointer_child(pointer_child(path, occluders.size() - 1), "polygon"),
+                 "occluder vertices in all polygons together", limits::kMaxOccluderVertices,
+                 vertices);
     }
   }
   template <class T>
@@ -467,6 +530,25 @@ class SceneReader {
     const std::string segments_path = r.path("segments");
     expect_array(segments, file_, segments_path);
     if (segments.empty()) fail(file_, segments_path, "needs at least one segment");
+    // The builder makes a vertex every `spacing` metres: the limits are
+    // checked on the way, before a huge segment could allocate its vertices.
+    double length = 0.0, vertices = 1.0;
+    const auto add = [&](double segment_m, double min_vertices, const std::string& at) {
+      length += segment_m;
+      vertices += std::max(min_vertices, std::ceil(segment_m / spacing - 1e-9));
+      if (length > limits::kMaxRouteLengthM.value) {
+        fail(file_, at,
+             "the route must be at most " + format_number(limits::kMaxRouteLengthM.value) +
+                 " m long (limit: " + limits::kMaxRouteLengthM.reason + "), got " +
+                 format_number(length) + " m up to here");
+      }
+      if (vertices > limits::kMaxRouteVertices.value) {
+        fail(file_, at,
+             "at most " + format_number(limits::kMaxRouteVertices.value) +
+                 " route vertices (limit: " + limits::kMaxRouteVertices.reason +
+                 "), got more than that up to here at spacing_m " + format_number(spacing));
+      }
+    };
     for (std::size_t i = 0; i < segments.size(); ++i) {
       const std::string seg_path = pointer_child(segments_path, i);
       const ObjectReader seg(segments[i], file_, seg_path, {"straight_m", "arc"});
@@ -475,7 +557,9 @@ class SceneReader {
         fail(file_, seg_path, "needs exactly one of \"straight_m\" and \"arc\"");
       }
       if (straight) {
-        builder.straight(seg.required_number("straight_m", positive()));
+        const double l = seg.required_number("straight_m", positive());
+        add(l, 1.0, seg.path("straight_m"));
+        builder.straight(l);
       } else {
         const ObjectReader arc(seg.require("arc"), file_, seg.path("arc"),
                                {"radius_m", "angle_deg"});
@@ -483,6 +567,7 @@ class SceneReader {
         const double angle = arc.required_number("angle_deg", [](double a) {
           return a != 0.0 ? std::string() : "must not be 0 (left turns > 0, right turns < 0)";
         });
+        add(radius * std::abs(angle * kDegToRad), 2.0, seg.path("arc"));
         builder.arc(radius, angle * kDegToRad);
       }
     }

@@ -140,6 +140,29 @@ Check closed_interval(double lo, double hi) {
   };
 }
 
+Check limited_above(double hi, const char* reason) {
+  return [hi, reason](double v) {
+    return v <= hi ? std::string()
+                   : "must be <= " + format_number(hi) + " (limit: " + reason + "), got " +
+                         format_number(v);
+  };
+}
+
+Check limited_below(double lo, const char* reason) {
+  return [lo, reason](double v) {
+    return v >= lo ? std::string()
+                   : "must be >= " + format_number(lo) + " (limit: " + reason + "), got " +
+                         format_number(v);
+  };
+}
+
+Check both(Check a, Check b) {
+  return [a = std::move(a), b = std::move(b)](double v) {
+    std::string why = a(v);
+    return why.empty() ? b(v) : why;
+  };
+}
+
 double read_number(const json& j, const std::string& file, const std::string& path,
                    const Check& check) {
   if (!j.is_number()) fail(file, path, std::string("expected a number, got ") + j.type_name());

@@ -47,6 +47,13 @@ Check negative();     ///< < 0
 Check open_interval(double lo, double hi);
 Check at_least(double lo);
 Check closed_interval(double lo, double hi);
+/// v <= hi ("must be <= hi (limit: <reason>), got v"): a limit of
+/// dtmpc/scenario/limits.h, not a range of validity.
+Check limited_above(double hi, const char* reason);
+/// v >= lo, as limited_above.
+Check limited_below(double lo, const char* reason);
+/// a, then b: the first reason wins.
+Check both(Check a, Check b);
 
 /// Typed reads of the value `j` at `path`; they throw on a wrong type, a
 /// non-finite number or a failed check.
