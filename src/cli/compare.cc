@@ -351,8 +351,9 @@ int compare_command(int argc, char** argv, int first) {
       r.cost_median = costs.empty() ? kInf : median(costs);  // n/a: no plan was accepted
       if (r.accepted == 0) r.max_violation = kInf;
       r.safe = run.summary.collisions == 0 && r.accepted_over_tolerance == 0;
-      std::fprintf(stderr, " s: %d replans, %d failed, %s (%.1f s wall)\n", run.summary.replans,
-                   run.summary.solver_failures, r.safe ? "safe" : "UNSAFE", r.wall_s);
+      std::fprintf(stderr, " s: %d replans, %d failed, %d deadline misses, %s (%.1f s wall)\n",
+                   run.summary.replans, run.summary.solver_failures, run.summary.deadline_misses,
+                   r.safe ? "safe" : "UNSAFE", r.wall_s);
       loops.push_back(r);
     }
   }
@@ -402,8 +403,8 @@ int compare_command(int argc, char** argv, int first) {
               << scenario.config.solver.time_budget_s * 1e3 << " ms per replan):\n\n"
               << "| backend | solve ms median / max | iterations median | cost median | "
                  "max violation | min chance margin m | min clearance m | collisions | "
-                 "failed replans | fallback ticks | distance m | safe |\n"
-              << "|---|---|---|---|---|---|---|---|---|---|---|---|\n";
+                 "failed replans | deadline misses | fallback ticks | distance m | safe |\n"
+              << "|---|---|---|---|---|---|---|---|---|---|---|---|---|\n";
     for (const LoopResult& r : loops) {
       const RunSummary& s = r.summary;
       std::cout << "| " << r.backend << " | " << fmt(s.solve_ms_median, 1) << " / "
@@ -411,8 +412,8 @@ int compare_command(int argc, char** argv, int first) {
                 << fmt(r.cost_median, 2) << " | " << sci(r.max_violation) << " | "
                 << fmt(s.min_chance_margin_m, 2) << " | " << fmt(s.min_clearance_m, 2) << " | "
                 << s.collisions << " | " << s.solver_failures << " / " << s.replans << " | "
-                << s.fallback_steps << " | " << fmt(s.distance_travelled_m, 1) << " | "
-                << (r.safe ? "yes" : "no") << " |\n";
+                << s.deadline_misses << " | " << s.fallback_steps << " | "
+                << fmt(s.distance_travelled_m, 1) << " | " << (r.safe ? "yes" : "no") << " |\n";
     }
   }
 
@@ -476,6 +477,7 @@ int compare_command(int argc, char** argv, int first) {
                     {"collisions", s.collisions},
                     {"replans", s.replans},
                     {"failed_replans", s.solver_failures},
+                    {"deadline_misses", s.deadline_misses},
                     {"fallback_ticks", s.fallback_steps},
                     {"distance_travelled_m", s.distance_travelled_m},
                     {"final_speed_mps", s.final_speed_mps},

@@ -26,13 +26,19 @@ int run_command(int argc, char** argv, int first) {
   p.option("out", "FILE.json",
            "write the JSON log (steps, trajectory, summary) atomically to FILE");
   p.flag("quiet", "no progress output");
+  p.flag("deterministic",
+         "measure each replan's budget in solver iterations instead of wall-clock time (the "
+         "same as --set solver.budget_mode=iterations): the run then gives the same result on "
+         "any machine and under any load");
   if (!p.parse(argc, argv, first)) return 0;
 
   Scenario scenario = load_configured_scenario(p, "phantom_cleared");
+  if (p.has("deterministic")) scenario.config.solver.budget_mode = BudgetMode::kIterations;
   const bool quiet = p.has("quiet");
   std::cout << "dtmpc run: " << scenario.name << " (" << to_string(scenario.config.loop.planner)
             << " planner, " << to_string(scenario.config.loop.planner_model) << " model, "
-            << scenario.config.loop.solver << ", " << scenario.config.loop.duration_s << " s)\n";
+            << scenario.config.loop.solver << ", " << scenario.config.loop.duration_s << " s)\n"
+            << "  budget per replan: " << budget_description(scenario.config.solver) << "\n";
   double next_report = 1.0;
   const RunResult run = run_closed_loop(scenario, [&](double t, double duration) {
     if (quiet || t + 1e-9 < next_report) return;

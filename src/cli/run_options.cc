@@ -30,6 +30,23 @@ Scenario load_configured_scenario(const ArgParser& p, const std::string& fallbac
   return load_scenario(name, overrides);
 }
 
+std::string budget_description(const SolverOptions& o) {
+  std::ostringstream out;
+  if (o.deterministic()) {
+    const int budget = o.iteration_budget();
+    if (budget < o.max_iterations) {
+      out << budget << " iterations (standing for " << o.time_budget_s << " s at "
+          << o.iterations_per_s << " iterations/s; deterministic)";
+    } else {
+      out << o.max_iterations << " iterations (max_iterations; " << o.time_budget_s << " s at "
+          << o.iterations_per_s << " iterations/s would allow " << budget << "; deterministic)";
+    }
+  } else {
+    out << o.time_budget_s << " s wall-clock";
+  }
+  return out.str();
+}
+
 void print_summary(std::ostream& out, const RunSummary& s) {
   auto f = [](double v, int prec = 2) {
     std::ostringstream o;
@@ -52,8 +69,10 @@ void print_summary(std::ostream& out, const RunSummary& s) {
       << "  replans               " << s.replans << " (solve ms median " << f(s.solve_ms_median, 1)
       << ", p95 " << f(s.solve_ms_p95, 1) << ", max " << f(s.solve_ms_max, 1)
       << "; iterations median " << f(s.iterations_median, 0) << ")\n"
-      << "  solver failures       " << s.solver_failures << ", fallback ticks " << s.fallback_steps
-      << "\n";
+      << "  deadline misses       " << s.deadline_misses << " (solver stopped at the budget "
+      << s.time_limit_replans << ", plan too late " << s.late_replans << ")\n"
+      << "  solver failures       " << s.solver_failures << " (infeasible " << s.infeasible_replans
+      << "), fallback ticks " << s.fallback_steps << "\n";
 }
 
 }  // namespace dtmpc::cli

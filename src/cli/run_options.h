@@ -17,5 +17,7 @@ void add_run_options(ArgParser& p);
 /// --set overrides and the --planner/--model/--solver shortcuts applied.
 Scenario load_configured_scenario(const ArgParser& p, const std::string& fallback);
 void print_summary(std::ostream& out, const RunSummary& s);
+/// "0.2 s wall-clock" or "50 iterations (standing for 0.2 s at 250 iterations/s; deterministic)".
+std::string budget_description(const SolverOptions& o);
 
 }  // namespace dtmpc::cli

@@ -42,6 +42,10 @@ nlohmann::json summary_to_json(const RunSummary& s) {
           {"iterations_median", num(s.iterations_median)},
           {"replans", s.replans},
           {"solver_failures", s.solver_failures},
+          {"deadline_misses", s.deadline_misses},
+          {"time_limit_replans", s.time_limit_replans},
+          {"late_replans", s.late_replans},
+          {"infeasible_replans", s.infeasible_replans},
           {"fallback_steps", s.fallback_steps}};
 }
 
@@ -49,6 +53,7 @@ nlohmann::json step_to_json(const PlannerStep& p, int nx) {
   nlohmann::json j;
   j["t_s"] = p.time_s;
   j["accepted"] = p.solved;
+  j["deadline_missed"] = p.deadline_missed;
   if (!p.note.empty()) j["note"] = p.note;
   j["ego_measured"] = rows(p.x0, nx)[0];
   j["pinned_inputs"] = rows(p.pinned, kMpccInputDim);
@@ -116,6 +121,8 @@ nlohmann::json step_to_json(const PlannerStep& p, int nx) {
       {"iterations", s.iterations},
       {"solve_ms", num(s.wall_time_s * 1e3)},
       {"setup_ms", num(p.setup_ms)},
+      {"time_budget_s", num(p.time_budget_s)},
+      {"iteration_budget", p.iteration_budget},
       {"derivative_ms", num(s.derivative_time_s * 1e3)},
       {"function_ms", num(s.function_time_s * 1e3)},
       {"kkt_factorizations", s.kkt_factorizations},

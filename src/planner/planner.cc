@@ -513,11 +513,13 @@ PlannerStep Planner::replan(double time_s, const std::vector<double>& x0,
   SolverOptions solve_options = config_.solver;
   solve_options.time_budget_s = next_time_budget_s();
   step.time_budget_s = solve_options.time_budget_s;
+  step.iteration_budget = solve_options.iteration_budget();
   replanned_ = true;
   step.summary = solver_->solve(*nlp, solve_options, &x);
   step.plan = nlp->solution_plan();
   step.evaluation = evaluate_plan(problem, step.plan);
   step.solved = step.summary.usable();
+  step.deadline_missed = step.summary.status == SolveStatus::kTimeLimit;
   if (!step.solved) step.note = "solver: " + std::string(to_string(step.summary.status));
   if (step.solved &&
       step.evaluation.max_violation[static_cast<int>(ConstraintFamily::kDynamics)] > 1e-2) {

@@ -137,6 +137,8 @@ void visit_config(V& v, C& c) {
     auto& s = c.solver;
     v.number("time_budget_s", s.time_budget_s,
              both(non_negative(), above(limits::kMaxTimeBudgetS)));
+    v.enumeration("budget_mode", s.budget_mode, parse_budget_mode);
+    v.number("iterations_per_s", s.iterations_per_s, positive());
     v.integer("max_iterations", s.max_iterations, both(at_least(1), above(limits::kMaxIterations)));
     v.number("tolerance", s.tolerance, positive());
     v.number("constraint_tolerance", s.constraint_tolerance, positive());

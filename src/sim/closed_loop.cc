@@ -92,7 +92,14 @@ RunSummary summarize(const RunResult& run) {
     ++s.replans;
     ms.push_back(p.summary.wall_time_s * 1e3);
     iters.push_back(p.summary.iterations);
-    if (!p.solved) ++s.solver_failures;
+    if (p.summary.status == SolveStatus::kInfeasible) ++s.infeasible_replans;
+    if (p.summary.status == SolveStatus::kTimeLimit) ++s.time_limit_replans;
+    if (p.deadline_missed) {
+      ++s.deadline_misses;
+      if (p.summary.usable()) ++s.late_replans;
+    } else if (!p.solved) {
+      ++s.solver_failures;
+    }
     if (p.solved) {
       s.min_clearance_m = std::min(s.min_clearance_m, p.min_clearance_m);
       s.min_chance_margin_m = std::min(s.min_chance_margin_m, p.evaluation.min_chance_margin_m);
@@ -170,8 +177,13 @@ RunResult run_closed_loop(const Scenario& scenario, const ProgressCallback& prog
     std::vector<double> pinned;
     for (int i = 0; i < k; ++i) pinned.insert(pinned.end(), queue[i].begin(), queue[i].end());
     PlannerStep step = planner.replan(t, x0, pinned, perception);
-    if (step.solved && step.summary.wall_time_s + step.setup_ms * 1e-3 > step.time_budget_s) {
+    // The real-time deadline: a plan that took longer than its budget is not
+    // executed. In the iterations budget mode the solver's iteration budget
+    // is the deadline and no clock may change the outcome.
+    if (step.solved && !cfg.solver.deterministic() &&
+        step.summary.wall_time_s + step.setup_ms * 1e-3 > step.time_budget_s) {
       step.solved = false;
+      step.deadline_missed = true;
       step.note = "over the time budget";
     }
     // Commit: after the pinned k inputs, the C segment of an accepted plan; else

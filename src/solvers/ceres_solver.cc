@@ -25,7 +25,8 @@
 // the final point is projected onto them.
 // SolverOptions::max_iterations bounds the inner iterations of all outer
 // iterations together; the time budget is max_solver_time_in_seconds of each
-// inner solve plus a check in the outer loop.
+// inner solve plus a check in the outer loop (kIterations mode: the iteration
+// budget caps the inner iterations instead and no clock is read).
 //
 // The raw status is the TerminationType of the last inner solve; the message
 // adds the outer loop's outcome. Costs and violations in the summary are the
@@ -439,22 +440,25 @@ class CeresSolver final : public Solver {
       outcome =
           meas.hard <= options.constraint_tolerance ? Outcome::kConverged : Outcome::kPenaltyLimit;
     }
+    // kIterations mode: no clock; the inner iterations of all outer
+    // iterations together are capped by the iteration budget.
+    const internal::Budget budget = internal::budget_of(options);
     while (problem.NumResiduals() > 0) {
       if (outer >= ceres_.max_outer_iterations) {
         outcome = Outcome::kOuterLimit;
         break;
       }
-      const double remaining = options.time_budget_s - seconds_since(start);
+      const double remaining = budget.seconds - seconds_since(start);
       if (remaining <= 0.0) {
         outcome = Outcome::kOutOfTime;
         break;
       }
-      if (iterations >= options.max_iterations) {
-        outcome = Outcome::kOutOfIterations;
+      if (iterations >= budget.iterations) {
+        outcome = budget.iterations_are_budget ? Outcome::kOutOfTime : Outcome::kOutOfIterations;
         break;
       }
-      so.max_solver_time_in_seconds = remaining;
-      so.max_num_iterations = options.max_iterations - iterations;
+      so.max_solver_time_in_seconds = std::min(remaining, 1e9);
+      so.max_num_iterations = budget.iterations - iterations;
       ceres::Solver::Summary cs;
       ceres::Solve(so, &problem, &cs);
       ++outer;
@@ -483,8 +487,10 @@ class CeresSolver final : public Solver {
         // (max_solver_time_in_seconds, measured from its own start).
         const int inner = cs.num_successful_steps + cs.num_unsuccessful_steps;
         const bool timed_out =
-            inner < so.max_num_iterations && (seconds_since(start) >= options.time_budget_s ||
-                                              cs.message.find("time") != std::string::npos);
+            options.deterministic()
+                ? budget.iterations_are_budget && iterations >= budget.iterations
+                : inner < so.max_num_iterations && (seconds_since(start) >= options.time_budget_s ||
+                                                    cs.message.find("time") != std::string::npos);
         outcome = timed_out ? Outcome::kOutOfTime : Outcome::kOutOfIterations;
         break;
       }

@@ -1,5 +1,6 @@
 // Ipopt backend: a TNLP adapter over dtmpc::Nlp, exact sparse Hessian by
-// default, MUMPS, a wall-clock budget enforced in the intermediate callback.
+// default, MUMPS, the budget (wall-clock seconds or an iteration count)
+// enforced in the intermediate callback.
 
 #include <algorithm>
 #include <chrono>
@@ -27,8 +28,9 @@ double seconds_since(Clock::time_point t0) {
 
 class TnlpAdapter final : public Ipopt::TNLP {
  public:
-  TnlpAdapter(Nlp& nlp, double budget_s, Clock::time_point start, double warm_mu, double warm_push)
-      : nlp_(nlp), budget_s_(budget_s), start_(start), warm_mu_(warm_mu), warm_push_(warm_push) {}
+  TnlpAdapter(Nlp& nlp, const internal::Budget& budget, Clock::time_point start, double warm_mu,
+              double warm_push)
+      : nlp_(nlp), budget_(budget), start_(start), warm_mu_(warm_mu), warm_push_(warm_push) {}
 
   bool get_nlp_info(Ipopt::Index& n, Ipopt::Index& m, Ipopt::Index& nnz_jac_g,
                     Ipopt::Index& nnz_h_lag, IndexStyleEnum& index_style) override {
@@ -144,7 +146,10 @@ class TnlpAdapter final : public Ipopt::TNLP {
                              const Ipopt::IpoptData*, Ipopt::IpoptCalculatedQuantities*) override {
     iterations = iter;
     last_inf_pr = inf_pr;
-    if (seconds_since(start_) > budget_s_) {
+    // Called after iteration `iter` (0: the starting point), so stopping at
+    // iter == the iteration budget has done exactly that many iterations.
+    if ((budget_.iterations_are_budget && iter >= budget_.iterations) ||
+        seconds_since(start_) > budget_.seconds) {
       out_of_time = true;
       return false;
     }
@@ -176,7 +181,7 @@ class TnlpAdapter final : public Ipopt::TNLP {
 
  private:
   Nlp& nlp_;
-  double budget_s_;
+  internal::Budget budget_;
   Clock::time_point start_;
   double warm_mu_ = 0.0;    ///< barrier parameter of a warm start (0: no lifting)
   double warm_push_ = 0.0;  ///< Ipopt's warm_start_bound_push
@@ -271,7 +276,7 @@ class IpoptSolver final : public Solver {
     if (!internal::start_solve("ipopt", nlp, options, x, &summary)) return summary;
     if (internal::budget_is_zero(options, &summary)) return summary;
     Ipopt::SmartPtr<TnlpAdapter> tnlp =
-        new TnlpAdapter(nlp, options.time_budget_s, start, ipopt_.warm_mu_init,
+        new TnlpAdapter(nlp, internal::budget_of(options), start, ipopt_.warm_mu_init,
                         std::max(ipopt_.warm_bound_push, 1e-8));
     Ipopt::SmartPtr<Ipopt::IpoptApplication> app = IpoptApplicationFactory();
     configure(*app, options, nlp);
@@ -337,7 +342,11 @@ class IpoptSolver final : public Solver {
     opt.SetIntegerValue("max_iter", o.max_iterations);
     opt.SetNumericValue("tol", o.tolerance);
     opt.SetNumericValue("constr_viol_tol", o.constraint_tolerance);
-    opt.SetNumericValue("max_cpu_time", std::max(o.time_budget_s * 4.0, 1e-3));
+    // A backstop behind the callback's wall-clock check; in kIterations mode
+    // no clock may end a solve (Ipopt's default of 1e6 s stays).
+    if (!o.deterministic()) {
+      opt.SetNumericValue("max_cpu_time", std::max(o.time_budget_s * 4.0, 1e-3));
+    }
     opt.SetStringValue("hessian_approximation", o.exact_hessian ? "exact" : "limited-memory");
     opt.SetStringValue("linear_solver", "mumps");
     opt.SetStringValue("mu_strategy", ipopt_.mu_strategy);

@@ -7,7 +7,9 @@
 // g - u = 0, otherwise one inequality per finite side (g - u <= 0,
 // l - g <= 0), all with tolerance SolverOptions::constraint_tolerance.
 // Variable bounds stay bounds. The time budget is set_maxtime plus a check in
-// every callback that calls force_stop.
+// every callback that calls force_stop; in kIterations mode the check counts
+// evaluations (SlsqpOptions::evaluations_per_iteration per budget iteration)
+// instead of reading the clock.
 //
 // "iterations" in the summary are objective evaluations (NLopt does not
 // expose SLSQP's major iterations); every evaluation includes the gradient.
@@ -45,6 +47,8 @@ struct Context {
   std::vector<int> eq_rows, upper_rows, lower_rows;
   Clock::time_point start;
   double budget_s = 0.0;
+  /// Objective evaluations the iteration budget allows (kIterations mode), else 0.
+  int budget_evaluations = 0;
 
   std::vector<double> x_g, x_jac;  // points of the cached g and Jacobian
   bool have_g = false, have_jac = false;
@@ -58,7 +62,9 @@ struct Context {
   double function_s = 0.0, derivative_s = 0.0;
 
   bool in_time() {
-    if (seconds_since(start) <= budget_s) return true;
+    const bool within = budget_evaluations > 0 ? evaluations <= budget_evaluations
+                                               : seconds_since(start) <= budget_s;
+    if (within) return true;
     out_of_time = true;
     opt->force_stop();
     return false;
@@ -221,7 +227,11 @@ class SlsqpSolver final : public Solver {
     c.n = n;
     c.m = m;
     c.start = start;
-    c.budget_s = options.time_budget_s;
+    const internal::Budget budget = internal::budget_of(options);
+    c.budget_s = budget.seconds;
+    if (budget.iterations_are_budget) {
+      c.budget_evaluations = std::max(1, slsqp_.evaluations_per_iteration * budget.iterations);
+    }
     std::vector<double> x_l(n), x_u(n);
     c.g_l.resize(m);
     c.g_u.resize(m);
@@ -266,7 +276,9 @@ class SlsqpSolver final : public Solver {
       opt.set_ftol_rel(slsqp_.ftol_rel);
       opt.set_xtol_rel(slsqp_.xtol_rel);
       opt.set_maxeval(std::max(1, slsqp_.evaluations_per_iteration * options.max_iterations));
-      opt.set_maxtime(std::max(1e-6, options.time_budget_s - seconds_since(start)));
+      if (!options.deterministic()) {
+        opt.set_maxtime(std::max(1e-6, options.time_budget_s - seconds_since(start)));
+      }
       double f = 0.0;
       try {
         result = opt.optimize(*x, f);

@@ -2,6 +2,7 @@
 // The start every backend's Solver::solve() shares, so all three answer bad
 // options and a zero budget the same way.
 
+#include <limits>
 #include <string>
 #include <vector>
 
@@ -28,6 +29,34 @@ inline bool start_solve(std::string backend, Nlp& nlp, const SolverOptions& opti
     return false;
   }
   return true;
+}
+
+/// What a backend enforces for SolverOptions' budget.
+struct Budget {
+  /// Wall-clock seconds (+inf in kIterations mode: no clock decides).
+  double seconds = 0.0;
+  /// Iterations allowed: max_iterations, or the iteration budget when it is
+  /// smaller (kIterations mode).
+  int iterations = 0;
+  /// Whether `iterations` is the budget, so that reaching it is kTimeLimit
+  /// (else it is max_iterations and reaching it is kMaxIterations).
+  bool iterations_are_budget = false;
+};
+
+inline Budget budget_of(const SolverOptions& options) {
+  Budget b;
+  b.iterations = options.max_iterations;
+  if (!options.deterministic()) {
+    b.seconds = options.time_budget_s;
+    return b;
+  }
+  b.seconds = std::numeric_limits<double>::infinity();
+  const int budget = options.iteration_budget();
+  if (budget < options.max_iterations) {
+    b.iterations = budget;
+    b.iterations_are_budget = true;
+  }
+  return b;
 }
 
 /// True, with *summary final (kTimeLimit), when the budget allows no iteration.

@@ -102,6 +102,8 @@ inline void expect_config_eq(const RunConfig& a, const RunConfig& b) {
   EXPECT_EQ(x.safety_slack_weight, y.safety_slack_weight);
 
   EXPECT_EQ(a.solver.time_budget_s, b.solver.time_budget_s);
+  EXPECT_EQ(a.solver.budget_mode, b.solver.budget_mode);
+  EXPECT_EQ(a.solver.iterations_per_s, b.solver.iterations_per_s);
   EXPECT_EQ(a.solver.max_iterations, b.solver.max_iterations);
   EXPECT_EQ(a.solver.tolerance, b.solver.tolerance);
   EXPECT_EQ(a.solver.constraint_tolerance, b.solver.constraint_tolerance);
@@ -250,7 +252,7 @@ inline RunConfig non_default_config() {
   o.ego_stop = {7.0, 0.4, 0.25, 0.15};
   o.ellipse_epsilon_m = 0.3;
   o.safety_slack_weight = 5e3;
-  c.solver = {0.1, 150, 1e-6, 1e-5, false, 5};
+  c.solver = {0.1, BudgetMode::kIterations, 125.0, 150, 1e-6, 1e-5, false, 5};
   c.ipopt.mu_strategy = "adaptive";
   c.ipopt.cold_mu_init = 0.2;
   c.ipopt.warm_mu_init = 1e-5;

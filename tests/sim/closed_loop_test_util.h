@@ -1,7 +1,9 @@
 #pragma once
 // Helpers for closed-loop behaviour tests: run a scenario file with overrides.
-// Behaviour tests use a generous time budget (2 s) so a loaded CI machine
-// cannot turn slow solves into fallbacks; timing is measured by `dtmpc bench`.
+// Behaviour tests measure the budget in iterations (solver.budget_mode
+// iterations), so a loaded CI machine cannot change their outcome, and give
+// a generous one (2 s, i.e. max_iterations) so that they test the planner,
+// not its budget; timing is measured by `dtmpc bench`.
 
 #include <string>
 #include <vector>
@@ -12,7 +14,8 @@
 namespace dtmpc::testing {
 
 inline RunResult run_scenario(const std::string& name, std::vector<std::string> overrides = {}) {
-  overrides.insert(overrides.begin(), "solver.time_budget_s=2.0");
+  overrides.insert(overrides.begin(),
+                   {"solver.budget_mode=iterations", "solver.time_budget_s=2.0"});
   const Scenario scenario = load_scenario(name, overrides);
   return run_closed_loop(scenario);
 }

@@ -22,7 +22,8 @@ TEST(Fallback, ZeroTimeBudgetEndsInFullBrakingWithoutCrash) {
     EXPECT_FALSE(step.solved);
     EXPECT_EQ(step.summary.status, SolveStatus::kTimeLimit);
   }
-  EXPECT_EQ(run.summary.solver_failures, run.summary.replans);
+  EXPECT_EQ(run.summary.deadline_misses, run.summary.replans);
+  EXPECT_EQ(run.summary.solver_failures, 0);
   // After the initially committed k inputs, everything is the Z-plan.
   const int k = scenario.config.ocp.pinned_steps;
   EXPECT_EQ(run.summary.fallback_steps, static_cast<int>(run.ticks.size()) - k);
@@ -54,8 +55,9 @@ TEST(Fallback, NonFiniteMeasurementIsAnInvalidProblemNotACrash) {
 TEST(Fallback, FailedReplanMidRunKeepsTheCommittedSegmentThenBrakes) {
   // A tiny iteration limit makes replans fail (max_iterations) whenever the
   // warm start is not already optimal; the run must still complete safely.
-  const Scenario scenario =
-      load_scenario("follow_drive", {"solver.max_iterations=1", "solver.time_budget_s=2.0"});
+  const Scenario scenario = load_scenario(
+      "follow_drive",
+      {"solver.max_iterations=1", "solver.time_budget_s=2.0", "solver.budget_mode=iterations"});
   const RunResult run = run_closed_loop(scenario);
   EXPECT_GT(run.summary.solver_failures, 0);
   EXPECT_GT(run.summary.fallback_steps, 0);
@@ -73,8 +75,9 @@ TEST(Fallback, ReplansStoppedByTheIterationLimitHandTheirIterateToTheNextReplan)
   // the change every replan failed, each starting from the same stale plan).
   // A replan that stops at the limit is not executed, but its last iterate
   // (shifted by k) warm-starts the next one, so the replans catch up.
-  const Scenario scenario = load_scenario("corner_180_two_groups",
-                                          {"solver.max_iterations=5", "solver.time_budget_s=2.0"});
+  const Scenario scenario = load_scenario(
+      "corner_180_two_groups",
+      {"solver.max_iterations=5", "solver.time_budget_s=2.0", "solver.budget_mode=iterations"});
   const RunResult run = run_closed_loop(scenario);
   ASSERT_GT(run.summary.replans, 20);
   int failed = 0, recovered = 0;

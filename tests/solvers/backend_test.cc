@@ -123,6 +123,50 @@ TEST_P(BackendTest, ZeroBudgetReportsTimeLimit) {
   ASSERT_EQ(x.size(), 4u);
 }
 
+TEST_P(BackendTest, IterationBudgetIsACountNotATime) {
+  // budget_mode iterations: time_budget_s stands for floor(time_budget_s *
+  // iterations_per_s) iterations and no clock is read. A budget that runs
+  // out is time_limit, the iteration limit stays max_iterations.
+  SolverOptions o = generous();
+  o.budget_mode = BudgetMode::kIterations;
+  o.time_budget_s = 1.0;
+  o.iterations_per_s = 3.0;
+  ASSERT_EQ(o.iteration_budget(), 3);
+  std::vector<double> x, again;
+  testing::Rosenbrock nlp;
+  const SolveSummary s = solver_->solve(nlp, o, &x);
+  std::cout << s.BriefReport() << "\n";
+  EXPECT_EQ(s.status, SolveStatus::kTimeLimit) << s.message;
+  // SLSQP counts objective evaluations (evaluations_per_iteration per iteration).
+  const int per_iteration =
+      GetParam().name == "slsqp" ? SlsqpOptions{}.evaluations_per_iteration : 1;
+  EXPECT_LE(s.iterations, 3 * per_iteration + 1);
+  EXPECT_GE(s.iterations, 1);
+  // The same count on a second solve: the same point, bit for bit.
+  testing::Rosenbrock nlp2;
+  const SolveSummary s2 = solver_->solve(nlp2, o, &again);
+  EXPECT_EQ(s2.iterations, s.iterations);
+  EXPECT_EQ(x, again);
+  // A microsecond standing for a million iterations per second is the same
+  // budget: wall-clock time plays no part.
+  o.time_budget_s = 3e-6;
+  o.iterations_per_s = 1e6;
+  ASSERT_EQ(o.iteration_budget(), 3);
+  testing::Rosenbrock nlp3;
+  EXPECT_EQ(solver_->solve(nlp3, o, &again).iterations, s.iterations);
+  EXPECT_EQ(x, again);
+  // When max_iterations is the smaller, running into it is max_iterations.
+  o.iterations_per_s = 1e9;
+  o.max_iterations = 2;
+  testing::Rosenbrock nlp4;
+  EXPECT_EQ(solver_->solve(nlp4, o, &again).status, SolveStatus::kMaxIterations);
+  // A zero budget is a zero budget in either mode.
+  o.time_budget_s = 0.0;
+  EXPECT_EQ(o.iteration_budget(), 0);
+  testing::Rosenbrock nlp5;
+  EXPECT_EQ(solver_->solve(nlp5, o, &again).status, SolveStatus::kTimeLimit);
+}
+
 TEST_P(BackendTest, RawStatusIsKeptBesideTheCommonStatus) {
   for (const bool infeasible : {false, true}) {
     testing::Hs071 hs071;

@@ -52,7 +52,14 @@ struct PlannerStep {
   std::vector<double> pinned;    ///< the k inputs executed during the solve
   double min_clearance_m = 0.0;  ///< circle-ellipse clearance of the committed states
   double setup_ms = 0.0;         ///< scene, OCP and NLP construction
-  double time_budget_s = 0.0;    ///< wall-clock budget this solve was given
+  double time_budget_s = 0.0;    ///< budget this solve was given [s]
+  /// The iterations time_budget_s stood for (solver.budget_mode iterations),
+  /// 0 in wall-clock mode.
+  int iteration_budget = 0;
+  /// The budget ran out: the solver stopped at it (status time_limit), or,
+  /// in wall-clock mode, setup and solve together took longer than it (the
+  /// plan came too late to be executed). Counted apart from other failures.
+  bool deadline_missed = false;
 };
 
 /// Creates a solver backend by name ("ipopt", "slsqp", "ceres"; throws std::invalid_argument

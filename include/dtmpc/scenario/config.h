@@ -67,7 +67,8 @@ struct LoopConfig {
   std::optional<VehicleModelKind> sim_model;
   std::string solver = "ipopt";
   double duration_s = 10.0;
-  /// Wall-clock budget [s] of the first solve, made before the ego engages:
+  /// Budget [s] of the first solve (measured as solver.time_budget_s, see
+  /// SolverOptions::budget_mode), made before the ego engages:
   /// there is no plan to fall back on yet, and a cold start needs several
   /// times the iterations of a warm replan. Later replans get
   /// solver.time_budget_s.

@@ -46,9 +46,18 @@ struct RunSummary {
   double solve_ms_median = 0.0, solve_ms_p95 = 0.0, solve_ms_max = 0.0;
   double iterations_median = 0.0;
   int replans = 0;
+  /// Replans rejected for another reason than the budget (status
+  /// infeasible, numerical_error, max_iterations, ..., or a plan the
+  /// evaluator refused); deadline misses are not among them.
   int solver_failures = 0;
-  int fallback_steps = 0;  ///< ticks executed from the fallback (Z-plan)
-  int z_plan_steps = 0;    ///< the same count (kept for log readers)
+  /// Replans whose budget ran out (PlannerStep::deadline_missed):
+  /// time_limit_replans + late_replans.
+  int deadline_misses = 0;
+  int time_limit_replans = 0;  ///< the solver stopped at its budget (status time_limit)
+  int late_replans = 0;        ///< solved, but after the wall-clock deadline (not executed)
+  int infeasible_replans = 0;  ///< status infeasible (part of solver_failures)
+  int fallback_steps = 0;      ///< ticks executed from the fallback (Z-plan)
+  int z_plan_steps = 0;        ///< the same count (kept for log readers)
 };
 
 struct RunResult {
@@ -62,8 +71,11 @@ struct RunResult {
 /// progress(t_s, duration_s) is called after every replan (may be empty).
 using ProgressCallback = std::function<void(double, double)>;
 
-/// Runs `scenario` in closed loop with its configuration. A replan whose
-/// wall time exceeds config.solver.time_budget_s counts as failed.
+/// Runs `scenario` in closed loop with its configuration. In the wall-clock
+/// budget mode a replan whose setup and solve exceed its time budget is not
+/// executed and counts as a deadline miss; in the iterations mode the
+/// solver's iteration budget is the deadline and the run reads no clock that
+/// could change its outcome.
 RunResult run_closed_loop(const Scenario& scenario, const ProgressCallback& progress = {});
 
 /// Summary metrics of a run (RunResult::summary), from its ticks and steps.
