@@ -8,6 +8,7 @@ add_library(dtmpc_lib
   io/run_log.cc
   ocp/evaluator.cc
   ocp/scene.cc
+  planner/braking_reference.cc
   planner/decision.cc
   planner/planner.cc
   planner/prediction.cc

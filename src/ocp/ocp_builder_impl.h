@@ -263,10 +263,17 @@ OcpProblem build_typed(const Model& model, VehicleModelKind kind, const OcpOptio
       const int b = shared ? -1 : m;
       const int sb = shared ? 0 : m;
       const double w = shared ? 1.0 : p.weights[m];
+      // Widened where a feasible reference lies outside (OcpScene::reference_contouring).
+      std::array<double, 2> lateral = {-o.corridor_half_width_m, o.corridor_half_width_m};
+      std::array<double, 2> lag = {-o.max_lag_m, o.max_lag_m};
+      if (i < static_cast<int>(scene.reference_contouring.size())) {
+        lateral =
+            widened_contouring_bounds(o.corridor_half_width_m, scene.reference_contouring[i][0]);
+        lag = widened_contouring_bounds(o.max_lag_m, scene.reference_contouring[i][1]);
+      }
       add_constraint(terms::Contouring{route},
-                     state_src(sb, i, {StateIndex::kX, StateIndex::kY, kS}),
-                     {-o.corridor_half_width_m, -o.max_lag_m},
-                     {o.corridor_half_width_m, o.max_lag_m}, ConstraintFamily::kContouring,
+                     state_src(sb, i, {StateIndex::kX, StateIndex::kY, kS}), {lateral[0], lag[0]},
+                     {lateral[1], lag[1]}, ConstraintFamily::kContouring,
                      i <= 2 * k + kSoftContouringStagesAfterSafety, b, i, "contouring");
       add_cost(terms::Drive{drive}, state_src(sb, i, {StateIndex::kV}), w, CostFamily::kDrive, b,
                i);

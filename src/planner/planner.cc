@@ -8,6 +8,7 @@
 #include <stdexcept>
 
 #include "dtmpc/ocp/multiple_shooting.h"
+#include "dtmpc/planner/braking_reference.h"
 #include "dtmpc/planner/prediction.h"
 #include "dtmpc/safety/chance_constraints.h"
 #include "dtmpc/safety/collision_ellipse.h"
@@ -488,6 +489,11 @@ PlannerStep Planner::replan(double time_s, const std::vector<double>& x0,
   }
   const std::vector<double>& pinned_ok = step.pinned;
   step.scene = build_scene(x0, perception, &step.decision);
+  // At and near standstill g_cnt contains the braking rollout: feasible by
+  // construction. A moving vehicle keeps the configured bounds.
+  if (x0[StateIndex::kV] < kNearStandstillMps) {
+    step.scene.reference_contouring = braking_reference_contouring(*this, x0, pinned_ok);
+  }
   Plan guess = initial_guess(x0, pinned_ok, step.scene);
   OcpProblem problem;
   try {

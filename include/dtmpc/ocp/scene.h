@@ -3,6 +3,8 @@
 // objects (Section III), the maneuver branches with their preference weights
 // from F_DT (Section V-E) and the safety thresholds of Section IV-C.
 
+#include <algorithm>
+#include <array>
 #include <memory>
 #include <optional>
 #include <string>
@@ -57,6 +59,20 @@ struct ManeuverBranch {
 EllipseObstacle occupancy_ellipse(const ObjectPrediction& object,
                                   const ObjectPrediction::Sample& sample, double quantile);
 
+/// Margin [m] by which a widened g_cnt bound lies beyond the reference's
+/// error (OcpScene::reference_contouring): room for the interior-point method
+/// around a reference that may be the only feasible point in that direction
+/// (a parked vehicle); the order of the ego's position noise
+/// (sensor.ego_sigma_position_m 0.05).
+inline constexpr double kReferenceContouringMarginM = 0.05;
+
+/// The bounds of one g_cnt row: [-limit, limit], widened to contain
+/// error +- kReferenceContouringMarginM where that lies outside.
+inline std::array<double, 2> widened_contouring_bounds(double limit, double error) {
+  return {std::min(-limit, error - kReferenceContouringMarginM),
+          std::max(limit, error + kReferenceContouringMarginM)};
+}
+
 struct OcpScene {
   std::shared_ptr<const Route> route;
   double speed_limit_mps = 13.89;
@@ -70,6 +86,12 @@ struct OcpScene {
   std::optional<double> visible_until_s;
   /// s_MP [m] of eq:chance_constraints_braking_MP_general (1_yield = 1 when set).
   std::optional<double> yield_stop_s;
+  /// Contouring errors {e_lon, e_lat} [m] at the state stages 0..N of a
+  /// trajectory that meets every other hard row (planner/braking_reference.h):
+  /// g_cnt's bounds at stage i are widened to contain entry i, so the NLP
+  /// stays feasible where the vehicle cannot return into the corridor
+  /// (standstill). Empty: the bounds of OcpOptions alone.
+  std::vector<std::array<double, 2>> reference_contouring;
 };
 
 }  // namespace dtmpc

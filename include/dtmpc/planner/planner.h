@@ -73,6 +73,7 @@ class Planner {
           std::unique_ptr<DecisionFunction> decision = nullptr);
 
   const RunConfig& config() const { return config_; }
+  const Route& route() const { return *route_; }  ///< the ego route (MPCC reference)
   int state_dim() const { return nx_; }
   static constexpr int input_dim() { return kMpccInputDim; }
 
