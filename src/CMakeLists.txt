@@ -77,6 +77,7 @@ add_executable(dtmpc
   cli/report.cc
   cli/run.cc
   cli/run_options.cc
+  cli/sweep.cc
 )
 target_link_libraries(dtmpc PRIVATE dtmpc_lib dtmpc_warnings)
 set_source_files_properties(cli/report.cc PROPERTIES COMPILE_DEFINITIONS DTMPC_SOURCE_DIR="${PROJECT_SOURCE_DIR}")

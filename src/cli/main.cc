@@ -33,6 +33,8 @@ constexpr Command kCommands[] = {
     {"bench", "replanning-time benchmark (paper Table II and scaling rows)",
      dtmpc::cli::bench_command},
     {"report", "regenerate docs/results.md and its figures", dtmpc::cli::report_command},
+    {"sweep", "scenarios over many noise seeds: failed replans by cause",
+     dtmpc::cli::sweep_command},
     {"serve", "browser dashboard (cpp-httplib)", dtmpc::cli::serve_command},
     {"node", "Cyclone DDS node speaking ROS 2 wire conventions", dtmpc::cli::node_command},
     {"version", "print version and build information", version_command},
