@@ -30,6 +30,7 @@ add_library(dtmpc_lib
   solvers/mumps_counter.cc
   solvers/nlopt_solver.cc
   solvers/solver.cc
+  solvers/solver_options.cc
   plot/axis.cc
   plot/clip.cc
   plot/figure.cc
@@ -58,6 +59,7 @@ add_library(dtmpc_lib
   scenario/scene_json.cc
   scenario/strict_json.cc
   vehicle/integrators.cc
+  vehicle/model_kind.cc
   vehicle/models.cc
   vehicle/vehicle_params.cc
 )

@@ -1,7 +1,7 @@
 # Include rules between the layers, checked on the source tree:
 #   cmake -DROOT=<repository root> -P tests/layering/include_rules.cmake
-# Each rule names directories and the #include targets they must not use.
-# Fails (non-zero exit) listing every offending line.
+# Each rule names files and the #include targets they must not use. Fails
+# (non-zero exit) listing every offending line.
 
 if(NOT DEFINED ROOT)
   message(FATAL_ERROR "pass -DROOT=<repository root>")
@@ -9,21 +9,22 @@ endif()
 
 set(violations "")
 
-# forbid(<rule> DIRS <dir>... PATTERN <regex> [EXCEPT <regex>]): no file under
-# the DIRS (relative to ROOT, recursively) has an #include whose target matches
-# PATTERN, unless it also matches EXCEPT.
+# forbid(<rule> FILES <glob>... PATTERN <regex> [EXCEPT <regex>]): no file
+# matching the globs (relative to ROOT, recursive) has an #include whose
+# target matches PATTERN, unless the target also matches EXCEPT. A glob that
+# matches nothing is a violation too (the rule would hold vacuously).
 function(forbid rule)
-  cmake_parse_arguments(arg "" "PATTERN;EXCEPT" "DIRS" ${ARGN})
-  foreach(dir IN LISTS arg_DIRS)
-    if(NOT IS_DIRECTORY ${ROOT}/${dir})
-      list(APPEND violations "${rule}: directory ${dir} does not exist")
-      continue()
+  cmake_parse_arguments(arg "" "PATTERN;EXCEPT" "FILES" ${ARGN})
+  foreach(glob IN LISTS arg_FILES)
+    file(GLOB_RECURSE files RELATIVE ${ROOT} ${ROOT}/${glob})
+    if(NOT files)
+      list(APPEND violations "${rule}: no file matches ${glob}")
     endif()
-    file(GLOB_RECURSE files RELATIVE ${ROOT} ${ROOT}/${dir}/*.h ${ROOT}/${dir}/*.cc)
     foreach(f IN LISTS files)
       file(STRINGS ${ROOT}/${f} lines REGEX "^[ \t]*#[ \t]*include")
       foreach(line IN LISTS lines)
-        string(REGEX REPLACE "^[ \t]*#[ \t]*include[ \t]*[<\"]([^>\"]*)[>\"].*$" "\\1" target "${line}")
+        string(REGEX REPLACE "^[ \t]*#[ \t]*include[ \t]*[<\"]([^>\"]*)[>\"].*$" "\\1" target
+                             "${line}")
         if(target MATCHES "${arg_PATTERN}" AND NOT (arg_EXCEPT AND target MATCHES "${arg_EXCEPT}"))
           list(APPEND violations "${rule}: ${f} includes ${target}")
         endif()
@@ -35,12 +36,21 @@ endfunction()
 
 # Issue 15.1: the planner consumes the environment model, never the simulator.
 forbid("the planner includes the simulator"
-       DIRS include/dtmpc/planner src/planner
+       FILES include/dtmpc/planner/* src/planner/*
        PATTERN "^dtmpc/sim/")
 # The environment model is plain data: it depends on no other dtmpc layer.
 forbid("the environment model includes another layer"
-       DIRS include/dtmpc/environment src/environment
+       FILES include/dtmpc/environment/* src/environment/*
        PATTERN "^dtmpc/" EXCEPT "^dtmpc/environment/")
+# Issue 15.2: the scenario format knows no solver and no OCP instance; it
+# embeds plain option structs from option headers only.
+forbid("the scenario format includes the solver interface or the OCP"
+       FILES include/dtmpc/scenario/*.h
+       PATTERN "^dtmpc/(solvers/|ocp/ocp_problem\\.h)" EXCEPT "^dtmpc/solvers/[a-z_]*_options\\.h$")
+# Option headers include nothing of ocp/ or solvers/ beyond other option headers.
+forbid("an option header includes the OCP or the solver interface"
+       FILES include/dtmpc/solvers/*_options.h include/dtmpc/ocp/ocp_options.h
+       PATTERN "^dtmpc/(ocp|solvers)/" EXCEPT "^dtmpc/(ocp|solvers)/[a-z_]*_options\\.h$")
 
 list(LENGTH violations count)
 if(count GREATER 0)

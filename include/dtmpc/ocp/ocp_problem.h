@@ -15,14 +15,10 @@
 #include "dtmpc/ocp/ocp_options.h"
 #include "dtmpc/ocp/scene.h"
 #include "dtmpc/ocp/trajectory.h"
+#include "dtmpc/vehicle/model_kind.h"
 
 namespace dtmpc {
 
-enum class VehicleModelKind { kPointMass, kKinematic, kLinearKinematic, kDynamic };
-std::string_view to_string(VehicleModelKind kind);
-/// Parses point_mass | kinematic | linear_kinematic | dynamic; throws
-/// std::invalid_argument naming the value otherwise.
-VehicleModelKind parse_vehicle_model(std::string_view name);
 /// State dimension including s (MPCC), and input dimension including s_dot.
 int mpcc_state_dim(VehicleModelKind kind);
 inline constexpr int kMpccInputDim = 3;  ///< [delta, a, s_dot] for every model

@@ -3,6 +3,10 @@
 // geometry. One defaults file (scenarios/defaults.json) sets every value,
 // with units; a scenario's "config" object and `--set path=value` on the
 // command line override individual fields.
+//
+// Plain data: the option structs come from option headers that include
+// nothing of the OCP or the solver interface, so reading a scenario does not
+// compile against them (tests/layering/include_rules.cmake).
 
 #include <cstdint>
 #include <optional>
@@ -10,9 +14,10 @@
 #include <string_view>
 
 #include "dtmpc/ocp/ocp_options.h"
-#include "dtmpc/ocp/ocp_problem.h"
+#include "dtmpc/safety/chance_constraints.h"
 #include "dtmpc/solvers/ipopt_options.h"
-#include "dtmpc/solvers/solver.h"
+#include "dtmpc/solvers/solver_options.h"
+#include "dtmpc/vehicle/model_kind.h"
 
 namespace dtmpc {
 

@@ -1,14 +1,13 @@
 #pragma once
-// Settings specific to the NLopt SLSQP and Ceres backends (the common ones
-// are SolverOptions in solvers/solver.h; Ipopt's are in ipopt_options.h).
+// Settings specific to the NLopt SLSQP and Ceres backends (config keys
+// "slsqp" and "ceres"; plain data, the backends are made by solvers/solver.h).
+// The common settings are SolverOptions (solver_options.h), Ipopt's are in
+// ipopt_options.h.
 // docs/solvers.md explains the formulations and the measured comparison.
 
-#include <memory>
 #include <string>
 
 namespace dtmpc {
-
-class Solver;
 
 struct SlsqpOptions {
   /// Relative objective and step tolerances (NLopt ftol_rel, xtol_rel),
@@ -52,8 +51,5 @@ struct CeresOptions {
   double gradient_tolerance = 1e-10;
   double parameter_tolerance = 1e-10;
 };
-
-std::unique_ptr<Solver> make_slsqp_solver(SlsqpOptions options);
-std::unique_ptr<Solver> make_ceres_solver(CeresOptions options);
 
 }  // namespace dtmpc

@@ -1,16 +1,14 @@
 #pragma once
-// Ipopt-specific settings of the Ipopt backend. The defaults are the ones
+// Ipopt-specific settings of the Ipopt backend (config key "ipopt"; plain
+// data, the backend is made by solvers/solver.h). The defaults are the ones
 // measured fastest on dtmpc's replanning problems (docs/solvers.md): the
 // monotone barrier strategy (fewer KKT solves per iteration than the
 // adaptive one) and, on warm starts, a small initial barrier parameter.
 
 #include <map>
-#include <memory>
 #include <string>
 
 namespace dtmpc {
-
-class Solver;
 
 struct IpoptOptions {
   std::string mu_strategy = "monotone";
@@ -48,7 +46,5 @@ struct IpoptOptions {
   std::map<std::string, double> numeric_options;
   std::map<std::string, int> integer_options;
 };
-
-std::unique_ptr<Solver> make_ipopt_solver(IpoptOptions options);
 
 }  // namespace dtmpc

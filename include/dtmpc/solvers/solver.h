@@ -19,6 +19,9 @@
 
 #include "dtmpc/ocp/nlp.h"
 #include "dtmpc/ocp/transcription.h"
+#include "dtmpc/solvers/backend_options.h"
+#include "dtmpc/solvers/ipopt_options.h"
+#include "dtmpc/solvers/solver_options.h"
 
 namespace dtmpc {
 
@@ -38,51 +41,6 @@ std::string_view to_string(SolveStatus status);
 inline bool is_usable(SolveStatus status) {
   return status == SolveStatus::kSuccess || status == SolveStatus::kAcceptable;
 }
-
-/// How a solve's time budget is measured (SolverOptions::budget_mode).
-enum class BudgetMode {
-  /// Wall-clock seconds: the real-time mode. The same problem may end
-  /// differently on a slower or busier machine.
-  kWallClock,
-  /// An iteration budget stands for the time budget and no clock is read,
-  /// so a solve, and a closed-loop run, has the same outcome on any machine
-  /// under any load (tests, CI, campaigns).
-  kIterations,
-};
-std::string_view to_string(BudgetMode mode);          ///< "wall_clock" | "iterations"
-BudgetMode parse_budget_mode(std::string_view name);  ///< throws std::invalid_argument
-
-struct SolverOptions {
-  /// Budget per solve [s]; when it is spent the backend stops and reports
-  /// kTimeLimit. <= 0 means the solve fails immediately with kTimeLimit. In
-  /// kIterations mode it is converted into iteration_budget() iterations.
-  double time_budget_s = 0.2;
-  BudgetMode budget_mode = BudgetMode::kWallClock;
-  /// Nominal iteration rate [1/s] that converts time_budget_s into an
-  /// iteration budget in kIterations mode: ~4 ms per Ipopt iteration on the
-  /// default replanning problem (kinematic, N = 60, two branches; setup,
-  /// derivatives and MUMPS included) on the reference machine (docs/results.md:
-  /// s_shape_two_groups, 17.7 ms median at 4 iterations). Ignored in kWallClock mode.
-  double iterations_per_s = 250.0;
-  /// Iteration limit; running into it is kMaxIterations (a failure of the
-  /// solve, not of the budget).
-  int max_iterations = 200;
-  /// Optimality tolerance (backend-specific meaning). Ipopt: its `tol` on the
-  /// scaled NLP error; with the gradient-based objective scaling (~1e-2 on
-  /// dtmpc's problems) 1e-4 is a dual infeasibility of ~1e-2 cost units.
-  double tolerance = 1e-4;
-  double constraint_tolerance = 1e-4;  ///< max constraint violation at success
-  bool exact_hessian = true;           ///< false: limited-memory quasi-Newton
-  int print_level = 0;                 ///< backend verbosity; 0 is silent
-
-  /// kIterations mode: the iterations time_budget_s stands for,
-  /// floor(time_budget_s * iterations_per_s) but at least 1 for a budget > 0
-  /// (0 for a budget <= 0). kWallClock mode: 0 (no iteration budget).
-  int iteration_budget() const;
-  bool deterministic() const { return budget_mode == BudgetMode::kIterations; }
-
-  bool IsValid(std::string* error) const;
-};
 
 struct SolveSummary {
   SolveStatus status = SolveStatus::kNotRun;
@@ -134,11 +92,15 @@ class Solver {
 /// the C library rejected a setting.
 bool tune_allocator_for_repeated_solves();
 
-/// The Ipopt backend (exact sparse Hessian, MUMPS).
+/// The Ipopt backend (exact sparse Hessian, MUMPS; solvers/ipopt_options.h).
+std::unique_ptr<Solver> make_ipopt_solver(IpoptOptions options);
 std::unique_ptr<Solver> make_ipopt_solver();
 /// NLopt LD_SLSQP on the condensed single-shooting NLP (dense; solvers/backend_options.h).
+std::unique_ptr<Solver> make_slsqp_solver(SlsqpOptions options);
 std::unique_ptr<Solver> make_slsqp_solver();
-/// Ceres on the least-squares form with an augmented-Lagrangian outer loop.
+/// Ceres on the least-squares form with an augmented-Lagrangian outer loop
+/// (solvers/backend_options.h).
+std::unique_ptr<Solver> make_ceres_solver(CeresOptions options);
 std::unique_ptr<Solver> make_ceres_solver();
 
 }  // namespace dtmpc

@@ -1,0 +1,58 @@
+#pragma once
+// The settings every solver backend understands (config key "solver"). Plain
+// data: run configurations (scenario/config.h) embed it without the solver
+// interface (solvers/solver.h). Backend-specific settings are in
+// ipopt_options.h and backend_options.h.
+
+#include <string>
+#include <string_view>
+
+namespace dtmpc {
+
+/// How a solve's time budget is measured (SolverOptions::budget_mode).
+enum class BudgetMode {
+  /// Wall-clock seconds: the real-time mode. The same problem may end
+  /// differently on a slower or busier machine.
+  kWallClock,
+  /// An iteration budget stands for the time budget and no clock is read,
+  /// so a solve, and a closed-loop run, has the same outcome on any machine
+  /// under any load (tests, CI, campaigns).
+  kIterations,
+};
+std::string_view to_string(BudgetMode mode);          ///< "wall_clock" | "iterations"
+BudgetMode parse_budget_mode(std::string_view name);  ///< throws std::invalid_argument
+
+struct SolverOptions {
+  /// Budget per solve [s]; when it is spent the backend stops and reports
+  /// kTimeLimit. <= 0 means the solve fails immediately with kTimeLimit. In
+  /// kIterations mode it is converted into iteration_budget() iterations.
+  double time_budget_s = 0.2;
+  BudgetMode budget_mode = BudgetMode::kWallClock;
+  /// Nominal iteration rate [1/s] that converts time_budget_s into an
+  /// iteration budget in kIterations mode: ~4 ms per Ipopt iteration on the
+  /// default replanning problem (kinematic, N = 60, two branches; setup,
+  /// derivatives and MUMPS included) on the reference machine (docs/results.md:
+  /// s_shape_two_groups, 17.7 ms median at 4 iterations). Ignored in kWallClock mode.
+  double iterations_per_s = 250.0;
+  /// Iteration limit; running into it is kMaxIterations (a failure of the
+  /// solve, not of the budget).
+  int max_iterations = 200;
+  /// Optimality tolerance (backend-specific meaning). Ipopt: its `tol` on the
+  /// scaled NLP error; with the gradient-based objective scaling (~1e-2 on
+  /// dtmpc's problems) 1e-4 is a dual infeasibility of ~1e-2 cost units.
+  double tolerance = 1e-4;
+  double constraint_tolerance = 1e-4;  ///< max constraint violation at success
+  bool exact_hessian = true;           ///< false: limited-memory quasi-Newton
+  int print_level = 0;                 ///< backend verbosity; 0 is silent
+
+  /// kIterations mode: the iterations time_budget_s stands for,
+  /// floor(time_budget_s * iterations_per_s) but at least 1 for a budget > 0
+  /// (0 for a budget <= 0). kWallClock mode: 0 (no iteration budget).
+  int iteration_budget() const;
+  bool deterministic() const { return budget_mode == BudgetMode::kIterations; }
+
+  /// Whether every field is usable; names the first offending field.
+  bool IsValid(std::string* error) const;
+};
+
+}  // namespace dtmpc
