@@ -27,7 +27,7 @@ add_library(dtmpc_lib
   ocp/ocp_problem.cc
   solvers/ceres_solver.cc
   solvers/ipopt_solver.cc
-  solvers/mumps_counter.cc
+  solvers/mumps_interposer.cc
   solvers/nlopt_solver.cc
   solvers/solver.cc
   solvers/solver_options.cc
@@ -72,6 +72,7 @@ target_link_libraries(dtmpc_lib
 
 add_executable(dtmpc
   cli/main.cc
+  cli/allocator.cc
   cli/args.cc
   cli/bench.cc
   cli/compare.cc

@@ -4,9 +4,9 @@
 #include <iostream>
 #include <string>
 
-#include "dtmpc/solvers/solver.h"
 #include "dtmpc/version.h"
 
+#include "allocator.h"
 #include "args.h"
 #include "commands.h"
 
@@ -53,7 +53,7 @@ void print_help() {
 }  // namespace
 
 int main(int argc, char** argv) {
-  dtmpc::tune_allocator_for_repeated_solves();
+  dtmpc::cli::tune_allocator_for_repeated_solves();
   if (argc < 2) {
     print_help();
     return 2;

@@ -2,6 +2,8 @@
 // field with its JSON key and range check; the reader and the writer both run
 // it, so the two directions cannot disagree on names or structure.
 
+#include <fstream>
+#include <functional>
 #include <stdexcept>
 #include <string>
 #include <utility>
@@ -56,6 +58,13 @@ const std::vector<std::string> kScalingMethods = {"gradient-based", "equilibrati
 
 // Every configurable field, in file order. `C` is RunConfig (reading) or
 // const RunConfig (writing); `V` is ConfigReader or ConfigWriter.
+// A file the program reads: empty, or a readable file (relative to the
+// working directory).
+std::string readable_file(const std::string& path) {
+  if (path.empty() || std::ifstream(path).good()) return "";
+  return "cannot read the file '" + path + "' (relative paths start at the working directory)";
+}
+
 template <class V, class C>
 void visit_stop(V& v, C& s) {
   v.number("decel_mps2", s.decel_mps2, positive());
@@ -163,6 +172,9 @@ void visit_config(V& v, C& c) {
     v.integer("min_refinement_steps", p.min_refinement_steps, at_least(0));
     v.integer("mumps_scaling", p.mumps_scaling, closed_interval(-2, 77));
     v.integer("mumps_pivot_order", p.mumps_pivot_order, closed_interval(0, 7));
+    v.integer("mumps_node_amalgamation", p.mumps_node_amalgamation, at_least(0));
+    v.boolean("mumps_trace", p.mumps_trace);
+    v.text("options_file", p.options_file, readable_file);
   });
   v.object("sensor", [&] {
     auto& s = c.sensor;
@@ -242,6 +254,18 @@ class ConfigReader {
   void boolean(const char* key, bool& out) {
     if (collect(key)) return;
     if (const json* j = find(key)) out = internal::read_bool(*j, file_, path(key));
+  }
+
+  /// A string; `check` returns why it is not acceptable, or "".
+  void text(const char* key, std::string& out,
+            const std::function<std::string(const std::string&)>& check) {
+    if (collect(key)) return;
+    const json* j = find(key);
+    if (j == nullptr) return;
+    std::string value = internal::read_string(*j, file_, path(key));
+    const std::string error = check(value);
+    if (!error.empty()) internal::fail(file_, path(key), error);
+    out = std::move(value);
   }
 
   void choice(const char* key, std::string& out, const std::vector<std::string>& choices) {
@@ -350,6 +374,10 @@ class ConfigWriter {
   void integer(const char* key, const int& v, const Check&) { (*current_)[key] = v; }
   void unsigned_integer(const char* key, const std::uint64_t& v) { (*current_)[key] = v; }
   void boolean(const char* key, const bool& v) { (*current_)[key] = v; }
+  template <class Check>
+  void text(const char* key, const std::string& v, const Check&) {
+    (*current_)[key] = v;
+  }
   void choice(const char* key, const std::string& v, const std::vector<std::string>&) {
     (*current_)[key] = v;
   }

@@ -1,17 +1,18 @@
 // Ipopt backend: a TNLP adapter over dtmpc::Nlp, exact sparse Hessian by
-// default, MUMPS, the budget (wall-clock seconds or an iteration count)
-// enforced in the intermediate callback.
+// default, MUMPS (tuned and counted through the dmumps_c interposer), the
+// budget (wall-clock seconds or an iteration count) enforced in the
+// intermediate callback.
 
 #include <algorithm>
 #include <chrono>
 #include <cmath>
-#include <cstdlib>
+#include <fstream>
 #include <sstream>
 
 #include "dtmpc/solvers/ipopt_options.h"
 #include "dtmpc/solvers/solver.h"
 
-#include "mumps_counter.h"
+#include "mumps_interposer.h"
 #include "solve_start.h"
 #include <IpIpoptApplication.hpp>
 #include <IpIpoptData.hpp>
@@ -278,13 +279,15 @@ class IpoptSolver final : public Solver {
     Ipopt::SmartPtr<TnlpAdapter> tnlp =
         new TnlpAdapter(nlp, internal::budget_of(options), start, ipopt_.warm_mu_init,
                         std::max(ipopt_.warm_bound_push, 1e-8));
+    if (!can_run(&summary)) return summary;  // *x is the initial guess (start_solve)
     Ipopt::SmartPtr<Ipopt::IpoptApplication> app = IpoptApplicationFactory();
     configure(*app, options, nlp);
     internal::reset_mumps_counts();
+    internal::set_mumps_tuning({ipopt_.mumps_node_amalgamation, ipopt_.mumps_trace});
     // An empty file name: never read a stray ./ipopt.opt (runs must not
-    // depend on the working directory); DTMPC_IPOPT_OPTIONS_FILE opts in.
-    const char* options_file = std::getenv("DTMPC_IPOPT_OPTIONS_FILE");
-    Ipopt::ApplicationReturnStatus status = app->Initialize(options_file ? options_file : "");
+    // depend on the working directory); IpoptOptions::options_file opts in.
+    Ipopt::ApplicationReturnStatus status = app->Initialize(ipopt_.options_file);
+    summary.options_file = ipopt_.options_file;
     if (status == Ipopt::Solve_Succeeded) {
       try {
         status = app->OptimizeTNLP(tnlp);
@@ -315,10 +318,13 @@ class IpoptSolver final : public Solver {
     summary.function_time_s = tnlp->function_s;
     summary.hessian_evaluations = tnlp->hessians;
     summary.jacobian_evaluations = tnlp->jacobians;
-    if (internal::mumps_counting_available()) {
-      summary.kkt_factorizations = internal::mumps_counts().factorizations;
-      summary.kkt_solves = internal::mumps_counts().solves;
-      summary.linear_solver_time_s = internal::mumps_counts().seconds;
+    if (internal::mumps_interposed()) {
+      const internal::MumpsCounts mumps = internal::mumps_counts();
+      summary.kkt_factorizations = mumps.factorizations;
+      summary.kkt_solves = mumps.solves;
+      summary.linear_solver_time_s = mumps.seconds;
+      summary.mumps_node_amalgamation = mumps.node_amalgamation;
+      summary.mumps_amalgamation_rejections = mumps.amalgamation_rejections;
     }
     if (tnlp->have_final) {
       *x = tnlp->x_final;
@@ -330,6 +336,27 @@ class IpoptSolver final : public Solver {
   }
 
  private:
+  /// Whether Ipopt may run: MUMPS' entry point behind the interposer was
+  /// found and the options file (if any) can be read. Otherwise fills the
+  /// summary with the reason (never aborts, never silently skips the file).
+  bool can_run(SolveSummary* summary) const {
+    const std::string mumps = internal::mumps_entry_point_error();
+    if (!mumps.empty()) {
+      summary->status = SolveStatus::kNumericalError;
+      summary->raw_status_name = "linear_solver_unavailable";
+      summary->message = "Ipopt: " + mumps;
+      return false;
+    }
+    if (!ipopt_.options_file.empty() && !std::ifstream(ipopt_.options_file).good()) {
+      summary->status = SolveStatus::kInvalidProblem;
+      summary->raw_status_name = "options_file_unreadable";
+      summary->message = "Ipopt: cannot read the options file '" + ipopt_.options_file +
+                         "' (ipopt.options_file; relative to the working directory)";
+      return false;
+    }
+    return true;
+  }
+
   static void nlp_initial_guess(Nlp& nlp, std::vector<double>* x) {
     x->assign(nlp.num_variables(), 0.0);
     nlp.get_initial_guess(x->data());

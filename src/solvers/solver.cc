@@ -8,17 +8,7 @@
 
 #include "dtmpc/ocp/multiple_shooting.h"
 
-#include <malloc.h>
-
 namespace dtmpc {
-
-bool tune_allocator_for_repeated_solves() {
-  constexpr int kMiB = 1 << 20;
-  bool ok = mallopt(M_MMAP_THRESHOLD, 64 * kMiB) == 1;
-  ok = mallopt(M_TRIM_THRESHOLD, 256 * kMiB) == 1 && ok;
-  ok = mallopt(M_TOP_PAD, 64 * kMiB) == 1 && ok;
-  return ok;
-}
 
 std::string_view to_string(SolveStatus status) {
   switch (status) {

@@ -236,6 +236,25 @@ TEST(ConfigJson, NamesAndEnumerations) {
             "unknown value \"probing\" (expected one of: monotone, adaptive)");
 }
 
+TEST(ConfigJson, IpoptMumpsTuningAndOptionsFile) {
+  const auto reason = [](const json& j) { return config_error(j).reason; };
+  EXPECT_EQ(RunConfig{}.ipopt.mumps_node_amalgamation, 20);
+  EXPECT_EQ(config_from_json(json::parse(R"({"ipopt": {"mumps_node_amalgamation": 0}})"), "c")
+                .ipopt.mumps_node_amalgamation,
+            0);
+  const ScenarioError negative =
+      config_error(json::parse(R"({"ipopt": {"mumps_node_amalgamation": -1}})"));
+  EXPECT_EQ(negative.path, "/config/ipopt/mumps_node_amalgamation");
+  const std::string missing = testing::source_path("tests/scenario/no_such_file.opt");
+  const ScenarioError e = config_error({{"ipopt", {{"options_file", missing}}}});
+  EXPECT_EQ(e.path, "/config/ipopt/options_file");
+  EXPECT_NE(e.reason.find("cannot read the file '" + missing + "'"), std::string::npos) << e.reason;
+  EXPECT_NE(reason({{"ipopt", {{"options_file", 3}}}}), "");
+  const std::string present = testing::source_path("tests/scenario/empty_ipopt.opt");
+  EXPECT_EQ(config_from_json({{"ipopt", {{"options_file", present}}}}, "c").ipopt.options_file,
+            present);
+}
+
 TEST(ConfigJson, BasePathPrefixesEveryErrorPath) {
   const ScenarioError e = expect_scenario_error(
       [] { config_from_json(json::parse(R"({"sensor": {"range_m": -1}})"), "run.json", ""); });

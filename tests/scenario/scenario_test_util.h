@@ -128,6 +128,9 @@ inline void expect_config_eq(const RunConfig& a, const RunConfig& b) {
   EXPECT_EQ(p.min_refinement_steps, q.min_refinement_steps);
   EXPECT_EQ(p.mumps_scaling, q.mumps_scaling);
   EXPECT_EQ(p.mumps_pivot_order, q.mumps_pivot_order);
+  EXPECT_EQ(p.mumps_node_amalgamation, q.mumps_node_amalgamation);
+  EXPECT_EQ(p.mumps_trace, q.mumps_trace);
+  EXPECT_EQ(p.options_file, q.options_file);
   EXPECT_EQ(p.string_options, q.string_options);
   EXPECT_EQ(p.numeric_options, q.numeric_options);
   EXPECT_EQ(p.integer_options, q.integer_options);
@@ -269,6 +272,9 @@ inline RunConfig non_default_config() {
   c.ipopt.min_refinement_steps = 1;
   c.ipopt.mumps_scaling = 77;
   c.ipopt.mumps_pivot_order = 5;
+  c.ipopt.mumps_node_amalgamation = 12;
+  c.ipopt.mumps_trace = true;
+  c.ipopt.options_file = testing::source_path("tests/scenario/empty_ipopt.opt");
   c.sensor = {80.0, 0.3, 0.25, 0.07, 0.06, 0.25, std::numeric_limits<std::uint64_t>::max()};
   c.prediction = {0.4, 9.5};
   c.decision = {0.03, 0.02, 2.5, 1.5, 0.1};

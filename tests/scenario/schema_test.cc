@@ -218,12 +218,12 @@ TEST(Structs, SizesAreThoseTheLoaderKnows) {
   EXPECT_EQ(sizeof(StopUncertainty), 32u);
   EXPECT_EQ(sizeof(OcpOptions), 376u);
   EXPECT_EQ(sizeof(SolverOptions), 56u);
-  EXPECT_EQ(sizeof(IpoptOptions), 304u);
+  EXPECT_EQ(sizeof(IpoptOptions), 344u);
   EXPECT_EQ(sizeof(SensorConfig), 56u);
   EXPECT_EQ(sizeof(PredictionConfig), 16u);
   EXPECT_EQ(sizeof(DecisionConfig), 40u);
   EXPECT_EQ(sizeof(LoopConfig), 72u);
-  EXPECT_EQ(sizeof(RunConfig), 952u);
+  EXPECT_EQ(sizeof(RunConfig), 992u);
   EXPECT_EQ(sizeof(RouteSpec), 64u);
   EXPECT_EQ(sizeof(EgoSpec), 56u);
   EXPECT_EQ(sizeof(AgentBehavior), 56u);

@@ -41,6 +41,27 @@ struct IpoptOptions {
   int min_refinement_steps = 0;
   int mumps_scaling = 0;
   int mumps_pivot_order = 0;
+  /// MUMPS' node amalgamation KEEP(1) ("NEMIN", a number of pivots [-]) for
+  /// the analysis of the KKT matrix; 0 keeps MUMPS' own (5). Ipopt 3.11 has
+  /// no option for it: dtmpc's dmumps_c interposer sets it before each
+  /// analysis (src/solvers/mumps_interposer.h) and redoes an analysis with
+  /// MUMPS' default when the amalgamated one would need more than 4x its
+  /// flops. 20 merges dtmpc's elimination trees of ~700 tiny fronts into
+  /// ~250: -24 % instructions per factorization and -53 % per solve on
+  /// s_shape_two_groups, same iterations and solutions; from ~24 on the
+  /// amalgamation can cascade into dense fronts (docs/solvers.md).
+  /// SolveSummary::mumps_node_amalgamation reports the value in effect.
+  int mumps_node_amalgamation = 20;
+  /// Print one line per MUMPS call to stderr: job, order, nonzeros, factor
+  /// entries INFOG(9), flops RINFOG(3), tree nodes KEEP(28), KEEP(1), wall time.
+  bool mumps_trace = false;
+  /// An Ipopt options file (Ipopt's "name value" lines) read after dtmpc's
+  /// settings, so it overrides them; relative paths are resolved against the
+  /// working directory. Empty (the default): no file is read, not even a
+  /// stray ./ipopt.opt, so runs do not depend on the working directory. A
+  /// file that cannot be read fails the solve with kInvalidProblem (and the
+  /// config loader rejects it).
+  std::string options_file;
   /// Further raw Ipopt options, applied last (override everything above).
   std::map<std::string, std::string> string_options;
   std::map<std::string, double> numeric_options;

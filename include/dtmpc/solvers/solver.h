@@ -66,6 +66,14 @@ struct SolveSummary {
   /// Wall time inside the linear solver (MUMPS), part of backend_time_s(); -1 unknown.
   double linear_solver_time_s = -1.0;
   double max_constraint_violation = 0.0;  ///< as the backend reports it
+  /// MUMPS' node amalgamation KEEP(1) of the last analysis (Ipopt with the
+  /// dmumps_c interposer, IpoptOptions::mumps_node_amalgamation); -1 when
+  /// unknown or not MUMPS.
+  int mumps_node_amalgamation = -1;
+  /// Analyses the interposer's flops guard redid with MUMPS' default
+  /// amalgamation (same source as mumps_node_amalgamation).
+  int mumps_amalgamation_rejections = 0;
+  std::string options_file;  ///< backend options file that was read ("" none)
 
   bool usable() const { return is_usable(status); }
   std::string BriefReport() const;
@@ -82,15 +90,6 @@ class Solver {
   /// default is the sparse multiple-shooting NLP (ocp/multiple_shooting.h).
   virtual std::unique_ptr<OcpTranscription> transcribe(const OcpProblem& problem) const;
 };
-
-/// Process-wide glibc allocator settings for repeated solves: raises the mmap
-/// and trim thresholds (64 MiB / 256 MiB, top pad 64 MiB) so MUMPS' per-
-/// factorization workspace is reused from the heap instead of being mapped
-/// and unmapped (page faults) on every call; measured ~30 % less time inside
-/// MUMPS on N = 60, M = 2. Call once at start-up (the dtmpc CLI does); it only
-/// changes when memory returns to the OS, never results. Returns false when
-/// the C library rejected a setting.
-bool tune_allocator_for_repeated_solves();
 
 /// The Ipopt backend (exact sparse Hessian, MUMPS; solvers/ipopt_options.h).
 std::unique_ptr<Solver> make_ipopt_solver(IpoptOptions options);
