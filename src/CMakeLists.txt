@@ -25,6 +25,7 @@ add_library(dtmpc_lib
   ocp/ocp_builder_linear_kinematic.cc
   ocp/ocp_builder_point_mass.cc
   ocp/ocp_problem.cc
+  solvers/backend_registry.cc
   solvers/ceres_solver.cc
   solvers/ipopt_solver.cc
   solvers/mumps_interposer.cc

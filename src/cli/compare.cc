@@ -21,6 +21,7 @@
 #include "dtmpc/sim/closed_loop.h"
 #include "dtmpc/sim/sensor.h"
 #include "dtmpc/sim/world.h"
+#include "dtmpc/solvers/backend_registry.h"
 #include "dtmpc/version.h"
 
 #include "args.h"
@@ -30,7 +31,6 @@
 namespace dtmpc::cli {
 namespace {
 
-const std::vector<std::string> kBackends = {"ipopt", "slsqp", "ceres"};
 /// Single-instance horizons: the paper's N = 60 with half and twice it, so
 /// that the tables show how each method grows with the problem size.
 constexpr const char* kDefaultHorizons = "30,60,120";
@@ -44,6 +44,20 @@ std::vector<std::string> split(const std::string& s) {
     if (!item.empty()) out.push_back(item);
   }
   return out;
+}
+
+std::string join(const std::vector<std::string>& items, const std::string& separator) {
+  std::string out;
+  for (const std::string& item : items) out += (out.empty() ? "" : separator) + item;
+  return out;
+}
+
+std::vector<std::string> available_backend_names() {
+  std::vector<std::string> names;
+  for (const BackendInfo& b : solver_backends()) {
+    if (b.available) names.push_back(b.name);
+  }
+  return names;
 }
 
 double median(std::vector<double> v) {
@@ -84,7 +98,7 @@ InstanceResult solve_first_replan(const Scenario& scenario, const std::string& b
   const RunConfig& cfg = scenario.config;
   World world(scenario);
   Sensor sensor(scenario, cfg.sensor);
-  Planner planner(scenario, make_solver(backend, cfg));
+  Planner planner(scenario, make_solver(backend, backend_options(cfg)));
   const RouteSpec& ego_route = scenario.route(scenario.ego.route);
   const Route& route = *ego_route.route;
   EgoTruth ego;
@@ -228,7 +242,9 @@ int compare_command(int argc, char** argv, int first) {
   p.positional("SCENARIO", "scenario name (see scenarios/) or path to a scenario .json file",
                false);
   add_run_options(p);
-  p.option("backends", "LIST", "comma-separated backends", "ipopt,slsqp,ceres");
+  p.option("backends", "LIST",
+           "comma-separated backends (" + join(solver_backend_names(), ", ") + ")",
+           join(available_backend_names(), ","));
   p.option("json", "FILE", "write the results as JSON (atomically)");
   p.option("duration", "SECONDS", "closed-loop duration (default: the scenario's)");
   p.option("instance-budget", "SECONDS", "time budget of the single-instance solves", "10");
@@ -246,8 +262,13 @@ int compare_command(int argc, char** argv, int first) {
   const std::vector<std::string> backends = split(p.get("backends"));
   if (backends.empty()) throw UsageError("--backends is empty");
   for (const std::string& b : backends) {
-    if (std::find(kBackends.begin(), kBackends.end(), b) == kBackends.end()) {
-      throw UsageError("unknown backend '" + b + "' (expected ipopt, slsqp or ceres)");
+    const BackendInfo* info = find_solver_backend(b);
+    if (info == nullptr) {
+      throw UsageError("unknown backend '" + b +
+                       "' (expected one of: " + join(solver_backend_names(), ", ") + ")");
+    }
+    if (!info->available) {
+      throw UsageError("backend '" + b + "' is not available: " + info->unavailable_reason);
     }
   }
   Scenario scenario = base;

@@ -4,6 +4,7 @@
 #include <iostream>
 #include <string>
 
+#include "dtmpc/solvers/backend_registry.h"
 #include "dtmpc/version.h"
 
 #include "allocator.h"
@@ -19,10 +20,16 @@ struct Command {
 };
 
 int version_command(int argc, char** argv, int first) {
-  dtmpc::cli::ArgParser p("version",
-                          "Print the dtmpc version and the solver libraries it was built with.");
+  dtmpc::cli::ArgParser p(
+      "version",
+      "Print the dtmpc version, the solver libraries it was built with and the\n"
+      "registered solver backends (solvers/backend_registry.h).");
   if (!p.parse(argc, argv, first)) return 0;
-  std::cout << "dtmpc " << dtmpc::kVersion << "\n" << dtmpc::build_info();
+  std::cout << "dtmpc " << dtmpc::kVersion << "\n" << dtmpc::build_info() << "solver backends:\n";
+  for (const dtmpc::BackendInfo& b : dtmpc::solver_backends()) {
+    std::cout << "  " << b.name << ": " << b.description
+              << (b.available ? "" : " (not available: " + b.unavailable_reason + ")") << "\n";
+  }
   return 0;
 }
 

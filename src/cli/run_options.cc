@@ -5,6 +5,7 @@
 #include <sstream>
 
 #include "dtmpc/scenario/scenario_loader.h"
+#include "dtmpc/solvers/backend_registry.h"
 
 namespace dtmpc::cli {
 
@@ -14,7 +15,12 @@ void add_run_options(ArgParser& p) {
   p.option("model", "MODEL",
            "planner vehicle model: point_mass, kinematic, linear_kinematic, dynamic");
   p.option("sim-model", "MODEL", "vehicle model of the simulated ego (default: the planner's)");
-  p.option("solver", "NAME", "solver backend: ipopt, slsqp or ceres");
+  std::string backends;
+  for (const BackendInfo& b : solver_backends()) {
+    backends += "\n        " + b.name + ": " + b.description +
+                (b.available ? "" : " (not available: " + b.unavailable_reason + ")");
+  }
+  p.option("solver", "NAME", "solver backend (solvers/backend_registry.h):" + backends);
   p.repeated("set", "KEY=VALUE",
              "override a configuration value, e.g. --set sensor.range_m=30 (keys as in "
              "scenarios/defaults.json)");

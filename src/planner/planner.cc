@@ -12,7 +12,6 @@
 #include "dtmpc/planner/prediction.h"
 #include "dtmpc/safety/chance_constraints.h"
 #include "dtmpc/safety/collision_ellipse.h"
-#include "dtmpc/solvers/ipopt_options.h"
 #include "dtmpc/uncertainty/quantile.h"
 
 namespace dtmpc {
@@ -42,14 +41,6 @@ bool all_finite(const std::vector<double>& v) {
 }
 
 }  // namespace
-
-std::unique_ptr<Solver> make_solver(const std::string& name, const RunConfig& config) {
-  if (name == "ipopt") return make_ipopt_solver(config.ipopt);
-  if (name == "slsqp") return make_slsqp_solver();
-  if (name == "ceres") return make_ceres_solver();
-  throw std::invalid_argument("solver backend '" + name +
-                              "' is not available in this build (available: ipopt, slsqp, ceres)");
-}
 
 Planner::Planner(const Scenario& scenario, std::unique_ptr<Solver> solver,
                  std::unique_ptr<DecisionFunction> decision)

@@ -12,6 +12,7 @@
 #include "dtmpc/scenario/config.h"
 #include "dtmpc/scenario/limits.h"
 #include "dtmpc/scenario/scenario_loader.h"
+#include "dtmpc/solvers/backend_registry.h"
 
 #include "strict_json.h"
 
@@ -48,13 +49,19 @@ using internal::positive;
 using internal::probability;
 using internal::sigma;
 
-const std::vector<std::string> kSolverNames = {"ipopt", "slsqp", "ceres"};
-
 Check above(const limits::Limit& l) { return internal::limited_above(l.value, l.reason); }
 Check below(const limits::Limit& l) { return internal::limited_below(l.value, l.reason); }
 const std::vector<std::string> kMuStrategies = {"monotone", "adaptive"};
 const std::vector<std::string> kScalingMethods = {"gradient-based", "equilibration-based",
                                                   "user-scaling", "none"};
+const std::vector<std::string> kCeresLinearSolvers = {"auto", "dense_qr", "sparse_normal_cholesky"};
+
+/// > 1.
+Check greater_than_one() {
+  return [](double v) {
+    return v > 1.0 ? std::string() : "must be > 1, got " + internal::format_number(v);
+  };
+}
 
 // Every configurable field, in file order. `C` is RunConfig (reading) or
 // const RunConfig (writing); `V` is ConfigReader or ConfigWriter.
@@ -176,6 +183,27 @@ void visit_config(V& v, C& c) {
     v.boolean("mumps_trace", p.mumps_trace);
     v.text("options_file", p.options_file, readable_file);
   });
+  v.object("slsqp", [&] {
+    auto& p = c.slsqp;
+    v.number("ftol_rel", p.ftol_rel, non_negative());
+    v.number("xtol_rel", p.xtol_rel, non_negative());
+    v.number("slack_scale", p.slack_scale, positive());
+    v.integer("evaluations_per_iteration", p.evaluations_per_iteration, at_least(1));
+  });
+  v.object("ceres", [&] {
+    auto& p = c.ceres;
+    v.boolean("curvature_residuals", p.curvature_residuals);
+    v.number("initial_penalty", p.initial_penalty, positive());
+    v.number("penalty_growth", p.penalty_growth, greater_than_one());
+    v.number("max_penalty", p.max_penalty, positive());
+    v.number("violation_decrease", p.violation_decrease, open_interval(0.0, 1.0));
+    v.integer("max_outer_iterations", p.max_outer_iterations, at_least(1));
+    v.boolean("bounds_as_constraints", p.bounds_as_constraints);
+    v.choice("linear_solver", p.linear_solver, kCeresLinearSolvers);
+    v.number("function_tolerance", p.function_tolerance, positive());
+    v.number("gradient_tolerance", p.gradient_tolerance, positive());
+    v.number("parameter_tolerance", p.parameter_tolerance, positive());
+  });
   v.object("sensor", [&] {
     auto& s = c.sensor;
     v.number("range_m", s.range_m, both(positive(), above(limits::kMaxSensorRangeM)));
@@ -204,7 +232,7 @@ void visit_config(V& v, C& c) {
     v.enumeration("planner", l.planner, parse_planner);
     v.enumeration("planner_model", l.planner_model, parse_vehicle_model);
     v.optional_enumeration("sim_model", l.sim_model, parse_vehicle_model);
-    v.choice("solver", l.solver, kSolverNames);
+    v.choice("solver", l.solver, solver_backend_names());
     v.number("duration_s", l.duration_s, both(positive(), above(limits::kMaxDurationS)));
     v.number("initial_time_budget_s", l.initial_time_budget_s,
              both(positive(), above(limits::kMaxTimeBudgetS)));
@@ -461,6 +489,12 @@ RunConfig config_from_json(const nlohmann::json& config, const std::string& file
   if (!o.IsValid(&error)) {
     const std::string field = ocp_field_path(first_word(error));
     internal::fail(file, field.empty() ? base_path : base_path + "/" + field, error);
+  }
+  if (c.ceres.max_penalty < c.ceres.initial_penalty) {
+    internal::fail(file, base_path + "/ceres/max_penalty",
+                   "needs max_penalty >= initial_penalty, got " +
+                       internal::format_number(c.ceres.max_penalty) + " and " +
+                       internal::format_number(c.ceres.initial_penalty));
   }
   if (!c.solver.IsValid(&error)) {
     internal::fail(file, base_path + "/solver/" + first_word(error), error);

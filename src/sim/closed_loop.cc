@@ -8,6 +8,7 @@
 
 #include "dtmpc/sim/sensor.h"
 #include "dtmpc/sim/world.h"
+#include "dtmpc/solvers/backend_registry.h"
 #include "dtmpc/vehicle/integrators.h"
 #include "dtmpc/vehicle/models.h"
 
@@ -127,7 +128,7 @@ RunResult run_closed_loop(const Scenario& scenario, const ProgressCallback& prog
 
   World world(scenario);
   Sensor sensor(scenario, cfg.sensor);
-  Planner planner(scenario, make_solver(cfg.loop.solver, cfg));
+  Planner planner(scenario, make_solver(cfg.loop.solver, backend_options(cfg)));
   const RouteSpec& ego_route = scenario.route(scenario.ego.route);
   const Route& route = *ego_route.route;
 

@@ -10,6 +10,7 @@
 
 #include "dtmpc/scenario/config.h"
 #include "dtmpc/scenario/scenario_loader.h"
+#include "dtmpc/solvers/backend_registry.h"
 
 #include "scenario/scenario_test_util.h"
 
@@ -98,8 +99,8 @@ TEST(ConfigJson, UnknownKeyNamesItsPathAndTheAcceptedKeys) {
 
   const ScenarioError top = config_error(json::parse(R"({"horizon": {}, "planner": "dt"})"));
   EXPECT_EQ(top.path, "/config/planner");
-  EXPECT_NE(top.reason.find("accepted keys: costs, decision, horizon, integrator, ipopt, limits, "
-                            "loop, prediction, safety, sensor, solver, vehicle"),
+  EXPECT_NE(top.reason.find("accepted keys: ceres, costs, decision, horizon, integrator, ipopt, "
+                            "limits, loop, prediction, safety, sensor, slsqp, solver, vehicle"),
             std::string::npos)
       << top.reason;
   // The raw Ipopt option maps are not part of the file.
@@ -225,13 +226,16 @@ TEST(ConfigJson, NamesAndEnumerations) {
   EXPECT_EQ(read(R"({"loop": {"sim_model": null}})").loop.sim_model, std::nullopt);
   EXPECT_NE(reason(R"({"loop": {"planner_model": "bicycle"}})").find("'bicycle'"),
             std::string::npos);
-  for (const char* solver : {"ipopt", "slsqp", "ceres"}) {
-    EXPECT_EQ(
-        read(("{\"loop\": {\"solver\": \"" + std::string(solver) + "\"}}").c_str()).loop.solver,
-        solver);
+  // loop.solver accepts exactly the registered backends
+  // (tests/solvers/backend_registry_test.cc pins the registry down).
+  std::string names;
+  for (const std::string& solver : solver_backend_names()) {
+    EXPECT_EQ(read(("{\"loop\": {\"solver\": \"" + solver + "\"}}").c_str()).loop.solver,
+              solver);
+    names += (names.empty() ? "" : ", ") + solver;
   }
   EXPECT_EQ(reason(R"({"loop": {"solver": "osqp"}})"),
-            "unknown value \"osqp\" (expected one of: ipopt, slsqp, ceres)");
+            "unknown value \"osqp\" (expected one of: " + names + ")");
   EXPECT_EQ(reason(R"({"ipopt": {"mu_strategy": "probing"}})"),
             "unknown value \"probing\" (expected one of: monotone, adaptive)");
 }
@@ -253,6 +257,27 @@ TEST(ConfigJson, IpoptMumpsTuningAndOptionsFile) {
   const std::string present = testing::source_path("tests/scenario/empty_ipopt.opt");
   EXPECT_EQ(config_from_json({{"ipopt", {{"options_file", present}}}}, "c").ipopt.options_file,
             present);
+}
+
+TEST(ConfigJson, SlsqpAndCeresSectionsAreChecked) {
+  const auto error = [](const char* text) { return config_error(json::parse(text)); };
+  EXPECT_EQ(error(R"({"slsqp": {"ftol_rel": -1e-9}})").path, "/config/slsqp/ftol_rel");
+  EXPECT_EQ(error(R"({"slsqp": {"evaluations_per_iteration": 0}})").path,
+            "/config/slsqp/evaluations_per_iteration");
+  EXPECT_EQ(error(R"({"ceres": {"penalty_growth": 1.0}})").reason, "must be > 1, got 1");
+  EXPECT_EQ(error(R"({"ceres": {"violation_decrease": 1.0}})").path,
+            "/config/ceres/violation_decrease");
+  const ScenarioError order = error(R"({"ceres": {"initial_penalty": 1e3, "max_penalty": 10}})");
+  EXPECT_EQ(order.path, "/config/ceres/max_penalty");
+  EXPECT_EQ(order.reason, "needs max_penalty >= initial_penalty, got 10 and 1000");
+  EXPECT_EQ(error(R"({"ceres": {"linear_solver": "cgnr"}})").reason,
+            "unknown value \"cgnr\" (expected one of: auto, dense_qr, sparse_normal_cholesky)");
+  EXPECT_NE(error(R"({"ceres": {"max_outer_iterations": 2.5}})").reason, "");
+  const RunConfig c = config_from_json(
+      json::parse(R"({"slsqp": {"slack_scale": 10}, "ceres": {"linear_solver": "dense_qr"}})"), "c");
+  EXPECT_EQ(c.slsqp.slack_scale, 10.0);
+  EXPECT_EQ(c.ceres.linear_solver, "dense_qr");
+  EXPECT_EQ(c.ceres.max_outer_iterations, CeresOptions{}.max_outer_iterations);
 }
 
 TEST(ConfigJson, BasePathPrefixesEveryErrorPath) {

@@ -135,6 +135,23 @@ inline void expect_config_eq(const RunConfig& a, const RunConfig& b) {
   EXPECT_EQ(p.numeric_options, q.numeric_options);
   EXPECT_EQ(p.integer_options, q.integer_options);
 
+  EXPECT_EQ(a.slsqp.ftol_rel, b.slsqp.ftol_rel);
+  EXPECT_EQ(a.slsqp.xtol_rel, b.slsqp.xtol_rel);
+  EXPECT_EQ(a.slsqp.slack_scale, b.slsqp.slack_scale);
+  EXPECT_EQ(a.slsqp.evaluations_per_iteration, b.slsqp.evaluations_per_iteration);
+
+  EXPECT_EQ(a.ceres.curvature_residuals, b.ceres.curvature_residuals);
+  EXPECT_EQ(a.ceres.initial_penalty, b.ceres.initial_penalty);
+  EXPECT_EQ(a.ceres.penalty_growth, b.ceres.penalty_growth);
+  EXPECT_EQ(a.ceres.max_penalty, b.ceres.max_penalty);
+  EXPECT_EQ(a.ceres.violation_decrease, b.ceres.violation_decrease);
+  EXPECT_EQ(a.ceres.max_outer_iterations, b.ceres.max_outer_iterations);
+  EXPECT_EQ(a.ceres.bounds_as_constraints, b.ceres.bounds_as_constraints);
+  EXPECT_EQ(a.ceres.linear_solver, b.ceres.linear_solver);
+  EXPECT_EQ(a.ceres.function_tolerance, b.ceres.function_tolerance);
+  EXPECT_EQ(a.ceres.gradient_tolerance, b.ceres.gradient_tolerance);
+  EXPECT_EQ(a.ceres.parameter_tolerance, b.ceres.parameter_tolerance);
+
   EXPECT_EQ(a.sensor.range_m, b.sensor.range_m);
   EXPECT_EQ(a.sensor.sigma_position_m, b.sensor.sigma_position_m);
   EXPECT_EQ(a.sensor.sigma_speed_mps, b.sensor.sigma_speed_mps);
@@ -275,6 +292,8 @@ inline RunConfig non_default_config() {
   c.ipopt.mumps_node_amalgamation = 12;
   c.ipopt.mumps_trace = true;
   c.ipopt.options_file = testing::source_path("tests/scenario/empty_ipopt.opt");
+  c.slsqp = {1e-7, 3e-9, 50.0, 4};
+  c.ceres = {false, 500.0, 4.5, 2e8, 0.3, 9, false, "dense_qr", 1e-9, 2e-9, 3e-9};
   c.sensor = {80.0, 0.3, 0.25, 0.07, 0.06, 0.25, std::numeric_limits<std::uint64_t>::max()};
   c.prediction = {0.4, 9.5};
   c.decision = {0.03, 0.02, 2.5, 1.5, 0.1};

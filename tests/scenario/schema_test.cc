@@ -11,6 +11,7 @@
 #include <gtest/gtest.h>
 
 #include "dtmpc/scenario/scenario_loader.h"
+#include "dtmpc/solvers/backend_registry.h"
 
 #include "scenario/scenario_test_util.h"
 
@@ -181,6 +182,16 @@ json docs_example() {
   return json::parse(doc.substr(begin + 8, end - begin - 8));
 }
 
+TEST(Schema, SolverNamesAreTheBackendRegistry) {
+  const json& solver = resolve(schema().at("$defs").at("config_loop")).at("properties").at("solver");
+  EXPECT_EQ(solver.at("enum").get<std::vector<std::string>>(), solver_backend_names());
+  // Every backend has its options section in the configuration.
+  const json& config = schema().at("$defs").at("config").at("properties");
+  for (const BackendInfo& b : solver_backends()) {
+    EXPECT_TRUE(config.contains(b.options_section)) << b.name;
+  }
+}
+
 TEST(Schema, ScenarioObjectsMatchTheLoader) {
   const json example = docs_example();
   walk(example, example, schema(), "", /*complete=*/false,
@@ -219,11 +230,13 @@ TEST(Structs, SizesAreThoseTheLoaderKnows) {
   EXPECT_EQ(sizeof(OcpOptions), 376u);
   EXPECT_EQ(sizeof(SolverOptions), 56u);
   EXPECT_EQ(sizeof(IpoptOptions), 344u);
+  EXPECT_EQ(sizeof(SlsqpOptions), 32u);
+  EXPECT_EQ(sizeof(CeresOptions), 104u);
   EXPECT_EQ(sizeof(SensorConfig), 56u);
   EXPECT_EQ(sizeof(PredictionConfig), 16u);
   EXPECT_EQ(sizeof(DecisionConfig), 40u);
   EXPECT_EQ(sizeof(LoopConfig), 72u);
-  EXPECT_EQ(sizeof(RunConfig), 992u);
+  EXPECT_EQ(sizeof(RunConfig), 1128u);
   EXPECT_EQ(sizeof(RouteSpec), 64u);
   EXPECT_EQ(sizeof(EgoSpec), 56u);
   EXPECT_EQ(sizeof(AgentBehavior), 56u);

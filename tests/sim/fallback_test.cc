@@ -8,6 +8,7 @@
 
 #include "dtmpc/environment/perception.h"
 #include "dtmpc/planner/planner.h"
+#include "dtmpc/solvers/backend_registry.h"
 
 #include "sim/closed_loop_test_util.h"
 
@@ -34,7 +35,7 @@ TEST(Fallback, ZeroTimeBudgetEndsInFullBrakingWithoutCrash) {
 
 TEST(Fallback, NonFiniteMeasurementIsAnInvalidProblemNotACrash) {
   const Scenario scenario = load_scenario("phantom_cleared");
-  Planner planner(scenario, make_solver("ipopt", scenario.config));
+  Planner planner(scenario, make_solver("ipopt", backend_options(scenario.config)));
   std::vector<double> x0(planner.state_dim(), 0.0);
   x0[3] = 10.0;
   std::vector<double> pinned(scenario.config.ocp.pinned_steps * Planner::input_dim(), 0.0);

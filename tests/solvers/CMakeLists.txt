@@ -1,1 +1,2 @@
 dtmpc_test(solvers_backend_test backend_test.cc)
+dtmpc_test(solvers_backend_registry_test backend_registry_test.cc)

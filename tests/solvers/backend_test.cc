@@ -1,5 +1,6 @@
-// The shared test problems, solved by every backend (ipopt, slsqp, ceres)
-// with per-backend tolerances; OCP answers judged by evaluate_plan().
+// The shared test problems, solved by every registered backend
+// (solvers/backend_registry.h) with per-backend tolerances; OCP answers
+// judged by evaluate_plan().
 
 #include <algorithm>
 #include <chrono>
@@ -15,6 +16,7 @@
 #include "dtmpc/ocp/multiple_shooting.h"
 #include "dtmpc/ocp/single_shooting.h"
 #include "dtmpc/solvers/backend_options.h"
+#include "dtmpc/solvers/backend_registry.h"
 #include "dtmpc/solvers/ipopt_options.h"
 #include "dtmpc/solvers/solver.h"
 
@@ -32,16 +34,24 @@ struct Backend {
   double ocp_cost_rel;   ///< evaluator cost against Ipopt's on the DT-MPC instance
 };
 
+/// Every registered backend, with its tolerances (a backend added to the
+/// registry needs a row here: BackendTolerances.CoverEveryRegisteredBackend).
+const std::vector<Backend> kBackends = {Backend{"ipopt", 1e-6, 1e-4, 1e-6},
+                                        Backend{"slsqp", 1e-5, 2e-3, 1e-2},
+                                        Backend{"ceres", 1e-4, 5e-3, 1e-2}};
+
 std::unique_ptr<Solver> make(const std::string& name) {
-  if (name == "ipopt") {
-    // These problems check accuracy against known optima: ask for a tight
-    // complementarity (the default 1e-2 is in cost units of dtmpc's OCP).
-    IpoptOptions tight;
-    tight.complementarity_tolerance = 1e-8;
-    return make_ipopt_solver(tight);
-  }
-  if (name == "slsqp") return make_slsqp_solver();
-  return make_ceres_solver();
+  // These problems check accuracy against known optima: ask Ipopt for a tight
+  // complementarity (the default 1e-2 is in cost units of dtmpc's OCP).
+  BackendOptions options;
+  options.ipopt.complementarity_tolerance = 1e-8;
+  return make_solver(name, options);
+}
+
+TEST(BackendTolerances, CoverEveryRegisteredBackend) {
+  std::vector<std::string> names;
+  for (const Backend& b : kBackends) names.push_back(b.name);
+  EXPECT_EQ(names, solver_backend_names());
 }
 
 SolverOptions generous() {
@@ -283,10 +293,7 @@ TEST_P(BackendTest, EarlyStopsThatViolateAreNeverUsable) {
   }
 }
 
-INSTANTIATE_TEST_SUITE_P(AllBackends, BackendTest,
-                         ::testing::Values(Backend{"ipopt", 1e-6, 1e-4, 1e-6},
-                                           Backend{"slsqp", 1e-5, 2e-3, 1e-2},
-                                           Backend{"ceres", 1e-4, 5e-3, 1e-2}),
+INSTANTIATE_TEST_SUITE_P(AllBackends, BackendTest, ::testing::ValuesIn(kBackends),
                          [](const ::testing::TestParamInfo<Backend>& i) { return i.param.name; });
 
 // --- Transcription-specific checks -----------------------------------------
@@ -446,7 +453,7 @@ TEST(SingleShooting, SensitivitiesMatchFiniteDifferences) {
 }
 
 TEST(BackendBudget, EveryBackendStopsNearItsBudgetOnTheFullHorizon) {
-  for (const std::string name : {"ipopt", "slsqp", "ceres"}) {
+  for (const std::string& name : solver_backend_names()) {
     DtMpcInstance inst(60);
     auto solver = make(name);
     auto nlp = solver->transcribe(inst.problem);

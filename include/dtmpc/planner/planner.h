@@ -62,10 +62,6 @@ struct PlannerStep {
   bool deadline_missed = false;
 };
 
-/// Creates a solver backend by name ("ipopt", "slsqp", "ceres"; throws std::invalid_argument
-/// naming unknown or unavailable backends).
-std::unique_ptr<Solver> make_solver(const std::string& name, const RunConfig& config);
-
 class Planner {
  public:
   /// Keeps a reference to `scenario` (routes, intersections, configuration).

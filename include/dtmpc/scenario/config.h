@@ -15,6 +15,7 @@
 
 #include "dtmpc/ocp/ocp_options.h"
 #include "dtmpc/safety/chance_constraints.h"
+#include "dtmpc/solvers/backend_options.h"
 #include "dtmpc/solvers/ipopt_options.h"
 #include "dtmpc/solvers/solver_options.h"
 #include "dtmpc/vehicle/model_kind.h"
@@ -70,6 +71,7 @@ struct LoopConfig {
   /// Vehicle model of the simulated ego (may be of higher fidelity than the
   /// planner's); defaults to the planner's.
   std::optional<VehicleModelKind> sim_model;
+  /// Solver backend by name (solvers/backend_registry.h: ipopt, slsqp, ceres).
   std::string solver = "ipopt";
   double duration_s = 10.0;
   /// Budget [s] of the first solve (measured as solver.time_budget_s, see
@@ -85,12 +87,19 @@ struct LoopConfig {
 struct RunConfig {
   OcpOptions ocp;
   SolverOptions solver;
-  IpoptOptions ipopt;
+  IpoptOptions ipopt;  ///< used when loop.solver is "ipopt"
+  SlsqpOptions slsqp;  ///< used when loop.solver is "slsqp"
+  CeresOptions ceres;  ///< used when loop.solver is "ceres"
   SensorConfig sensor;
   PredictionConfig prediction;
   DecisionConfig decision;
   LoopConfig loop;
   StopUncertainty object_stop;  ///< Z-plan model of other vehicles (follow drive)
 };
+
+/// The backend sections of `config`, as make_solver() takes them.
+inline BackendOptions backend_options(const RunConfig& config) {
+  return {config.ipopt, config.slsqp, config.ceres};
+}
 
 }  // namespace dtmpc

@@ -1,11 +1,14 @@
 #pragma once
 // Settings specific to the NLopt SLSQP and Ceres backends (config keys
-// "slsqp" and "ceres"; plain data, the backends are made by solvers/solver.h).
+// "slsqp" and "ceres"; plain data, the backends are made by
+// solvers/backend_registry.h).
 // The common settings are SolverOptions (solver_options.h), Ipopt's are in
 // ipopt_options.h.
 // docs/solvers.md explains the formulations and the measured comparison.
 
 #include <string>
+
+#include "dtmpc/solvers/ipopt_options.h"
 
 namespace dtmpc {
 
@@ -50,6 +53,15 @@ struct CeresOptions {
   double function_tolerance = 1e-10;
   double gradient_tolerance = 1e-10;
   double parameter_tolerance = 1e-10;
+};
+
+/// The settings of every backend, one section each (config keys "ipopt",
+/// "slsqp", "ceres"); make_solver() (solvers/backend_registry.h) hands each
+/// backend its own.
+struct BackendOptions {
+  IpoptOptions ipopt;
+  SlsqpOptions slsqp;
+  CeresOptions ceres;
 };
 
 }  // namespace dtmpc

@@ -1,6 +1,6 @@
 #pragma once
 // Ipopt-specific settings of the Ipopt backend (config key "ipopt"; plain
-// data, the backend is made by solvers/solver.h). The defaults are the ones
+// data, the backend is made by solvers/backend_registry.h). The defaults are the ones
 // measured fastest on dtmpc's replanning problems (docs/solvers.md): the
 // monotone barrier strategy (fewer KKT solves per iteration than the
 // adaptive one) and, on warm starts, a small initial barrier parameter.
