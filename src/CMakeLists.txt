@@ -31,7 +31,7 @@ add_library(dtmpc_lib
   solvers/mumps_interposer.cc
   solvers/nlopt_solver.cc
   solvers/solver.cc
-  solvers/solver_options.cc
+  solver_options/solver_options.cc
   plot/axis.cc
   plot/clip.cc
   plot/figure.cc

@@ -45,7 +45,7 @@
 
 #include "dtmpc/ocp/least_squares_form.h"
 #include "dtmpc/ocp/least_squares_ocp.h"
-#include "dtmpc/solvers/backend_options.h"
+#include "dtmpc/solver_options/backend_options.h"
 #include "dtmpc/solvers/solver.h"
 
 #include "solve_start.h"

@@ -9,7 +9,7 @@
 #include <fstream>
 #include <sstream>
 
-#include "dtmpc/solvers/ipopt_options.h"
+#include "dtmpc/solver_options/ipopt_options.h"
 #include "dtmpc/solvers/solver.h"
 
 #include "mumps_interposer.h"

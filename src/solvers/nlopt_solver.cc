@@ -25,7 +25,7 @@
 #include <nlopt.hpp>
 
 #include "dtmpc/ocp/single_shooting.h"
-#include "dtmpc/solvers/backend_options.h"
+#include "dtmpc/solver_options/backend_options.h"
 #include "dtmpc/solvers/solver.h"
 
 #include "solve_start.h"

@@ -43,14 +43,18 @@ forbid("the environment model includes another layer"
        FILES include/dtmpc/environment/* src/environment/*
        PATTERN "^dtmpc/" EXCEPT "^dtmpc/environment/")
 # Issue 15.2: the scenario format knows no solver and no OCP instance; it
-# embeds plain option structs from option headers only.
+# embeds plain option structs (ocp/ocp_options.h, solver_options/).
 forbid("the scenario format includes the solver interface or the OCP"
        FILES include/dtmpc/scenario/*.h
-       PATTERN "^dtmpc/(solvers/|ocp/ocp_problem\\.h)" EXCEPT "^dtmpc/solvers/[a-z_]*_options\\.h$")
-# Option headers include nothing of ocp/ or solvers/ beyond other option headers.
-forbid("an option header includes the OCP or the solver interface"
-       FILES include/dtmpc/solvers/*_options.h include/dtmpc/ocp/ocp_options.h
-       PATTERN "^dtmpc/(ocp|solvers)/" EXCEPT "^dtmpc/(ocp|solvers)/[a-z_]*_options\\.h$")
+       PATTERN "^dtmpc/(solvers/|ocp/ocp_problem\\.h)")
+# Option headers are plain data: solver_options/ includes nothing of dtmpc
+# beyond itself, ocp/ocp_options.h nothing of ocp/ or solvers/.
+forbid("a solver option header includes another layer"
+       FILES include/dtmpc/solver_options/* src/solver_options/*
+       PATTERN "^dtmpc/" EXCEPT "^dtmpc/solver_options/")
+forbid("the OCP option header includes the OCP or the solver interface"
+       FILES include/dtmpc/ocp/ocp_options.h
+       PATTERN "^dtmpc/(ocp|solvers)/" EXCEPT "^dtmpc/ocp/[a-z_]*_options\\.h$")
 
 list(LENGTH violations count)
 if(count GREATER 0)

@@ -21,7 +21,7 @@
 
 #include "dtmpc/ocp/evaluator.h"
 #include "dtmpc/ocp/multiple_shooting.h"
-#include "dtmpc/solvers/ipopt_options.h"
+#include "dtmpc/solver_options/ipopt_options.h"
 #include "dtmpc/solvers/solver.h"
 
 #include "ocp/ocp_test_util.h"

@@ -15,9 +15,9 @@
 #include "dtmpc/ocp/least_squares_ocp.h"
 #include "dtmpc/ocp/multiple_shooting.h"
 #include "dtmpc/ocp/single_shooting.h"
-#include "dtmpc/solvers/backend_options.h"
+#include "dtmpc/solver_options/backend_options.h"
+#include "dtmpc/solver_options/ipopt_options.h"
 #include "dtmpc/solvers/backend_registry.h"
-#include "dtmpc/solvers/ipopt_options.h"
 #include "dtmpc/solvers/solver.h"
 
 #include "ocp/ocp_test_util.h"

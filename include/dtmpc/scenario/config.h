@@ -15,9 +15,9 @@
 
 #include "dtmpc/ocp/ocp_options.h"
 #include "dtmpc/safety/chance_constraints.h"
-#include "dtmpc/solvers/backend_options.h"
-#include "dtmpc/solvers/ipopt_options.h"
-#include "dtmpc/solvers/solver_options.h"
+#include "dtmpc/solver_options/backend_options.h"
+#include "dtmpc/solver_options/ipopt_options.h"
+#include "dtmpc/solver_options/solver_options.h"
 #include "dtmpc/vehicle/model_kind.h"
 
 namespace dtmpc {

@@ -15,7 +15,7 @@
 
 #include <nlohmann/json_fwd.hpp>
 
-#include "dtmpc/solvers/backend_options.h"
+#include "dtmpc/solver_options/backend_options.h"
 
 namespace dtmpc {
 

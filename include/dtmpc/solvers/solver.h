@@ -19,9 +19,9 @@
 
 #include "dtmpc/ocp/nlp.h"
 #include "dtmpc/ocp/transcription.h"
-#include "dtmpc/solvers/backend_options.h"
-#include "dtmpc/solvers/ipopt_options.h"
-#include "dtmpc/solvers/solver_options.h"
+#include "dtmpc/solver_options/backend_options.h"
+#include "dtmpc/solver_options/ipopt_options.h"
+#include "dtmpc/solver_options/solver_options.h"
 
 namespace dtmpc {
 
@@ -91,14 +91,14 @@ class Solver {
   virtual std::unique_ptr<OcpTranscription> transcribe(const OcpProblem& problem) const;
 };
 
-/// The Ipopt backend (exact sparse Hessian, MUMPS; solvers/ipopt_options.h).
+/// The Ipopt backend (exact sparse Hessian, MUMPS; solver_options/ipopt_options.h).
 std::unique_ptr<Solver> make_ipopt_solver(IpoptOptions options);
 std::unique_ptr<Solver> make_ipopt_solver();
-/// NLopt LD_SLSQP on the condensed single-shooting NLP (dense; solvers/backend_options.h).
+/// NLopt LD_SLSQP on the condensed single-shooting NLP (dense; solver_options/backend_options.h).
 std::unique_ptr<Solver> make_slsqp_solver(SlsqpOptions options);
 std::unique_ptr<Solver> make_slsqp_solver();
 /// Ceres on the least-squares form with an augmented-Lagrangian outer loop
-/// (solvers/backend_options.h).
+/// (solver_options/backend_options.h).
 std::unique_ptr<Solver> make_ceres_solver(CeresOptions options);
 std::unique_ptr<Solver> make_ceres_solver();
 

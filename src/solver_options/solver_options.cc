@@ -1,4 +1,4 @@
-#include "dtmpc/solvers/solver_options.h"
+#include "dtmpc/solver_options/solver_options.h"
 
 #include <algorithm>
 #include <cmath>

@@ -8,7 +8,7 @@
 
 #include <string>
 
-#include "dtmpc/solvers/ipopt_options.h"
+#include "dtmpc/solver_options/ipopt_options.h"
 
 namespace dtmpc {
 
