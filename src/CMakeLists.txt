@@ -77,6 +77,10 @@ add_executable(dtmpc
   cli/args.cc
   cli/bench.cc
   cli/compare.cc
+  cli/compare_json.cc
+  cli/compare_request.cc
+  cli/compare_run.cc
+  cli/compare_tables.cc
   cli/not_yet.cc
   cli/report.cc
   cli/run.cc
