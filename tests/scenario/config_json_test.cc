@@ -230,8 +230,7 @@ TEST(ConfigJson, NamesAndEnumerations) {
   // (tests/solvers/backend_registry_test.cc pins the registry down).
   std::string names;
   for (const std::string& solver : solver_backend_names()) {
-    EXPECT_EQ(read(("{\"loop\": {\"solver\": \"" + solver + "\"}}").c_str()).loop.solver,
-              solver);
+    EXPECT_EQ(read(("{\"loop\": {\"solver\": \"" + solver + "\"}}").c_str()).loop.solver, solver);
     names += (names.empty() ? "" : ", ") + solver;
   }
   EXPECT_EQ(reason(R"({"loop": {"solver": "osqp"}})"),
@@ -274,7 +273,8 @@ TEST(ConfigJson, SlsqpAndCeresSectionsAreChecked) {
             "unknown value \"cgnr\" (expected one of: auto, dense_qr, sparse_normal_cholesky)");
   EXPECT_NE(error(R"({"ceres": {"max_outer_iterations": 2.5}})").reason, "");
   const RunConfig c = config_from_json(
-      json::parse(R"({"slsqp": {"slack_scale": 10}, "ceres": {"linear_solver": "dense_qr"}})"), "c");
+      json::parse(R"({"slsqp": {"slack_scale": 10}, "ceres": {"linear_solver": "dense_qr"}})"),
+      "c");
   EXPECT_EQ(c.slsqp.slack_scale, 10.0);
   EXPECT_EQ(c.ceres.linear_solver, "dense_qr");
   EXPECT_EQ(c.ceres.max_outer_iterations, CeresOptions{}.max_outer_iterations);

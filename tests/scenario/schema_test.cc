@@ -183,7 +183,8 @@ json docs_example() {
 }
 
 TEST(Schema, SolverNamesAreTheBackendRegistry) {
-  const json& solver = resolve(schema().at("$defs").at("config_loop")).at("properties").at("solver");
+  const json& solver =
+      resolve(schema().at("$defs").at("config_loop")).at("properties").at("solver");
   EXPECT_EQ(solver.at("enum").get<std::vector<std::string>>(), solver_backend_names());
   // Every backend has its options section in the configuration.
   const json& config = schema().at("$defs").at("config").at("properties");
