@@ -92,6 +92,7 @@ json loop_json(const LoopResult& r) {
           {"collisions", s.collisions},
           {"replans", s.replans},
           {"failed_replans", s.solver_failures},
+          {"deadline_misses", s.deadline_misses},
           {"fallback_ticks", s.fallback_steps},
           {"distance_travelled_m", s.distance_travelled_m},
           {"final_speed_mps", s.final_speed_mps},

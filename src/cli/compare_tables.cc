@@ -85,15 +85,16 @@ std::string loop_table(const CompareRequest& request, const CompareResults& resu
   if (results.loops.empty()) return "";
   plot::Table t({"backend", "solve ms median / max", "iterations median", "cost median",
                  "max violation", "min chance margin m", "min clearance m", "collisions",
-                 "failed replans", "fallback ticks", "distance m", "safe"});
+                 "failed replans", "deadline misses", "fallback ticks", "distance m", "safe"});
   for (const LoopResult& r : results.loops) {
     const RunSummary& s = r.summary;
-    t.add_row(
-        {r.backend, fmt(s.solve_ms_median, 1) + " / " + fmt(s.solve_ms_max, 1),
-         fmt(s.iterations_median, 0), fmt(r.cost_median, 2), sci(r.max_violation),
-         fmt(s.min_chance_margin_m, 2), fmt(s.min_clearance_m, 2), std::to_string(s.collisions),
-         std::to_string(s.solver_failures) + " / " + std::to_string(s.replans),
-         std::to_string(s.fallback_steps), fmt(s.distance_travelled_m, 1), r.safe ? "yes" : "no"});
+    t.add_row({r.backend, fmt(s.solve_ms_median, 1) + " / " + fmt(s.solve_ms_max, 1),
+               fmt(s.iterations_median, 0), fmt(r.cost_median, 2), sci(r.max_violation),
+               fmt(s.min_chance_margin_m, 2), fmt(s.min_clearance_m, 2),
+               std::to_string(s.collisions),
+               std::to_string(s.solver_failures) + " / " + std::to_string(s.replans),
+               std::to_string(s.deadline_misses), std::to_string(s.fallback_steps),
+               fmt(s.distance_travelled_m, 1), r.safe ? "yes" : "no"});
   }
   std::ostringstream caption;
   caption << "Closed loop (" << request.scenario.config.loop.duration_s << " s, budget "

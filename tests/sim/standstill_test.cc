@@ -16,6 +16,7 @@
 #include "dtmpc/planner/planner.h"
 #include "dtmpc/scenario/scenario_loader.h"
 #include "dtmpc/sim/closed_loop.h"
+#include "dtmpc/solvers/backend_registry.h"
 
 namespace dtmpc {
 namespace {
@@ -50,7 +51,7 @@ struct ParkedOutsideTheCorridor {
 TEST(Standstill, ParkedOutsideTheCorridorIsNotInfeasible) {
   const ParkedOutsideTheCorridor c;
   ASSERT_GT(std::abs(c.x0[1]), c.scenario.config.ocp.corridor_half_width_m);
-  Planner planner(c.scenario, make_solver("ipopt", c.scenario.config));
+  Planner planner(c.scenario, make_solver("ipopt", backend_options(c.scenario.config)));
   const PlannerStep step = planner.replan(10.0, c.x0, c.pinned, c.perception());
   EXPECT_NE(step.summary.status, SolveStatus::kInfeasible) << step.summary.message;
   EXPECT_TRUE(step.solved) << step.note << ": " << step.summary.message;
@@ -64,7 +65,7 @@ TEST(Standstill, ParkedOutsideTheCorridorIsNotInfeasible) {
   std::vector<double> moving = c.x0;
   moving[StateIndex::kV] = 2.0 * kNearStandstillMps;
   moving[StateIndex::kPsi] = 0.0;
-  Planner fresh(c.scenario, make_solver("ipopt", c.scenario.config));
+  Planner fresh(c.scenario, make_solver("ipopt", backend_options(c.scenario.config)));
   EXPECT_TRUE(
       fresh.replan(10.0, moving, c.pinned, c.perception()).scene.reference_contouring.empty());
 }
@@ -72,7 +73,7 @@ TEST(Standstill, ParkedOutsideTheCorridorIsNotInfeasible) {
 TEST(Standstill, TheCorridorWidensOnlyToContainTheBrakingRollout) {
   const ParkedOutsideTheCorridor c;
   const OcpOptions& o = c.scenario.config.ocp;
-  const Planner planner(c.scenario, make_solver("ipopt", c.scenario.config));
+  const Planner planner(c.scenario, make_solver("ipopt", backend_options(c.scenario.config)));
   // Parked: the rollout keeps the pose, so every stage's lateral bound moves
   // out to the measured offset plus the margin; the lag bound is unchanged.
   const auto parked = braking_reference_contouring(planner, c.x0, c.pinned);
