@@ -1,0 +1,195 @@
+// Columnar storage of one run's replans, appended as they arrive (live) or all
+// at once (recorded file). Views read columns; nothing here draws.
+import { readRecord, readWorld, constraintFamily } from './schema.js';
+
+/** A growable Float64 column (amortised doubling; NaN for missing values). */
+export class Column {
+  constructor(capacity = 64) {
+    this.data = new Float64Array(capacity);
+    this.length = 0;
+  }
+  push(v) {
+    if (this.length === this.data.length) {
+      const d = new Float64Array(this.data.length * 2);
+      d.set(this.data);
+      this.data = d;
+    }
+    this.data[this.length++] = typeof v === 'number' ? v : NaN;
+  }
+  view() {
+    return this.data.subarray(0, this.length);
+  }
+  /** A plain array view (uPlot wants arrays with null for gaps). */
+  toArray() {
+    const out = new Array(this.length);
+    for (let i = 0; i < this.length; ++i) out[i] = Number.isFinite(this.data[i]) ? this.data[i] : null;
+    return out;
+  }
+}
+
+/** One run: its world, its replan records by index and per-replan columns. */
+export class Run {
+  constructor({ id, label = '', planner = '', backend = '', model = '', scenario = '', world = null,
+    config = null, group = null } = {}) {
+    this.id = id;
+    this.label = label;
+    this.planner = planner;
+    this.backend = backend;
+    this.model = model;
+    this.scenario = scenario;
+    this.group = group;
+    this.config = config;
+    this.worldRaw = world;
+    this.world = readWorld(world, config);
+    this.records = [];
+    this.state = 'running';
+    this.summary = null;
+    this.version = 0; // bumped on every change; views redraw when it moves
+    this.duplicates = 0;
+    this.cols = { t: new Column(), solveMs: new Column(), iterations: new Column(), tPin: new Column(),
+      dmin: new Column(), clearance: new Column(), accepted: new Column(), latencyMs: new Column() };
+    this.weightCols = new Map(); // maneuver -> Column
+    this.marginCols = new Map(); // constraint label -> Column
+    this.ticks = []; // executed history, in time order
+    this.lastTickT = -Infinity;
+  }
+
+  get count() {
+    return this.records.length;
+  }
+
+  get last() {
+    return this.records[this.records.length - 1] || null;
+  }
+
+  _column(map, key) {
+    let c = map.get(key);
+    if (!c) {
+      c = new Column();
+      for (let i = 0; i < this.records.length; ++i) c.push(NaN); // back-fill earlier replans
+      map.set(key, c);
+    }
+    return c;
+  }
+
+  /**
+   * Appends a raw record. Records arrive in index order; a record whose index is
+   * already present is a duplicate (reconnect) and is dropped and counted.
+   * `receivedMs` (wall clock) gives the replan-to-page latency with emitted_unix_ms.
+   */
+  add(raw, receivedMs = NaN) {
+    const idx = Number.isInteger(raw.index) ? raw.index : this.records.length;
+    if (idx < this.records.length) {
+      this.duplicates += 1;
+      return false;
+    }
+    if (idx > this.records.length) {
+      throw new Error(`run ${this.id}: replan ${idx} arrived after ${this.records.length - 1} (a gap)`);
+    }
+    const r = readRecord(raw, this.world, idx);
+    // new maneuvers / constraint labels get a column back-filled for earlier replans
+    for (const name of Object.keys(r.weights)) this._column(this.weightCols, name);
+    for (const label of Object.keys(r.margins)) this._column(this.marginCols, label);
+    this.records.push(r);
+    const c = this.cols;
+    c.t.push(r.t);
+    c.solveMs.push(r.solver.solveMs);
+    c.iterations.push(r.solver.iterations);
+    c.tPin.push(r.tPin !== null ? r.tPin * 1e3 : NaN);
+    c.dmin.push(r.dmin);
+    c.clearance.push(r.minClearance);
+    c.accepted.push(r.accepted ? 1 : 0);
+    c.latencyMs.push(r.emittedMs ? receivedMs - r.emittedMs : NaN);
+    for (const [name, col] of this.weightCols) col.push(r.weights[name]);
+    for (const [label, col] of this.marginCols) col.push(r.margins[label]);
+    for (const tick of r.ticks) this._addTick(tick);
+    this.version += 1;
+    return true;
+  }
+
+  _addTick(tick) {
+    if (!(tick.t_s > this.lastTickT)) return;
+    this.ticks.push(tick);
+    this.lastTickT = tick.t_s;
+  }
+
+  /** A recorded run's trajectory rows become the executed history. */
+  setTrajectory(rows) {
+    for (const row of rows) this._addTick(row);
+    this.version += 1;
+  }
+
+  /** Index of the last replan with t <= time (0 if none). */
+  indexAtTime(time) {
+    const t = this.cols.t.view();
+    let lo = 0;
+    let hi = t.length - 1;
+    if (hi < 0 || time <= t[0]) return 0;
+    if (time >= t[hi]) return hi;
+    while (hi - lo > 1) {
+      const mid = (lo + hi) >> 1;
+      if (t[mid] <= time) lo = mid;
+      else hi = mid;
+    }
+    return lo;
+  }
+
+  /** Families present among the margin labels ("follow", "visibility", ...). */
+  marginFamilies() {
+    return [...new Set([...this.marginCols.keys()].map(constraintFamily))];
+  }
+
+  setState(state, summary) {
+    this.state = state;
+    if (summary) this.summary = summary;
+    this.version += 1;
+  }
+}
+
+/** All runs the page knows, by id, with change listeners (run list, race, compare). */
+export class RunHub {
+  constructor() {
+    this.runs = new Map();
+    this.listeners = new Set();
+    this.replansReceived = 0;
+  }
+  on(fn) {
+    this.listeners.add(fn);
+    return () => this.listeners.delete(fn);
+  }
+  _emit(kind, run) {
+    for (const fn of this.listeners) fn(kind, run);
+  }
+  get(id) {
+    return this.runs.get(String(id));
+  }
+  ensure(meta) {
+    const id = String(meta.id);
+    let run = this.runs.get(id);
+    if (!run) {
+      run = new Run({ ...meta, id });
+      this.runs.set(id, run);
+      this._emit('run', run);
+    }
+    return run;
+  }
+  addReplan(runId, raw, receivedMs) {
+    const run = this.runs.get(String(runId)) || this.ensure({ id: runId });
+    const added = run.add(raw, receivedMs);
+    if (added) {
+      this.replansReceived += 1;
+      this._emit('replan', run);
+    }
+    return added;
+  }
+  setState(runId, state, summary) {
+    const run = this.runs.get(String(runId));
+    if (!run) return;
+    run.setState(state, summary);
+    this._emit('state', run);
+  }
+  /** Runs started by one compare/race request, in arrival order. */
+  group(group) {
+    return [...this.runs.values()].filter((r) => r.group === group);
+  }
+}

@@ -1,0 +1,401 @@
+// Scenario editor: pick a scenario, edit agents, occluders and configuration in
+// this panel or by dragging in the scene (edit mode); every edit is validated by
+// the server's strict loader (POST /api/validate) and an invalid one is refused
+// with the loader's message next to the field its JSON pointer names. A valid
+// edit restarts the run from t = 0 with the edited scenario (live replan).
+import { View, el, download } from './view.js';
+import { getJson, postJson, errorList } from '../lib/api.js';
+import { getPointer, setPointer, nearestPointer } from '../lib/pointer.js';
+import { readWorld } from '../lib/schema.js';
+import { Polyline } from '../lib/route.js';
+import { boxCorners } from '../lib/geometry.js';
+
+const clone = (o) => JSON.parse(JSON.stringify(o));
+
+/** Config fields of the side panel: [pointer below /config, label, unit, kind]. */
+const CONFIG_FIELDS = [
+  ['sensor', 'range_m', 'sensor range', 'm'],
+  ['sensor', 'sigma_position_m', 'σ position (objects)', 'm'],
+  ['sensor', 'sigma_speed_mps', 'σ speed (objects)', 'm/s'],
+  ['sensor', 'ego_sigma_position_m', 'σ position (ego)', 'm'],
+  ['prediction', 'sigma_growth_mps', 'σ growth (prediction)', 'm/s'],
+  ['safety', 'risk_alpha', 'risk α', ''],
+  ['safety', 'ellipse_epsilon_m', 'ellipse ε', 'm'],
+  ['costs/drive', 'weight', 'w drive', ''],
+  ['costs/comfort', 'weight_accel', 'w accel', ''],
+  ['costs/comfort', 'weight_lat_accel', 'w lat. accel', ''],
+  ['costs/comfort', 'weight_jerk', 'w jerk', ''],
+  ['costs/mpcc', 'weight_e_lat', 'w e_lat', ''],
+  ['costs/collision', 'weight', 'w collision', ''],
+];
+
+export class EditorView extends View {
+  constructor(app, root) {
+    super(app, root, 'editor');
+    this.version = 0;
+    this.name = null;
+    this.doc = null; // last valid document
+    this.draft = null; // what the fields show
+    this.effective = null;
+    this.world = null;
+    this.fields = new Map(); // pointer -> {box, errorEl}
+    this.runId = null; // the run this editor started last
+    this.validateTimer = null;
+    this.validating = 0;
+    this.info = null;
+    this.select = el('select', { 'data-testid': 'scenario-select', onchange: () => this.load(this.select.value) });
+    this.liveBox = el('input', { type: 'checkbox', checked: true, 'data-testid': 'live-replan' });
+    this.status = el('div', { class: 'muted', 'data-testid': 'editor-status' });
+    this.form = el('div');
+    this.saveName = el('input', { type: 'text', 'data-testid': 'save-name', size: 18 });
+    root.append(
+      el('div', { class: 'row' }, 'scenario', this.select,
+        el('button', { type: 'button', onclick: () => this.load(this.name) }, 'reload')),
+      el('div', { class: 'note' }, el('label', {}, this.liveBox, ' replan live: '),
+        'every valid edit restarts the run from t = 0 with the edited scenario (the running run is stopped).'),
+      el('div', { class: 'row' },
+        el('button', { type: 'button', 'data-testid': 'run-edited', onclick: () => this.startRun() }, 'run from t = 0'),
+        el('button', { type: 'button', onclick: () => this.addAgent() }, '+ agent'),
+        el('button', { type: 'button', onclick: () => this.addOccluder() }, '+ occluder')),
+      this.status, this.form,
+      el('fieldset', {}, el('legend', {}, 'save'),
+        el('div', { class: 'row' },
+          el('button', { type: 'button', 'data-testid': 'download-scenario', onclick: () => this.downloadDoc() }, 'download JSON'),
+          'as', this.saveName,
+          el('button', { type: 'button', 'data-testid': 'store-scenario', onclick: () => this.store(false) }, 'store on server')),
+        (this.saveStatus = el('div', { class: 'muted', 'data-testid': 'save-status' }))));
+  }
+
+  async init(info) {
+    this.info = info;
+    if (!info) {
+      this.status.textContent = 'the editor needs `dtmpc serve` (this page was opened without the server)';
+      return;
+    }
+    const r = await getJson('/api/scenarios');
+    if (!r.ok) {
+      this.error(`GET /api/scenarios: ${errorList(r.body).map((e) => e.message).join('; ')}`);
+      return;
+    }
+    const names = r.body.map((s) => (typeof s === 'string' ? s : s.name));
+    this.select.replaceChildren(...names.map((n) => el('option', { value: n }, n)));
+    const first = names.includes(info.default_scenario) ? info.default_scenario : names[0];
+    this.select.value = first;
+    await this.load(first, { start: false });
+  }
+
+  async load(name, { start = false } = {}) {
+    if (!name) return;
+    const r = await getJson(`/api/scenarios/${encodeURIComponent(name)}`);
+    if (!r.ok) {
+      this.error(`load ${name}: ${errorList(r.body).map((e) => e.message).join('; ')}`);
+      return;
+    }
+    this.name = name;
+    this.select.value = name;
+    this.doc = clone(r.body.document);
+    this.draft = clone(r.body.document);
+    this.loadedDoc = clone(r.body.document);
+    this.effective = r.body.effective || {};
+    this.saveName.value = `${name}_edited`;
+    this.error('');
+    this.rebuild();
+    if (start) await this.startRun();
+  }
+
+  effectiveConfig() {
+    return this.effective.config || {};
+  }
+
+  /** World of the draft: routes from the effective scenario, occluders from the draft. */
+  rebuildWorld() {
+    const ew = this.effective.world || {};
+    const w = { ...ew, occluders: (this.draft.occluders || []).map((o) => ({ id: o.id, polygon: o.polygon })) };
+    this.world = readWorld(w, this.effectiveConfig());
+    this.lines = new Map();
+    for (const r of this.world.routes) if (r.centerline.length >= 2) this.lines.set(r.id, new Polyline(r.centerline));
+  }
+
+  rebuild() {
+    this.rebuildWorld();
+    this.fields.clear();
+    const d = this.draft;
+    const parts = [];
+    parts.push(el('fieldset', {}, el('legend', {}, 'scenario'),
+      this.numberField('/duration_s', 'duration', 's', this.effective.duration_s)));
+    const routes = this.world.routes.map((r) => r.id);
+    (d.agents || []).forEach((a, i) => {
+      const base = `/agents/${i}`;
+      parts.push(el('fieldset', { 'data-agent': a.id }, el('legend', {}, `agent ${a.id}`),
+        this.textField(`${base}/id`, 'id'),
+        this.selectField(`${base}/route`, 'route', routes),
+        this.numberField(`${base}/s_m`, 's (along route)', 'm'),
+        this.numberField(`${base}/d_m`, 'd (across route)', 'm', 0),
+        this.numberField(`${base}/speed_mps`, 'speed', 'm/s'),
+        this.checkField(`${base}/real`, 'real (not a phantom)', true),
+        this.numberField(`${base}/existence_probability`, 'existence probability', '', 1),
+        this.numberField(`${base}/resolved_at_s`, 'phantom resolved at', 's'),
+        el('button', { type: 'button', onclick: () => this.removeAt('agents', i) }, 'remove agent')));
+    });
+    (d.occluders || []).forEach((o, i) => {
+      parts.push(el('fieldset', {}, el('legend', {}, `occluder ${o.id}`),
+        this.textField(`/occluders/${i}/id`, 'id'),
+        el('div', { class: 'muted' }, `${(o.polygon || []).length} vertices — drag them in the scene (edit scene)`),
+        this.errorSlot(`/occluders/${i}/polygon`),
+        el('button', { type: 'button', onclick: () => this.removeAt('occluders', i) }, 'remove occluder')));
+    });
+    const cfg = [];
+    const info = this.info || {};
+    const backends = (info.backends || []).map((b) => (typeof b === 'string' ? b : b.name));
+    cfg.push(this.selectField('/config/loop/planner', 'planner', info.planners || ['dt', 'conventional'], 'dt'));
+    cfg.push(this.selectField('/config/loop/planner_model', 'model', info.models || ['kinematic'], 'kinematic'));
+    cfg.push(this.selectField('/config/loop/solver', 'backend', backends.length ? backends : ['ipopt'], 'ipopt'));
+    for (const [group, key, label, unit] of CONFIG_FIELDS) cfg.push(this.numberField(`/config/${group}/${key}`, label, unit));
+    parts.push(el('fieldset', {}, el('legend', {}, 'configuration'), ...cfg));
+    this.form.replaceChildren(...parts);
+    this.version += 1;
+    this.app.invalidateAll();
+  }
+
+  /** Value shown for a pointer: the draft's, else the effective scenario's. */
+  shown(pointer, fallback) {
+    const v = getPointer(this.draft, pointer);
+    if (v !== undefined) return v;
+    const e = getPointer(this.effective, pointer);
+    return e !== undefined ? e : fallback;
+  }
+
+  errorSlot(pointer) {
+    const errorEl = el('div', { class: 'field-error', 'data-error-for': pointer });
+    const box = el('div', { class: 'field' }, errorEl);
+    this.fields.set(pointer, { box, errorEl });
+    return box;
+  }
+
+  field(pointer, label, input, unit) {
+    const errorEl = el('div', { class: 'field-error', 'data-error-for': pointer });
+    const box = el('div', { class: 'field', 'data-pointer': pointer },
+      el('label', {}, unit ? `${label} [${unit}]` : label), input, errorEl);
+    this.fields.set(pointer, { box, errorEl });
+    return box;
+  }
+
+  numberField(pointer, label, unit, fallback) {
+    const v = this.shown(pointer, fallback);
+    const input = el('input', { type: 'number', step: 'any', value: v === undefined || v === null ? '' : String(v),
+      'data-field': pointer });
+    input.addEventListener('change', () => {
+      const raw = input.value.trim();
+      this.edit(pointer, raw === '' ? undefined : Number(raw));
+    });
+    return this.field(pointer, label, input, unit);
+  }
+
+  textField(pointer, label) {
+    const input = el('input', { type: 'text', value: String(this.shown(pointer, '') ?? ''), 'data-field': pointer });
+    input.addEventListener('change', () => this.edit(pointer, input.value));
+    return this.field(pointer, label, input);
+  }
+
+  checkField(pointer, label, fallback) {
+    const input = el('input', { type: 'checkbox', checked: this.shown(pointer, fallback) !== false, 'data-field': pointer });
+    input.addEventListener('change', () => this.edit(pointer, input.checked));
+    return this.field(pointer, label, input);
+  }
+
+  selectField(pointer, label, options, fallback) {
+    const v = this.shown(pointer, fallback);
+    const opts = options.includes(v) || v === undefined ? options : [...options, v];
+    const input = el('select', { 'data-field': pointer }, opts.map((o) => el('option', { value: o, selected: o === v }, o)));
+    input.addEventListener('change', () => this.edit(pointer, input.value));
+    return this.field(pointer, label, input);
+  }
+
+  /** One edit of the draft; validated before anything else changes. */
+  edit(pointer, value) {
+    if (value === undefined) {
+      // clearing a field removes the key (back to the default)
+      const parts = pointer.split('/');
+      const key = parts.pop();
+      const parent = getPointer(this.draft, parts.join('/'));
+      if (parent && typeof parent === 'object') delete parent[key];
+    } else {
+      setPointer(this.draft, pointer, value);
+    }
+    this.rebuildWorld();
+    this.version += 1;
+    this.scheduleValidate();
+  }
+
+  removeAt(list, i) {
+    this.draft[list].splice(i, 1);
+    this.rebuild();
+    this.scheduleValidate();
+  }
+
+  addAgent() {
+    const route = this.world.routes[0];
+    if (!route) return;
+    const ego = this.draft.ego || {};
+    const n = (this.draft.agents || []).length + 1;
+    this.draft.agents = this.draft.agents || [];
+    this.draft.agents.push({ id: `agent${n}`, route: ego.route || route.id, s_m: (ego.s_m || 0) + 30, speed_mps: 0 });
+    this.rebuild();
+    this.scheduleValidate();
+  }
+
+  addOccluder() {
+    const ego = this.draft.ego || {};
+    const line = this.lines.get(ego.route) || this.lines.values().next().value;
+    if (!line) return;
+    const p = line.toCartesian((ego.s_m || 0) + 25, 8);
+    const n = (this.draft.occluders || []).length + 1;
+    const r = (v) => Math.round(v * 10) / 10;
+    this.draft.occluders = this.draft.occluders || [];
+    this.draft.occluders.push({ id: `occluder${n}`,
+      polygon: [[r(p.x - 4), r(p.y - 3)], [r(p.x + 4), r(p.y - 3)], [r(p.x + 4), r(p.y + 3)], [r(p.x - 4), r(p.y + 3)]] });
+    this.rebuild();
+    this.scheduleValidate();
+  }
+
+  scheduleValidate() {
+    clearTimeout(this.validateTimer);
+    this.validateTimer = setTimeout(() => this.validate(), 150);
+  }
+
+  /** POST /api/validate; on 200 the draft becomes the document (and the run restarts). */
+  async validate() {
+    const draft = clone(this.draft);
+    this.validating += 1;
+    this.status.textContent = 'validating…';
+    let r;
+    try {
+      r = await postJson('/api/validate', draft);
+    } catch (e) {
+      this.validating -= 1;
+      this.error(`validate: ${e.message}`);
+      return false;
+    }
+    this.validating -= 1;
+    this.clearErrors();
+    if (r.status === 200 && r.body && r.body.ok) {
+      this.doc = draft;
+      this.status.textContent = 'valid';
+      this.status.dataset.state = 'valid';
+      this.error('');
+      if (this.liveBox.checked) await this.startRun();
+      return true;
+    }
+    const errs = errorList(r.body);
+    this.status.textContent = `refused (${r.status}): the run was not changed`;
+    this.status.dataset.state = 'invalid';
+    const unplaced = [];
+    const known = new Set(this.fields.keys());
+    for (const e of errs) {
+      const at = nearestPointer(e.pointer || '', known);
+      if (at === null) {
+        unplaced.push(`${e.pointer || '(document)'}: ${e.message}`);
+        continue;
+      }
+      const f = this.fields.get(at);
+      f.box.classList.add('invalid');
+      f.errorEl.textContent = (f.errorEl.textContent ? f.errorEl.textContent + '\n' : '') +
+        (at === e.pointer ? e.message : `${e.pointer}: ${e.message}`);
+    }
+    this.error(unplaced.join('\n'));
+    return false;
+  }
+
+  clearErrors() {
+    for (const f of this.fields.values()) {
+      f.box.classList.remove('invalid');
+      f.errorEl.textContent = '';
+    }
+  }
+
+  /** Starts the (last valid) document from t = 0; stops the editor's previous run. */
+  async startRun() {
+    if (!this.doc) return null;
+    const prev = this.runId && this.app.hub.get(this.runId);
+    if (prev && prev.state === 'running') postJson(`/api/runs/${encodeURIComponent(prev.id)}/stop`, {}).catch(() => {});
+    const label = `${this.name}${JSON.stringify(this.doc) === JSON.stringify(this.loadedDoc ?? null) ? '' : ' (edited)'}`;
+    const r = await postJson('/api/runs', { document: this.doc, label });
+    if (!r.ok) {
+      this.error(`start run: ${errorList(r.body).map((e) => `${e.pointer || ''} ${e.message}`).join('; ')}`);
+      return null;
+    }
+    this.runId = String(r.body.run_id);
+    this.status.textContent = `run ${this.runId} started from t = 0 with this scenario`;
+    this.app.follow(this.runId);
+    return this.runId;
+  }
+
+  downloadDoc() {
+    if (!this.doc) return;
+    download(`${this.saveName.value || this.name}.json`, JSON.stringify(this.doc, null, 2) + '\n');
+  }
+
+  /** Stores the document under the user scenario directory; never overwrites silently. */
+  async store(overwrite) {
+    const name = this.saveName.value.trim();
+    if (!name || !this.doc) return;
+    const r = await postJson(`/api/scenarios/${encodeURIComponent(name)}`, { document: this.doc, overwrite });
+    if (r.status === 201 || r.status === 200) {
+      this.saveStatus.textContent = `stored as ${name}` + (r.body && r.body.path ? ` (${r.body.path})` : '');
+      this.saveStatus.dataset.state = 'stored';
+      const names = [...this.select.options].map((o) => o.value);
+      if (!names.includes(name)) this.select.append(el('option', { value: name }, name));
+    } else if (r.status === 409) {
+      this.saveStatus.dataset.state = 'exists';
+      if (window.confirm(`A scenario named "${name}" exists. Overwrite it?`)) await this.store(true);
+      else this.saveStatus.textContent = `not stored: "${name}" exists (choose another name)`;
+    } else {
+      this.saveStatus.dataset.state = 'error';
+      this.saveStatus.textContent = `not stored: ${errorList(r.body).map((e) => `${e.pointer || ''} ${e.message}`).join('; ')}`;
+    }
+  }
+
+  /** Draggable handles for the scene's edit mode (world coordinates). */
+  sceneHandles() {
+    if (!this.draft || !this.lines) return [];
+    const out = [];
+    const egoSpec = this.draft.ego || {};
+    const egoLine = this.lines.get(egoSpec.route);
+    if (egoLine && Number.isFinite(egoSpec.s_m)) {
+      const p = egoLine.toCartesian(egoSpec.s_m, egoSpec.d_m || 0);
+      out.push({ kind: 'ego', x: p.x, y: p.y, box: boxCorners(p.x, p.y, p.psi, this.world.ego.length, this.world.ego.width) });
+    }
+    (this.draft.agents || []).forEach((a, i) => {
+      const line = this.lines.get(a.route);
+      if (!line || !Number.isFinite(a.s_m)) return;
+      const p = line.toCartesian(a.s_m, a.d_m || 0);
+      out.push({ kind: 'agent', index: i, x: p.x, y: p.y, label: a.id, real: a.real !== false,
+        box: boxCorners(p.x, p.y, p.psi, a.length_m || 4.5, a.width_m || 1.8) });
+    });
+    (this.draft.occluders || []).forEach((o, i) => {
+      (o.polygon || []).forEach((v, j) => out.push({ kind: 'vertex', occluder: i, vertex: j, x: v[0], y: v[1] }));
+    });
+    return out;
+  }
+
+  /** A drag in the scene: agents move along (s) and across (d) their route. */
+  dragHandle(h, wx, wy, phase) {
+    const r1 = (v) => Math.round(v * 10) / 10;
+    if (h.kind === 'agent') {
+      const a = this.draft.agents[h.index];
+      const line = this.lines.get(a.route);
+      const f = line.toFrenet(wx, wy);
+      a.s_m = r1(Math.max(0, f.s));
+      if (Math.abs(f.d) > 0.05 || a.d_m !== undefined) a.d_m = r1(f.d);
+    } else if (h.kind === 'vertex') {
+      this.draft.occluders[h.occluder].polygon[h.vertex] = [r1(wx), r1(wy)];
+    }
+    this.version += 1;
+    if (phase === 'end') {
+      this.rebuild();
+      this.scheduleValidate();
+    } else {
+      this.rebuildWorld();
+    }
+  }
+}

@@ -1,0 +1,69 @@
+// Playback: play / pause / step / scrub any replan of the selected run (running
+// or finished), at real time, faster, or at the solver's own pace; keyboard:
+// space (play/pause), left/right (step), shift+arrows (10 steps), Home/End, L (live).
+import { View, el } from './view.js';
+import { RATES } from '../lib/player.js';
+import { fmt } from '../lib/format.js';
+
+export class PlaybackView extends View {
+  constructor(app, root) {
+    super(app, root, 'playback');
+    const p = app.player;
+    this.playBtn = el('button', { type: 'button', 'data-testid': 'play', onclick: () => p.toggle() }, '▶ play');
+    this.slider = el('input', { type: 'range', min: 0, max: 0, value: 0, step: 1, 'data-testid': 'scrub',
+      oninput: () => p.seek(Number(this.slider.value)) });
+    this.rate = el('select', { 'data-testid': 'rate', onchange: () => p.setRate(this.rate.value === 'solver' ? 'solver' : Number(this.rate.value)) },
+      RATES.map((r) => el('option', { value: String(r), selected: r === 1 }, r === 'solver' ? 'solver pace' : `${r}× real time`)));
+    this.liveBtn = el('button', { type: 'button', 'data-testid': 'live', onclick: () => p.goLive() }, '● live');
+    this.info = el('span', { 'data-testid': 'replan-info' });
+    this.numbers = el('div', { class: 'muted', 'data-testid': 'replan-numbers' });
+    root.append(
+      el('div', { class: 'row' },
+        el('button', { type: 'button', title: 'first (Home)', onclick: () => p.seek(0) }, '⏮'),
+        el('button', { type: 'button', title: 'step back (←)', 'data-testid': 'step-back', onclick: () => p.step(-1) }, '◀'),
+        this.playBtn,
+        el('button', { type: 'button', title: 'step (→)', 'data-testid': 'step-fwd', onclick: () => p.step(1) }, '▶|'),
+        this.slider, this.rate, this.liveBtn),
+      el('div', { class: 'row' }, this.info),
+      this.numbers);
+    document.addEventListener('keydown', (ev) => this.key_(ev));
+  }
+
+  key_(ev) {
+    const t = ev.target;
+    if (t && (t.tagName === 'INPUT' || t.tagName === 'SELECT' || t.tagName === 'TEXTAREA') && t !== this.slider) return;
+    const p = this.app.player;
+    const n = ev.shiftKey ? 10 : 1;
+    if (ev.key === ' ') p.toggle();
+    else if (ev.key === 'ArrowRight') p.step(n);
+    else if (ev.key === 'ArrowLeft') p.step(-n);
+    else if (ev.key === 'Home') p.seek(0);
+    else if (ev.key === 'End') p.seek(Infinity);
+    else if (ev.key === 'l' || ev.key === 'L') p.goLive();
+    else return;
+    ev.preventDefault();
+  }
+
+  render(frame) {
+    const { run, record, player } = frame;
+    const n = run ? run.count : 0;
+    this.slider.max = String(Math.max(0, n - 1));
+    this.slider.value = String(frame.index);
+    this.playBtn.textContent = player.playing ? '⏸ pause' : '▶ play';
+    this.liveBtn.disabled = !run || run.state !== 'running';
+    this.liveBtn.classList.toggle('active', player.followLive);
+    if (!record) {
+      this.info.textContent = run ? `${run.label}: waiting for the first replan` : 'no run selected';
+      this.numbers.textContent = '';
+      this.root.dataset.index = '';
+      return;
+    }
+    this.root.dataset.index = String(record.index);
+    this.info.textContent = `replan ${record.index + 1} / ${n} · t = ${fmt(record.t, 2, 's')} · ${run.state}${player.followLive ? ' · live' : ''}`;
+    const s = record.solver;
+    const w = Object.entries(record.weights).map(([k, v]) => `${k} ${fmt(v, 3)}`).join(', ');
+    this.numbers.textContent = `v = ${fmt(record.ego.v, 3, 'm/s')} · s = ${fmt(record.ego.s, 2, 'm')} · weights ${w || '—'} · ` +
+      `${s.name || ''} ${s.status || ''} ${fmt(s.solveMs, 1, 'ms')}, ${s.iterations ?? '—'} it` +
+      `${record.accepted ? '' : ` · REJECTED (${record.note}), fallback`}`;
+  }
+}

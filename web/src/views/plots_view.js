@@ -1,0 +1,248 @@
+// Plots (uPlot, one synchronized cursor): every chart's x axis is simulation time
+// in seconds, so the path–time diagram, the horizon profiles of the current
+// replan and the per-replan histories share one cursor, and a vertical line marks
+// the player's instant in all of them.
+import uPlot from '../vendor/uPlot.esm.js';
+import { View, el, download } from './view.js';
+import { alignOnGrid } from '../lib/align.js';
+import { maneuverColor, withAlpha, SERIES_COLORS } from '../lib/colors.js';
+import { EQUATIONS, constraintEquation } from '../lib/equations.js';
+import { normalQuantile } from '../lib/geometry.js';
+import { toCsv } from '../lib/csv.js';
+
+const SYNC_KEY = 'dtmpc-time';
+const HISTORY_S = 3; // executed history shown left of a horizon plot
+
+/** One uPlot chart with a title, equation label, PNG/CSV export and a marker. */
+class Chart {
+  constructor(parent, { id, title, eq, yLabel, app }) {
+    this.id = id;
+    this.title = title;
+    this.app = app;
+    this.box = el('div', { class: 'plot', 'data-plot': id });
+    const tools = el('span', { class: 'tools' },
+      el('button', { type: 'button', onclick: () => this.exportPng(), title: 'download PNG' }, 'PNG'),
+      el('button', { type: 'button', onclick: () => this.exportCsv(), title: 'download CSV' }, 'CSV'));
+    this.box.append(el('h3', {}, title, el('span', { class: 'eq', title: eq ? eq.name : '' }, eq ? eq.label : ''), tools));
+    this.body = el('div');
+    this.box.append(this.body);
+    parent.append(this.box);
+    this.yLabel = yLabel;
+    this.u = null;
+    this.signature = null;
+    this.xRange = null;
+  }
+
+  width() {
+    return Math.max(300, this.box.clientWidth - 4);
+  }
+
+  /** (Re)creates the chart when the series set changes, then sets the data. */
+  set(series, data, { bands = [], xRange = null, yRange = null, axes2 = null } = {}) {
+    const sig = JSON.stringify([series.map((s) => [s.label, s.stroke, s.scale, s.dash]), bands, !!axes2]);
+    this.xRange = xRange;
+    this.yRange = yRange;
+    if (sig !== this.signature) {
+      if (this.u) this.u.destroy();
+      this.signature = sig;
+      const chart = this;
+      const axes = [{ label: 't [s]' }, { label: this.yLabel, size: 56 }];
+      if (axes2) axes.push({ scale: axes2.scale, label: axes2.label, side: 1, grid: { show: false }, size: 50 });
+      const scales = {
+        x: { time: false, range: (u, lo, hi) => (chart.xRange ? chart.xRange : [lo, hi]) },
+        y: { range: (u, lo, hi) => (chart.yRange ? chart.yRange : uPlot.rangeNum(lo, hi, 0.1, true)) },
+      };
+      if (axes2) scales[axes2.scale] = { range: (u, lo, hi) => uPlot.rangeNum(Math.min(0, lo), hi, 0.1, true) };
+      this.u = new uPlot({
+        width: this.width(),
+        height: 190,
+        scales,
+        axes,
+        series: [{ label: 't [s]' }, ...series.map((s) => ({ spanGaps: true, width: 1.5, points: { show: false }, ...s }))],
+        bands,
+        cursor: { sync: { key: SYNC_KEY }, drag: { x: false, y: false } },
+        legend: { live: true },
+        hooks: { draw: [(u) => chart.drawMarker(u)] },
+      }, data, this.body);
+    } else {
+      this.u.setData(data, true);
+    }
+    this.data = data;
+    this.series = series;
+  }
+
+  /** The player's instant as a vertical line. */
+  drawMarker(u) {
+    const rec = this.app.player.record;
+    if (!rec) return;
+    const x = Math.round(u.valToPos(rec.t, 'x', true));
+    const g = u.ctx;
+    g.save();
+    g.strokeStyle = 'rgba(0,0,0,0.55)';
+    g.lineWidth = 1;
+    g.setLineDash([4, 3]);
+    g.beginPath();
+    g.moveTo(x, u.bbox.top);
+    g.lineTo(x, u.bbox.top + u.bbox.height);
+    g.stroke();
+    g.restore();
+  }
+
+  redrawMarker() {
+    if (this.u) this.u.redraw(false, false);
+  }
+
+  resize() {
+    if (this.u) this.u.setSize({ width: this.width(), height: 190 });
+  }
+
+  exportPng() {
+    if (!this.u) return;
+    this.u.ctx.canvas.toBlob((b) => download(`${this.id}.png`, b, 'image/png'));
+  }
+
+  csv() {
+    if (!this.data) return '';
+    return toCsv(['t_s', ...this.series.map((s) => s.label)], this.data);
+  }
+
+  exportCsv() {
+    download(`${this.id}.csv`, this.csv(), 'text/csv');
+  }
+}
+
+export class PlotsView extends View {
+  constructor(app, root) {
+    super(app, root, 'plots');
+    this.charts = {};
+    const defs = [
+      ['st', 'path–time s–t: branches and occupancy', EQUATIONS.st, 's [m]'],
+      ['speed', 'speed v per branch', EQUATIONS.speed, 'v [m/s]'],
+      ['accel', 'acceleration a per branch', EQUATIONS.accel, 'a [m/s²]'],
+      ['alat', 'lateral acceleration v·ψ̇ per branch', EQUATIONS.alat, 'a_lat [m/s²]'],
+      ['jerk', 'jerk per branch', EQUATIONS.jerk, 'j [m/s³]'],
+      ['executed', 'executed history', EQUATIONS.speed, 'v [m/s], a [m/s²]'],
+      ['weights', 'maneuver weights over time', EQUATIONS.weights, 'w'],
+      ['margins', 'chance-constraint margins (≥ 0 holds)', EQUATIONS.follow, 'margin [m]'],
+      ['clearance', 'circle–ellipse distance D (> 1 clear)', EQUATIONS.clearance, 'D'],
+      ['solver', 'solver time per replan vs t_pin budget', EQUATIONS.solver, 'ms'],
+    ];
+    for (const [id, title, eq, y] of defs) this.charts[id] = new Chart(root, { id, title, eq, yLabel: y, app });
+    this.lastRunVersion = null;
+    this.lastIndex = null;
+    this.lastRunId = null;
+    new ResizeObserver(() => { for (const c of Object.values(this.charts)) c.resize(); }).observe(root);
+  }
+
+  render(frame) {
+    const { run, record } = frame;
+    if (!run || !record) {
+      this.error(run ? 'no replan yet' : '');
+      return;
+    }
+    const runChanged = run.id !== this.lastRunId || run.version !== this.lastRunVersion;
+    const indexChanged = frame.index !== this.lastIndex || run.id !== this.lastRunId;
+    const errors = [];
+    if (indexChanged || runChanged) this.horizon(run, record, errors);
+    if (runChanged) this.histories(run, errors);
+    else for (const id of ['weights', 'margins', 'clearance', 'solver', 'executed']) this.charts[id].redrawMarker();
+    this.lastRunId = run.id;
+    this.lastRunVersion = run.version;
+    this.lastIndex = frame.index;
+    this.error(errors.join('; '));
+  }
+
+  /** Charts that show the current replan's horizon (plus recent history). */
+  horizon(run, rec, errors) {
+    const ts = run.world.ts;
+    const N = run.world.N;
+    const xRange = [Math.max(0, rec.t - HISTORY_S), rec.t + N * ts];
+    const ticks = this.ticksUntil(run, rec.t);
+    const hist = (field) => ({ t: ticks.map((r) => r.t_s), y: ticks.map((r) => r[field]) });
+    const bseries = rec.branches.map((b) => ({
+      label: b.maneuver, stroke: withAlpha(maneuverColor(b.maneuver), 0.35 + 0.65 * b.weight), width: 2,
+    }));
+    const histSeries = { label: 'executed', stroke: '#111', width: 2 };
+    const col = (name) => rec.branches.map((b) => ({ t: b.cols.t, y: b.cols[name] }));
+
+    // s–t with occupancy bands: s ± half-extent along the ego route
+    const q = normalQuantile(1 - run.world.riskAlpha);
+    const bandSeries = [];
+    const bandData = [];
+    const bands = [];
+    let base = 1 + 1 + rec.branches.length; // x, executed, branches
+    rec.predictions.forEach((p, j) => {
+      const t = p.samples.map((s) => rec.t + s.index * ts);
+      const half = p.samples.map((s) => (Array.isArray(s.axes) ? s.axes[0] : q * s.sigmaLon));
+      const obj = rec.objects.find((o) => o.id === p.id);
+      const color = SERIES_COLORS[(j + 3) % SERIES_COLORS.length];
+      bandSeries.push({ label: `${p.id} upper`, stroke: withAlpha(color, 0.6), width: 1 },
+        { label: `${p.id} lower`, stroke: withAlpha(color, 0.6), width: 1 });
+      bandData.push({ t, y: p.samples.map((s, i) => s.s + half[i]) }, { t, y: p.samples.map((s, i) => s.s - half[i]) });
+      bands.push({ series: [base, base + 1], fill: withAlpha(color, obj && obj.p < 1 ? 0.1 + 0.3 * obj.p : 0.3) });
+      base += 2;
+    });
+    if (rec.objects.length > 0 && rec.predictions.length === 0) errors.push('record has no predictions: no occupancy bands');
+    this.charts.st.set([histSeries, ...bseries, ...bandSeries],
+      alignOnGrid([hist('s_m'), ...col('s'), ...bandData], ts), { bands, xRange });
+    this.charts.speed.set([histSeries, ...bseries], alignOnGrid([hist('v_mps'), ...col('v')], ts), { xRange });
+    this.charts.accel.set([histSeries, ...bseries], alignOnGrid([hist('a_mps2'), ...col('a')], ts), { xRange });
+    this.charts.alat.set(bseries, alignOnGrid(col('alat'), ts), { xRange });
+    this.charts.jerk.set(bseries, alignOnGrid(col('jerk'), ts), { xRange });
+  }
+
+  ticksUntil(run, t) {
+    const out = [];
+    for (const r of run.ticks) {
+      if (r.t_s > t + 1e-9) break;
+      out.push(r);
+    }
+    return out;
+  }
+
+  /** Charts over the whole run, one point per replan (or tick). */
+  histories(run, errors) {
+    const ts = run.world.ts;
+    const t = run.cols.t.toArray();
+    const end = t.length ? t[t.length - 1] : 1;
+    const xRange = [0, Math.max(end, ts)];
+    const ticks = run.ticks;
+    this.charts.executed.set([
+      { label: 'v [m/s]', stroke: '#1565c0' }, { label: 'a [m/s²]', stroke: '#c62828' },
+    ], alignOnGrid([{ t: ticks.map((r) => r.t_s), y: ticks.map((r) => r.v_mps) },
+      { t: ticks.map((r) => r.t_s), y: ticks.map((r) => r.a_mps2) }], ts), { xRange });
+
+    const wNames = [...run.weightCols.keys()];
+    this.charts.weights.set(wNames.map((n) => ({ label: n, stroke: maneuverColor(n), width: 2 })),
+      [t, ...wNames.map((n) => run.weightCols.get(n).toArray())], { xRange, yRange: [0, 1.05] });
+
+    const labels = [...run.marginCols.keys()];
+    const itype = (run.world.intersections[0] || {}).type;
+    const zero = t.map(() => 0);
+    this.charts.margins.set([
+      { label: 'zero', stroke: '#000', width: 1, dash: [4, 4] },
+      ...labels.map((l, i) => ({ label: `${l} (${constraintEquation(l, itype).label})`, stroke: SERIES_COLORS[i % SERIES_COLORS.length] })),
+    ], [t, zero, ...labels.map((l) => run.marginCols.get(l).toArray())], { xRange });
+    if (labels.length === 0) errors.push('no active chance constraint in this run');
+
+    this.charts.clearance.set([
+      { label: 'D min (circle–ellipse)', stroke: '#6a1b9a', width: 2 },
+      { label: 'D = 1', stroke: '#000', width: 1, dash: [4, 4] },
+      { label: 'min clearance [m]', stroke: '#00897b', scale: 'm' },
+    ], [t, run.cols.dmin.toArray(), t.map(() => 1), run.cols.clearance.toArray()], { xRange, axes2: { scale: 'm', label: 'clearance [m]' } });
+
+    const tpin = run.cols.tPin.toArray();
+    const tpinFallback = run.world.k * run.world.ts * 1e3;
+    this.charts.solver.set([
+      { label: 'solve [ms]', stroke: '#1565c0', paths: () => null, points: { show: true, size: 5, fill: '#1565c0' } },
+      { label: 't_pin budget [ms]', stroke: '#c62828', width: 1.5, dash: [6, 3] },
+      { label: 'iterations', stroke: '#ef6c00', scale: 'it', width: 1 },
+    ], [t, run.cols.solveMs.toArray(), tpin.map((v) => (v === null ? tpinFallback : v)), run.cols.iterations.toArray()],
+    { xRange, axes2: { scale: 'it', label: 'iterations' } });
+  }
+
+  /** CSV of every chart (for the export view). */
+  csvOf(id) {
+    return this.charts[id] ? this.charts[id].csv() : '';
+  }
+}

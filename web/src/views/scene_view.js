@@ -1,0 +1,547 @@
+// Scene: top-down Canvas 2D drawing of one replan — lanes and centerlines,
+// occluders and the visible region, the ego with its three circles, perceived
+// objects with their occupancy ellipses (with and without eps) and existence
+// probabilities, ground truth (phantoms!), the pinned path, the shared prefix C,
+// every branch (colour per maneuver, opacity by weight) and the Z-plan with its
+// stop-position mean and quantile band. Pan (drag), zoom (wheel), follow-ego.
+import { View } from './view.js';
+import { ViewTransform } from '../lib/transform.js';
+import { Polyline } from '../lib/route.js';
+import { boxCorners, covarianceEllipse, readCovariance, normalQuantile, visibilityPolygon,
+  pointInPolygon, ellipseDistance, distanceToPolyline } from '../lib/geometry.js';
+import { maneuverColor, withAlpha } from '../lib/colors.js';
+import { EQUATIONS } from '../lib/equations.js';
+import { fmt } from '../lib/format.js';
+
+export class SceneView extends View {
+  constructor(app, root) {
+    super(app, root, 'scene');
+    this.canvas = root.querySelector('canvas');
+    this.ctx = this.canvas.getContext('2d');
+    this.tooltip = root.querySelector('#tooltip');
+    this.tf = new ViewTransform({ scale: 6 });
+    this.follow = root.querySelector('#follow-ego');
+    this.teach = root.querySelector('#teach-mode');
+    this.editMode = root.querySelector('#edit-mode');
+    this.routeCache = new WeakMap();
+    this.hits = [];
+    this.fittedRun = null;
+    this.drag = null;
+    this.hover = null;
+    this.lastDrawn = null; // geometry of the last drawing, for tests: {ego, branches}
+    root.querySelector('#fit-scene').addEventListener('click', () => {
+      this.follow.checked = false;
+      this.fitToRun(this.app.player.run);
+      this.invalidate();
+    });
+    for (const c of [this.follow, this.teach, this.editMode]) c.addEventListener('change', () => this.invalidate());
+    this._bindPointer();
+    new ResizeObserver(() => this.invalidate()).observe(this.canvas);
+  }
+
+  key(frame) {
+    return `${super.key(frame)}|${this.tf.scale}|${this.tf.cx}|${this.tf.cy}|${this.canvas.clientWidth}x${this.canvas.clientHeight}|${this.follow.checked}|${this.editMode.checked}|${this.app.editor ? this.app.editor.version : 0}`;
+  }
+
+  routes(world) {
+    let r = this.routeCache.get(world);
+    if (!r) {
+      r = new Map();
+      for (const route of world.routes) {
+        if (route.centerline.length >= 2) r.set(route.id, { spec: route, line: new Polyline(route.centerline) });
+      }
+      this.routeCache.set(world, r);
+    }
+    return r;
+  }
+
+  egoRoute(world) {
+    const rs = this.routes(world);
+    return (rs.get(world.ego.route) || rs.values().next().value || null);
+  }
+
+  fitToRun(run) {
+    if (!run) return;
+    const xs = [];
+    const ys = [];
+    for (const r of run.world.routes) for (const p of r.centerline) { xs.push(p[0]); ys.push(p[1]); }
+    for (const o of run.world.occluders) for (const p of o.polygon) { xs.push(p[0]); ys.push(p[1]); }
+    if (xs.length === 0) return;
+    this.tf.fit(Math.min(...xs), Math.min(...ys), Math.max(...xs), Math.max(...ys));
+  }
+
+  render(frame) {
+    const { run, record } = frame;
+    const cv = this.canvas;
+    const dpr = window.devicePixelRatio || 1;
+    const w = cv.clientWidth;
+    const h = cv.clientHeight;
+    if (cv.width !== Math.round(w * dpr) || cv.height !== Math.round(h * dpr)) {
+      cv.width = Math.round(w * dpr);
+      cv.height = Math.round(h * dpr);
+    }
+    this.tf.resize(w, h);
+    const g = this.ctx;
+    g.setTransform(dpr, 0, 0, dpr, 0, 0);
+    g.clearRect(0, 0, w, h);
+    this.hits = [];
+    const errors = [];
+    const editing = this.editMode.checked && this.app.editor;
+    const world = editing && this.app.editor.world ? this.app.editor.world : run ? run.world : null;
+    if (!world) {
+      g.fillStyle = '#68717d';
+      g.fillText('no run yet: start one in the scenario editor, or open a run log', 12, 20);
+      this.error('');
+      return;
+    }
+    if (run && this.fittedRun !== run.id) {
+      this.fittedRun = run.id;
+      if (!this.follow.checked) this.fitToRun(run);
+    }
+    if (record && this.follow.checked && Number.isFinite(record.ego.x)) {
+      this.tf.follow(record.ego.x, record.ego.y, record.ego.psi, Math.min(25, w / this.tf.scale / 4));
+    }
+    this.drawRoutes(g, world);
+    this.drawOccluders(g, world);
+    if (record && !editing) {
+      if (world.routes.length === 0) errors.push('world has no routes: lanes not drawn');
+      this.drawVisible(g, world, record);
+      this.drawTruth(g, world, record);
+      this.drawObjects(g, world, record, errors);
+      this.drawZPlan(g, world, record, errors);
+      this.drawPlan(g, record);
+      this.drawEgo(g, world, record);
+    }
+    if (editing) this.drawEditHandles(g);
+    this.drawScaleBar(g, w, h);
+    this.error(errors.join('; '));
+  }
+
+  path(g, xs, ys, from = 0, to = xs.length) {
+    g.beginPath();
+    for (let i = from; i < to; ++i) {
+      const [px, py] = this.tf.toScreen(xs[i], ys[i]);
+      if (i === from) g.moveTo(px, py);
+      else g.lineTo(px, py);
+    }
+  }
+
+  poly(g, pts, close = true) {
+    g.beginPath();
+    pts.forEach(([x, y], i) => {
+      const [px, py] = this.tf.toScreen(x, y);
+      if (i === 0) g.moveTo(px, py);
+      else g.lineTo(px, py);
+    });
+    if (close) g.closePath();
+  }
+
+  hit(eq, value, test) {
+    this.hits.push({ eq, value, test });
+  }
+
+  drawRoutes(g, world) {
+    for (const { spec, line } of this.routes(world).values()) {
+      const { left, right } = line.borders(spec.halfWidth);
+      this.poly(g, [...left, ...right.reverse()]);
+      g.fillStyle = '#dde2e8';
+      g.fill();
+      g.strokeStyle = '#b7bec8';
+      g.lineWidth = 1;
+      g.stroke();
+      this.path(g, line.x, line.y);
+      g.setLineDash([6, 6]);
+      g.strokeStyle = '#9aa3ad';
+      g.stroke();
+      g.setLineDash([]);
+      this.hit(EQUATIONS.route, `route ${spec.id}: ${fmt(line.length, 1, 'm')}, v_max ${fmt(spec.speedLimit, 2, 'm/s')}`,
+        (x, y) => distanceToPolyline(x, y, line.x, line.y) <= spec.halfWidth);
+    }
+  }
+
+  drawOccluders(g, world) {
+    for (const o of world.occluders) {
+      if (o.polygon.length < 3) continue;
+      this.poly(g, o.polygon);
+      g.fillStyle = 'rgba(96, 74, 60, 0.75)';
+      g.fill();
+      this.hit(EQUATIONS.occluder, `occluder ${o.id}`, (x, y) => pointInPolygon(x, y, o.polygon));
+    }
+  }
+
+  drawVisible(g, world, record) {
+    if (!Number.isFinite(record.ego.x)) return;
+    if (!record._vis) {
+      const polys = world.occluders.map((o) => o.polygon).filter((p) => p.length >= 3);
+      record._vis = visibilityPolygon(record.ego.x, record.ego.y, world.sensorRange, polys, 240);
+    }
+    this.poly(g, record._vis);
+    g.fillStyle = 'rgba(255, 214, 0, 0.13)';
+    g.fill();
+    g.strokeStyle = 'rgba(200, 160, 0, 0.5)';
+    g.lineWidth = 1;
+    g.stroke();
+    const route = this.egoRoute(world);
+    if (route && record.visibleUntil !== null) {
+      this.tick(g, route, record.visibleUntil, '#c89f00', 's_vis');
+      this.hit(EQUATIONS.visible, `s_vis = ${fmt(record.visibleUntil, 1, 'm')}`,
+        (x, y) => this.nearS(route, record.visibleUntil, x, y));
+    }
+    if (route && record.yieldStop !== null) {
+      this.tick(g, route, record.yieldStop, '#b3261e', 's_MP');
+      this.hit(EQUATIONS.yield, `yield stop s_MP = ${fmt(record.yieldStop, 1, 'm')}`,
+        (x, y) => this.nearS(route, record.yieldStop, x, y));
+    }
+  }
+
+  nearS(route, s, x, y) {
+    const p = route.line.toCartesian(s, 0);
+    return Math.hypot(p.x - x, p.y - y) < route.spec.halfWidth + 6 / this.tf.scale;
+  }
+
+  tick(g, route, s, color, label) {
+    const hw = route.spec.halfWidth + 0.5;
+    const a = route.line.toCartesian(s, hw);
+    const b = route.line.toCartesian(s, -hw);
+    this.poly(g, [[a.x, a.y], [b.x, b.y]], false);
+    g.strokeStyle = color;
+    g.lineWidth = 3;
+    g.stroke();
+    const [px, py] = this.tf.toScreen(a.x, a.y);
+    g.fillStyle = color;
+    g.fillText(label, px + 3, py - 3);
+  }
+
+  drawTruth(g, world, record) {
+    for (const a of record.truth.agents) {
+      if (!Number.isFinite(a.x)) continue;
+      const spec = world.agents.find((s) => s.id === a.id) || {};
+      const len = Number.isFinite(a.length) ? a.length : spec.length_m ?? 4.5;
+      const wid = Number.isFinite(a.width) ? a.width : spec.width_m ?? 1.8;
+      const pts = boxCorners(a.x, a.y, a.psi, len, wid);
+      this.poly(g, pts);
+      if (a.real) {
+        g.fillStyle = 'rgba(55, 60, 68, 0.55)';
+        g.fill();
+      } else {
+        g.setLineDash([3, 3]);
+        g.strokeStyle = '#8e24aa';
+        g.lineWidth = 1.5;
+        g.stroke();
+        g.setLineDash([]);
+        const [px, py] = this.tf.toScreen(a.x, a.y);
+        g.fillStyle = '#8e24aa';
+        g.fillText('phantom (not real)', px + 6, py + 14);
+      }
+      this.hit(EQUATIONS.truth, `truth ${a.id}: ${a.real ? 'real' : 'PHANTOM'}, v = ${fmt(a.v, 2, 'm/s')}`,
+        (x, y) => pointInPolygon(x, y, pts));
+    }
+  }
+
+  ellipseAt(g, cx, cy, a, b, angle) {
+    const [px, py] = this.tf.toScreen(cx, cy);
+    g.beginPath();
+    g.ellipse(px, py, Math.max(0.5, a * this.tf.scale), Math.max(0.5, b * this.tf.scale), -angle, 0, 2 * Math.PI);
+  }
+
+  /** The occupancy ellipse of object o at the replan: from its prediction's first
+   *  support point when the record has it, else from the perceived covariance. */
+  objectEllipse(world, record, o) {
+    const pred = record.predictions.find((p) => p.id === o.id);
+    const s0 = pred && pred.samples[0];
+    if (s0 && Array.isArray(s0.axes) && Number.isFinite(s0.x)) {
+      return { x: s0.x, y: s0.y, a: s0.axes[0], b: s0.axes[1], angle: s0.psi,
+        aEps: s0.axesEps ? s0.axesEps[0] : s0.axes[0] + world.epsilon,
+        bEps: s0.axesEps ? s0.axesEps[1] : s0.axes[1] + world.epsilon, source: 'prediction' };
+    }
+    if (o.cov) {
+      const q = normalQuantile(1 - world.riskAlpha);
+      const e = covarianceEllipse(readCovariance(o.cov), q);
+      return { x: o.x, y: o.y, a: e.a, b: e.b, angle: e.angle, aEps: e.a + world.epsilon, bEps: e.b + world.epsilon,
+        source: 'covariance' };
+    }
+    return null;
+  }
+
+  drawObjects(g, world, record, errors) {
+    let missing = 0;
+    for (const o of record.objects) {
+      if (!Number.isFinite(o.x)) continue;
+      const color = '#e65100';
+      const pts = boxCorners(o.x, o.y, o.psi, o.length, o.width);
+      this.poly(g, pts);
+      g.strokeStyle = color;
+      g.lineWidth = 2;
+      g.stroke();
+      let e = null;
+      try {
+        e = this.objectEllipse(world, record, o);
+      } catch (err) {
+        errors.push(`object ${o.id}: ${err.message}`);
+      }
+      if (e) {
+        this.ellipseAt(g, e.x, e.y, e.aEps, e.bEps, e.angle);
+        g.setLineDash([4, 3]);
+        g.strokeStyle = withAlpha('#e65100', 0.7);
+        g.lineWidth = 1;
+        g.stroke();
+        g.setLineDash([]);
+        this.ellipseAt(g, e.x, e.y, e.a, e.b, e.angle);
+        g.fillStyle = withAlpha('#ff9800', 0.25);
+        g.fill();
+        g.strokeStyle = color;
+        g.stroke();
+        const ee = { x: e.x, y: e.y, a: e.aEps, b: e.bEps, angle: e.angle };
+        this.hit(EQUATIONS.ellipseEps, `${o.id}: ε-inflated semi-axes ${fmt(e.aEps)} × ${fmt(e.bEps)} m (ε = ${fmt(world.epsilon)} m)`,
+          (x, y) => ellipseDistance(x, y, ee) <= 1 && ellipseDistance(x, y, e) > 1);
+        this.hit(EQUATIONS.ellipse, `${o.id}: semi-axes σ_x = ${fmt(e.a)} m, σ_y = ${fmt(e.b)} m (${e.source})`,
+          (x, y) => ellipseDistance(x, y, e) <= 1);
+      } else {
+        missing += 1;
+      }
+      // predicted ellipses over the safety range 0..2k
+      const pred = record.predictions.find((p) => p.id === o.id);
+      if (pred) {
+        for (const s of pred.samples) {
+          if (s.index === 0 || s.index > record.sharedUntil || !Array.isArray(s.axes) || !Number.isFinite(s.x)) continue;
+          this.ellipseAt(g, s.x, s.y, s.axes[0], s.axes[1], s.psi);
+          g.strokeStyle = withAlpha('#e65100', 0.25);
+          g.stroke();
+        }
+      }
+      const [px, py] = this.tf.toScreen(o.x, o.y);
+      g.fillStyle = '#bf360c';
+      g.font = '12px system-ui, sans-serif';
+      g.fillText(`${o.id} P=${fmt(o.p, 2)}`, px + 6, py - 8);
+      this.hit(EQUATIONS.existence, `${o.id}: existence probability P = ${fmt(o.p, 3)}, v = ${fmt(o.v, 2, 'm/s')}`,
+        (x, y) => pointInPolygon(x, y, pts));
+    }
+    if (missing) errors.push(`${missing} object(s) without covariance or prediction: ellipse not drawn`);
+  }
+
+  drawZPlan(g, world, record, errors) {
+    const z = record.zPlan;
+    if (!z) return;
+    if (Array.isArray(z.path) && z.path.length > 1) {
+      this.poly(g, z.path, false);
+      g.setLineDash([2, 4]);
+      g.strokeStyle = '#c62828';
+      g.lineWidth = 2;
+      g.stroke();
+      g.setLineDash([]);
+      const xs = z.path.map((p) => p[0]);
+      const ys = z.path.map((p) => p[1]);
+      this.hit(EQUATIONS.zplan, `Z-plan from step ${z.start_index}: stop at ${fmt(z.stop_s_m, 2, 'm')}, σ = ${fmt(z.stop_sigma_m, 3, 'm')}`,
+        (x, y) => distanceToPolyline(x, y, xs, ys) < 4 / this.tf.scale);
+    }
+    const route = this.egoRoute(world);
+    if (!route || !Number.isFinite(z.stop_s_m)) return;
+    const q = normalQuantile(1 - world.riskAlpha);
+    const sig = Number.isFinite(z.stop_sigma_m) ? z.stop_sigma_m : 0;
+    const lo = z.stop_s_m - q * sig;
+    const hi = z.stop_s_m + q * sig;
+    const hw = route.spec.halfWidth;
+    const band = [];
+    const n = 8;
+    for (let i = 0; i <= n; ++i) { const p = route.line.toCartesian(lo + ((hi - lo) * i) / n, hw); band.push([p.x, p.y]); }
+    for (let i = n; i >= 0; --i) { const p = route.line.toCartesian(lo + ((hi - lo) * i) / n, -hw); band.push([p.x, p.y]); }
+    this.poly(g, band);
+    g.fillStyle = 'rgba(198, 40, 40, 0.22)';
+    g.fill();
+    this.tick(g, route, z.stop_s_m, '#c62828', 'stop μ');
+    this.hit(EQUATIONS.stopBand, `stop position μ = ${fmt(z.stop_s_m, 2, 'm')}, band ±${fmt(q * sig, 3, 'm')} (φ⁻¹(1−α) = ${fmt(q, 3)}, σ = ${fmt(sig, 3, 'm')})`,
+      (x, y) => pointInPolygon(x, y, band));
+  }
+
+  drawPlan(g, record) {
+    const k = record.k;
+    const c = record.sharedUntil;
+    const drawn = [];
+    // branches first (beyond 2k), then C and the pinned part on top
+    for (const b of record.branches) {
+      const col = b.cols;
+      const color = maneuverColor(b.maneuver);
+      const alpha = 0.25 + 0.75 * Math.max(0, Math.min(1, b.weight));
+      this.path(g, col.x, col.y, Math.min(c, col.x.length - 1), col.x.length);
+      g.strokeStyle = withAlpha(color, alpha);
+      g.lineWidth = 3;
+      g.stroke();
+      drawn.push({ maneuver: b.maneuver, color, alpha, screen: this.sampleScreen(col, c) });
+      const xs = Array.from(col.x.subarray(c));
+      const ys = Array.from(col.y.subarray(c));
+      const vEnd = col.v[col.v.length - 1];
+      this.hit(EQUATIONS.branch, `branch ${b.maneuver}: w = ${fmt(b.weight, 3)}, v(end) = ${fmt(vEnd, 2, 'm/s')}, s(end) = ${fmt(col.s[col.s.length - 1], 1, 'm')}`,
+        (x, y) => distanceToPolyline(x, y, xs, ys) < 5 / this.tf.scale);
+    }
+    const b0 = record.branches[0];
+    if (b0) {
+      const col = b0.cols;
+      this.path(g, col.x, col.y, k, Math.min(c + 1, col.x.length));
+      g.strokeStyle = '#111';
+      g.lineWidth = 5;
+      g.stroke();
+      this.hit(EQUATIONS.shared, `shared prefix C: support points ${k}..${c} (k = ${k})`,
+        (x, y) => distanceToPolyline(x, y, Array.from(col.x.subarray(k, c + 1)), Array.from(col.y.subarray(k, c + 1))) < 5 / this.tf.scale);
+      this.path(g, col.x, col.y, 0, Math.min(k + 1, col.x.length));
+      g.strokeStyle = '#9e9e9e';
+      g.lineWidth = 5;
+      g.stroke();
+      this.hit(EQUATIONS.pinned, `pinned inputs: ${k} steps (${fmt(k * this.app.player.run.world.ts, 2, 's')})`,
+        (x, y) => distanceToPolyline(x, y, Array.from(col.x.subarray(0, k + 1)), Array.from(col.y.subarray(0, k + 1))) < 5 / this.tf.scale);
+    }
+    this.lastBranches = drawn;
+  }
+
+  /** Screen points of a branch beyond index `from` (exposed for pixel tests). */
+  sampleScreen(col, from) {
+    const out = [];
+    for (let i = from; i < col.x.length; ++i) out.push(this.tf.toScreen(col.x[i], col.y[i]));
+    return out;
+  }
+
+  drawEgo(g, world, record) {
+    const e = record.ego;
+    if (!Number.isFinite(e.x)) return;
+    const te = record.truth.ego;
+    if (te && Number.isFinite(te.x)) {
+      this.poly(g, boxCorners(te.x, te.y, te.psi, world.ego.length, world.ego.width));
+      g.strokeStyle = 'rgba(13, 71, 161, 0.5)';
+      g.setLineDash([2, 2]);
+      g.lineWidth = 1;
+      g.stroke();
+      g.setLineDash([]);
+    }
+    const pts = boxCorners(e.x, e.y, e.psi, world.ego.length, world.ego.width);
+    this.poly(g, pts);
+    g.fillStyle = '#1565c0';
+    g.fill();
+    const c = Math.cos(e.psi);
+    const s = Math.sin(e.psi);
+    g.strokeStyle = '#ffffff';
+    g.lineWidth = 1;
+    for (const o of world.ego.offsets) {
+      this.ellipseAt(g, e.x + o * c, e.y + o * s, world.ego.radius, world.ego.radius, 0);
+      g.stroke();
+    }
+    const [px, py] = this.tf.toScreen(e.x, e.y);
+    this.lastEgo = { x: px, y: py };
+    this.hit(EQUATIONS.ego, `ego: v = ${fmt(e.v, 2, 'm/s')}, s = ${fmt(e.s, 2, 'm')}, circles r = ${fmt(world.ego.radius, 2, 'm')} at ${world.ego.offsets.map((o) => fmt(o, 2)).join(', ')} m`,
+      (x, y) => world.ego.offsets.some((o) => Math.hypot(x - (e.x + o * c), y - (e.y + o * s)) <= world.ego.radius));
+  }
+
+  drawEditHandles(g) {
+    for (const h of this.app.editor.sceneHandles()) {
+      const [px, py] = this.tf.toScreen(h.x, h.y);
+      g.beginPath();
+      if (h.kind === 'agent') {
+        if (h.box) { this.poly(g, h.box); g.fillStyle = h.real ? 'rgba(55,60,68,0.6)' : 'rgba(142,36,170,0.35)'; g.fill(); }
+        g.beginPath();
+        g.arc(px, py, 7, 0, 2 * Math.PI);
+        g.fillStyle = h.real ? '#37474f' : '#8e24aa';
+        g.fill();
+        g.fillStyle = '#000';
+        g.fillText(h.label, px + 9, py - 9);
+      } else if (h.kind === 'ego') {
+        if (h.box) { this.poly(g, h.box); g.fillStyle = '#1565c0'; g.fill(); }
+      } else {
+        g.rect(px - 5, py - 5, 10, 10);
+        g.fillStyle = '#ffb300';
+        g.fill();
+        g.strokeStyle = '#000';
+        g.stroke();
+      }
+    }
+  }
+
+  drawScaleBar(g, w, h) {
+    const target = 100 / this.tf.scale;
+    const mag = 10 ** Math.floor(Math.log10(target));
+    const len = [1, 2, 5, 10].map((m) => m * mag).find((v) => v >= target) || target;
+    const px = len * this.tf.scale;
+    g.fillStyle = '#333';
+    g.fillRect(12, h - 16, px, 3);
+    g.font = '11px system-ui, sans-serif';
+    g.fillText(`${len} m`, 12, h - 20);
+  }
+
+  _bindPointer() {
+    const cv = this.canvas;
+    const pos = (ev) => {
+      const r = cv.getBoundingClientRect();
+      return [ev.clientX - r.left, ev.clientY - r.top];
+    };
+    cv.addEventListener('wheel', (ev) => {
+      ev.preventDefault();
+      const [x, y] = pos(ev);
+      this.tf.zoomAt(x, y, Math.exp(-ev.deltaY * 0.0015));
+      this.invalidate();
+    }, { passive: false });
+    cv.addEventListener('pointerdown', (ev) => {
+      const [x, y] = pos(ev);
+      const [wx, wy] = this.tf.toWorld(x, y);
+      let handle = null;
+      if (this.editMode.checked && this.app.editor) {
+        handle = this.app.editor.sceneHandles().find((h) => {
+          const [hx, hy] = this.tf.toScreen(h.x, h.y);
+          return h.kind !== 'ego' && Math.hypot(hx - x, hy - y) < 10;
+        });
+      }
+      this.drag = { x, y, wx, wy, handle };
+      cv.setPointerCapture(ev.pointerId);
+    });
+    cv.addEventListener('pointermove', (ev) => {
+      const [x, y] = pos(ev);
+      if (this.drag) {
+        if (this.drag.handle) {
+          const [wx, wy] = this.tf.toWorld(x, y);
+          this.app.editor.dragHandle(this.drag.handle, wx, wy, 'move');
+        } else {
+          this.follow.checked = false;
+          this.tf.pan(x - this.drag.x, y - this.drag.y);
+          this.drag.x = x;
+          this.drag.y = y;
+        }
+        this.invalidate();
+        return;
+      }
+      this.showTooltip(x, y);
+    });
+    const end = (ev) => {
+      if (this.drag && this.drag.handle) {
+        const [x, y] = pos(ev);
+        const [wx, wy] = this.tf.toWorld(x, y);
+        this.app.editor.dragHandle(this.drag.handle, wx, wy, 'end');
+      }
+      this.drag = null;
+    };
+    cv.addEventListener('pointerup', end);
+    cv.addEventListener('pointercancel', end);
+    cv.addEventListener('pointerleave', () => { this.tooltip.hidden = true; });
+  }
+
+  /** Teaching mode: the topmost element under the pointer names its equation. */
+  showTooltip(x, y) {
+    if (!this.teach.checked) {
+      this.tooltip.hidden = true;
+      return;
+    }
+    const [wx, wy] = this.tf.toWorld(x, y);
+    let found = null;
+    for (let i = this.hits.length - 1; i >= 0; --i) {
+      if (this.hits[i].test(wx, wy)) { found = this.hits[i]; break; }
+    }
+    if (!found) {
+      this.tooltip.hidden = true;
+      return;
+    }
+    this.tooltip.innerHTML = '';
+    const b = document.createElement('b');
+    b.textContent = found.eq.label;
+    this.tooltip.append(b, ` — ${found.eq.name}`, document.createElement('br'), found.eq.formula,
+      document.createElement('br'), found.value);
+    this.tooltip.dataset.label = found.eq.label;
+    this.tooltip.hidden = false;
+    this.tooltip.style.left = `${Math.min(x + 14, this.canvas.clientWidth - 360)}px`;
+    this.tooltip.style.top = `${y + 14}px`;
+  }
+}

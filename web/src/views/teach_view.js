@@ -1,0 +1,66 @@
+// Teaching panel: the decision-variable layout of the current replan
+// (eq:parameters_homotopy_free_planning: pinned / C / one continuation per
+// maneuver, with k and N) and the weights' decision function F_DT with its
+// current inputs and outputs. Hovering the scene (teaching mode on) names the
+// equation of each drawn element.
+import { View, el } from './view.js';
+import { maneuverColor } from '../lib/colors.js';
+import { EQUATIONS } from '../lib/equations.js';
+import { fmt } from '../lib/format.js';
+
+export class TeachView extends View {
+  constructor(app, root) {
+    super(app, root, 'teach');
+    this.body = el('div', { 'data-testid': 'teach-panel' });
+    root.append(el('div', { class: 'muted' }, 'Turn on "teaching mode" above the scene and hover any drawn element: the tooltip names the paper\'s equation and shows its value.'), this.body);
+  }
+
+  render(frame) {
+    const rec = frame.record;
+    if (!rec) {
+      this.body.replaceChildren('no replan selected');
+      return;
+    }
+    const run = frame.run;
+    const N = rec.branches[0] ? rec.branches[0].cols.t.length - 1 : run.world.N;
+    const k = rec.k;
+    const c = rec.sharedUntil;
+    const nx = rec.raw.plan && rec.raw.plan.state_layout ? rec.raw.plan.state_layout.split(',').length : 5;
+    const nu = rec.raw.plan && rec.raw.plan.input_layout ? rec.raw.plan.input_layout.split(',').length : 3;
+    const M = rec.branches.length;
+    const segs = [
+      { name: `pinned ζ0..${k}`, n: k + 1, color: '#9e9e9e' },
+      { name: `C ζ${k + 1}..${c}`, n: c - k, color: '#111' },
+      ...rec.branches.map((b, m) => ({ name: `C${b.maneuver} ζ${c + 1}..${N}`, n: N - c, color: maneuverColor(b.maneuver) })),
+    ];
+    const total = segs.reduce((a, s) => a + s.n, 0);
+    const bar = el('div', { class: 'layout-bar', 'data-testid': 'layout-bar' },
+      ...segs.map((s) => el('div', { style: `flex:${s.n};background:${s.color}`, title: `${s.name}: ${s.n} support points` }, s.name)));
+    const extra = (N - 2 * k) * (nx + nu);
+    const table = el('table', { class: 'grid' },
+      el('tr', {}, el('th', {}, 'k (pinned steps)'), el('td', { 'data-testid': 'layout-k' }, String(k))),
+      el('tr', {}, el('th', {}, 'N (support points)'), el('td', { 'data-testid': 'layout-n' }, String(N))),
+      el('tr', {}, el('th', {}, 'maneuvers M'), el('td', {}, String(M))),
+      el('tr', {}, el('th', {}, 'support points in ζ*'), el('td', {}, String(total))),
+      el('tr', {}, el('th', {}, 'dim(x) + dim(u)'), el('td', {}, `${nx} + ${nu}`)),
+      el('tr', {}, el('th', {}, 'extra per maneuver (N − 2k)(dim x + dim u)'), el('td', {}, String(extra))),
+      el('tr', {}, el('th', {}, 'solver variables / constraints'), el('td', {}, `${rec.solver.variables ?? '—'} / ${rec.solver.constraints ?? '—'}`)));
+    const dec = String(rec.decision || '');
+    let fdt;
+    if (dec.startsWith('crossing')) {
+      fdt = 'F_DT (crossing): the crossing probability P of the oncoming vehicle, from S_req (eq:intersection_required_deceleration), weights the yield branch w_yield = P and the go branch w_go = 1 − P.';
+    } else if (dec.startsWith('existence')) {
+      fdt = 'F_DT (existence): each maneuver considers one object group; its weight is that group\'s existence probability, normalised over the maneuvers (w_A = P, w_B = 1 − P for a phantom).';
+    } else {
+      fdt = 'F_DT: one maneuver (no decision to make), w = 1.';
+    }
+    const weights = el('table', { class: 'grid', 'data-testid': 'weights-table' },
+      el('tr', {}, el('th', {}, 'maneuver'), el('th', {}, 'w')),
+      ...rec.branches.map((b) => el('tr', {}, el('td', { style: `color:${maneuverColor(b.maneuver)}` }, b.maneuver), el('td', {}, fmt(b.weight, 4)))));
+    this.body.replaceChildren(
+      el('h4', {}, `decision variables of replan ${rec.index} (${EQUATIONS.shared.label})`), bar, table,
+      el('h4', {}, `decision function (${EQUATIONS.weights.label})`),
+      el('div', {}, fdt), el('div', {}, el('code', { 'data-testid': 'decision-summary' }, dec || '—')), weights,
+      el('div', { class: 'muted' }, `J* = Σ_m w_m J_total(ζ*_m) = ${fmt(rec.solver.objective, 3)} (solver objective)`));
+  }
+}
