@@ -5,6 +5,8 @@
 #
 #   scripts/install-deps.sh            # build + test dependencies
 #   DTMPC_SKIP_BROWSER=1 scripts/...   # skip chromium (browser tests only)
+# The dashboard's npm packages (web/package-lock.json) are installed by the build
+# (`npm ci` in the CMake target dtmpc_web), not here.
 set -euo pipefail
 
 packages=(
@@ -20,6 +22,16 @@ packages=(
   libgtest-dev libgmock-dev  # GoogleTest
   libbenchmark-dev       # Google Benchmark
 )
+# Dashboard front end (web/): Node.js >= 18 with npm runs `npm ci` and the web
+# build. A node/npm already on PATH (e.g. NodeSource's nodejs, which bundles npm)
+# is used as it is: Debian's npm package would conflict with it.
+command -v node >/dev/null 2>&1 || packages+=(nodejs)
+command -v npm >/dev/null 2>&1 || packages+=(npm)
+# Browser tests and the README screenshot: Debian's chromium, driven headless by
+# playwright-core (npm); its shared libraries and fonts come as its dependencies.
+if [ -z "${DTMPC_SKIP_BROWSER:-}" ]; then
+  packages+=(chromium)
+fi
 
 missing=()
 for p in "${packages[@]}"; do

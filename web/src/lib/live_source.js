@@ -117,7 +117,8 @@ export class LiveSource {
 /** Applies one decoded server event to the hub (shared with tests). */
 export function routeEvent(hub, type, data, receivedMs) {
   if (type === 'run') {
-    hub.ensure(runMeta(data));
+    const run = hub.ensure(runMeta(data));
+    if (data.state && data.state !== run.state) hub.setState(run.id, data.state, data.summary);
   } else if (type === 'replan') {
     const id = data.run_id;
     if (id === undefined) throw new Error('replan event without run_id');

@@ -89,9 +89,9 @@ export function readWorld(world, config) {
       id: r.id,
       speedLimit: finite(r.speed_limit_mps),
       halfWidth: finite(r.lane_half_width_m) ?? 1.75,
-      centerline: r.centerline || r.polyline || r.points || [],
+      centerline: r.centerline_m || r.centerline || r.polyline || [],
     })),
-    occluders: (w.occluders || []).map((o) => ({ id: o.id, polygon: o.polygon || [] })),
+    occluders: (w.occluders || []).map((o) => ({ id: o.id, polygon: o.polygon_m || o.polygon || [] })),
     intersections: w.intersections || [],
     agents: w.agents || [],
     ego: { route: egoW.route, length, width, offsets, radius },
@@ -99,6 +99,7 @@ export function readWorld(world, config) {
     N: finite(w.num_steps) ?? finite(w.N) ?? finite(h.num_steps) ?? 60,
     k: finite(w.pinned_steps) ?? finite(w.k) ?? finite(h.pinned_steps) ?? 2,
     riskAlpha: finite(w.risk_alpha) ?? cfg(['safety', 'risk_alpha'], 0.05),
+    quantile: finite(w.quantile),
     epsilon: finite(w.ellipse_epsilon_m) ?? finite(w.epsilon_m) ?? cfg(['safety', 'ellipse_epsilon_m'], 0.2),
     sensorRange: finite(w.sensor_range_m) ?? cfg(['sensor', 'range_m'], 100),
     planner: w.planner, model: w.model, backend: w.backend,
@@ -134,19 +135,27 @@ function readTruth(truth) {
   return { ego, agents };
 }
 
+/** Predictions: columnar per object ({id, s_m: [...], ellipse_m: [[a, b], ...]})
+ *  as step_to_json writes them, or one row per support point ({samples: [...]}). */
 function readPredictions(pred) {
-  return (pred || []).map((p) => ({
-    id: p.id,
-    samples: (p.samples || p.support_points || []).map((q, i) => ({
-      index: q.index ?? i,
-      s: num(q.s_m), d: num(q.d_m),
-      sigmaLon: num(q.sigma_lon_m), sigmaLat: num(q.sigma_lat_m),
-      x: num(q.x_m), y: num(q.y_m), psi: num(q.psi_rad ?? 0),
-      axes: q.semi_axes_m || q.ellipse_m || null,
-      axesEps: q.semi_axes_eps_m || q.ellipse_eps_m || null,
-      raw: q,
-    })),
-  }));
+  return (pred || []).map((p) => {
+    if (Array.isArray(p.samples)) {
+      return { id: p.id, p: num(p.existence_probability ?? 1), samples: p.samples.map((q, i) => ({
+        index: q.index ?? i, s: num(q.s_m), d: num(q.d_m), sigmaLon: num(q.sigma_lon_m), sigmaLat: num(q.sigma_lat_m),
+        x: num(q.x_m), y: num(q.y_m), psi: num(q.heading_rad ?? q.psi_rad ?? 0), near: q.near_route !== false,
+        axes: q.ellipse_m || q.semi_axes_m || null, axesEps: q.ellipse_eps_m || q.semi_axes_eps_m || null })) };
+    }
+    const n = Math.max(...['s_m', 'x_m', 'sigma_lon_m'].map((k) => (Array.isArray(p[k]) ? p[k].length : 0)));
+    const at = (k, i) => (Array.isArray(p[k]) ? p[k][i] : undefined);
+    const samples = [];
+    for (let i = 0; i < n; ++i) {
+      samples.push({ index: i, s: num(at('s_m', i)), d: num(at('d_m', i)), sigmaLon: num(at('sigma_lon_m', i)),
+        sigmaLat: num(at('sigma_lat_m', i)), x: num(at('x_m', i)), y: num(at('y_m', i)),
+        psi: num(at('heading_rad', i) ?? 0), near: at('near_route', i) !== false,
+        axes: at('ellipse_m', i) || null, axesEps: at('ellipse_eps_m', i) || null });
+    }
+    return { id: p.id, p: num(p.existence_probability ?? 1), length: num(p.length_m), width: num(p.width_m), samples };
+  });
 }
 
 /**

@@ -31,7 +31,9 @@ export class PlaybackView extends View {
 
   key_(ev) {
     const t = ev.target;
-    if (t && (t.tagName === 'INPUT' || t.tagName === 'SELECT' || t.tagName === 'TEXTAREA') && t !== this.slider) return;
+    if (t && (t.tagName === 'INPUT' || t.tagName === 'SELECT' || t.tagName === 'TEXTAREA' || t.tagName === 'BUTTON')) {
+      if (!(t === this.slider && ev.key === ' ')) return; // the slider steps by itself
+    }
     const p = this.app.player;
     const n = ev.shiftKey ? 10 : 1;
     if (ev.key === ' ') p.toggle();

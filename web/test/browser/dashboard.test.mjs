@@ -1,0 +1,248 @@
+// Browser tests of the dashboard: Debian's chromium (playwright-core) against a
+// real `dtmpc serve --port 0`. One server and one browser for the whole file;
+// the tests run in order and share the page. Nothing is skipped: a missing
+// chromium or dtmpc fails with the command that installs or builds it.
+import test from 'node:test';
+import assert from 'node:assert/strict';
+import fs from 'node:fs';
+import path from 'node:path';
+import { execFileSync } from 'node:child_process';
+import { launch, newPage } from '../support/browser.mjs';
+import { startServer, api } from '../support/server.mjs';
+
+let server;
+let browser;
+let page;
+const T = 120000; // generous: the machine is shared
+
+const app = (fn, arg) => page.evaluate(fn, arg);
+async function waitFor(fn, arg, what, timeout = T) {
+  try {
+    await page.waitForFunction(fn, arg, { timeout, polling: 100 });
+  } catch (e) {
+    throw new Error(`timed out waiting for ${what}: ${e.message.split('\n')[0]}`);
+  }
+}
+async function runLog(id) {
+  const r = await api(server.url, 'GET', `/api/runs/${id}/log`);
+  assert.equal(r.status, 200, `GET /api/runs/${id}/log: ${r.text.slice(0, 200)}`);
+  return r.json;
+}
+const waitFinished = (id) => waitFor((id) => { const r = window.dtmpc.hub.get(id); return r && r.state === 'finished'; }, String(id), `run ${id} to finish`);
+
+test.before(async () => {
+  server = await startServer({ scenario: 'phantom_cleared', args: ['--realtime-factor', '0'] });
+  browser = await launch({ width: 1400, height: 1000 });
+  page = await newPage(browser.context);
+});
+
+test.after(async () => {
+  if (browser) await browser.close();
+  if (server) {
+    const code = await server.stop();
+    assert.equal(code, 0, `dtmpc serve exit status ${code}:\n${server.output()}`);
+  }
+});
+
+test('the page loads without console errors and counts the replans that arrive', async () => {
+  await page.goto(server.url);
+  // the default run (phantom_cleared, 10 replans) is in the late joiner's history
+  await waitFor(() => Number(document.querySelector('#replan-count').textContent) >= 10, null, '10 replans');
+  const { shown, inHub, conn } = await app(() => ({
+    shown: Number(document.querySelector('#replan-count').textContent),
+    inHub: [...window.dtmpc.hub.runs.values()].reduce((a, r) => a + r.count, 0),
+    conn: document.querySelector('#conn').textContent,
+  }));
+  assert.equal(shown, inHub);
+  assert.match(conn, /^live/);
+  assert.deepEqual(page.problems, []);
+});
+
+test('the canvas shows the ego and both branches where the event puts them', async () => {
+  const r = await api(server.url, 'POST', '/api/runs', { scenario: 's_shape_two_groups', label: 'pixels' });
+  assert.equal(r.status, 201, r.text);
+  const id = String(r.json.run_id);
+  await app((id) => window.dtmpc.follow(id), id);
+  await waitFor((id) => { const r = window.dtmpc.hub.get(id); return r && r.count >= 3; }, id, '3 replans of s_shape_two_groups');
+  await app(() => window.dtmpc.player.seek(2));
+  await page.waitForTimeout(300); // two animation frames at least
+  const check = await app(() => {
+    const a = window.dtmpc;
+    const rec = a.player.record;
+    const tf = a.scene.tf;
+    const g = a.scene.canvas.getContext('2d');
+    const dpr = window.devicePixelRatio || 1;
+    const px = (x, y) => Array.from(g.getImageData(Math.round(x * dpr), Math.round(y * dpr), 1, 1).data);
+    const [ex, ey] = tf.toScreen(rec.ego.x, rec.ego.y); // from ego_measured of the event
+    const branches = rec.branches.map((b) => ({ maneuver: b.maneuver, weight: b.weight,
+      pts: Array.from(b.cols.x, (x, i) => tf.toScreen(x, b.cols.y[i])) }));
+    const segDist = (p, a, b) => { const dx = b[0] - a[0], dy = b[1] - a[1]; const l = dx * dx + dy * dy; let t = l ? ((p[0] - a[0]) * dx + (p[1] - a[1]) * dy) / l : 0; t = Math.max(0, Math.min(1, t)); return Math.hypot(p[0] - a[0] - t * dx, p[1] - a[1] - t * dy); };
+    const out = [];
+    branches.forEach((b, m) => {
+      let chosen = null;
+      for (let i = b.pts.length - 1; i > rec.sharedUntil && !chosen; --i) {
+        const p = b.pts[i];
+        if (p[0] < 5 || p[1] < 5 || p[0] > tf.width - 5 || p[1] > tf.height - 5) continue;
+        const far = branches.every((o, n) => n === m || o.pts.every((q, j) => j === 0 || segDist(p, o.pts[j - 1], q) > 6));
+        if (far && Math.hypot(p[0] - ex, p[1] - ey) > 30) chosen = p;
+      }
+      out.push({ maneuver: b.maneuver, weight: b.weight, at: chosen, rgba: chosen ? px(chosen[0], chosen[1]) : null });
+    });
+    return { ego: px(ex, ey), egoAt: [ex, ey], branches: out, colors: rec.branches.map((b) => a.scene.lastBranches.find((d) => d.maneuver === b.maneuver).color) };
+  });
+  // the ego body is #1565c0
+  const [r0, g0, b0] = check.ego;
+  assert.ok(Math.abs(r0 - 0x15) < 20 && Math.abs(g0 - 0x65) < 20 && Math.abs(b0 - 0xc0) < 20, `ego pixel ${check.ego} at ${check.egoAt}`);
+  assert.equal(check.branches.length, 2, 'two maneuver branches in s_shape_two_groups');
+  const hex = (c) => [1, 3, 5].map((i) => parseInt(c.slice(i, i + 2), 16));
+  for (const [m, b] of check.branches.entries()) {
+    assert.ok(b.at, `branch ${b.maneuver}: no support point clear of the other branch on screen`);
+    assert.ok(b.weight > 0.05, `branch ${b.maneuver} weight ${b.weight}`);
+    // the pixel is the branch colour blended over a grey background: its
+    // deviation from grey points towards that colour, not the other's
+    const dev = b.rgba.slice(0, 3).map((v) => v - (b.rgba[0] + b.rgba[1] + b.rgba[2]) / 3);
+    const score = (c) => { const h = hex(c); const mean = (h[0] + h[1] + h[2]) / 3; return h.reduce((a, v, i) => a + (v - mean) * dev[i], 0); };
+    const own = score(check.colors[m]);
+    const other = score(check.colors[1 - m]);
+    assert.ok(Math.hypot(...dev) > 30, `branch ${b.maneuver}: pixel ${b.rgba} at ${b.at} is background`);
+    assert.ok(own > other, `branch ${b.maneuver}: pixel ${b.rgba} is closer to the other branch's colour`);
+  }
+});
+
+test('scrubbing to replan k shows replan k\'s numbers', async () => {
+  const id = await app(() => [...window.dtmpc.hub.runs.values()].find((r) => r.scenario === 'phantom_cleared' && r.state === 'finished').id);
+  await app((id) => window.dtmpc.selectRun(id), id);
+  const log = await runLog(id);
+  const k = 3;
+  await page.locator('[data-testid=scrub]').fill(String(k));
+  await waitFor((k) => document.querySelector('#playback').dataset.index === String(k), k, `the playback at replan ${k}`);
+  await page.locator('#tabs button[data-tab=teach]').click();
+  await page.waitForTimeout(200);
+  const shown = await app(() => ({
+    info: document.querySelector('[data-testid=replan-info]').textContent,
+    numbers: document.querySelector('[data-testid=replan-numbers]').textContent,
+    decision: document.querySelector('[data-testid=decision-summary]').textContent,
+  }));
+  const step = log.steps[k];
+  assert.match(shown.info, new RegExp(`^replan ${k + 1} / ${log.steps.length} · t = ${step.t_s.toFixed(2)} s`));
+  assert.ok(shown.numbers.includes(`v = ${step.ego_measured[3].toFixed(3)} m/s`), shown.numbers);
+  assert.ok(shown.numbers.includes(`${step.solver.solve_ms.toFixed(1)} ms, ${step.solver.iterations} it`), shown.numbers);
+  assert.equal(shown.decision, step.decision);
+});
+
+test('an invalid edit (negative sigma) shows the loader\'s message at that field and changes nothing', async () => {
+  await page.locator('#tabs button[data-tab=editor]').click();
+  await waitFor(() => window.dtmpc.editor.doc && window.dtmpc.editor.name === 'phantom_cleared', null, 'the editor to load phantom_cleared');
+  const before = await app(() => ({ runs: window.dtmpc.hub.runs.size, runId: window.dtmpc.editor.runId, doc: JSON.stringify(window.dtmpc.editor.doc) }));
+  const pointer = '/config/sensor/sigma_position_m';
+  const input = page.locator(`[data-field="${pointer}"]`);
+  await input.fill('-0.5');
+  await input.dispatchEvent('change');
+  await waitFor(() => document.querySelector('[data-testid=editor-status]').dataset.state === 'invalid', null, 'the edit to be refused');
+  const draft = await app(() => window.dtmpc.editor.draft);
+  const expected = await api(server.url, 'POST', '/api/validate', draft);
+  assert.equal(expected.status, 422);
+  const err = expected.json.errors.find((e) => e.pointer === pointer);
+  assert.ok(err, `the loader names ${pointer}: ${expected.text}`);
+  const shown = await page.locator(`[data-error-for="${pointer}"]`).textContent();
+  assert.equal(shown, err.message);
+  await page.waitForTimeout(1000);
+  const after = await app(() => ({ runs: window.dtmpc.hub.runs.size, runId: window.dtmpc.editor.runId, doc: JSON.stringify(window.dtmpc.editor.doc) }));
+  assert.deepEqual(after, before, 'no run started, the document unchanged');
+  await input.fill('0.2');
+  await input.dispatchEvent('change');
+  await waitFor(() => document.querySelector('[data-testid=editor-status]').dataset.state === 'valid', null, 'the restored value to validate');
+});
+
+test('moving the phantom 5 m closer changes the next plan', async () => {
+  // the restored (valid) edit above restarted the run: that is the baseline
+  await waitFor(() => { const e = window.dtmpc.editor; const r = e.runId && window.dtmpc.hub.get(e.runId); return r && r.count >= 1; }, null, 'the baseline run');
+  const base = await app(() => window.dtmpc.editor.runId);
+  const s0 = await app(() => window.dtmpc.editor.doc.agents.find((a) => a.id === 'phantom').s_m);
+  const input = page.locator('[data-field="/agents/0/s_m"]');
+  await input.fill(String(s0 - 5));
+  const t0 = Date.now();
+  await input.dispatchEvent('change');
+  await waitFor((base) => { const e = window.dtmpc.editor; const r = e.runId && e.runId !== base && window.dtmpc.hub.get(e.runId); return r && r.count >= 1 && window.dtmpc.player.runId === r.id; }, base, 'the edited run\'s first replan');
+  const ms = Date.now() - t0;
+  const edited = await app(() => window.dtmpc.editor.runId);
+  const [a, b] = [await runLogFirst(base), await runLogFirst(edited)];
+  assert.ok(Math.abs(a.phantomS - b.phantomS - 5) < 1e-3, `phantom at s = ${a.phantomS} m, then ${b.phantomS} m`);
+  let maxDs = 0;
+  for (const [m, br] of a.plan.branches.entries()) {
+    const other = b.plan.branches.find((x) => x.maneuver === br.maneuver) || b.plan.branches[m];
+    for (const [i, st] of br.states.entries()) maxDs = Math.max(maxDs, Math.abs(st[4] - other.states[i][4]));
+  }
+  assert.ok(maxDs > 0.05, `the first plans differ by only ${maxDs} m in s`);
+  console.log(`# edit to first new replan in the page: ${ms} ms; first plans differ by up to ${maxDs.toFixed(2)} m in s`);
+});
+
+/** First replan of a run as the page holds it: its plan and the phantom's true s. */
+async function runLogFirst(id) {
+  await waitFor((id) => window.dtmpc.hub.get(id) && window.dtmpc.hub.get(id).count >= 1, String(id), `run ${id}`);
+  return app((id) => {
+    const rec = window.dtmpc.hub.get(id).records[0];
+    const truth = ((rec.raw.truth || {}).agents || []).find((x) => x.id === 'phantom');
+    return { plan: rec.raw.plan, phantomS: truth ? truth.s_m : null };
+  }, String(id));
+}
+
+test('a saved scenario loads in dtmpc run, and saving again never overwrites silently', async () => {
+  const name = `webtest_saved_${process.pid}`;
+  await page.locator('[data-testid=save-name]').fill(name);
+  await page.locator('[data-testid=store-scenario]').click();
+  await waitFor(() => document.querySelector('[data-testid=save-status]').dataset.state === 'stored', null, 'the scenario to be stored');
+  const file = path.join(server.scenarioDir, `${name}.json`);
+  assert.ok(fs.existsSync(file), `${file} written`);
+  const saved = fs.readFileSync(file, 'utf8');
+  assert.deepEqual(JSON.parse(saved), await app(() => window.dtmpc.editor.doc));
+  const out = execFileSync(server.bin, ['run', file, '--quiet'], { encoding: 'utf8', timeout: T });
+  assert.match(out, /replans\s+\d+/);
+  page.once('dialog', (d) => d.dismiss());
+  await page.locator('[data-testid=store-scenario]').click();
+  await waitFor(() => document.querySelector('[data-testid=save-status]').dataset.state === 'exists', null, 'the 409 answer');
+  assert.equal(fs.readFileSync(file, 'utf8'), saved, 'the stored file is unchanged');
+});
+
+test('the race view shows three backends side by side', async () => {
+  await page.locator('#tabs button[data-tab=race]').click();
+  await page.locator('[data-testid=race-start]').click();
+  await waitFor(() => {
+    const ids = window.dtmpc.race.ids;
+    return ids.length === 3 && ids.every((id) => { const r = window.dtmpc.hub.get(id); return r && r.count >= 2; }) &&
+      document.querySelectorAll('[data-testid=race-table] th[data-backend]').length === 3;
+  }, null, 'three racing runs with replans');
+  const table = await app(() => [...document.querySelectorAll('[data-testid=race-table] tr')].map((tr) => [...tr.children].map((c) => c.textContent)));
+  assert.deepEqual(table[0].slice(1).sort(), ['ceres', 'ipopt', 'slsqp']);
+  const row = (name) => table.find((r) => r[0] === name).slice(1);
+  for (const cell of row('status')) assert.notEqual(cell, '—');
+  for (const cell of row('verdict')) assert.notEqual(cell, '—');
+  for (const cell of row('solve [ms]')) assert.match(cell, /^\d+\.\d$/);
+});
+
+test('a reconnect resumes the stream without gaps or duplicates', async () => {
+  const r = await api(server.url, 'POST', '/api/runs', { scenario: 'phantom_cleared', realtime_factor: 1, label: 'reconnect' });
+  assert.equal(r.status, 201, r.text);
+  const id = String(r.json.run_id);
+  await waitFor((id) => { const r = window.dtmpc.hub.get(id); return r && r.count >= 2; }, id, 'two replans');
+  const conn0 = await app(() => window.dtmpc.live.connections);
+  await app(() => window.dtmpc.live.reconnect());
+  await page.waitForTimeout(900);
+  await app(() => window.dtmpc.live.reconnect());
+  await waitFinished(id);
+  const log = await runLog(id);
+  const got = await app((id) => {
+    const r = window.dtmpc.hub.get(id);
+    return { indices: r.records.map((x) => x.index), times: r.records.map((x) => x.t), dup: r.duplicates,
+      liveDup: window.dtmpc.live.duplicates, connections: window.dtmpc.live.connections, errors: window.dtmpc.live.errors };
+  }, id);
+  assert.ok(got.connections >= conn0 + 2, `reconnected ${got.connections - conn0} times`);
+  assert.deepEqual(got.indices, log.steps.map((_, i) => i));
+  assert.deepEqual(got.times, log.steps.map((s) => s.t_s));
+  assert.equal(got.dup, 0, 'no replan arrived twice');
+  assert.equal(got.liveDup, 0, 'the server resent nothing the page had');
+});
+
+test('no console error or uncaught exception during the session', () => {
+  assert.deepEqual(page.problems, []);
+});
