@@ -164,10 +164,11 @@ class App {
     this.count.textContent = String(this.hub.replansReceived);
     const p = this.perf;
     const i = p.n % PERF_FRAMES;
-    p.work[i] = performance.now() - t0;
     p.interval[i] = p.last === null ? NaN : now - p.last;
     p.last = now;
     p.n += 1;
+    // uPlot draws in a microtask queued by setData: this one runs after it
+    queueMicrotask(() => { p.work[i] = performance.now() - t0; });
     requestAnimationFrame(this.loop);
   }
 

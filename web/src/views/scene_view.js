@@ -19,7 +19,7 @@ export class SceneView extends View {
     this.canvas = root.querySelector('canvas');
     this.ctx = this.canvas.getContext('2d');
     this.tooltip = root.querySelector('#tooltip');
-    this.tf = new ViewTransform({ scale: 6 });
+    this.tf = new ViewTransform({ scale: 9 });
     this.follow = root.querySelector('#follow-ego');
     this.teach = root.querySelector('#teach-mode');
     this.editMode = root.querySelector('#edit-mode');
@@ -111,6 +111,7 @@ export class SceneView extends View {
       this.drawZPlan(g, world, record, errors);
       this.drawPlan(g, record);
       this.drawEgo(g, world, record);
+      this.drawOverlayRuns(g, world, run, record);
     }
     if (editing) this.drawEditHandles(g);
     this.drawScaleBar(g, w, h);
@@ -176,7 +177,7 @@ export class SceneView extends View {
       record._vis = visibilityPolygon(record.ego.x, record.ego.y, world.sensorRange, polys, 240);
     }
     this.poly(g, record._vis);
-    g.fillStyle = 'rgba(255, 214, 0, 0.13)';
+    g.fillStyle = 'rgba(255, 214, 0, 0.08)';
     g.fill();
     g.strokeStyle = 'rgba(200, 160, 0, 0.5)';
     g.lineWidth = 1;
@@ -427,6 +428,36 @@ export class SceneView extends View {
     this.lastEgo = { x: px, y: py };
     this.hit(EQUATIONS.ego, `ego: v = ${fmt(e.v, 2, 'm/s')}, s = ${fmt(e.s, 2, 'm')}, circles r = ${fmt(world.ego.radius, 2, 'm')} at ${world.ego.offsets.map((o) => fmt(o, 2)).join(', ')} m`,
       (x, y) => world.ego.offsets.some((o) => Math.hypot(x - (e.x + o * c), y - (e.y + o * s)) <= world.ego.radius));
+  }
+
+  /** DT vs conventional: the other runs of the comparison at the same instant
+   *  (their executed path and ego pose), as outlines over this run's scene. */
+  drawOverlayRuns(g, world, run, record) {
+    const ids = this.app.compare ? this.app.compare.ids : [];
+    if (!ids.includes(run.id)) return;
+    for (const id of ids) {
+      const other = this.app.hub.get(id);
+      if (!other || other.id === run.id || other.ticks.length === 0) continue;
+      const ticks = other.ticks.filter((t) => t.t_s <= record.t + 1e-9);
+      if (ticks.length === 0) continue;
+      const color = other.planner === 'conventional' ? '#c62828' : '#1565c0';
+      this.poly(g, ticks.map((t) => [t.x_m, t.y_m]), false);
+      g.strokeStyle = withAlpha(color, 0.6);
+      g.lineWidth = 2;
+      g.stroke();
+      const t = ticks[ticks.length - 1];
+      const pts = boxCorners(t.x_m, t.y_m, t.psi_rad, world.ego.length, world.ego.width);
+      this.poly(g, pts);
+      g.setLineDash([5, 3]);
+      g.strokeStyle = color;
+      g.stroke();
+      g.setLineDash([]);
+      const [px, py] = this.tf.toScreen(t.x_m, t.y_m);
+      g.fillStyle = color;
+      g.fillText(`${other.planner} ego (v = ${fmt(t.v_mps, 2)} m/s)`, px - 20, py + 22);
+      this.hit(EQUATIONS.speed, `${other.planner} run at t = ${fmt(t.t_s, 2, 's')}: v = ${fmt(t.v_mps, 2, 'm/s')}, s = ${fmt(t.s_m, 1, 'm')}`,
+        (x, y) => pointInPolygon(x, y, pts));
+    }
   }
 
   drawEditHandles(g) {

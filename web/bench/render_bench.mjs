@@ -1,0 +1,113 @@
+// Render benchmark of the dashboard in Debian's chromium (headless), against a
+// real `dtmpc serve`. Three phases on a 2-branch run (s_shape_two_groups):
+//   play   the finished run played back at 10 replans/s (rate = 10 k t_s x real time)
+//   scrub  a different replan every animation frame (the worst case of dragging the slider)
+//   live   a run arriving live at 10 replans/s (realtime_factor = 10 k t_s), followed live;
+//          also the page's replan-to-browser latency from the event's emitted_unix_ms
+// Per phase: frame work (our rAF callback plus uPlot's microtask draw) and the
+// rAF interval (frame time as the browser paced it), p50 / p95 / max in ms.
+//   node web/bench/render_bench.mjs [--seconds 8] [--json out.json]
+import fs from 'node:fs';
+import { launch, newPage } from '../test/support/browser.mjs';
+import { startServer, api } from '../test/support/server.mjs';
+
+const a = process.argv.slice(2);
+const opt = (n, d) => (a.includes(n) ? a[a.indexOf(n) + 1] : d);
+const seconds = Number(opt('--seconds', '8'));
+const scenario = opt('--scenario', 's_shape_two_groups');
+
+const server = await startServer({ scenario, args: ['--no-autostart', '--realtime-factor', '0'] });
+const browser = await launch({ width: 1400, height: 1000 });
+const results = { scenario, seconds, chromium: null, phases: {} };
+try {
+  const page = await newPage(browser.context);
+  results.chromium = browser.context.browser() ? browser.context.browser().version() : null;
+  await page.goto(server.url);
+  await page.waitForFunction(() => document.querySelector('#conn').textContent.startsWith('live'), null, { timeout: 60000 });
+  const start = async (body) => {
+    const r = await api(server.url, 'POST', '/api/runs', body);
+    if (r.status !== 201) throw new Error(`POST /api/runs: ${r.status} ${r.text}`);
+    return String(r.json.run_id);
+  };
+  const waitState = (id, state) => page.waitForFunction(([id, s]) => { const r = window.dtmpc.hub.get(id); return r && r.state === s; }, [id, state], { timeout: 600000, polling: 200 });
+
+  // play: record the run first (as fast as the solver goes)
+  const rec = await start({ scenario, realtime_factor: 0, label: 'bench (recorded)' });
+  await waitState(rec, 'finished');
+  const info = await page.evaluate((id) => {
+    const r = window.dtmpc.hub.get(id);
+    const m = r.records.map((x) => x.branches.length);
+    return { count: r.count, k: r.world.k, ts: r.world.ts, minBranches: Math.min(...m), maxBranches: Math.max(...m) };
+  }, rec);
+  results.run = info;
+  const replanPeriod = info.k * info.ts; // s of simulation time between replans
+  const rate = Math.round(10 * replanPeriod * 100) / 100;
+  results.play_rate = rate;
+  const play = await page.evaluate(async ([id, rate, seconds]) => {
+    const app = window.dtmpc;
+    app.selectRun(id);
+    app.player.setRate(rate);
+    app.player.seek(0);
+    await new Promise((r) => requestAnimationFrame(r));
+    app.resetPerf();
+    const t0 = performance.now();
+    app.player.play();
+    const i0 = app.player.index;
+    await new Promise((r) => setTimeout(r, seconds * 1000));
+    const i1 = app.player.index;
+    const dt = (performance.now() - t0) / 1000;
+    app.player.pause();
+    return { ...app.perfStats(), replans_per_s: (i1 - i0) / dt, replans_shown: i1 - i0 };
+  }, [rec, rate, Math.min(seconds, (info.count * replanPeriod) / rate - 0.5)]);
+  results.phases.play = play;
+
+  const scrub = await page.evaluate(async ([seconds]) => {
+    const app = window.dtmpc;
+    const n = app.player.run.count;
+    app.resetPerf();
+    let i = 0;
+    let dir = 1;
+    let frames = 0;
+    const end = performance.now() + seconds * 1000;
+    await new Promise((resolve) => {
+      const f = () => {
+        i += dir * 3;
+        if (i >= n - 1 || i <= 0) { dir = -dir; i = Math.max(0, Math.min(n - 1, i)); }
+        app.player.seek(i);
+        frames += 1;
+        if (performance.now() < end) requestAnimationFrame(f); else resolve();
+      };
+      requestAnimationFrame(f);
+    });
+    return { ...app.perfStats(), seeks: frames };
+  }, [seconds]);
+  results.phases.scrub = scrub;
+
+  // live at 10 replans/s
+  const live = await start({ scenario, realtime_factor: rate, label: 'bench (live)' });
+  await page.waitForFunction((id) => window.dtmpc.hub.get(id) && window.dtmpc.hub.get(id).count >= 1, live, { timeout: 60000 });
+  await page.evaluate((id) => { window.dtmpc.selectRun(id); window.dtmpc.resetPerf(); }, live);
+  const t0 = Date.now();
+  await waitState(live, 'finished');
+  const liveStats = await page.evaluate((id) => {
+    const app = window.dtmpc;
+    const r = app.hub.get(id);
+    return { ...app.perfStats(), replans: r.count, latency_ms: app.latency() };
+  }, live);
+  liveStats.replans_per_s = liveStats.replans / ((Date.now() - t0) / 1000);
+  results.phases.live = liveStats;
+  if (page.problems.length) results.page_problems = page.problems;
+} finally {
+  await browser.close();
+  await server.stop();
+}
+const f = (v) => (Number.isFinite(v) ? v.toFixed(2) : String(v));
+console.log(`render benchmark: ${scenario}, ${results.run.count} replans, ${results.run.minBranches}..${results.run.maxBranches} branches, chromium ${results.chromium}`);
+for (const [name, p] of Object.entries(results.phases)) {
+  console.log(`  ${name.padEnd(5)} frames ${p.frames}: work p50 ${f(p.work_p50)} p95 ${f(p.work_p95)} max ${f(p.work_max)} ms; ` +
+    `frame interval p50 ${f(p.interval_p50)} p95 ${f(p.interval_p95)} max ${f(p.interval_max)} ms` +
+    (p.replans_per_s ? `; ${f(p.replans_per_s)} replans/s` : ''));
+}
+const lat = results.phases.live.latency_ms;
+console.log(`  replan-to-browser latency (emitted_unix_ms to the page's parse), ${lat.n} replans: median ${f(lat.median)} p95 ${f(lat.p95)} max ${f(lat.max)} ms`);
+if (opt('--json', null)) fs.writeFileSync(opt('--json'), JSON.stringify(results, null, 1) + '\n');
