@@ -14,7 +14,7 @@ export class LiveSource {
   constructor(hub, { url = '/api/events', fetchImpl = globalThis.fetch, retryMs = 500, onStatus } = {}) {
     this.hub = hub;
     this.url = url;
-    this.fetch = fetchImpl;
+    this.fetch = (...a) => fetchImpl(...a); // a bare call: window.fetch refuses another `this`
     this.retryMs = retryMs;
     this.onStatus = onStatus || (() => {});
     this.lastId = null; // numeric

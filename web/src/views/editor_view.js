@@ -258,9 +258,10 @@ export class EditorView extends View {
     this.scheduleValidate();
   }
 
-  scheduleValidate() {
+  /** Validates after `delayMs` (0 for a committed field; drags are coalesced). */
+  scheduleValidate(delayMs = 0) {
     clearTimeout(this.validateTimer);
-    this.validateTimer = setTimeout(() => this.validate(), 150);
+    this.validateTimer = setTimeout(() => this.validate(), delayMs);
   }
 
   /** POST /api/validate; on 200 the draft becomes the document (and the run restarts). */
@@ -393,7 +394,7 @@ export class EditorView extends View {
     this.version += 1;
     if (phase === 'end') {
       this.rebuild();
-      this.scheduleValidate();
+      this.scheduleValidate(100);
     } else {
       this.rebuildWorld();
     }

@@ -19,7 +19,7 @@ export class PlaybackView extends View {
     this.numbers = el('div', { class: 'muted', 'data-testid': 'replan-numbers' });
     root.append(
       el('div', { class: 'row' },
-        el('button', { type: 'button', title: 'first (Home)', onclick: () => p.seek(0) }, '⏮'),
+        el('button', { type: 'button', title: 'first (Home)', onclick: () => p.seek(0) }, '|◀'),
         el('button', { type: 'button', title: 'step back (←)', 'data-testid': 'step-back', onclick: () => p.step(-1) }, '◀'),
         this.playBtn,
         el('button', { type: 'button', title: 'step (→)', 'data-testid': 'step-fwd', onclick: () => p.step(1) }, '▶|'),

@@ -63,9 +63,23 @@ test('the canvas shows the ego and both branches where the event puts them', asy
   assert.equal(r.status, 201, r.text);
   const id = String(r.json.run_id);
   await app((id) => window.dtmpc.follow(id), id);
-  await waitFor((id) => { const r = window.dtmpc.hub.get(id); return r && r.count >= 3; }, id, '3 replans of s_shape_two_groups');
-  await app(() => window.dtmpc.player.seek(2));
-  await page.waitForTimeout(300); // two animation frames at least
+  await waitFinished(id);
+  // the first replan whose branch ends are more than 2 m apart (from the event data)
+  const k = await app((id) => window.dtmpc.hub.get(id).records.findIndex((r) => r.branches.length === 2 &&
+    Math.hypot(r.branches[0].cols.x.at(-1) - r.branches[1].cols.x.at(-1), r.branches[0].cols.y.at(-1) - r.branches[1].cols.y.at(-1)) > 2), id);
+  assert.ok(k >= 0, 'no replan of s_shape_two_groups with diverging branches');
+  await app(([id, k]) => {
+    const a = window.dtmpc;
+    a.selectRun(id);
+    a.player.seek(k);
+    a.scene.follow.checked = false;
+    const r = a.player.record;
+    const xs = r.branches.flatMap((b) => Array.from(b.cols.x));
+    const ys = r.branches.flatMap((b) => Array.from(b.cols.y));
+    a.scene.tf.fit(Math.min(...xs), Math.min(...ys), Math.max(...xs), Math.max(...ys), 40);
+    a.scene.invalidate();
+  }, [id, k]);
+  await page.waitForTimeout(300); // a few animation frames
   const check = await app(() => {
     const a = window.dtmpc;
     const rec = a.player.record;
@@ -226,9 +240,11 @@ test('a reconnect resumes the stream without gaps or duplicates', async () => {
   const id = String(r.json.run_id);
   await waitFor((id) => { const r = window.dtmpc.hub.get(id); return r && r.count >= 2; }, id, 'two replans');
   const conn0 = await app(() => window.dtmpc.live.connections);
-  await app(() => window.dtmpc.live.reconnect());
-  await page.waitForTimeout(900);
-  await app(() => window.dtmpc.live.reconnect());
+  for (let n = 1; n <= 2; ++n) {
+    await app(() => window.dtmpc.live.reconnect());
+    await waitFor((c) => window.dtmpc.live.connections >= c && window.dtmpc.live.connected, conn0 + n, `reconnection ${n}`);
+    await page.waitForTimeout(300);
+  }
   await waitFinished(id);
   const log = await runLog(id);
   const got = await app((id) => {
@@ -244,5 +260,8 @@ test('a reconnect resumes the stream without gaps or duplicates', async () => {
 });
 
 test('no console error or uncaught exception during the session', () => {
-  assert.deepEqual(page.problems, []);
+  // chromium logs every 4xx answer of fetch(); the refused edit (422) and the
+  // refused overwrite (409) above are the page working as intended
+  const expected = /^console\.error: Failed to load resource: the server responded with a status of (422|409) .*\/api\/(validate|scenarios\/webtest_saved_)/;
+  assert.deepEqual(page.problems.filter((p) => !expected.test(p)), []);
 });

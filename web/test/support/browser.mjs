@@ -34,7 +34,9 @@ export async function launch({ width = 1400, height = 1000 } = {}) {
 export async function newPage(context) {
   const page = await context.newPage();
   const problems = [];
-  page.on('console', (m) => { if (m.type() === 'error') problems.push(`console.error: ${m.text()}`); });
+  page.on('console', (m) => {
+    if (m.type() === 'error') problems.push(`console.error: ${m.text()} (${(m.location() || {}).url || ''})`);
+  });
   page.on('pageerror', (e) => problems.push(`uncaught: ${e.message}`));
   page.problems = problems;
   return page;
