@@ -66,7 +66,7 @@ class App {
       this.info = null;
     }
     if (this.info) {
-      this.live = new LiveSource(this.hub, { onStatus: (s) => this.connStatus(s) });
+      this.live = new LiveSource(this.hub, { onStatus: (s) => this.connStatus(s), workerUrl: new URL('./lib/sse_worker.js', import.meta.url) });
       this.live.start();
       this.editor.init(this.info).catch((e) => this.editor.error(`editor: ${e.message}`));
     } else {

@@ -62,8 +62,11 @@ class Chart {
         bands,
         cursor: { sync: { key: SYNC_KEY }, drag: { x: false, y: false } },
         legend: { live: true },
-        hooks: { draw: [(u) => chart.drawMarker(u)] },
+        hooks: { draw: [() => chart.redrawMarker()] },
       }, data, this.body);
+      // the player's instant: a DOM line over the plot, moved without redrawing the canvas
+      this.marker = el('div', { class: 'instant' });
+      this.u.over.appendChild(this.marker);
     } else {
       this.u.setData(data, true);
     }
@@ -71,25 +74,14 @@ class Chart {
     this.series = series;
   }
 
-  /** The player's instant as a vertical line. */
-  drawMarker(u) {
-    const rec = this.app.player.record;
-    if (!rec) return;
-    const x = Math.round(u.valToPos(rec.t, 'x', true));
-    const g = u.ctx;
-    g.save();
-    g.strokeStyle = 'rgba(0,0,0,0.55)';
-    g.lineWidth = 1;
-    g.setLineDash([4, 3]);
-    g.beginPath();
-    g.moveTo(x, u.bbox.top);
-    g.lineTo(x, u.bbox.top + u.bbox.height);
-    g.stroke();
-    g.restore();
-  }
-
+  /** Moves the player's-instant line to the current replan's time. */
   redrawMarker() {
-    if (this.u) this.u.redraw(false, false);
+    const rec = this.app.player.record;
+    if (!this.u || !this.marker) return;
+    const x = rec ? this.u.valToPos(rec.t, 'x') : -10;
+    const inside = Number.isFinite(x) && x >= 0 && x <= this.u.over.clientWidth;
+    this.marker.style.display = inside ? '' : 'none';
+    if (inside) this.marker.style.transform = `translateX(${x.toFixed(1)}px)`;
   }
 
   resize() {
@@ -145,7 +137,7 @@ export class PlotsView extends View {
     const errors = [];
     if (indexChanged || runChanged) this.horizon(run, record, errors);
     if (runChanged) this.histories(run, errors);
-    else for (const id of ['weights', 'margins', 'clearance', 'solver', 'executed']) this.charts[id].redrawMarker();
+    for (const c of Object.values(this.charts)) c.redrawMarker();
     this.lastRunId = run.id;
     this.lastRunVersion = run.version;
     this.lastIndex = frame.index;
