@@ -47,7 +47,7 @@ int run_command(int argc, char** argv, int first) {
   });
   print_summary(std::cout, run.summary);
   if (const auto out = p.maybe("out")) {
-    write_file_atomically(*out, run_to_json(run).dump(1) + "\n");
+    write_file_atomically(*out, run_log_text(scenario, run));
     std::cout << "log written to " << *out << "\n";
   }
   return 0;

@@ -1,15 +1,174 @@
 #include "dtmpc/io/run_log.h"
 
+#include <charconv>
 #include <cmath>
+#include <cstdio>
 #include <map>
+#include <sstream>
 
+#include "dtmpc/safety/collision_ellipse.h"
 #include "dtmpc/scenario/scenario_loader.h"
+#include "dtmpc/uncertainty/quantile.h"
 
 namespace dtmpc {
+
+nlohmann::json log_number(double v) {
+  if (!std::isfinite(v)) return nlohmann::json();  // JSON has no infinity
+  // Round through the decimal text: nlohmann writes the shortest text that
+  // reads back as the double, which for the rounded value has <= 6 digits.
+  char buf[32];
+  const auto written =
+      std::to_chars(buf, buf + sizeof buf, v, std::chars_format::general, kLogSignificantDigits);
+  double rounded = v;
+  std::from_chars(buf, written.ptr, rounded);
+  return rounded;
+}
+
 namespace {
 
-/// JSON has no infinity: non-finite numbers become null.
-nlohmann::json num(double v) { return std::isfinite(v) ? nlohmann::json(v) : nlohmann::json(); }
+nlohmann::json num(double v) { return log_number(v); }
+
+nlohmann::json xy(const Eigen::Vector2d& p) { return {num(p.x()), num(p.y())}; }
+
+nlohmann::json numbers(const std::vector<double>& v) {
+  nlohmann::json out = nlohmann::json::array();
+  for (double x : v) out.push_back(num(x));
+  return out;
+}
+
+nlohmann::json tick_to_json(const Tick& t) {
+  return {{"t_s", num(t.time_s)},          {"x_m", num(t.ego[0])},         {"y_m", num(t.ego[1])},
+          {"psi_rad", num(t.ego[2])},      {"v_mps", num(t.ego[3])},       {"s_m", num(t.s_m)},
+          {"delta_rad", num(t.delta_rad)}, {"a_mps2", num(t.accel_mps2)},  {"fallback", t.fallback},
+          {"collision", t.collision},      {"min_gap_m", num(t.min_gap_m)}};
+}
+
+/// A vehicle state [x, y, psi, v, (v_y, r)] as named fields, with its
+/// position `s_m` along its route.
+nlohmann::json state_to_json(const std::vector<double>& x, double s_m) {
+  nlohmann::json j = {{"x_m", num(x.at(0))},
+                      {"y_m", num(x.at(1))},
+                      {"psi_rad", num(x.at(2))},
+                      {"v_mps", num(x.at(3))},
+                      {"s_m", num(s_m)}};
+  if (x.size() >= 6) {
+    j["v_y_mps"] = num(x[4]);
+    j["r_radps"] = num(x[5]);
+  }
+  return j;
+}
+
+nlohmann::json perception_to_json(const Perception& p, double ego_s_m) {
+  nlohmann::json objects = nlohmann::json::array();
+  for (const PerceivedObject& o : p.objects) {
+    const Eigen::Matrix2d& c = o.covariance;
+    objects.push_back(
+        {{"id", o.id},
+         {"route", o.route},
+         {"group", o.group},
+         {"x_m", num(o.x_m)},
+         {"y_m", num(o.y_m)},
+         {"heading_rad", num(o.heading_rad)},
+         {"speed_mps", num(o.speed_mps)},
+         {"s_on_route_m", num(o.s_on_route_m)},
+         {"covariance_m2", {{num(c(0, 0)), num(c(0, 1))}, {num(c(1, 0)), num(c(1, 1))}}},
+         {"sigma_speed_mps", num(o.sigma_speed_mps)},
+         {"existence_probability", num(o.existence_probability)},
+         {"length_m", num(o.length_m)},
+         {"width_m", num(o.width_m)}});
+  }
+  return {{"t_s", num(p.time_s)},
+          {"ego", state_to_json(p.ego_state, ego_s_m)},
+          {"ego_visible_m", num(p.ego_visible_m)},
+          {"crossing_visible_m", numbers(p.crossing_visible_m)},
+          {"objects", objects}};
+}
+
+nlohmann::json truth_to_json(const ReplanContext& c) {
+  nlohmann::json agents = nlohmann::json::array();
+  for (const AgentSnapshot& a : c.agents) {
+    agents.push_back({{"id", a.id},
+                      {"x_m", num(a.x_m)},
+                      {"y_m", num(a.y_m)},
+                      {"heading_rad", num(a.heading_rad)},
+                      {"speed_mps", num(a.speed_mps)},
+                      {"s_m", num(a.s_m)},
+                      {"real", a.real}});
+  }
+  return {{"ego", state_to_json(c.ego, c.ego_s_m)}, {"agents", agents}};
+}
+
+/// The shared evaluator's judgement of a replan (evaluate_plan, the same for
+/// every backend): ok when the plan was accepted and its largest constraint
+/// violation is within solver.constraint_tolerance; `label` says it in words.
+nlohmann::json verdict_to_json(const PlannerStep& p, double tolerance) {
+  const double violation = p.evaluation.max_violation_overall();
+  const bool within = violation <= tolerance;
+  std::string label = "ok";
+  if (!p.solved) {
+    label = "rejected: " + (p.note.empty() ? std::string(to_string(p.summary.status)) : p.note);
+  } else if (!within) {
+    char buf[96];
+    std::snprintf(buf, sizeof buf, "violation %.1e above the tolerance %.1e", violation, tolerance);
+    label = buf;
+  }
+  nlohmann::json cost = nlohmann::json::object();
+  for (int f = 0; f < kNumCostFamilies; ++f) {
+    cost[std::string(to_string(static_cast<CostFamily>(f)))] = num(p.evaluation.cost_by_family[f]);
+  }
+  return {{"ok", p.solved && within},
+          {"label", label},
+          {"total_cost", num(p.evaluation.total_cost)},
+          {"cost_by_family", cost},
+          {"max_violation", num(violation)},
+          {"tolerance", num(tolerance)},
+          {"within_tolerance", within},
+          {"min_collision_distance", num(p.evaluation.min_collision_distance)}};
+}
+
+/// Per predicted object, columns over the support points 0..N (what the
+/// page's s-t bands and ellipses are drawn from): the centre's pose, its
+/// projection on the ego route (eq:cartesian2frenet) with the projected
+/// standard deviations (eq:projection), and the occupancy ellipse of g_crc
+/// (semi-axes [major, minor], occupancy_ellipse()) without and with the
+/// epsilon of eq:collision_ellipse.
+nlohmann::json predictions_to_json(const OcpScene& scene, const OcpOptions& o) {
+  const double quantile = chance_quantile(o.risk_alpha);
+  const double eps = o.ellipse_epsilon_m;
+  nlohmann::json out = nlohmann::json::array();
+  for (const ObjectPrediction& ob : scene.objects) {
+    nlohmann::json x = nlohmann::json::array(), y = x, heading = x, s = x, d = x, sig_lon = x,
+                   sig_lat = x, near = x, ellipse = x, ellipse_eps = x;
+    for (const ObjectPrediction::Sample& smp : ob.samples) {
+      x.push_back(num(smp.x_m));
+      y.push_back(num(smp.y_m));
+      heading.push_back(num(smp.heading_rad));
+      s.push_back(num(smp.s_m));
+      d.push_back(num(smp.d_m));
+      sig_lon.push_back(num(std::sqrt(std::max(0.0, smp.variance_lon_m2))));
+      sig_lat.push_back(num(std::sqrt(std::max(0.0, smp.variance_lat_m2))));
+      near.push_back(smp.near_route);
+      const EllipseObstacle e = occupancy_ellipse(ob, smp, quantile);
+      ellipse.push_back({num(e.semi_major_m), num(e.semi_minor_m)});
+      ellipse_eps.push_back({num(e.semi_major_m + eps), num(e.semi_minor_m + eps)});
+    }
+    out.push_back({{"id", ob.id},
+                   {"existence_probability", num(ob.existence_probability)},
+                   {"length_m", num(ob.length_m)},
+                   {"width_m", num(ob.width_m)},
+                   {"x_m", x},
+                   {"y_m", y},
+                   {"heading_rad", heading},
+                   {"s_m", s},
+                   {"d_m", d},
+                   {"sigma_lon_m", sig_lon},
+                   {"sigma_lat_m", sig_lat},
+                   {"near_route", near},
+                   {"ellipse_m", ellipse},
+                   {"ellipse_eps_m", ellipse_eps}});
+  }
+  return out;
+}
 
 nlohmann::json rows(const std::vector<double>& v, int width) {
   nlohmann::json out = nlohmann::json::array();
@@ -51,7 +210,7 @@ nlohmann::json summary_to_json(const RunSummary& s) {
 
 nlohmann::json step_to_json(const PlannerStep& p, int nx) {
   nlohmann::json j;
-  j["t_s"] = p.time_s;
+  j["t_s"] = num(p.time_s);
   j["accepted"] = p.solved;
   j["deadline_missed"] = p.deadline_missed;
   if (!p.note.empty()) j["note"] = p.note;
@@ -61,7 +220,7 @@ nlohmann::json step_to_json(const PlannerStep& p, int nx) {
   for (int m = 0; m < p.plan.num_branches(); ++m) {
     nlohmann::json b;
     b["maneuver"] = p.plan.maneuver_names[m];
-    b["weight"] = p.plan.weights[m];
+    b["weight"] = num(p.plan.weights[m]);
     b["states"] = rows(p.plan.branches[m].states, nx);
     b["inputs"] = rows(p.plan.branches[m].inputs, kMpccInputDim);
     branches.push_back(b);
@@ -80,7 +239,7 @@ nlohmann::json step_to_json(const PlannerStep& p, int nx) {
                  {"stop_sigma_m", num(p.z_plan.stop_sigma_m)},
                  {"path", zpath}};
   nlohmann::json weights = nlohmann::json::object();
-  for (const ManeuverBranch& b : p.scene.maneuvers) weights[b.name] = b.weight;
+  for (const ManeuverBranch& b : p.scene.maneuvers) weights[b.name] = num(b.weight);
   j["weights"] = weights;
   j["decision"] = p.decision.summary;
   nlohmann::json chance = nlohmann::json::array();
@@ -136,34 +295,148 @@ nlohmann::json step_to_json(const PlannerStep& p, int nx) {
   return j;
 }
 
-nlohmann::json run_to_json(const RunResult& run) {
-  nlohmann::json j;
-  j["scenario"] = run.scenario;
-  j["planner"] = std::string(to_string(run.config.loop.planner));
-  j["model"] = std::string(to_string(run.config.loop.planner_model));
-  j["solver"] = run.config.loop.solver;
-  j["config"] = config_to_json(run.config);
-  const int nx = mpcc_state_dim(run.config.loop.planner_model);
-  nlohmann::json steps = nlohmann::json::array();
-  for (const PlannerStep& p : run.steps) steps.push_back(step_to_json(p, nx));
-  j["steps"] = steps;
-  nlohmann::json traj = nlohmann::json::array();
-  for (const Tick& t : run.ticks) {
-    traj.push_back({{"t_s", t.time_s},
-                    {"x_m", t.ego[0]},
-                    {"y_m", t.ego[1]},
-                    {"psi_rad", t.ego[2]},
-                    {"v_mps", t.ego[3]},
-                    {"s_m", t.s_m},
-                    {"delta_rad", t.delta_rad},
-                    {"a_mps2", t.accel_mps2},
-                    {"fallback", t.fallback},
-                    {"collision", t.collision},
-                    {"min_gap_m", num(t.min_gap_m)}});
+nlohmann::json step_to_json(const RunResult& run, int index) {
+  const PlannerStep& p = run.steps.at(index);
+  const ReplanContext& c = run.contexts.at(index);
+  nlohmann::json j = step_to_json(p, mpcc_state_dim(run.config.loop.planner_model));
+  j["index"] = index;
+  j["t_pin_s"] = num(p.time_budget_s);
+  j["verdict"] = verdict_to_json(p, run.config.solver.constraint_tolerance);
+  // The measured ego's s is the last entry of the MPCC state it was projected to.
+  j["perception"] = perception_to_json(c.perception, p.x0.empty() ? 0.0 : p.x0.back());
+  j["truth"] = truth_to_json(c);
+  j["predictions"] = predictions_to_json(p.scene, run.config.ocp);
+  nlohmann::json ticks = nlohmann::json::array();
+  for (int i = c.first_tick; i < c.first_tick + c.num_ticks; ++i)
+    ticks.push_back(tick_to_json(run.ticks.at(i)));
+  j["ticks"] = ticks;
+  return j;
+}
+
+nlohmann::json world_to_json(const Scenario& scenario, const RunConfig& config) {
+  nlohmann::json routes = nlohmann::json::array();
+  for (const RouteSpec& r : scenario.routes) {
+    nlohmann::json line = nlohmann::json::array();
+    for (const Eigen::Vector2d& v : r.route->vertices()) line.push_back(xy(v));
+    routes.push_back({{"id", r.id},
+                      {"speed_limit_mps", num(r.speed_limit_mps)},
+                      {"lane_half_width_m", num(r.lane_half_width_m)},
+                      {"length_m", num(r.route->length())},
+                      {"centerline_m", line}});
   }
-  j["trajectory"] = traj;
+  nlohmann::json occluders = nlohmann::json::array();
+  for (const OccluderSpec& o : scenario.occluders) {
+    nlohmann::json poly = nlohmann::json::array();
+    for (const Eigen::Vector2d& v : o.polygon) poly.push_back(xy(v));
+    occluders.push_back({{"id", o.id}, {"polygon_m", poly}});
+  }
+  nlohmann::json intersections = nlohmann::json::array();
+  for (const IntersectionSpec& x : scenario.intersections) {
+    const bool row = x.kind == IntersectionSpec::Kind::kRightOfWay;
+    const Route& ego_route = *scenario.route(scenario.ego.route).route;
+    nlohmann::json j = {{"id", x.id},
+                        {"type", row ? "right_of_way" : "yield"},
+                        {"crossing_route", x.crossing_route},
+                        {"ego_merge_s_m", num(x.ego_merge_s_m)},
+                        {"crossing_merge_s_m", num(x.crossing_merge_s_m)},
+                        {"merge_point_m", xy(ego_route.frenet_to_cartesian(x.ego_merge_s_m, 0.0))}};
+    if (row) j["crossing_stop_s_m"] = num(x.crossing_stop_s_m);
+    intersections.push_back(j);
+  }
+  nlohmann::json agents = nlohmann::json::array();
+  for (const AgentSpec& a : scenario.agents) {
+    agents.push_back({{"id", a.id},
+                      {"route", a.route},
+                      {"real", a.real},
+                      {"existence_probability", num(a.existence_probability)},
+                      {"resolved_at_s", a.resolved_at_s ? num(*a.resolved_at_s) : nlohmann::json()},
+                      {"group", a.group.empty() ? a.id : a.group},
+                      {"length_m", num(a.length_m)},
+                      {"width_m", num(a.width_m)}});
+  }
+  const VehicleParams& veh = config.ocp.vehicle;
+  const EgoCircles circles = EgoCircles::covering(veh.length_m, veh.width_m);
+  const nlohmann::json ego = {
+      {"route", scenario.ego.route},
+      {"length_m", num(veh.length_m)},
+      {"width_m", num(veh.width_m)},
+      {"circle_offsets_m",
+       {num(circles.offsets_m[0]), num(circles.offsets_m[1]), num(circles.offsets_m[2])}},
+      {"circle_radius_m", num(circles.radius_m)}};
+  const OcpOptions& o = config.ocp;
+  return {{"routes", routes},
+          {"occluders", occluders},
+          {"intersections", intersections},
+          {"agents", agents},
+          {"ego", ego},
+          {"sample_time_s", num(o.sample_time_s)},
+          {"num_steps", o.num_steps},
+          {"pinned_steps", o.pinned_steps},
+          {"duration_s", num(config.loop.duration_s)},
+          {"sensor_range_m", num(config.sensor.range_m)},
+          {"risk_alpha", num(o.risk_alpha)},
+          {"quantile", num(chance_quantile(o.risk_alpha))},
+          {"ellipse_epsilon_m", num(o.ellipse_epsilon_m)},
+          {"planner", std::string(to_string(config.loop.planner))},
+          {"model", std::string(to_string(config.loop.planner_model))},
+          {"backend", config.loop.solver}};
+}
+
+namespace {
+
+/// The top-level members of a log except the steps, in file order.
+std::vector<std::pair<std::string, nlohmann::json>> log_head(const Scenario& scenario,
+                                                             const RunResult& run) {
+  return {{"schema", kRunLogSchema},
+          {"scenario", run.scenario},
+          {"planner", std::string(to_string(run.config.loop.planner))},
+          {"model", std::string(to_string(run.config.loop.planner_model))},
+          {"solver", run.config.loop.solver},
+          {"stopped_early", run.stopped_early},
+          {"config", config_to_json(run.config)},
+          {"world", world_to_json(scenario, run.config)}};
+}
+
+nlohmann::json trajectory_to_json(const RunResult& run) {
+  nlohmann::json traj = nlohmann::json::array();
+  for (const Tick& t : run.ticks) traj.push_back(tick_to_json(t));
+  return traj;
+}
+
+}  // namespace
+
+nlohmann::json run_to_json(const Scenario& scenario, const RunResult& run) {
+  nlohmann::json j;
+  for (auto& [key, value] : log_head(scenario, run)) j[key] = std::move(value);
+  nlohmann::json steps = nlohmann::json::array();
+  for (size_t i = 0; i < run.steps.size(); ++i)
+    steps.push_back(step_to_json(run, static_cast<int>(i)));
+  j["steps"] = steps;
+  j["trajectory"] = trajectory_to_json(run);
   j["summary"] = summary_to_json(run.summary);
   return j;
+}
+
+std::string run_log_text(const Scenario& scenario, const RunResult& run) {
+  std::ostringstream out;
+  auto array_lines = [&](const nlohmann::json& rows) {
+    out << "[";
+    for (size_t i = 0; i < rows.size(); ++i) out << (i ? ",\n  " : "\n  ") << rows[i].dump();
+    out << (rows.empty() ? "]" : "\n ]");
+  };
+  out << "{";
+  for (const auto& [key, value] : log_head(scenario, run)) {
+    out << "\n " << nlohmann::json(key).dump() << ": " << value.dump() << ",";
+  }
+  out << "\n \"steps\": [";
+  for (size_t i = 0; i < run.steps.size(); ++i) {
+    out << (i ? ",\n  " : "\n  ") << step_to_json(run, static_cast<int>(i)).dump();
+  }
+  out << (run.steps.empty() ? "]," : "\n ],");
+  out << "\n \"trajectory\": ";
+  array_lines(trajectory_to_json(run));
+  out << ",\n \"summary\": " << summary_to_json(run.summary).dump() << "\n}\n";
+  return out.str();
 }
 
 }  // namespace dtmpc

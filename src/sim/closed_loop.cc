@@ -115,7 +115,8 @@ RunSummary summarize(const RunResult& run) {
   return s;
 }
 
-RunResult run_closed_loop(const Scenario& scenario, const ProgressCallback& progress) {
+RunResult run_closed_loop(const Scenario& scenario, const ProgressCallback& progress,
+                          const ReplanCallback& on_replan) {
   RunResult run;
   run.scenario = scenario.name;
   run.config = scenario.config;
@@ -162,7 +163,7 @@ RunResult run_closed_loop(const Scenario& scenario, const ProgressCallback& prog
   while (tick < total_ticks) {
     const double t = tick * dt;
     // Perception and the measured MPCC state.
-    const Perception perception = sensor.sense(world, ego, ego_s);
+    Perception perception = sensor.sense(world, ego, ego_s);
     std::vector<double> x0 = planner.mpcc_state(perception.ego_state, ego_s);
     // Pinned inputs: the next k committed ones; missing ones are the Z-plan
     // (full braking along the route from the state the queue leads to).
@@ -177,7 +178,16 @@ RunResult run_closed_loop(const Scenario& scenario, const ProgressCallback& prog
     }
     std::vector<double> pinned;
     for (int i = 0; i < k; ++i) pinned.insert(pinned.end(), queue[i].begin(), queue[i].end());
+    ReplanContext context;
+    context.ego = ego.state;
+    context.ego_s_m = ego_s;
+    for (int a = 0; a < world.num_agents(); ++a) {
+      const Eigen::Vector2d pa = world.agent_position(a);
+      context.agents.push_back({world.spec(a).id, pa.x(), pa.y(), world.agent_heading(a),
+                                world.agent(a).speed_mps, world.agent(a).s_m, world.spec(a).real});
+    }
     PlannerStep step = planner.replan(t, x0, pinned, perception);
+    context.perception = std::move(perception);
     // The real-time deadline: a plan that took longer than its budget is not
     // executed. In the iterations budget mode the solver's iteration budget
     // is the deadline and no clock may change the outcome.
@@ -202,6 +212,7 @@ RunResult run_closed_loop(const Scenario& scenario, const ProgressCallback& prog
       accepted = step.plan;
     }
     run.steps.push_back(std::move(step));
+    context.first_tick = static_cast<int>(run.ticks.size());
 
     // Execute k ticks.
     for (int i = 0; i < k && tick < total_ticks; ++i, ++tick) {
@@ -231,7 +242,13 @@ RunResult run_closed_loop(const Scenario& scenario, const ProgressCallback& prog
       }
       run.ticks.push_back(tk);
     }
+    context.num_ticks = static_cast<int>(run.ticks.size()) - context.first_tick;
+    run.contexts.push_back(std::move(context));
     if (progress) progress(tick * dt, cfg.loop.duration_s);
+    if (on_replan && !on_replan(run, static_cast<int>(run.steps.size()) - 1)) {
+      run.stopped_early = tick < total_ticks;
+      break;
+    }
   }
   (void)accepted;
   run.summary = summarize(run);

@@ -1,23 +1,68 @@
 #pragma once
-// The JSON log of a closed-loop run (`dtmpc run --out FILE.json`):
+// The JSON log of a closed-loop run (`dtmpc run --out FILE.json`), schema
+// "dtmpc.run/2". The same per-replan record is the data of the dashboard's
+// SSE `replan` event (docs/dashboard.md, "Event schema"), so what the page
+// draws is what the file holds.
+//
+// Top level:
+//   "schema"   "dtmpc.run/2"
 //   "scenario", "planner", "model", "solver", "config" (the full run configuration),
-//   "steps": one entry per replan — time, measured ego state, pinned inputs,
-//     every plan branch (maneuver name, weight, states, inputs; branches share
-//     their first 2k + 1 support points), the Z-plan with its stop-position
-//     sigma, the maneuver weights, each chance-constraint margin [m] per
-//     support point, the minimum circle-ellipse clearance, solver status,
-//     iterations and times, whether the plan was accepted;
-//   "trajectory": the executed motion per tick (t_s);
-//   "summary": the RunSummary metrics (see sim/closed_loop.h).
+//   "world"    static geometry and constants (world_to_json),
+//   "steps"    one record per replan (step_to_json), one line each in the file,
+//   "trajectory"  the executed motion per tick (t_s),
+//   "summary"  the RunSummary metrics (see sim/closed_loop.h),
+//   "stopped_early"  true when the run was ended before its duration.
+//
+// A replan record keeps every field of schema 1 — "t_s", "accepted", "note",
+// "ego_measured", "pinned_inputs", "plan" (branches: maneuver, weight, states,
+// inputs; they share support points 0..shared_until_index), "z_plan",
+// "weights", "decision", "chance_margins", "collision_distance",
+// "max_violation_by_family", "min_chance_margin_m", "z_plan_margin_m",
+// "min_clearance_m", "visible_until_s_m", "yield_stop_s_m", "solver" — and
+// adds "index" (0-based replan number), "t_pin_s" (the solve's wall-clock
+// budget), "verdict" (the shared evaluator's judgement), "perception" (the
+// planner's input), "truth" (the simulator's state at the replan),
+// "predictions" (per object and support point: ego-route s/d, sigmas,
+// occupancy-ellipse semi-axes with and without epsilon) and "ticks" (the
+// ticks executed until the next replan, rows as in "trajectory").
+//
+// Numbers: every double is written with at most kLogSignificantDigits
+// significant digits (the shortest decimal that reads back as the rounded
+// value), so a record has the same text in a file and on the wire and an
+// M = 2, N = 60 record stays well below 32 KiB. Non-finite numbers are null.
+
+#include <string>
 
 #include <nlohmann/json.hpp>
 
+#include "dtmpc/scenario/scenario.h"
 #include "dtmpc/sim/closed_loop.h"
 
 namespace dtmpc {
 
+inline constexpr const char* kRunLogSchema = "dtmpc.run/2";
+/// Significant digits of every logged double: 6 digits resolve 1 cm at 10 km
+/// and 1 us at 1 s, far below the simulator's noise.
+inline constexpr int kLogSignificantDigits = 6;
+
+/// `value` rounded to kLogSignificantDigits significant digits, as the JSON
+/// number the log writes (null when not finite).
+nlohmann::json log_number(double value);
+
 nlohmann::json summary_to_json(const RunSummary& summary);
+/// The planner's part of a replan record (the schema-1 fields).
 nlohmann::json step_to_json(const PlannerStep& step, int state_dim);
-nlohmann::json run_to_json(const RunResult& run);
+/// The full record of replan `index` of `run` (planner part plus index,
+/// t_pin_s, verdict, perception, truth, predictions and ticks).
+nlohmann::json step_to_json(const RunResult& run, int index);
+/// The run's static world: routes with their centerline polylines,
+/// occluders, intersections, agent specs, the ego's body and collision
+/// circles, and the horizon and safety constants (config as in `run`).
+nlohmann::json world_to_json(const Scenario& scenario, const RunConfig& config);
+/// The whole log as one JSON value (parse(run_log_text(...)) equals it).
+nlohmann::json run_to_json(const Scenario& scenario, const RunResult& run);
+/// The file text of the log: the keys above in that order, one step record
+/// and one trajectory row per line, newline-terminated.
+std::string run_log_text(const Scenario& scenario, const RunResult& run);
 
 }  // namespace dtmpc

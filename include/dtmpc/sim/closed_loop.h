@@ -11,6 +11,7 @@
 #include <string>
 #include <vector>
 
+#include "dtmpc/environment/perception.h"
 #include "dtmpc/planner/planner.h"
 #include "dtmpc/scenario/scenario.h"
 
@@ -60,23 +61,59 @@ struct RunSummary {
   int z_plan_steps = 0;        ///< the same count (kept for log readers)
 };
 
+/// Ground truth of one agent at a replan (what the perception may or may not
+/// report): its pose, speed and whether it exists at all.
+struct AgentSnapshot {
+  std::string id;
+  double x_m = 0.0, y_m = 0.0, heading_rad = 0.0;
+  double speed_mps = 0.0;  ///< along its route
+  double s_m = 0.0;        ///< along its route
+  bool real = true;        ///< false: a phantom detection (nothing is there)
+};
+
+/// What surrounded replan i of a run besides the planner's own output: the
+/// perception it was given, the truth at that instant, and the ticks executed
+/// from this replan to the next.
+struct ReplanContext {
+  Perception perception;              ///< the planner's input (noisy, possibly phantoms)
+  std::vector<double> ego;            ///< true ego state, layout as Tick::ego
+  double ego_s_m = 0.0;               ///< true ego position along the ego route
+  std::vector<AgentSnapshot> agents;  ///< every scripted agent, real or phantom
+  int first_tick = 0;                 ///< index into RunResult::ticks
+  int num_ticks = 0;                  ///< ticks executed after this replan (k, fewer at the end)
+};
+
 struct RunResult {
   std::string scenario;
   RunConfig config;
   std::vector<PlannerStep> steps;
+  std::vector<ReplanContext> contexts;  ///< one per step, same index
   std::vector<Tick> ticks;
   RunSummary summary;
+  /// The run ended before config.loop.duration_s because a ReplanCallback
+  /// returned false.
+  bool stopped_early = false;
 };
 
 /// progress(t_s, duration_s) is called after every replan (may be empty).
 using ProgressCallback = std::function<void(double, double)>;
+
+/// on_replan(run, i) is called on the run's thread after replan i and the
+/// ticks it commanded have executed: run.steps[i], run.contexts[i] and the
+/// ticks up to run.contexts[i].first_tick + num_ticks are final (the summary
+/// is not yet computed). Returning false ends the run there (the result is
+/// summarised over what ran and flagged stopped_early). The callback may
+/// block, e.g. while a user has paused the run: simulated time does not
+/// advance meanwhile.
+using ReplanCallback = std::function<bool(const RunResult&, int)>;
 
 /// Runs `scenario` in closed loop with its configuration. In the wall-clock
 /// budget mode a replan whose setup and solve exceed its time budget is not
 /// executed and counts as a deadline miss; in the iterations mode the
 /// solver's iteration budget is the deadline and the run reads no clock that
 /// could change its outcome.
-RunResult run_closed_loop(const Scenario& scenario, const ProgressCallback& progress = {});
+RunResult run_closed_loop(const Scenario& scenario, const ProgressCallback& progress = {},
+                          const ReplanCallback& on_replan = {});
 
 /// Summary metrics of a run (RunResult::summary), from its ticks and steps.
 RunSummary summarize(const RunResult& run);
