@@ -29,13 +29,13 @@ export class TeachView extends View {
     const nu = rec.raw.plan && rec.raw.plan.input_layout ? rec.raw.plan.input_layout.split(',').length : 3;
     const M = rec.branches.length;
     const segs = [
-      { name: `pinned ζ0..${k}`, n: k + 1, color: '#9e9e9e' },
-      { name: `C ζ${k + 1}..${c}`, n: c - k, color: '#111' },
-      ...rec.branches.map((b, m) => ({ name: `C${b.maneuver} ζ${c + 1}..${N}`, n: N - c, color: maneuverColor(b.maneuver) })),
+      { name: `pinned ζ0..${k}`, short: 'pinned', n: k + 1, color: '#9e9e9e' },
+      { name: `C ζ${k + 1}..${c}`, short: 'C', n: c - k, color: '#111' },
+      ...rec.branches.map((b) => ({ name: `C${b.maneuver} ζ${c + 1}..${N}`, short: `${b.maneuver} ${c + 1}..${N}`, n: N - c, color: maneuverColor(b.maneuver) })),
     ];
     const total = segs.reduce((a, s) => a + s.n, 0);
     const bar = el('div', { class: 'layout-bar', 'data-testid': 'layout-bar' },
-      ...segs.map((s) => el('div', { style: `flex:${s.n};background:${s.color}`, title: `${s.name}: ${s.n} support points` }, s.name)));
+      ...segs.map((s) => el('div', { style: `flex:${s.n};background:${s.color}`, title: `${s.name}: ${s.n} support points` }, s.short)));
     const extra = (N - 2 * k) * (nx + nu);
     const table = el('table', { class: 'grid' },
       el('tr', {}, el('th', {}, 'k (pinned steps)'), el('td', { 'data-testid': 'layout-k' }, String(k))),
@@ -58,7 +58,7 @@ export class TeachView extends View {
       el('tr', {}, el('th', {}, 'maneuver'), el('th', {}, 'w')),
       ...rec.branches.map((b) => el('tr', {}, el('td', { style: `color:${maneuverColor(b.maneuver)}` }, b.maneuver), el('td', {}, fmt(b.weight, 4)))));
     this.body.replaceChildren(
-      el('h4', {}, `decision variables of replan ${rec.index} (${EQUATIONS.shared.label})`), bar, table,
+      el('h4', {}, `decision variables of replan ${rec.index + 1} (index ${rec.index}; ${EQUATIONS.shared.label})`), bar, table,
       el('h4', {}, `decision function (${EQUATIONS.weights.label})`),
       el('div', {}, fdt), el('div', {}, el('code', { 'data-testid': 'decision-summary' }, dec || '—')), weights,
       el('div', { class: 'muted' }, `J* = Σ_m w_m J_total(ζ*_m) = ${fmt(rec.solver.objective, 3)} (solver objective)`));
