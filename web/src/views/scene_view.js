@@ -83,7 +83,8 @@ export class SceneView extends View {
     this.tf.resize(w, h);
     const g = this.ctx;
     g.setTransform(dpr, 0, 0, dpr, 0, 0);
-    g.clearRect(0, 0, w, h);
+    g.fillStyle = '#eef1f4'; // opaque, so the exported PNG has the background too
+    g.fillRect(0, 0, w, h);
     this.hits = [];
     const errors = [];
     const editing = this.editMode.checked && this.app.editor;

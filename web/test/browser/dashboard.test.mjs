@@ -118,6 +118,7 @@ test('the canvas shows the ego and both branches where the event puts them', asy
     const score = (c) => { const h = hex(c); const mean = (h[0] + h[1] + h[2]) / 3; return h.reduce((a, v, i) => a + (v - mean) * dev[i], 0); };
     const own = score(check.colors[m]);
     const other = score(check.colors[1 - m]);
+    assert.equal(b.rgba[3], 255, `branch ${b.maneuver}: pixel ${b.rgba} is not opaque`);
     assert.ok(Math.hypot(...dev) > 30, `branch ${b.maneuver}: pixel ${b.rgba} at ${b.at} is background`);
     assert.ok(own > other, `branch ${b.maneuver}: pixel ${b.rgba} is closer to the other branch's colour`);
   }
