@@ -107,6 +107,7 @@ for (const [name, p] of Object.entries(results.phases)) {
   console.log(`  ${name.padEnd(5)} frames ${p.frames}: work p50 ${f(p.work_p50)} p95 ${f(p.work_p95)} max ${f(p.work_max)} ms; ` +
     `frame interval p50 ${f(p.interval_p50)} p95 ${f(p.interval_p95)} max ${f(p.interval_max)} ms` +
     (p.replans_per_s ? `; ${f(p.replans_per_s)} replans/s` : ''));
+  console.log(`        mean ms per draw (sync part): ${Object.entries(p.views).map(([k, v]) => `${k} ${f(v.mean_ms)} (${v.draws})`).join(', ')}`);
 }
 const lat = results.phases.live.latency_ms;
 console.log(`  replan-to-browser latency (emitted_unix_ms to the page's parse), ${lat.n} replans: median ${f(lat.median)} p95 ${f(lat.p95)} max ${f(lat.max)} ms`);

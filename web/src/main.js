@@ -26,6 +26,7 @@ class App {
     this.info = null;
     this.live = null;
     this.followId = null; // a run the user asked for that has not arrived yet
+    this.viewTime = {}; // per view: total ms in update() and number of draws (benchmark)
     this.perf = { work: new Float64Array(PERF_FRAMES), interval: new Float64Array(PERF_FRAMES), n: 0, last: null };
     const $ = (s) => document.querySelector(s);
     this.runSelect = $('#run-select');
@@ -159,7 +160,12 @@ class App {
       if (v === this.compare || v === this.race || v === this.teach || v === this.exporter) {
         if (v.root.hidden) continue; // panels on hidden tabs draw when shown
       }
-      v.update(frame);
+      const tv = performance.now();
+      if (v.update(frame)) {
+        const st = this.viewTime[v.name] || (this.viewTime[v.name] = { ms: 0, draws: 0 });
+        st.ms += performance.now() - tv;
+        st.draws += 1;
+      }
     }
     this.count.textContent = String(this.hub.replansReceived);
     const p = this.perf;
@@ -178,10 +184,12 @@ class App {
     const work = Array.from(this.perf.work.subarray(0, n));
     const iv = Array.from(this.perf.interval.subarray(0, n)).filter(Number.isFinite);
     return { frames: n, work_p50: quantile(work, 0.5), work_p95: quantile(work, 0.95), work_max: Math.max(...work),
-      interval_p50: quantile(iv, 0.5), interval_p95: quantile(iv, 0.95), interval_max: Math.max(...iv) };
+      interval_p50: quantile(iv, 0.5), interval_p95: quantile(iv, 0.95), interval_max: Math.max(...iv),
+      views: Object.fromEntries(Object.entries(this.viewTime).map(([k, v]) => [k, { mean_ms: v.ms / v.draws, draws: v.draws }])) };
   }
 
   resetPerf() {
+    this.viewTime = {};
     this.perf.n = 0;
     this.perf.last = null;
   }

@@ -145,6 +145,22 @@ test('scrubbing to replan k shows replan k\'s numbers', async () => {
   assert.equal(shown.decision, step.decision);
 });
 
+test('export: the run log as the server has it, a plot as CSV, the scene as PNG', async () => {
+  const id = await app(() => window.dtmpc.player.runId);
+  const expected = await api(server.url, 'GET', `/api/runs/${id}/log`);
+  await page.locator('#tabs button[data-tab=export]').click();
+  const read = async (what) => {
+    const [d] = await Promise.all([page.waitForEvent('download'), page.locator(what).click()]);
+    return fs.readFileSync(await d.path());
+  };
+  assert.equal((await read('[data-testid=export-run]')).toString('utf8'), expected.text, 'byte-identical run log');
+  const csv = (await read('[data-export-csv=speed]')).toString('utf8').split('\n');
+  assert.match(csv[0], /^t_s,executed,/);
+  assert.ok(csv.length > 60, `${csv.length} CSV lines`);
+  const png = await read('[data-testid=export-scene]');
+  assert.equal(png.subarray(1, 4).toString('latin1'), 'PNG');
+});
+
 test('an invalid edit (negative sigma) shows the loader\'s message at that field and changes nothing', async () => {
   await page.locator('#tabs button[data-tab=editor]').click();
   await waitFor(() => window.dtmpc.editor.doc && window.dtmpc.editor.name === 'phantom_cleared', null, 'the editor to load phantom_cleared');
