@@ -107,7 +107,7 @@ class App {
   selectRun(id) {
     const run = this.hub.get(id);
     if (!run) return;
-    this.player.select(run.id, { live: run.state === 'running' });
+    this.player.select(run.id, { live: run.active });
     this.runSelect.value = run.id;
     this.runInfo.textContent = `${run.scenario || ''} · ${run.planner} · ${run.model} · ${run.backend}`;
     this.invalidateAll();

@@ -79,7 +79,7 @@ export class Player {
   play() {
     const run = this.run;
     if (!run || run.count === 0) return;
-    if (this.index >= run.count - 1 && run.state !== 'running') this.seek(0); // replay from start
+    if (this.index >= run.count - 1 && !run.active) this.seek(0); // replay from start
     this.followLive = false;
     this.playing = true;
     this.lastNow = null;
@@ -150,7 +150,7 @@ export class Player {
     }
     if (this.index >= run.count - 1) {
       this.index = run.count - 1;
-      if (run.state !== 'running') this.playing = false; // the end of a finished run
+      if (!run.active) this.playing = false; // the end of a finished run
       else this.simTime = Math.min(this.simTime, run.records[this.index].t + 1); // wait for data
     }
     if (this.index !== before || !this.playing) this._changed();

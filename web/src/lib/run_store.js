@@ -54,6 +54,11 @@ export class Run {
     this.lastTickT = -Infinity;
   }
 
+  /** Still producing replans (running or paused on the server). */
+  get active() {
+    return this.state === 'running' || this.state === 'paused';
+  }
+
   get count() {
     return this.records.length;
   }

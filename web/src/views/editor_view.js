@@ -318,7 +318,7 @@ export class EditorView extends View {
   async startRun() {
     if (!this.doc) return null;
     const prev = this.runId && this.app.hub.get(this.runId);
-    if (prev && prev.state === 'running') postJson(`/api/runs/${encodeURIComponent(prev.id)}/stop`, {}).catch(() => {});
+    if (prev && prev.active) postJson(`/api/runs/${encodeURIComponent(prev.id)}/stop`, {}).catch(() => {});
     const label = `${this.name}${JSON.stringify(this.doc) === JSON.stringify(this.loadedDoc ?? null) ? '' : ' (edited)'}`;
     const r = await postJson('/api/runs', { document: this.doc, label });
     if (!r.ok) {

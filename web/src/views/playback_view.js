@@ -4,6 +4,7 @@
 import { View, el } from './view.js';
 import { RATES } from '../lib/player.js';
 import { fmt } from '../lib/format.js';
+import { postJson, errorList } from '../lib/api.js';
 
 export class PlaybackView extends View {
   constructor(app, root) {
@@ -16,6 +17,9 @@ export class PlaybackView extends View {
       RATES.map((r) => el('option', { value: String(r), selected: r === 1 }, r === 'solver' ? 'solver pace' : `${r}× real time`)));
     this.liveBtn = el('button', { type: 'button', 'data-testid': 'live', onclick: () => p.goLive() }, '● live');
     this.info = el('span', { 'data-testid': 'replan-info' });
+    // the server's run (not the page's playback): pause / resume / stop it
+    this.runPause = el('button', { type: 'button', 'data-testid': 'run-pause', onclick: () => this.control(this.app.player.run.state === 'paused' ? 'resume' : 'pause') }, 'pause run');
+    this.runStop = el('button', { type: 'button', 'data-testid': 'run-stop', onclick: () => this.control('stop') }, 'stop run');
     this.numbers = el('div', { class: 'muted', 'data-testid': 'replan-numbers' });
     root.append(
       el('div', { class: 'row' },
@@ -24,7 +28,7 @@ export class PlaybackView extends View {
         this.playBtn,
         el('button', { type: 'button', title: 'step (→)', 'data-testid': 'step-fwd', onclick: () => p.step(1) }, '▶|'),
         this.slider, this.rate, this.liveBtn),
-      el('div', { class: 'row' }, this.info),
+      el('div', { class: 'row' }, this.info, el('span', { class: 'spacer' }), this.runPause, this.runStop),
       this.numbers);
     document.addEventListener('keydown', (ev) => this.key_(ev));
   }
@@ -46,13 +50,23 @@ export class PlaybackView extends View {
     ev.preventDefault();
   }
 
+  async control(what) {
+    const run = this.app.player.run;
+    if (!run) return;
+    const r = await postJson(`/api/runs/${encodeURIComponent(run.id)}/${what}`, {});
+    this.error(r.ok ? '' : `${what} run ${run.id}: ${errorList(r.body).map((e) => e.message).join('; ')}`);
+  }
+
   render(frame) {
     const { run, record, player } = frame;
+    const serverRun = !!(run && this.app.info && !run.log);
+    this.runPause.hidden = this.runStop.hidden = !serverRun || !run.active;
+    if (run) this.runPause.textContent = run.state === 'paused' ? 'resume run' : 'pause run';
     const n = run ? run.count : 0;
     this.slider.max = String(Math.max(0, n - 1));
     this.slider.value = String(frame.index);
     this.playBtn.textContent = player.playing ? '⏸ pause' : '▶ play';
-    this.liveBtn.disabled = !run || run.state !== 'running';
+    this.liveBtn.disabled = !run || !run.active;
     this.liveBtn.classList.toggle('active', player.followLive);
     if (!record) {
       this.info.textContent = run ? `${run.label}: waiting for the first replan` : 'no run selected';
