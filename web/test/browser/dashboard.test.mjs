@@ -125,7 +125,7 @@ test('the canvas shows the ego and both branches where the event puts them', asy
 });
 
 test('scrubbing to replan k shows replan k\'s numbers', async () => {
-  const id = await app(() => [...window.dtmpc.hub.runs.values()].find((r) => r.scenario === 'phantom_cleared' && r.state === 'finished').id);
+  const id = await app(() => [...window.dtmpc.hub.runs.values()].find((r) => r.scenario === 'phantom_cleared' && r.state === 'finished' && !r.log).id);
   await app((id) => window.dtmpc.selectRun(id), id);
   const log = await runLog(id);
   const k = 3;
@@ -145,8 +145,24 @@ test('scrubbing to replan k shows replan k\'s numbers', async () => {
   assert.equal(shown.decision, step.decision);
 });
 
+test('a recorded run log (dtmpc run --out) plays in the same views', async () => {
+  const file = path.resolve('../tests/server/data/sample_run.json');
+  const log = JSON.parse(fs.readFileSync(file, 'utf8'));
+  await page.locator('#open-log').setInputFiles(file);
+  await waitFor(() => window.dtmpc.player.run && window.dtmpc.player.run.label === 'sample_run.json', null, 'the file run');
+  await page.locator('[data-testid=rate]').selectOption('10');
+  await page.locator('[data-testid=play]').click();
+  await waitFor((n) => document.querySelector('#playback').dataset.index === String(n - 1) && !window.dtmpc.player.playing, log.steps.length, 'playback to the last replan');
+  const k = 2;
+  await page.locator('[data-testid=scrub]').fill(String(k));
+  await waitFor((k) => document.querySelector('#playback').dataset.index === String(k), k, `replan ${k}`);
+  const numbers = await page.locator('[data-testid=replan-numbers]').textContent();
+  assert.ok(numbers.includes(`v = ${log.steps[k].ego_measured[3].toFixed(3)} m/s`), numbers);
+});
+
 test('export: the run log as the server has it, a plot as CSV, the scene as PNG', async () => {
-  const id = await app(() => window.dtmpc.player.runId);
+  const id = await app(() => [...window.dtmpc.hub.runs.values()].find((r) => r.scenario === 'phantom_cleared' && r.state === 'finished' && !r.log).id);
+  await app((id) => window.dtmpc.selectRun(id), id);
   const expected = await api(server.url, 'GET', `/api/runs/${id}/log`);
   await page.locator('#tabs button[data-tab=export]').click();
   const read = async (what) => {
