@@ -8,7 +8,7 @@ import fs from 'node:fs';
 import path from 'node:path';
 import { execFileSync } from 'node:child_process';
 import { launch, newPage } from '../support/browser.mjs';
-import { startServer, api } from '../support/server.mjs';
+import { startServer, api, REPO } from '../support/server.mjs';
 
 let server;
 let browser;
@@ -146,7 +146,7 @@ test('scrubbing to replan k shows replan k\'s numbers', async () => {
 });
 
 test('a recorded run log (dtmpc run --out) plays in the same views', async () => {
-  const file = path.resolve('../tests/server/data/sample_run.json');
+  const file = path.join(REPO, 'tests/server/data/sample_run.json');
   const log = JSON.parse(fs.readFileSync(file, 'utf8'));
   await page.locator('#open-log').setInputFiles(file);
   await waitFor(() => window.dtmpc.player.run && window.dtmpc.player.run.label === 'sample_run.json', null, 'the file run');
