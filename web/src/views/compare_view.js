@@ -1,17 +1,16 @@
 // DT vs conventional: the same scenario run by both planners, overlaid — the
 // paper's Fig. 7 (speed and acceleration over time) as a live view.
 import uPlot from '../vendor/uPlot.esm.js';
-import { View, el } from './view.js';
-import { postJson, errorList, runIds } from '../lib/api.js';
+import { el } from './view.js';
+import { GroupView } from './group_view.js';
 import { alignOnGrid } from '../lib/align.js';
 import { fmt } from '../lib/format.js';
 
 const COLORS = { dt: '#1565c0', conventional: '#c62828' };
 
-export class CompareView extends View {
+export class CompareView extends GroupView {
   constructor(app, root) {
-    super(app, root, 'compare');
-    this.ids = [];
+    super(app, root, 'compare', '/api/compare');
     this.startBtn = el('button', { type: 'button', 'data-testid': 'compare-start', onclick: () => this.start() },
       'run DT and conventional');
     this.table = el('table', { class: 'grid', 'data-testid': 'compare-table' });
@@ -21,26 +20,8 @@ export class CompareView extends View {
     this.u = null;
   }
 
-  key(frame) {
-    return this.ids.map((id) => { const r = this.app.hub.get(id); return r ? `${r.version}` : '-'; }).join('|') + `|${frame.index}|${frame.run ? frame.run.id : ''}`;
-  }
-
-  async start() {
-    const ed = this.app.editor;
-    const body = ed && ed.doc ? { document: ed.doc, label: ed.name } : { scenario: this.app.info && this.app.info.default_scenario };
-    const r = await postJson('/api/compare', body);
-    if (!r.ok) {
-      this.error(`compare: ${errorList(r.body).map((e) => e.message).join('; ')}`);
-      return;
-    }
-    this.ids = runIds(r.body);
-    this.error('');
-    if (this.ids[0]) this.app.follow(this.ids[0]);
-    this.invalidate();
-  }
-
   render() {
-    const runs = this.ids.map((id) => this.app.hub.get(id)).filter(Boolean);
+    const runs = this.runs();
     if (runs.length === 0) return;
     const rows = runs.map((r) => {
       const s = r.summary || {};

@@ -2,8 +2,8 @@
 // side; per backend its status, solve time, iterations and the shared
 // evaluator's verdict at the player's replan, plus solve time per replan.
 import uPlot from '../vendor/uPlot.esm.js';
-import { View, el } from './view.js';
-import { postJson, errorList, runIds } from '../lib/api.js';
+import { el } from './view.js';
+import { GroupView } from './group_view.js';
 import { fmt, quantile } from '../lib/format.js';
 import { SERIES_COLORS } from '../lib/colors.js';
 
@@ -22,37 +22,20 @@ export function verdictText(rec) {
   return JSON.stringify(v);
 }
 
-export class RaceView extends View {
+export class RaceView extends GroupView {
   constructor(app, root) {
-    super(app, root, 'race');
-    this.ids = [];
+    super(app, root, 'race', '/api/race');
     root.append(el('div', { class: 'muted' }, 'Ipopt, SLSQP and Ceres on the editor\'s current scenario; the table shows the player\'s replan index in every run.'),
       el('div', { class: 'row' }, el('button', { type: 'button', 'data-testid': 'race-start', onclick: () => this.start() }, 'start race')),
       (this.table = el('table', { class: 'grid', 'data-testid': 'race-table' })), (this.plotBox = el('div')));
   }
 
-  key(frame) {
-    return this.ids.map((id) => { const r = this.app.hub.get(id); return r ? `${r.version}` : '-'; }).join('|') + `|${frame.index}`;
-  }
-
-  async start() {
-    const ed = this.app.editor;
-    const body = { backends: RACE_BACKENDS };
-    if (ed && ed.doc) body.document = ed.doc;
-    else body.scenario = this.app.info && this.app.info.default_scenario;
-    const r = await postJson('/api/race', body);
-    if (!r.ok) {
-      this.error(`race: ${errorList(r.body).map((e) => e.message).join('; ')}`);
-      return;
-    }
-    this.ids = runIds(r.body);
-    this.error('');
-    if (this.ids[0]) this.app.follow(this.ids[0]);
-    this.invalidate();
+  start() {
+    return super.start({ backends: RACE_BACKENDS });
   }
 
   render(frame) {
-    const runs = this.ids.map((id) => this.app.hub.get(id)).filter(Boolean);
+    const runs = this.runs();
     if (runs.length === 0) return;
     const idx = frame.index;
     const cells = (f) => runs.map((r) => el('td', {}, f(r, r.records[Math.min(idx, r.count - 1)])));
