@@ -122,11 +122,13 @@ export class EditorView extends View {
     const d = this.draft;
     const parts = [];
     parts.push(el('fieldset', {}, el('legend', {}, 'scenario'),
+      this.errorSlot(''),
       this.numberField('/duration_s', 'duration', 's', this.effective.duration_s)));
     const routes = this.world.routes.map((r) => r.id);
     (d.agents || []).forEach((a, i) => {
       const base = `/agents/${i}`;
       parts.push(el('fieldset', { 'data-agent': a.id }, el('legend', {}, `agent ${a.id}`),
+        this.errorSlot(base),
         this.textField(`${base}/id`, 'id'),
         this.selectField(`${base}/route`, 'route', routes),
         this.numberField(`${base}/s_m`, 's (along route)', 'm'),
@@ -139,6 +141,7 @@ export class EditorView extends View {
     });
     (d.occluders || []).forEach((o, i) => {
       parts.push(el('fieldset', {}, el('legend', {}, `occluder ${o.id}`),
+        this.errorSlot(`/occluders/${i}`),
         this.textField(`/occluders/${i}/id`, 'id'),
         el('div', { class: 'muted' }, `${(o.polygon || []).length} vertices — drag them in the scene (edit scene)`),
         this.errorSlot(`/occluders/${i}/polygon`),
@@ -151,7 +154,7 @@ export class EditorView extends View {
     cfg.push(this.selectField('/config/loop/planner_model', 'model', info.models || ['kinematic'], 'kinematic'));
     cfg.push(this.selectField('/config/loop/solver', 'backend', backends.length ? backends : ['ipopt'], 'ipopt'));
     for (const [group, key, label, unit] of CONFIG_FIELDS) cfg.push(this.numberField(`/config/${group}/${key}`, label, unit));
-    parts.push(el('fieldset', {}, el('legend', {}, 'configuration'), ...cfg));
+    parts.push(el('fieldset', {}, el('legend', {}, 'configuration'), this.errorSlot('/config'), ...cfg));
     this.form.replaceChildren(...parts);
     this.version += 1;
     this.app.invalidateAll();
