@@ -10,7 +10,12 @@
 
 namespace dtmpc {
 
-void write_file_atomically(const std::string& path, const std::string& content) {
+namespace {
+
+/// Writes `content` into a new temporary file next to `path` and publishes it
+/// by rename (replace) or link (no_clobber). Returns false only when
+/// no_clobber and `path` exists.
+bool write_atomically(const std::string& path, const std::string& content, bool no_clobber) {
   auto fail = [&](int err, const std::string& what) {
     throw std::system_error(err, std::generic_category(), "cannot write '" + path + "': " + what);
   };
@@ -52,13 +57,35 @@ void write_file_atomically(const std::string& path, const std::string& content) 
   const int closed = ::close(fd);
   fd = -1;
   if (closed != 0) abandon("close failed");
-  if (::rename(tmp.c_str(), path.c_str()) != 0) abandon("rename failed");
+  if (no_clobber) {
+    if (::link(tmp.c_str(), path.c_str()) != 0) {
+      if (errno == EEXIST) {
+        ::unlink(tmp.c_str());
+        return false;
+      }
+      abandon("link failed");
+    }
+    ::unlink(tmp.c_str());
+  } else if (::rename(tmp.c_str(), path.c_str()) != 0) {
+    abandon("rename failed");
+  }
   // Make the rename itself durable; best effort.
   const int dir_fd = ::open(dir.c_str(), O_RDONLY | O_DIRECTORY | O_CLOEXEC);
   if (dir_fd >= 0) {
     (void)::fsync(dir_fd);
     ::close(dir_fd);
   }
+  return true;
+}
+
+}  // namespace
+
+void write_file_atomically(const std::string& path, const std::string& content) {
+  write_atomically(path, content, false);
+}
+
+bool write_new_file_atomically(const std::string& path, const std::string& content) {
+  return write_atomically(path, content, true);
 }
 
 }  // namespace dtmpc

@@ -1,4 +1,4 @@
-// The strict JSON reader (read_json_file, declared in scenario_loader.h) and
+// The strict JSON reader (read_json_file and parse_json_text, declared in scenario_loader.h) and
 // the typed, range-checked reads of the loader (strict_json.h).
 
 #include "strict_json.h"
@@ -487,23 +487,31 @@ nlohmann::json read_json_file(const std::string& path) {
     }
   }
   if (in.bad()) fail(path, "", std::string("read error: ") + std::strerror(errno));
+  return parse_json_text(text, path);
+}
+
+nlohmann::json parse_json_text(const std::string& text, const std::string& label) {
+  if (text.size() > kMaxJsonFileBytes) {
+    fail(label, "",
+         "oversized: " + std::to_string(text.size()) + " bytes (the limit is " +
+             std::to_string(kMaxJsonFileBytes) + " bytes)");
+  }
   // JSON text never holds a NUL byte, and nlohmann's lexer takes one for the
   // end of input ("unexpected end of input" at line 1, column 1 for a binary
-  // file): name the file as not text instead.
+  // file): name the text (a file or a request body) as not text instead.
   if (const std::size_t nul = text.find('\0'); nul != std::string::npos) {
     const std::size_t line = 1 + std::count(text.begin(), text.begin() + nul, '\n');
     const std::size_t newline = nul == 0 ? std::string::npos : text.rfind('\n', nul - 1);
     const std::size_t column = newline == std::string::npos ? nul + 1 : nul - newline;
-    fail(path, "",
+    fail(label, "",
          "not a text file: NUL byte at line " + std::to_string(line) + ", column " +
              std::to_string(column) + " (byte " + std::to_string(nul) +
              "); a scenario is UTF-8 JSON text");
   }
-
-  StrictDomBuilder builder(path, text);
+  StrictDomBuilder builder(label, text);
   if (!json::sax_parse(text, &builder)) {
     if (builder.error()) throw *builder.error();
-    fail(path, "", "invalid JSON");
+    fail(label, "", "invalid JSON");
   }
   return std::move(builder.result());
 }

@@ -11,4 +11,11 @@ namespace dtmpc {
 /// std::runtime_error) names the path and the reason.
 void write_file_atomically(const std::string& path, const std::string& content);
 
+/// Like write_file_atomically(), but never replaces an existing file: the
+/// complete temporary file is hard-linked to `path`, which fails atomically
+/// when `path` exists (also when another writer created it a moment ago).
+/// Returns false, writing nothing, if `path` exists; throws like
+/// write_file_atomically() on any other failure.
+bool write_new_file_atomically(const std::string& path, const std::string& content);
+
 }  // namespace dtmpc

@@ -57,6 +57,11 @@ inline constexpr std::uintmax_t kMaxJsonFileBytes = 4u << 20;
 /// deeper than 64 levels.
 nlohmann::json read_json_file(const std::string& path);
 
+/// Parses JSON text with the checks of read_json_file() (size limit, syntax
+/// error with line and column, overflowing numbers, duplicate keys, nesting
+/// depth); `label` names the text in errors (e.g. "request body").
+nlohmann::json parse_json_text(const std::string& text, const std::string& label);
+
 /// Parses a run configuration (the "config" object). Keys that are absent
 /// keep the C++ in-class default; every present key is type and range
 /// checked. `file` and `base_path` (the JSON pointer of `config` in its
