@@ -71,6 +71,27 @@ target_link_libraries(dtmpc_lib
   PUBLIC Eigen3::Eigen Ceres::ceres nlohmann_json::nlohmann_json
   PRIVATE dtmpc_warnings PkgConfig::IPOPT NLopt::nlopt_cxx CycloneDDS::ddsc Threads::Threads ${CMAKE_DL_LIBS})
 
+# The dashboard server (cpp-httplib); see include/dtmpc/server/dashboard_server.h.
+add_library(dtmpc_server
+  server/api_util.cc
+  server/connections.cc
+  server/dashboard_server.cc
+  server/event_stream.cc
+  server/http_security.cc
+  server/planner_lanes.cc
+  server/run_manager.cc
+  server/run_routes.cc
+  server/scenario_routes.cc
+  server/scenario_store.cc
+  server/sse_broadcaster.cc
+  server/static_files.cc
+  server/static_routes.cc
+)
+target_include_directories(dtmpc_server PUBLIC ${PROJECT_SOURCE_DIR}/include)
+target_link_libraries(dtmpc_server
+  PUBLIC dtmpc_lib PkgConfig::HTTPLIB Threads::Threads
+  PRIVATE dtmpc_warnings)
+
 add_executable(dtmpc
   cli/main.cc
   cli/allocator.cc
@@ -85,7 +106,13 @@ add_executable(dtmpc
   cli/report.cc
   cli/run.cc
   cli/run_options.cc
+  cli/serve.cc
   cli/sweep.cc
 )
-target_link_libraries(dtmpc PRIVATE dtmpc_lib dtmpc_warnings)
+target_link_libraries(dtmpc PRIVATE dtmpc_lib dtmpc_server dtmpc_warnings)
+# The built page that `dtmpc serve` offers unless --web-dir says otherwise.
+set(DTMPC_WEB_DIST_DIR "${PROJECT_SOURCE_DIR}/web/dist" CACHE PATH
+    "Directory of the built dashboard page served by dtmpc serve")
+set_source_files_properties(cli/serve.cc PROPERTIES COMPILE_DEFINITIONS
+                            DTMPC_WEB_DIST_DIR="${DTMPC_WEB_DIST_DIR}")
 set_source_files_properties(cli/report.cc PROPERTIES COMPILE_DEFINITIONS DTMPC_SOURCE_DIR="${PROJECT_SOURCE_DIR}")

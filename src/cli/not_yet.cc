@@ -19,13 +19,6 @@ int not_available(const char* name, const char* summary, int argc, char** argv, 
 
 }  // namespace
 
-int serve_command(int argc, char** argv, int first) {
-  return not_available("serve",
-                       "Serve the browser dashboard (trajectories, chance-constraint margins, "
-                       "maneuver weights, live scenario editing) on 127.0.0.1.",
-                       argc, argv, first);
-}
-
 int node_command(int argc, char** argv, int first) {
   return not_available("node",
                        "Run the planner as a Cyclone DDS node that ROS 2 (rmw_cyclonedds_cpp) "

@@ -1,0 +1,118 @@
+#pragma once
+// The dashboard's closed-loop runs. Each run has its own worker thread (never
+// an HTTP request thread) that runs run_closed_loop() and, from its
+// per-replan callback, publishes the replan record (io/run_log.h) as an SSE
+// `replan` event: serialized once, with "run_id" and "emitted_unix_ms" (wall
+// clock at serialization) spliced in front. Runs share the planner lanes
+// (planner_lanes.h) replan by replan.
+//
+// Life of a run: running -> (paused <-> running) -> finished | stopped |
+// failed. Pause, resume and stop act at the next replan boundary (a solve in
+// progress is never interrupted; it ends within its time budget). A failing
+// solve is a status in the record (accepted = false, fallback ticks), never
+// an exception; an exception from the run itself (e.g. an unavailable
+// backend) ends the run as `failed` with its message. Events: `run` when it
+// starts, `replan` per replan, `run_state` on every state change (with the
+// summary once it has ended).
+//
+// Pacing: a run with realtime_factor f > 0 keeps simulated time at f times
+// wall time (1: real time), so a page watches it live; f = 0 runs as fast as
+// the solver goes.
+
+#include <atomic>
+#include <condition_variable>
+#include <cstddef>
+#include <map>
+#include <memory>
+#include <mutex>
+#include <optional>
+#include <string>
+#include <thread>
+#include <vector>
+
+#include <nlohmann/json.hpp>
+
+#include "dtmpc/scenario/scenario.h"
+#include "dtmpc/server/planner_lanes.h"
+#include "dtmpc/server/sse_broadcaster.h"
+
+namespace dtmpc::server {
+
+struct RunSpec {
+  std::shared_ptr<const Scenario> scenario;  ///< validated, with planner/backend/model applied
+  std::string label;
+  std::string kind = "run";      ///< "run" | "compare" | "race"
+  std::string group;             ///< ties the runs of one compare/race request ("race-3"); "" alone
+  double realtime_factor = 1.0;  ///< simulated seconds per wall second; 0 = as fast as possible
+};
+
+struct RunManagerOptions {
+  std::size_t max_active_runs = 6;     ///< running or paused; more are refused
+  std::size_t max_retained_runs = 32;  ///< ended runs kept (state and log), oldest dropped
+  int planner_lanes = 1;               ///< replans computed at the same time
+};
+
+enum class RunState { kRunning, kPaused, kStopped, kFinished, kFailed };
+const char* to_string(RunState state);
+
+/// A request the manager cannot serve now (too many active runs).
+struct CapacityError : std::runtime_error {
+  using std::runtime_error::runtime_error;
+};
+
+class RunManager {
+ public:
+  RunManager(std::shared_ptr<SseBroadcaster> events, RunManagerOptions options = {});
+  ~RunManager();
+  RunManager(const RunManager&) = delete;
+  RunManager& operator=(const RunManager&) = delete;
+
+  struct Started {
+    std::vector<int> run_ids;
+    std::string group;  ///< "" for a single run
+  };
+  /// Starts all `specs` (one request: a run, a compare pair or a race) and
+  /// returns their ids; the runs of a compare or race get one group name
+  /// ("<kind>-<n>"). Throws CapacityError if they would exceed
+  /// max_active_runs (then none is started).
+  Started start(std::vector<RunSpec> specs);
+
+  enum class Control { kPause, kResume, kStop };
+  enum class ControlResult { kOk, kUnknown, kEnded };
+  ControlResult control(int id, Control what);
+
+  /// Every retained run: id, label, kind, group, planner, backend, model,
+  /// scenario, state, replans, t_s, duration_s, realtime_factor (and error).
+  nlohmann::json list() const;
+
+  /// The run log of an ended run (run_log_text, identical to `dtmpc run
+  /// --out`); nullopt with *found = false for an unknown id, with
+  /// *found = true while it is still active.
+  std::optional<std::string> log(int id, bool* found) const;
+
+  std::size_t active_runs() const;
+
+  /// Asks every run to stop and waits for their threads until `deadline`.
+  /// Threads still inside a solve then are detached (they keep what they use
+  /// alive and publish nothing more). Returns how many were detached.
+  int shutdown(SteadyClock::time_point deadline);
+
+ private:
+  struct Run;
+  /// The worker thread's body. Static: a detached thread (shutdown) must not
+  /// touch the manager; it holds shared ownership of what it uses.
+  static void execute(std::shared_ptr<SseBroadcaster> events, std::shared_ptr<PlannerLanes> lanes,
+                      std::shared_ptr<Run> run);
+  void evict_ended_locked();
+
+  std::shared_ptr<SseBroadcaster> events_;
+  std::shared_ptr<PlannerLanes> lanes_;
+  const RunManagerOptions options_;
+  mutable std::mutex mutex_;
+  int next_id_ = 1;
+  int next_group_ = 1;
+  bool shut_down_ = false;
+  std::map<int, std::shared_ptr<Run>> runs_;
+};
+
+}  // namespace dtmpc::server

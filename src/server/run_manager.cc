@@ -1,0 +1,333 @@
+#include "dtmpc/server/run_manager.h"
+
+#include <chrono>
+#include <cstdio>
+
+#include "dtmpc/io/run_log.h"
+#include "dtmpc/scenario/scenario_loader.h"
+#include "dtmpc/sim/closed_loop.h"
+
+namespace dtmpc::server {
+
+const char* to_string(RunState state) {
+  switch (state) {
+    case RunState::kRunning:
+      return "running";
+    case RunState::kPaused:
+      return "paused";
+    case RunState::kStopped:
+      return "stopped";
+    case RunState::kFinished:
+      return "finished";
+    case RunState::kFailed:
+      return "failed";
+  }
+  return "unknown";
+}
+
+struct RunManager::Run {
+  int id = 0;
+  RunSpec spec;
+  std::thread thread;
+  std::atomic<bool> stop{false};
+  std::atomic<bool> ended{false};
+
+  mutable std::mutex mutex;
+  std::condition_variable cv;
+  RunState state = RunState::kRunning;
+  bool pause = false;
+  int replans = 0;
+  double t_s = 0.0;
+  std::string error;
+  std::optional<std::string> log_text;
+  nlohmann::json summary;
+
+  /// Fields of `run` and `run_state` events and of GET /api/runs.
+  nlohmann::json describe() const {
+    const RunConfig& c = spec.scenario->config;
+    std::lock_guard lock(mutex);
+    nlohmann::json j = {{"run_id", id},
+                        {"label", spec.label},
+                        {"kind", spec.kind},
+                        {"group", spec.group},
+                        {"scenario", spec.scenario->name},
+                        {"planner", std::string(dtmpc::to_string(c.loop.planner))},
+                        {"backend", c.loop.solver},
+                        {"model", std::string(dtmpc::to_string(c.loop.planner_model))},
+                        {"state", server::to_string(state)},
+                        {"replans", replans},
+                        {"t_s", log_number(t_s)},
+                        {"duration_s", c.loop.duration_s},
+                        {"realtime_factor", spec.realtime_factor},
+                        {"log_available", log_text.has_value()}};
+    if (!error.empty()) j["error"] = error;
+    return j;
+  }
+};
+
+namespace {
+
+bool is_active(RunState s) { return s == RunState::kRunning || s == RunState::kPaused; }
+
+std::int64_t unix_ms() {
+  return std::chrono::duration_cast<std::chrono::milliseconds>(
+             std::chrono::system_clock::now().time_since_epoch())
+      .count();
+}
+
+}  // namespace
+
+RunManager::RunManager(std::shared_ptr<SseBroadcaster> events, RunManagerOptions options)
+    : events_(std::move(events)),
+      lanes_(std::make_shared<PlannerLanes>(options.planner_lanes)),
+      options_(options) {}
+
+RunManager::~RunManager() { shutdown(SteadyClock::now() + std::chrono::seconds(5)); }
+
+RunManager::Started RunManager::start(std::vector<RunSpec> specs) {
+  std::lock_guard lock(mutex_);
+  if (shut_down_) throw CapacityError("the server is shutting down");
+  std::size_t active = 0;
+  for (const auto& [id, run] : runs_) {
+    std::lock_guard run_lock(run->mutex);
+    if (is_active(run->state)) ++active;
+  }
+  if (active + specs.size() > options_.max_active_runs) {
+    throw CapacityError("too many active runs (" + std::to_string(active) + " of at most " +
+                        std::to_string(options_.max_active_runs) +
+                        "); stop one or wait until one has finished");
+  }
+  std::string group;
+  if (specs.size() > 1 || (!specs.empty() && specs.front().kind != "run")) {
+    group = specs.front().kind + "-" + std::to_string(next_group_++);
+  }
+  std::vector<int> ids;
+  for (RunSpec& spec : specs) {
+    auto run = std::make_shared<Run>();
+    run->id = next_id_++;
+    run->spec = std::move(spec);
+    if (run->spec.group.empty()) run->spec.group = group;
+    if (run->spec.label.empty()) {
+      const RunConfig& c = run->spec.scenario->config;
+      run->spec.label = run->spec.scenario->name + " (" +
+                        std::string(dtmpc::to_string(c.loop.planner)) + ", " + c.loop.solver + ")";
+    }
+    runs_[run->id] = run;
+    ids.push_back(run->id);
+  }
+  // Start the threads only once every run is registered (a race's `run`
+  // events then come before any of its replans, in id order).
+  for (int id : ids) {
+    const std::shared_ptr<Run>& run = runs_.at(id);
+    run->thread = std::thread(&RunManager::execute, events_, lanes_, run);
+  }
+  evict_ended_locked();
+  return {ids, group};
+}
+
+void RunManager::execute(std::shared_ptr<SseBroadcaster> events,
+                         std::shared_ptr<PlannerLanes> lanes, std::shared_ptr<Run> run) {
+  const Scenario& scenario = *run->spec.scenario;
+  const double factor = run->spec.realtime_factor;
+  auto publish_state = [&](const nlohmann::json& extra) {
+    nlohmann::json j = run->describe();
+    for (const auto& [k, v] : extra.items()) j[k] = v;
+    events->publish("run_state", run->id, j.dump());
+  };
+  {
+    nlohmann::json j = run->describe();
+    j["world"] = world_to_json(scenario, scenario.config);
+    j["config"] = config_to_json(scenario.config);
+    events->publish("run", run->id, j.dump());
+  }
+  const auto cancelled = [&] { return run->stop.load(); };
+  bool holding = false;
+  // Pacing origin: wall time at which simulated time 0 would have been, moved
+  // on by the time spent paused.
+  SteadyClock::time_point origin = SteadyClock::now();
+
+  // Between replans, without a lane: pause while asked to, keep the pacing.
+  // False when the run is to stop.
+  auto wait_between_replans = [&](double sim_time_s) {
+    std::unique_lock lock(run->mutex);
+    for (;;) {
+      if (run->stop) return false;
+      if (run->pause) {
+        run->state = RunState::kPaused;
+        const SteadyClock::time_point paused_at = SteadyClock::now();
+        lock.unlock();
+        publish_state(nlohmann::json::object());
+        lock.lock();
+        run->cv.wait(lock, [&] { return run->stop || !run->pause; });
+        origin += SteadyClock::now() - paused_at;
+        if (run->stop) return false;
+        run->state = RunState::kRunning;
+        lock.unlock();
+        publish_state({{"resumed", true}});
+        lock.lock();
+        continue;
+      }
+      if (factor <= 0.0) return true;
+      const auto due = origin + std::chrono::duration_cast<SteadyClock::duration>(
+                                    std::chrono::duration<double>(sim_time_s / factor));
+      if (run->cv.wait_until(lock, due, [&] { return run->stop.load() || run->pause; })) continue;
+      return true;
+    }
+  };
+
+  RunResult result;
+  bool have_result = false;
+  std::string error;
+  try {
+    holding = lanes->acquire(cancelled);
+    if (holding) {
+      origin = SteadyClock::now();
+      result = run_closed_loop(scenario, {}, [&](const RunResult& r, int i) {
+        const SteadyClock::time_point made = SteadyClock::now();
+        const std::string body = step_to_json(r, i).dump();
+        std::string data = "{\"emitted_unix_ms\":" + std::to_string(unix_ms()) +
+                           ",\"run_id\":" + std::to_string(run->id) + ",";
+        data.append(body, 1, std::string::npos);
+        events->publish("replan", run->id, data, made);
+        const ReplanContext& c = r.contexts[i];
+        const double t =
+            c.num_ticks > 0 ? r.ticks[c.first_tick + c.num_ticks - 1].time_s : r.steps[i].time_s;
+        {
+          std::lock_guard lock(run->mutex);
+          run->replans = i + 1;
+          run->t_s = t;
+        }
+        lanes->release();
+        holding = false;
+        if (!wait_between_replans(t)) return false;
+        holding = lanes->acquire(cancelled);
+        return holding;
+      });
+      have_result = true;
+    }
+  } catch (const std::exception& e) {
+    error = e.what();
+  }
+  if (holding) lanes->release();
+
+  nlohmann::json extra = nlohmann::json::object();
+  {
+    std::lock_guard lock(run->mutex);
+    if (!error.empty()) {
+      run->state = RunState::kFailed;
+      run->error = error;
+    } else if (!have_result || result.stopped_early) {
+      run->state = RunState::kStopped;
+    } else {
+      run->state = RunState::kFinished;
+    }
+    if (have_result) {
+      run->summary = summary_to_json(result.summary);
+      run->log_text = run_log_text(scenario, result);
+      extra["summary"] = run->summary;
+    }
+  }
+  publish_state(extra);
+  events->mark_run_finished(run->id);
+  run->ended = true;
+}
+
+RunManager::ControlResult RunManager::control(int id, Control what) {
+  std::shared_ptr<Run> run;
+  {
+    std::lock_guard lock(mutex_);
+    const auto it = runs_.find(id);
+    if (it == runs_.end()) return ControlResult::kUnknown;
+    run = it->second;
+  }
+  {
+    std::lock_guard lock(run->mutex);
+    if (!is_active(run->state)) return ControlResult::kEnded;
+    switch (what) {
+      case Control::kPause:
+        run->pause = true;
+        break;
+      case Control::kResume:
+        run->pause = false;
+        break;
+      case Control::kStop:
+        run->stop = true;
+        break;
+    }
+  }
+  run->cv.notify_all();
+  if (what == Control::kStop) lanes_->wake_all();
+  return ControlResult::kOk;
+}
+
+nlohmann::json RunManager::list() const {
+  std::lock_guard lock(mutex_);
+  nlohmann::json out = nlohmann::json::array();
+  for (const auto& [id, run] : runs_) out.push_back(run->describe());
+  return out;
+}
+
+std::optional<std::string> RunManager::log(int id, bool* found) const {
+  std::shared_ptr<Run> run;
+  {
+    std::lock_guard lock(mutex_);
+    const auto it = runs_.find(id);
+    *found = it != runs_.end();
+    if (!*found) return std::nullopt;
+    run = it->second;
+  }
+  std::lock_guard lock(run->mutex);
+  return run->log_text;
+}
+
+std::size_t RunManager::active_runs() const {
+  std::lock_guard lock(mutex_);
+  std::size_t n = 0;
+  for (const auto& [id, run] : runs_) n += run->ended ? 0 : 1;
+  return n;
+}
+
+void RunManager::evict_ended_locked() {
+  std::size_t ended = 0;
+  for (const auto& [id, run] : runs_) ended += run->ended ? 1 : 0;
+  for (auto it = runs_.begin(); it != runs_.end() && ended > options_.max_retained_runs;) {
+    if (it->second->ended) {
+      if (it->second->thread.joinable()) it->second->thread.join();
+      it = runs_.erase(it);
+      --ended;
+    } else {
+      ++it;
+    }
+  }
+}
+
+int RunManager::shutdown(SteadyClock::time_point deadline) {
+  std::map<int, std::shared_ptr<Run>> runs;
+  {
+    std::lock_guard lock(mutex_);
+    shut_down_ = true;
+    runs = runs_;
+  }
+  for (const auto& [id, run] : runs) {
+    run->stop = true;
+    { std::lock_guard lock(run->mutex); }
+    run->cv.notify_all();
+  }
+  lanes_->wake_all();
+  int detached = 0;
+  for (const auto& [id, run] : runs) {
+    while (!run->ended && SteadyClock::now() < deadline) {
+      std::this_thread::sleep_for(std::chrono::milliseconds(2));
+    }
+    if (!run->thread.joinable()) continue;
+    if (run->ended) {
+      run->thread.join();
+    } else {
+      run->thread.detach();
+      ++detached;
+    }
+  }
+  return detached;
+}
+
+}  // namespace dtmpc::server

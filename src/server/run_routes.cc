@@ -1,0 +1,305 @@
+// POST /api/runs, /api/compare, /api/race; GET /api/runs[/{id}[/log]];
+// POST /api/runs/{id}/pause|resume|stop (docs/dashboard.md, "REST API").
+//
+// A run request names a scenario or carries a document, and may set the
+// planner, backend, model, configuration overrides ("dotted.key": value, as
+// the CLI's --set), a label and the real-time factor. The choices are written
+// into the document's "config" and the whole document goes through the
+// strict loader, so every refusal names a JSON pointer into the request body.
+
+#include <algorithm>
+#include <map>
+
+#include "api.h"
+
+namespace dtmpc::server::internal {
+namespace {
+
+/// Largest duration and horizon a dashboard run may have: an edit from a
+/// browser tab must not tie up the planner for hours.
+constexpr double kMaxDurationS = 300.0;
+constexpr int kMaxNumSteps = 400;
+
+struct Prepared {
+  nlohmann::json document;
+  std::string name;   ///< scenario name (for the label)
+  std::string label;  ///< from the request, may be empty
+  std::string base;   ///< pointer prefix of the document in the body ("/document" or "")
+  double realtime_factor = 1.0;
+  /// Pointer into the document of each applied choice -> its pointer in the body.
+  std::map<std::string, std::string> origin;
+};
+
+std::string get_string(const nlohmann::json& body, const char* key) {
+  const nlohmann::json& v = body.at(key);
+  if (!v.is_string()) throw field_error(std::string("/") + key, "expected a string");
+  return v.get<std::string>();
+}
+
+void set_config(Prepared& p, const std::string& dotted, const nlohmann::json& value,
+                const std::string& body_pointer) {
+  std::vector<std::string> keys;
+  size_t start = 0;
+  while (start <= dotted.size()) {
+    const size_t dot = std::min(dotted.find('.', start), dotted.size());
+    keys.push_back(dotted.substr(start, dot - start));
+    start = dot + 1;
+  }
+  for (const std::string& k : keys) {
+    if (k.empty()) throw field_error(body_pointer, "malformed key '" + dotted + "'");
+  }
+  // The top-level "duration_s" wins over config.loop.duration_s (loader layering).
+  if (dotted == "loop.duration_s" && p.document.contains("duration_s")) {
+    p.document["duration_s"] = value;
+    p.origin["/duration_s"] = body_pointer;
+    return;
+  }
+  if (!p.document.contains("config")) p.document["config"] = nlohmann::json::object();
+  nlohmann::json* node = &p.document["config"];
+  std::string pointer = "/config";
+  for (size_t i = 0; i < keys.size(); ++i) {
+    if (!node->is_object()) throw field_error(body_pointer, "'" + dotted + "' is not a key");
+    pointer += "/" + keys[i];
+    node = &(*node)[keys[i]];
+    if (i + 1 < keys.size() && node->is_null()) *node = nlohmann::json::object();
+  }
+  *node = value;
+  p.origin[pointer] = body_pointer;
+}
+
+/// Reads the fields common to /api/runs, /api/compare and /api/race.
+Prepared prepare(const ApiContext& ctx, const nlohmann::json& body) {
+  Prepared p;
+  const bool named = body.contains("scenario"), inline_doc = body.contains("document");
+  if (named == inline_doc) {
+    throw field_error(named ? "/document" : "/scenario",
+                      "give exactly one of \"scenario\" (a name) and \"document\"");
+  }
+  if (named) {
+    p.name = get_string(body, "scenario");
+    if (!ScenarioStore::valid_name(p.name)) throw field_error("/scenario", "invalid name");
+    const std::optional<ScenarioEntry> entry = ctx.store->find(p.name);
+    if (!entry) throw field_error("/scenario", "no scenario named '" + p.name + "'");
+    p.document = ctx.store->document(*entry);
+  } else {
+    p.document = body.at("document");
+    if (!p.document.is_object()) throw field_error("/document", "expected a JSON object");
+    p.base = "/document";
+    p.name = p.document.value("name", std::string("edited"));
+  }
+  if (body.contains("label")) p.label = get_string(body, "label");
+  p.realtime_factor = ctx.options->default_realtime_factor;
+  if (body.contains("realtime_factor")) {
+    const nlohmann::json& f = body["realtime_factor"];
+    if (!f.is_number() || !(f.get<double>() >= 0.0) || f.get<double>() > 100.0) {
+      throw field_error("/realtime_factor",
+                        "expected a number in [0, 100] (0: as fast as possible)");
+    }
+    p.realtime_factor = f.get<double>();
+  }
+  if (body.contains("model")) set_config(p, "loop.planner_model", body["model"], "/model");
+  if (body.contains("overrides")) {
+    const nlohmann::json& o = body["overrides"];
+    if (!o.is_object())
+      throw field_error("/overrides", "expected an object of \"dotted.key\": value");
+    for (const auto& [key, value] : o.items()) set_config(p, key, value, "/overrides/" + key);
+  }
+  return p;
+}
+
+void check_backend(const ApiContext& ctx, const std::string& name, const std::string& pointer) {
+  for (const nlohmann::json& b : ctx.backends) {
+    if (b.at("name") != name) continue;
+    if (!b.at("available").get<bool>()) {
+      throw field_error(
+          pointer, "backend '" + name + "' is not available: " + b.at("reason").get<std::string>());
+    }
+    return;
+  }
+  std::string names;
+  for (const nlohmann::json& b : ctx.backends) {
+    names += (names.empty() ? "" : ", ") + b.at("name").get<std::string>();
+  }
+  throw field_error(pointer, "unknown backend '" + name + "' (backends: " + names + ")");
+}
+
+/// The validated scenario of `p` with `planner`/`backend` applied (empty:
+/// the document's own). Loader errors are mapped to pointers into the body.
+RunSpec build(const ApiContext& ctx, Prepared p, const std::string& kind,
+              const std::string& planner, const std::string& planner_pointer,
+              const std::string& backend, const std::string& backend_pointer) {
+  if (!planner.empty()) set_config(p, "loop.planner", planner, planner_pointer);
+  if (!backend.empty()) {
+    check_backend(ctx, backend, backend_pointer);
+    set_config(p, "loop.solver", backend, backend_pointer);
+  }
+  RunSpec spec;
+  try {
+    auto scenario = std::make_shared<Scenario>(
+        ctx.store->build(p.document, p.base.empty() ? p.name + ".json" : "request body"));
+    const RunConfig& c = scenario->config;
+    if (c.loop.duration_s > kMaxDurationS) {
+      throw ScenarioError("request body", "/config/loop/duration_s",
+                          "a dashboard run may last at most " + std::to_string(int(kMaxDurationS)) +
+                              " s, got " + std::to_string(c.loop.duration_s));
+    }
+    if (c.ocp.num_steps > kMaxNumSteps) {
+      throw ScenarioError("request body", "/config/horizon/num_steps",
+                          "a dashboard run may have at most " + std::to_string(kMaxNumSteps) +
+                              " support points, got " + std::to_string(c.ocp.num_steps));
+    }
+    spec.scenario = std::move(scenario);
+  } catch (const ScenarioError& e) {
+    ApiError err = scenario_error(e);
+    for (auto& item : err.errors) {
+      const std::string ptr = item["pointer"].get<std::string>();
+      std::string mapped = p.base + ptr;
+      for (const auto& [doc_ptr, body_ptr] : p.origin) {
+        if (ptr == doc_ptr || ptr.rfind(doc_ptr + "/", 0) == 0) mapped = body_ptr;
+      }
+      item["pointer"] = mapped;
+    }
+    throw err;
+  }
+  spec.label = p.label;
+  spec.kind = kind;
+  spec.realtime_factor = p.realtime_factor;
+  return spec;
+}
+
+int run_id(const httplib::Request& req) {
+  const std::string text = req.matches[1];
+  if (text.empty() || text.size() > 9) throw ApiError{404, "no run '" + text + "'"};
+  return std::stoi(text);
+}
+
+nlohmann::json started_json(const RunManager::Started& s) {
+  nlohmann::json j = {{"run_ids", s.run_ids}, {"group", s.group}};
+  if (s.run_ids.size() == 1) j["run_id"] = s.run_ids.front();
+  return j;
+}
+
+}  // namespace
+
+void register_run_routes(httplib::Server& http, ApiContext& ctx) {
+  static const std::vector<std::string> kCommon = {"scenario",  "document", "model",
+                                                   "overrides", "label",    "realtime_factor"};
+  auto keys = [](std::vector<std::string> extra) {
+    extra.insert(extra.end(), kCommon.begin(), kCommon.end());
+    return extra;
+  };
+
+  http.Post(
+      "/api/runs", guarded([&ctx, keys](const httplib::Request& req, httplib::Response& res) {
+        const nlohmann::json body = parse_body(req);
+        check_body_keys(body, keys({"planner", "backend"}));
+        const std::string planner = body.contains("planner") ? get_string(body, "planner") : "";
+        const std::string backend = body.contains("backend") ? get_string(body, "backend") : "";
+        std::vector<RunSpec> specs;
+        specs.push_back(
+            build(ctx, prepare(ctx, body), "run", planner, "/planner", backend, "/backend"));
+        send_json(res, 201, started_json(ctx.runs->start(std::move(specs))));
+      }));
+
+  http.Post(
+      "/api/compare", guarded([&ctx, keys](const httplib::Request& req, httplib::Response& res) {
+        const nlohmann::json body = parse_body(req);
+        check_body_keys(body, keys({"backend"}));
+        const std::string backend = body.contains("backend") ? get_string(body, "backend") : "";
+        const Prepared p = prepare(ctx, body);
+        std::vector<RunSpec> specs;
+        for (const char* planner : {"dt", "conventional"}) {
+          specs.push_back(build(ctx, p, "compare", planner, "/planner", backend, "/backend"));
+          if (specs.back().label.empty()) {
+            specs.back().label = p.name + " (" + planner + ")";
+          } else {
+            specs.back().label += std::string(" (") + planner + ")";
+          }
+        }
+        send_json(res, 201, started_json(ctx.runs->start(std::move(specs))));
+      }));
+
+  http.Post(
+      "/api/race", guarded([&ctx, keys](const httplib::Request& req, httplib::Response& res) {
+        const nlohmann::json body = parse_body(req);
+        check_body_keys(body, keys({"planner", "backends"}));
+        const std::string planner = body.contains("planner") ? get_string(body, "planner") : "";
+        std::vector<std::string> backends = {"ipopt", "slsqp", "ceres"};
+        if (body.contains("backends")) {
+          const nlohmann::json& b = body["backends"];
+          if (!b.is_array() || b.empty() || b.size() > 3) {
+            throw field_error("/backends", "expected an array of 1 to 3 backend names");
+          }
+          backends.clear();
+          for (size_t i = 0; i < b.size(); ++i) {
+            const std::string ptr = "/backends/" + std::to_string(i);
+            if (!b[i].is_string()) throw field_error(ptr, "expected a backend name");
+            const std::string name = b[i].get<std::string>();
+            if (std::find(backends.begin(), backends.end(), name) != backends.end()) {
+              throw field_error(ptr, "backend '" + name + "' is listed twice");
+            }
+            backends.push_back(name);
+          }
+        }
+        const Prepared p = prepare(ctx, body);
+        std::vector<RunSpec> specs;
+        for (size_t i = 0; i < backends.size(); ++i) {
+          specs.push_back(
+              build(ctx, p, "race", planner, "/planner", backends[i],
+                    body.contains("backends") ? "/backends/" + std::to_string(i) : "/backends"));
+          specs.back().label = (p.label.empty() ? p.name : p.label) + " (" + backends[i] + ")";
+        }
+        send_json(res, 201, started_json(ctx.runs->start(std::move(specs))));
+      }));
+
+  http.Get("/api/runs", guarded([&ctx](const httplib::Request&, httplib::Response& res) {
+             send_json(res, 200, ctx.runs->list());
+           }));
+
+  http.Get(R"(/api/runs/(\d+))",
+           guarded([&ctx](const httplib::Request& req, httplib::Response& res) {
+             const int id = run_id(req);
+             for (const nlohmann::json& r : ctx.runs->list()) {
+               if (r.at("run_id") == id) return send_json(res, 200, r);
+             }
+             throw ApiError{404, "no run " + std::to_string(id)};
+           }));
+
+  http.Get(R"(/api/runs/(\d+)/log)",
+           guarded([&ctx](const httplib::Request& req, httplib::Response& res) {
+             const int id = run_id(req);
+             bool found = false;
+             const std::optional<std::string> text = ctx.runs->log(id, &found);
+             if (!found) throw ApiError{404, "no run " + std::to_string(id)};
+             if (!text) {
+               throw ApiError{409, "run " + std::to_string(id) +
+                                       " has not ended; its log is written when it has "
+                                       "finished or been stopped"};
+             }
+             res.status = 200;
+             res.set_header("Cache-Control", "no-store");
+             res.set_header("Content-Disposition",
+                            "attachment; filename=\"dtmpc-run-" + std::to_string(id) + ".json\"");
+             res.set_content(*text, "application/json");
+           }));
+
+  http.Post(R"(/api/runs/(\d+)/(pause|resume|stop))",
+            guarded([&ctx](const httplib::Request& req, httplib::Response& res) {
+              const int id = run_id(req);
+              const std::string what = req.matches[2];
+              const RunManager::Control c = what == "pause"    ? RunManager::Control::kPause
+                                            : what == "resume" ? RunManager::Control::kResume
+                                                               : RunManager::Control::kStop;
+              switch (ctx.runs->control(id, c)) {
+                case RunManager::ControlResult::kUnknown:
+                  throw ApiError{404, "no run " + std::to_string(id)};
+                case RunManager::ControlResult::kEnded:
+                  throw ApiError{409, "run " + std::to_string(id) + " has ended; cannot " + what};
+                case RunManager::ControlResult::kOk:
+                  send_json(res, 200, {{"run_id", id}, {"requested", what}});
+                  return;
+              }
+            }));
+}
+
+}  // namespace dtmpc::server::internal

@@ -1,0 +1,302 @@
+// The REST API of `dtmpc serve`: validation with the strict loader (200 /
+// 422 with JSON pointer and reason), saving (201, 409 without overwrite,
+// atomic, loadable by the CLI's loader), runs with pause/resume/stop, the
+// DT-vs-conventional pair and the backend race, and the run log endpoint
+// (identical to what `dtmpc run --out` writes).
+
+#include <fstream>
+#include <set>
+
+#include <gtest/gtest.h>
+
+#include "server_test_util.h"
+
+namespace dtmpc::testing {
+namespace {
+
+nlohmann::json scenario_file(const std::string& name) {
+  std::ifstream in(std::string(DTMPC_SOURCE_DIR) + "/scenarios/" + name + ".json");
+  return nlohmann::json::parse(in);
+}
+
+class ServerApiTest : public ::testing::Test {
+ protected:
+  static void SetUpTestSuite() {
+    user_ = new TempDir("api");
+    server_ = new ServerProcess(
+        {"--no-autostart", "--scenario-dir", user_->str(), "--realtime-factor", "0"});
+  }
+  static void TearDownTestSuite() {
+    delete server_;
+    delete user_;
+  }
+  /// Polls GET /api/runs/{id} until its state is one of `states`.
+  static nlohmann::json wait_for_state(int id, const std::set<std::string>& states) {
+    nlohmann::json run;
+    eventually(
+        [&] {
+          run = get_json(*server_, "/api/runs/" + std::to_string(id));
+          return states.count(run.at("state").get<std::string>()) > 0;
+        },
+        std::chrono::seconds(120));
+    return run;
+  }
+  static TempDir* user_;
+  static ServerProcess* server_;
+};
+TempDir* ServerApiTest::user_ = nullptr;
+ServerProcess* ServerApiTest::server_ = nullptr;
+
+TEST_F(ServerApiTest, InfoListsBackendsPlannersAndModels) {
+  const nlohmann::json info = get_json(*server_, "/api/info");
+  EXPECT_EQ(info.at("default_scenario"), "phantom_cleared");
+  std::set<std::string> names;
+  for (const nlohmann::json& b : info.at("backends")) {
+    names.insert(b.at("name").get<std::string>());
+    EXPECT_TRUE(b.contains("available") && b.contains("reason") && b.contains("description"));
+  }
+  EXPECT_EQ(names, (std::set<std::string>{"ipopt", "slsqp", "ceres"}));
+  EXPECT_EQ(info.at("planners"), (nlohmann::json{"dt", "conventional"}));
+  EXPECT_EQ(info.at("user_scenario_dir"), user_->str());
+  const nlohmann::json names_list = get_json(*server_, "/api/scenarios");
+  ASSERT_TRUE(names_list.is_array());
+  EXPECT_NE(std::find(names_list.begin(), names_list.end(), "phantom_cleared"), names_list.end());
+}
+
+TEST_F(ServerApiTest, ScenarioComesWithItsEffectiveConfigAndWorld) {
+  const nlohmann::json s = get_json(*server_, "/api/scenarios/phantom_cleared");
+  EXPECT_EQ(s.at("source"), "builtin");
+  EXPECT_EQ(s.at("document"), scenario_file("phantom_cleared"));
+  // phantom_cleared sets k = 4; the defaults give N = 60.
+  EXPECT_EQ(s.at("effective").at("config").at("horizon").at("pinned_steps"), 4);
+  EXPECT_EQ(s.at("effective").at("world").at("num_steps"), 60);
+  httplib::Client c = server_->client();
+  EXPECT_EQ(c.Get("/api/scenarios/no_such")->status, 404);
+  EXPECT_EQ(c.Get("/api/scenarios/..%2fdefaults")->status, 404);
+  EXPECT_EQ(c.Get("/api/scenarios/defaults")->status, 404);  // not a scenario
+  EXPECT_EQ(c.Get("/api/scenarios/a.b")->status, 400);
+}
+
+TEST_F(ServerApiTest, ValidateAnswers200Or422WithPointer) {
+  nlohmann::json doc = scenario_file("phantom_cleared");
+  httplib::Result ok = post_json(*server_, "/api/validate", doc);
+  ASSERT_TRUE(ok);
+  EXPECT_EQ(ok->status, 200);
+  EXPECT_EQ(nlohmann::json::parse(ok->body), (nlohmann::json{{"ok", true}}));
+
+  doc["config"]["sensor"] = {{"sigma_position_m", -0.5}};
+  const httplib::Result bad = post_json(*server_, "/api/validate", doc);
+  ASSERT_TRUE(bad);
+  EXPECT_EQ(bad->status, 422);
+  const nlohmann::json body = nlohmann::json::parse(bad->body);
+  ASSERT_EQ(body.at("errors").size(), 1u);
+  EXPECT_EQ(body.at("errors")[0].at("pointer"), "/config/sensor/sigma_position_m");
+  EXPECT_NE(body.at("errors")[0].at("message").get<std::string>().find("negative sigma"),
+            std::string::npos)
+      << body;
+
+  nlohmann::json unknown = scenario_file("phantom_cleared");
+  unknown["agents"][0]["existance_probability"] = 0.5;
+  const nlohmann::json u =
+      nlohmann::json::parse(post_json(*server_, "/api/validate", unknown)->body);
+  EXPECT_EQ(u.at("errors")[0].at("pointer"), "/agents/0/existance_probability");
+}
+
+TEST_F(ServerApiTest, SaveIsAtomicAndNeverOverwritesSilently) {
+  const nlohmann::json doc = scenario_file("follow_drive");
+  const fs::path file = user_->path() / "my_follow.json";
+  httplib::Result r = post_json(*server_, "/api/scenarios/my_follow", {{"document", doc}});
+  ASSERT_TRUE(r);
+  ASSERT_EQ(r->status, 201) << r->body;
+  ASSERT_TRUE(fs::exists(file));
+  EXPECT_EQ(nlohmann::json::parse(std::ifstream(file)), doc);
+  const auto written = fs::last_write_time(file);
+
+  nlohmann::json changed = doc;
+  changed["duration_s"] = 3.0;
+  r = post_json(*server_, "/api/scenarios/my_follow", {{"document", changed}});
+  ASSERT_TRUE(r);
+  EXPECT_EQ(r->status, 409);
+  EXPECT_NE(r->body.find("overwrite"), std::string::npos);
+  EXPECT_EQ(nlohmann::json::parse(std::ifstream(file)), doc);
+  EXPECT_EQ(fs::last_write_time(file), written);
+
+  // An invalid document is refused with its pointer inside the body; nothing changes.
+  nlohmann::json invalid = changed;
+  invalid["agents"][0]["speed_mps"] = "fast";
+  r = post_json(*server_, "/api/scenarios/my_follow", {{"document", invalid}, {"overwrite", true}});
+  ASSERT_TRUE(r);
+  EXPECT_EQ(r->status, 422);
+  EXPECT_EQ(nlohmann::json::parse(r->body).at("errors")[0].at("pointer"),
+            "/document/agents/0/speed_mps");
+  EXPECT_EQ(nlohmann::json::parse(std::ifstream(file)), doc);
+
+  r = post_json(*server_, "/api/scenarios/my_follow", {{"document", changed}, {"overwrite", true}});
+  ASSERT_TRUE(r);
+  EXPECT_EQ(r->status, 201);
+  EXPECT_TRUE(nlohmann::json::parse(r->body).at("replaced").get<bool>());
+  EXPECT_EQ(nlohmann::json::parse(std::ifstream(file)), changed);
+
+  // Built-in names are not saved over; bad names never reach the file system.
+  r = post_json(*server_, "/api/scenarios/phantom_cleared", {{"document", doc}});
+  EXPECT_EQ(r->status, 409);
+  EXPECT_EQ(post_json(*server_, "/api/scenarios/a.b", {{"document", doc}})->status, 400);
+  int entries = 0;
+  for ([[maybe_unused]] const auto& e : fs::directory_iterator(user_->path())) ++entries;
+  EXPECT_EQ(entries, 1) << "only my_follow.json, no temporary files";
+
+  // The saved scenario is listed and runs like a built-in one.
+  const nlohmann::json listed = get_json(*server_, "/api/scenarios/my_follow");
+  EXPECT_EQ(listed.at("source"), "user");
+  EXPECT_EQ(listed.at("document"), changed);
+}
+
+TEST_F(ServerApiTest, RunRequestsAreValidatedWithPointers) {
+  auto status_and_pointer = [&](const nlohmann::json& body) {
+    const httplib::Result r = post_json(*server_, "/api/runs", body);
+    const nlohmann::json j = nlohmann::json::parse(r->body);
+    return std::pair{r->status, j.contains("errors") ? j["errors"][0]["pointer"].get<std::string>()
+                                                     : std::string("-")};
+  };
+  EXPECT_EQ(status_and_pointer({{"scenario", "phantom_cleared"}, {"planner", "greedy"}}),
+            (std::pair{422, std::string("/planner")}));
+  EXPECT_EQ(status_and_pointer({{"scenario", "phantom_cleared"}, {"backend", "osqp"}}),
+            (std::pair{422, std::string("/backend")}));
+  EXPECT_EQ(status_and_pointer(
+                {{"scenario", "phantom_cleared"}, {"overrides", {{"sensor.range_mm", 3}}}}),
+            (std::pair{422, std::string("/overrides/sensor.range_mm")}));
+  EXPECT_EQ(status_and_pointer({{"scenario", "phantom_cleared"}, {"color", "red"}}),
+            (std::pair{422, std::string("/color")}));
+  EXPECT_EQ(status_and_pointer({{"scenario", "nope"}}), (std::pair{422, std::string("/scenario")}));
+  nlohmann::json doc = scenario_file("phantom_cleared");
+  doc["agents"][0]["existence_probability"] = 1.5;
+  EXPECT_EQ(status_and_pointer({{"document", doc}}),
+            (std::pair{422, std::string("/document/agents/0/existence_probability")}));
+  doc = scenario_file("phantom_cleared");
+  doc["duration_s"] = 1e6;
+  EXPECT_EQ(status_and_pointer({{"document", doc}}).first, 422);
+}
+
+TEST_F(ServerApiTest, RunEndsWithTheLogOfDtmpcRun) {
+  const httplib::Result r = post_json(*server_, "/api/runs",
+                                      {{"scenario", "phantom_cleared"},
+                                       {"overrides", {{"loop.duration_s", 1.2}}},
+                                       {"label", "short"}});
+  ASSERT_TRUE(r);
+  ASSERT_EQ(r->status, 201) << r->body;
+  const int id = nlohmann::json::parse(r->body).at("run_id");
+  const nlohmann::json run = wait_for_state(id, {"finished", "failed", "stopped"});
+  EXPECT_EQ(run.at("state"), "finished") << run;
+  EXPECT_EQ(run.at("label"), "short");
+  EXPECT_EQ(run.at("replans"), 3);
+  httplib::Client c = server_->client();
+  const httplib::Result log = c.Get(("/api/runs/" + std::to_string(id) + "/log").c_str());
+  ASSERT_TRUE(log);
+  ASSERT_EQ(log->status, 200);
+  const nlohmann::json j = nlohmann::json::parse(log->body);
+  EXPECT_EQ(j.at("schema"), "dtmpc.run/2");
+  EXPECT_EQ(j.at("steps").size(), 3u);
+  EXPECT_DOUBLE_EQ(j.at("config").at("loop").at("duration_s").get<double>(), 1.2);
+  // The same text as `dtmpc run --out` (same seed, same planner): compare
+  // everything but the timing-dependent solver fields.
+  const TempDir out("runout");
+  const std::string file = (out.path() / "log.json").string();
+  const std::string cmd = std::string(DTMPC_BINARY) +
+                          " run phantom_cleared --set loop.duration_s=1.2 --quiet --out " + file +
+                          " > /dev/null";
+  ASSERT_EQ(std::system(cmd.c_str()), 0);
+  nlohmann::json cli = nlohmann::json::parse(std::ifstream(file));
+  nlohmann::json srv = j;
+  for (nlohmann::json* log_json : {&cli, &srv}) {
+    log_json->erase("summary");
+    for (nlohmann::json& step : (*log_json)["steps"]) step.erase("solver");
+  }
+  EXPECT_EQ(cli.at("world"), srv.at("world"));
+  EXPECT_EQ(cli.at("config"), srv.at("config"));
+  EXPECT_EQ(cli.at("steps").size(), srv.at("steps").size());
+  EXPECT_EQ(cli.at("steps")[0].at("perception"), srv.at("steps")[0].at("perception"));
+  EXPECT_EQ(cli.at("steps")[0].at("truth"), srv.at("steps")[0].at("truth"));
+}
+
+TEST_F(ServerApiTest, PauseResumeStop) {
+  const httplib::Result r = post_json(*server_, "/api/runs",
+                                      {{"scenario", "phantom_cleared"},
+                                       {"realtime_factor", 1.0},
+                                       {"overrides", {{"loop.duration_s", 20.0}}}});
+  ASSERT_TRUE(r);
+  ASSERT_EQ(r->status, 201) << r->body;
+  const int id = nlohmann::json::parse(r->body).at("run_id");
+  const std::string base = "/api/runs/" + std::to_string(id);
+  httplib::Client c = server_->client();
+  // Control requests are POSTs with a JSON content type (no body needed).
+  ASSERT_EQ(c.Post((base + "/pause").c_str(), "", "application/json")->status, 200);
+  nlohmann::json run = wait_for_state(id, {"paused"});
+  EXPECT_EQ(run.at("state"), "paused");
+  const int replans = run.at("replans");
+  std::this_thread::sleep_for(std::chrono::milliseconds(600));
+  EXPECT_EQ(get_json(*server_, base).at("replans"), replans) << "a paused run does not plan";
+  ASSERT_EQ(c.Post((base + "/resume").c_str(), "", "application/json")->status, 200);
+  EXPECT_TRUE(eventually([&] { return get_json(*server_, base).at("replans") > replans; },
+                         std::chrono::seconds(30)));
+  ASSERT_EQ(c.Post((base + "/stop").c_str(), "", "application/json")->status, 200);
+  run = wait_for_state(id, {"stopped", "finished", "failed"});
+  EXPECT_EQ(run.at("state"), "stopped");
+  EXPECT_EQ(c.Post((base + "/pause").c_str(), "", "application/json")->status, 409);
+  EXPECT_EQ(c.Post("/api/runs/999/stop", "", "application/json")->status, 404);
+  const nlohmann::json log = nlohmann::json::parse(c.Get((base + "/log").c_str())->body);
+  EXPECT_TRUE(log.at("stopped_early").get<bool>());
+  EXPECT_EQ(log.at("steps").size(), run.at("replans").get<size_t>());
+}
+
+TEST_F(ServerApiTest, CompareAndRaceStartGroupsOfRuns) {
+  const nlohmann::json base = {{"scenario", "phantom_cleared"},
+                               {"overrides", {{"loop.duration_s", 0.8}}}};
+  httplib::Result r = post_json(*server_, "/api/compare", base);
+  ASSERT_TRUE(r);
+  ASSERT_EQ(r->status, 201) << r->body;
+  const nlohmann::json compare = nlohmann::json::parse(r->body);
+  ASSERT_EQ(compare.at("run_ids").size(), 2u);
+  EXPECT_EQ(compare.at("group").get<std::string>().rfind("compare-", 0), 0u);
+
+  nlohmann::json race_body = base;
+  race_body["backends"] = {"ipopt", "slsqp", "ceres"};
+  r = post_json(*server_, "/api/race", race_body);
+  ASSERT_TRUE(r);
+  ASSERT_EQ(r->status, 201) << r->body;
+  const nlohmann::json race = nlohmann::json::parse(r->body);
+  ASSERT_EQ(race.at("run_ids").size(), 3u);
+
+  std::set<std::string> planners, backends;
+  for (int id : compare.at("run_ids")) {
+    const nlohmann::json run = wait_for_state(id, {"finished", "failed", "stopped"});
+    EXPECT_EQ(run.at("state"), "finished");
+    EXPECT_EQ(run.at("group"), compare.at("group"));
+    planners.insert(run.at("planner").get<std::string>());
+  }
+  EXPECT_EQ(planners, (std::set<std::string>{"dt", "conventional"}));
+  for (int id : race.at("run_ids")) {
+    const nlohmann::json run = wait_for_state(id, {"finished", "failed", "stopped"});
+    EXPECT_EQ(run.at("state"), "finished") << run;
+    EXPECT_EQ(run.at("kind"), "race");
+    backends.insert(run.at("backend").get<std::string>());
+    // Every replan of every backend carries the shared evaluator's verdict.
+    httplib::Client c = server_->client();
+    const nlohmann::json log =
+        nlohmann::json::parse(c.Get(("/api/runs/" + std::to_string(id) + "/log").c_str())->body);
+    EXPECT_EQ(log.at("solver"), run.at("backend"));
+    for (const nlohmann::json& step : log.at("steps")) {
+      ASSERT_TRUE(step.contains("verdict"));
+      EXPECT_EQ(
+          step.at("verdict").at("ok").get<bool>(),
+          step.at("accepted").get<bool>() && step.at("verdict").at("within_tolerance").get<bool>());
+      EXPECT_EQ(step.at("solver").at("name"), run.at("backend"));
+    }
+  }
+  EXPECT_EQ(backends, (std::set<std::string>{"ipopt", "slsqp", "ceres"}));
+  r = post_json(*server_, "/api/race",
+                {{"scenario", "phantom_cleared"}, {"backends", {"ipopt", "ipopt"}}});
+  EXPECT_EQ(r->status, 422);
+}
+
+}  // namespace
+}  // namespace dtmpc::testing

@@ -1,0 +1,288 @@
+// Benchmarks of the dashboard server's targets (issue 9; docs/dashboard.md,
+// "Server targets"). Not a test: it measures and reports, it asserts nothing.
+//
+//   build/ci/tests/server/server_bench [--trials N] [--json FILE]
+//
+// Each part starts the real `dtmpc serve` on 127.0.0.1 port 0:
+//   1. event size: every `replan` frame on the wire of M = 2 replans
+//      (N = 60) over several scenarios: median, p95, max bytes;
+//   2. replan -> SSE latency, server side: record made -> frame written to
+//      the socket, from the server's own statistics (GET /api/stats), with 1
+//      and with 8 connected streams;
+//   3. planner slowdown: the median replan (setup + solve, from the run log)
+//      of a real-time run with 0 and with 8 connected streams, alternating
+//      trials;
+//   4. edit -> first new plan: POST /api/runs with an edited document (the
+//      phantom 5 m closer) until the first replan event of the new run is
+//      read, minus that replan's own setup + solve time;
+//   5. shutdown: SIGTERM during a run with streams open -> process exit.
+
+#include <algorithm>
+#include <atomic>
+#include <cstdio>
+#include <fstream>
+#include <iostream>
+#include <thread>
+
+#include "server_test_util.h"
+
+namespace dtmpc::testing {
+namespace {
+
+struct Stats {
+  double median = 0, p95 = 0, max = 0;
+  std::size_t n = 0;
+};
+
+Stats stats_of(std::vector<double> v) {
+  Stats s;
+  s.n = v.size();
+  if (v.empty()) return s;
+  std::sort(v.begin(), v.end());
+  auto at = [&](double q) { return v[static_cast<std::size_t>(q * (v.size() - 1) + 0.5)]; };
+  s.median = at(0.5);
+  s.p95 = at(0.95);
+  s.max = v.back();
+  return s;
+}
+
+nlohmann::json to_json(const Stats& s) {
+  return {{"median", s.median}, {"p95", s.p95}, {"max", s.max}, {"n", s.n}};
+}
+
+double ms_since(Clock::time_point t0) {
+  return std::chrono::duration<double, std::milli>(Clock::now() - t0).count();
+}
+
+nlohmann::json scenario_file(const std::string& name) {
+  std::ifstream in(std::string(DTMPC_SOURCE_DIR) + "/scenarios/" + name + ".json");
+  return nlohmann::json::parse(in);
+}
+
+int start_run(const ServerProcess& server, const nlohmann::json& body) {
+  const httplib::Result r = post_json(server, "/api/runs", body);
+  if (!r || r->status != 201) {
+    throw std::runtime_error("POST /api/runs failed: " + (r ? r->body : httplib::to_string(r.error())));
+  }
+  return nlohmann::json::parse(r->body).at("run_id");
+}
+
+nlohmann::json wait_ended(const ServerProcess& server, int id) {
+  nlohmann::json run;
+  eventually(
+      [&] {
+        run = get_json(server, "/api/runs/" + std::to_string(id));
+        const std::string s = run.at("state");
+        return s != "running" && s != "paused";
+      },
+      std::chrono::minutes(10));
+  return run;
+}
+
+nlohmann::json run_log(const ServerProcess& server, int id) {
+  httplib::Client c = server.client(120);
+  return nlohmann::json::parse(c.Get(("/api/runs/" + std::to_string(id) + "/log").c_str())->body);
+}
+
+/// `count` streams reading /api/events until stop() (each on its own thread).
+class Streams {
+ public:
+  Streams(const ServerProcess& server, int count) {
+    for (int i = 0; i < count; ++i) {
+      threads_.emplace_back([this, &server] {
+        httplib::Client c = server.client(600);
+        c.Get("/api/events", [this](const char*, size_t len) {
+          bytes_ += len;
+          return !stop_;
+        });
+      });
+    }
+    eventually([&] { return get_json(server, "/api/stats").at("sse_clients") >= count; },
+               std::chrono::seconds(20));
+  }
+  ~Streams() { stop(); }
+  void stop() {
+    stop_ = true;
+    for (std::thread& t : threads_) t.join();
+    threads_.clear();
+  }
+  std::uint64_t bytes() const { return bytes_; }
+
+ private:
+  std::atomic<bool> stop_{false};
+  std::atomic<std::uint64_t> bytes_{0};
+  std::vector<std::thread> threads_;
+};
+
+nlohmann::json bench_event_size(const TempDir& user) {
+  ServerProcess server({"--no-autostart", "--scenario-dir", user.str(), "--realtime-factor", "0"});
+  std::vector<double> two_branch, all;
+  nlohmann::json per_scenario = nlohmann::json::object();
+  for (const char* name : {"phantom_cleared", "phantom_persistent", "s_shape_two_groups",
+                           "corner_180_two_groups", "limited_fov_intersection"}) {
+    const std::uint64_t after = get_json(server, "/api/stats").at("last_event_id");
+    const int id = start_run(server, {{"scenario", name}, {"overrides", {{"loop.duration_s", 4.0}}}});
+    const std::vector<SseEvent> events = read_events(
+        server,
+        [&](const std::vector<SseEvent>& ev) {
+          return std::any_of(ev.begin(), ev.end(), [&](const SseEvent& e) {
+            return e.type == "run_state" && e.data.find("\"state\":\"running\"") == std::string::npos &&
+                   e.data.find("\"run_id\":" + std::to_string(id) + ",") != std::string::npos;
+          });
+        },
+        std::chrono::minutes(10), after);
+    std::vector<double> sizes;
+    for (const SseEvent& e : events) {
+      if (e.type != "replan") continue;
+      // On the wire: "id: N\nevent: replan\ndata: " + data + "\n\n".
+      const double bytes =
+          static_cast<double>(e.data.size() + e.id.size() + std::string("id: \nevent: replan\ndata: \n\n").size());
+      const nlohmann::json r = nlohmann::json::parse(e.data);
+      all.push_back(bytes);
+      if (r.at("plan").at("branches").size() == 2 &&
+          r.at("plan").at("branches")[0].at("states").size() == 61) {
+        two_branch.push_back(bytes);
+        sizes.push_back(bytes);
+      }
+    }
+    per_scenario[name] = to_json(stats_of(sizes));
+  }
+  return {{"two_branch_n60_bytes", to_json(stats_of(two_branch))},
+          {"all_replans_bytes", to_json(stats_of(all))},
+          {"two_branch_by_scenario", per_scenario}};
+}
+
+/// Median replan (setup + solve) [ms] of a real-time phantom_persistent run,
+/// and the server-side latency statistics of that run.
+std::pair<double, nlohmann::json> timed_run(const ServerProcess& server, int streams) {
+  Streams s(server, streams);
+  const int id = start_run(server, {{"scenario", "phantom_persistent"},
+                                    {"realtime_factor", 1.0},
+                                    {"overrides", {{"loop.duration_s", 6.0}}}});
+  wait_ended(server, id);
+  const nlohmann::json stats = get_json(server, "/api/stats");
+  s.stop();
+  std::vector<double> replan_ms;
+  for (const nlohmann::json& step : run_log(server, id).at("steps")) {
+    replan_ms.push_back(step.at("solver").at("setup_ms").get<double>() +
+                        step.at("solver").at("solve_ms").get<double>());
+  }
+  return {stats_of(replan_ms).median, stats.at("latency_us")};
+}
+
+nlohmann::json bench_clients(const TempDir& user, int trials) {
+  nlohmann::json out = nlohmann::json::object();
+  std::vector<double> none, eight;
+  nlohmann::json latency1, latency8;
+  for (int t = 0; t < trials; ++t) {
+    for (int streams : {0, 8, 1}) {
+      // A fresh server per trial: the latency statistics are per process.
+      ServerProcess server({"--no-autostart", "--scenario-dir", user.str()});
+      const auto [median, latency] = timed_run(server, streams);
+      if (streams == 0) none.push_back(median);
+      if (streams == 8) eight.push_back(median), latency8.push_back(latency);
+      if (streams == 1) latency1.push_back(latency);
+      std::fprintf(stderr, "  trial %d, %d streams: median replan %.2f ms, latency p95 %.0f us\n",
+                   t, streams, median, latency.at("p95").get<double>());
+    }
+  }
+  const Stats a = stats_of(none), b = stats_of(eight);
+  out["median_replan_ms_no_stream"] = none;
+  out["median_replan_ms_8_streams"] = eight;
+  out["slowdown_percent"] = 100.0 * (b.median / a.median - 1.0);
+  out["latency_us_1_stream"] = latency1;
+  out["latency_us_8_streams"] = latency8;
+  return out;
+}
+
+nlohmann::json bench_edit(const TempDir& user, int trials) {
+  ServerProcess server({"--no-autostart", "--scenario-dir", user.str(), "--realtime-factor", "0"});
+  nlohmann::json doc = scenario_file("phantom_cleared");
+  doc["agents"][0]["s_m"] = doc["agents"][0]["s_m"].get<double>() - 5.0;  // 5 m closer
+  doc["duration_s"] = 0.8;
+  std::vector<double> total, overhead, replan;
+  for (int t = 0; t < trials; ++t) {
+    const std::uint64_t after = get_json(server, "/api/stats").at("last_event_id");
+    std::atomic<bool> listening{false};
+    Clock::time_point sent;
+    double received_ms = -1.0;
+    nlohmann::json first;
+    std::thread reader([&] {
+      httplib::Client c = server.client(120);
+      SseParser parser;
+      c.Get("/api/events", {{"Last-Event-ID", std::to_string(after)}},
+            [&](const char* data, size_t len) {
+              listening = true;
+              parser.feed(data, len);
+              for (const SseEvent& e : parser.events()) {
+                if (e.type != "replan") continue;
+                received_ms = ms_since(sent);
+                first = nlohmann::json::parse(e.data);
+                return false;
+              }
+              return true;
+            });
+    });
+    eventually([&] { return listening.load(); }, std::chrono::seconds(10));
+    sent = Clock::now();
+    const int id = start_run(server, {{"document", doc}});
+    reader.join();
+    const double own = first.at("solver").at("setup_ms").get<double>() +
+                       first.at("solver").at("solve_ms").get<double>();
+    total.push_back(received_ms);
+    replan.push_back(own);
+    overhead.push_back(received_ms - own);
+    wait_ended(server, id);
+  }
+  return {{"post_to_first_replan_ms", to_json(stats_of(total))},
+          {"first_replan_ms", to_json(stats_of(replan))},
+          {"overhead_ms", to_json(stats_of(overhead))}};
+}
+
+nlohmann::json bench_shutdown(const TempDir& user, int trials) {
+  std::vector<double> ms;
+  for (int t = 0; t < trials; ++t) {
+    ServerProcess server({"--scenario-dir", user.str()});  // autostart, real time
+    Streams s(server, 4);
+    std::this_thread::sleep_for(std::chrono::milliseconds(1500));
+    const Clock::time_point t0 = Clock::now();
+    const std::optional<int> status = server.signal_and_wait(SIGTERM, std::chrono::seconds(10));
+    ms.push_back(status ? ms_since(t0) : 1e9);
+    s.stop();
+  }
+  return {{"sigterm_to_exit_ms", to_json(stats_of(ms))}};
+}
+
+}  // namespace
+}  // namespace dtmpc::testing
+
+int main(int argc, char** argv) {
+  using namespace dtmpc::testing;
+  int trials = 3;
+  std::string json_out;
+  for (int i = 1; i < argc; ++i) {
+    const std::string a = argv[i];
+    if (a == "--trials" && i + 1 < argc) {
+      trials = std::stoi(argv[++i]);
+    } else if (a == "--json" && i + 1 < argc) {
+      json_out = argv[++i];
+    } else {
+      std::cerr << "usage: server_bench [--trials N] [--json FILE]\n";
+      return 2;
+    }
+  }
+  TempDir user("bench");
+  nlohmann::json report;
+  std::cerr << "event size ...\n";
+  report["event_size"] = bench_event_size(user);
+  std::cerr << "streams vs planner ...\n";
+  report["streams"] = bench_clients(user, trials);
+  std::cerr << "edit -> first plan ...\n";
+  report["edit"] = bench_edit(user, 5 * trials);
+  std::cerr << "shutdown ...\n";
+  report["shutdown"] = bench_shutdown(user, trials);
+  report["machine"] = {{"hardware_concurrency", std::thread::hardware_concurrency()}};
+  std::cout << report.dump(2) << "\n";
+  if (!json_out.empty()) std::ofstream(json_out) << report.dump(2) << "\n";
+  return 0;
+}
