@@ -1,7 +1,8 @@
 # The dashboard's front end (served by `dtmpc serve` from web/dist/):
 #   dtmpc_web   npm ci (again only when package.json or the lockfile change),
 #               then the web build (node build.mjs) into web/dist/; part of ALL.
-#   tests       web.unit (node --test, the pure modules).
+#   tests       web.unit (node --test, the pure modules) and web.browser (Debian's
+#               chromium through playwright-core against a real `dtmpc serve`).
 find_program(DTMPC_NODE node)
 find_program(DTMPC_NPM npm)
 if(NOT DTMPC_NODE OR NOT DTMPC_NPM)
@@ -39,4 +40,10 @@ add_custom_target(dtmpc_web ALL DEPENDS ${CMAKE_CURRENT_BINARY_DIR}/web-build.st
 if(DTMPC_BUILD_TESTS)
   file(GLOB web_unit_tests CONFIGURE_DEPENDS ${web_dir}/test/unit/*.test.mjs)
   add_test(NAME web.unit COMMAND ${DTMPC_NODE} --test ${web_unit_tests} WORKING_DIRECTORY ${web_dir})
+  # One chromium and one `dtmpc serve --port 0` for all browser tests (see the file).
+  add_test(NAME web.browser
+           COMMAND ${DTMPC_NODE} --test ${web_dir}/test/browser/dashboard.test.mjs
+           WORKING_DIRECTORY ${web_dir})
+  set_tests_properties(web.browser PROPERTIES TIMEOUT 900
+                       ENVIRONMENT "DTMPC_BIN=$<TARGET_FILE:dtmpc>")
 endif()
