@@ -66,6 +66,7 @@ class Chart {
       }, data, this.body);
       // the player's instant: a DOM line over the plot, moved without redrawing the canvas
       this.marker = el('div', { class: 'instant' });
+      this.markerStyle = null;
       this.u.over.appendChild(this.marker);
     } else {
       this.u.setData(data, true);
@@ -79,9 +80,14 @@ class Chart {
     const rec = this.app.player.record;
     if (!this.u || !this.marker) return;
     const x = rec ? this.u.valToPos(rec.t, 'x') : -10;
-    const inside = Number.isFinite(x) && x >= 0 && x <= this.u.over.clientWidth;
+    // plot width from uPlot's own box (canvas px): reading the DOM's would force a layout
+    const width = this.u.bbox.width / (window.devicePixelRatio || 1);
+    const inside = Number.isFinite(x) && x >= 0 && x <= width;
+    const style = inside ? `translateX(${x.toFixed(1)}px)` : 'none';
+    if (style === this.markerStyle) return;
+    this.markerStyle = style;
     this.marker.style.display = inside ? '' : 'none';
-    if (inside) this.marker.style.transform = `translateX(${x.toFixed(1)}px)`;
+    if (inside) this.marker.style.transform = style;
   }
 
   resize() {

@@ -36,11 +36,17 @@ export class SceneView extends View {
     });
     for (const c of [this.follow, this.teach, this.editMode]) c.addEventListener('change', () => this.invalidate());
     this._bindPointer();
-    new ResizeObserver(() => this.invalidate()).observe(this.canvas);
+    // the canvas size, kept from the observer: reading clientWidth every frame could force a layout
+    this.size = { w: this.canvas.clientWidth, h: this.canvas.clientHeight };
+    new ResizeObserver((entries) => {
+      const r = entries[entries.length - 1].contentRect;
+      this.size = { w: r.width, h: r.height };
+      this.invalidate();
+    }).observe(this.canvas);
   }
 
   key(frame) {
-    return `${super.key(frame)}|${this.tf.scale}|${this.tf.cx}|${this.tf.cy}|${this.canvas.clientWidth}x${this.canvas.clientHeight}|${this.follow.checked}|${this.editMode.checked}|${this.app.editor ? this.app.editor.version : 0}`;
+    return `${super.key(frame)}|${this.tf.scale}|${this.tf.cx}|${this.tf.cy}|${this.size.w}x${this.size.h}|${this.follow.checked}|${this.editMode.checked}|${this.app.editor ? this.app.editor.version : 0}`;
   }
 
   routes(world) {
@@ -74,8 +80,7 @@ export class SceneView extends View {
     const { run, record } = frame;
     const cv = this.canvas;
     const dpr = window.devicePixelRatio || 1;
-    const w = cv.clientWidth;
-    const h = cv.clientHeight;
+    const { w, h } = this.size;
     if (cv.width !== Math.round(w * dpr) || cv.height !== Math.round(h * dpr)) {
       cv.width = Math.round(w * dpr);
       cv.height = Math.round(h * dpr);
