@@ -37,8 +37,14 @@ class Chart {
     return Math.max(300, this.box.clientWidth - 4);
   }
 
-  /** (Re)creates the chart when the series set changes, then sets the data. */
-  set(series, data, { bands = [], xRange = null, yRange = null, axes2 = null } = {}) {
+  /** (Re)creates the chart when the series set changes, then sets the data.
+   *  A chart out of view keeps its old data (the view redraws it when it scrolls in). */
+  set(series, data, opts = {}) {
+    if (!this.visible && !this.force && this.u) return;
+    this.draw(series, data, opts);
+  }
+
+  draw(series, data, { bands = [], xRange = null, yRange = null, axes2 = null } = {}) {
     const sig = JSON.stringify([series.map((s) => [s.label, s.stroke, s.scale, s.dash]), bands, !!axes2]);
     this.xRange = xRange;
     this.yRange = yRange;
@@ -95,11 +101,13 @@ class Chart {
   }
 
   exportPng() {
+    this.app.plots.drawAll();
     if (!this.u) return;
     this.u.ctx.canvas.toBlob((b) => download(`${this.id}.png`, b, 'image/png'));
   }
 
   csv() {
+    this.app.plots.drawAll();
     if (!this.data) return '';
     return toCsv(['t_s', ...this.series.map((s) => s.label)], this.data);
   }
@@ -126,6 +134,24 @@ export class PlotsView extends View {
       ['solver', 'solver time per replan vs t_pin budget', EQUATIONS.solver, 'ms'],
     ];
     for (const [id, title, eq, y] of defs) this.charts[id] = new Chart(root, { id, title, eq, yLabel: y, app });
+    // charts scrolled out of view are not drawn; they catch up when they scroll in
+    const io = new IntersectionObserver((entries) => {
+      let appeared = false;
+      for (const e of entries) {
+        const c = Object.values(this.charts).find((x) => x.box === e.target);
+        if (!c) continue;
+        if (e.isIntersecting && !c.visible) appeared = true;
+        c.visible = e.isIntersecting;
+      }
+      if (appeared) {
+        this.lastRunId = null; // redraw everything once
+        this.invalidate();
+      }
+    });
+    for (const c of Object.values(this.charts)) {
+      c.visible = true; // until the observer says otherwise
+      io.observe(c.box);
+    }
     this.lastRunVersion = null;
     this.lastIndex = null;
     this.lastRunId = null;
@@ -237,6 +263,21 @@ export class PlotsView extends View {
       { label: 'iterations', stroke: '#ef6c00', scale: 'it', width: 1 },
     ], [t, run.cols.solveMs.toArray(), tpin.map((v) => (v === null ? tpinFallback : v)), run.cols.iterations.toArray()],
     { xRange, axes2: { scale: 'it', label: 'iterations' } });
+  }
+
+  /** Brings every chart up to the player's instant, also those out of view (export). */
+  drawAll() {
+    if (this.drawingAll) return;
+    this.drawingAll = true;
+    const charts = Object.values(this.charts);
+    for (const c of charts) c.force = true;
+    try {
+      this.lastRunId = null;
+      this.render(this.app.player.frame());
+    } finally {
+      for (const c of charts) c.force = false;
+      this.drawingAll = false;
+    }
   }
 
   /** CSV of every chart (for the export view). */

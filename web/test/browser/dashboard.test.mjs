@@ -293,8 +293,9 @@ test('a reconnect resumes the stream without gaps or duplicates', async () => {
 });
 
 test('no console error or uncaught exception during the session', () => {
-  // chromium logs every 4xx answer of fetch(); the refused edit (422) and the
-  // refused overwrite (409) above are the page working as intended
-  const expected = /^console\.error: Failed to load resource: the server responded with a status of (422|409) .*\/api\/(validate|scenarios\/webtest_saved_)/;
+  // chromium logs every 4xx answer of fetch(); the refused edit (422), the
+  // refused overwrite (409) and the stop of an editor run that finished just
+  // before the page heard of it (409) are the page working as intended
+  const expected = /^console\.error: Failed to load resource: the server responded with a status of (422|409) .*\/api\/(validate|scenarios\/webtest_saved_|runs\/\d+\/stop)/;
   assert.deepEqual(page.problems.filter((p) => !expected.test(p)), []);
 });
