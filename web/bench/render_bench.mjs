@@ -5,25 +5,34 @@
 //   live   a run arriving live at 10 replans/s (realtime_factor = 10 k t_s), followed live;
 //          also the page's replan-to-browser latency from the event's emitted_unix_ms
 // Per phase: frame work (our rAF callback plus uPlot's microtask draw) and the
-// rAF interval (frame time as the browser paced it), p50 / p95 / max in ms.
-//   node web/bench/render_bench.mjs [--seconds 8] [--json out.json]
+// rAF interval (frame time as the browser paced it), p50 / p95 / max in ms; and
+// from a Chrome trace the CPU time per frame (main thread + raster; trace_frames.mjs),
+// which a loaded machine inflates far less than wall-clock times.
+//   node web/bench/render_bench.mjs [--seconds 8] [--height 1000] [--json out.json]
 import fs from 'node:fs';
 import { launch, newPage } from '../test/support/browser.mjs';
 import { startServer, api } from '../test/support/server.mjs';
+import { traceFrames } from './trace_frames.mjs';
 
 const a = process.argv.slice(2);
 const opt = (n, d) => (a.includes(n) ? a[a.indexOf(n) + 1] : d);
 const seconds = Number(opt('--seconds', '8'));
 const scenario = opt('--scenario', 's_shape_two_groups');
+// 1000 px shows the scene and the first row of plots; --height 2400 shows every plot
+const height = Number(opt('--height', '1000'));
 
 const server = await startServer({ scenario, args: ['--no-autostart', '--realtime-factor', '0'] });
-const browser = await launch({ width: 1400, height: 1000 });
-const results = { scenario, seconds, chromium: null, phases: {} };
+const browser = await launch({ width: 1400, height });
+const results = { scenario, seconds, viewport: [1400, height], chromium: null, phases: {} };
 try {
   const page = await newPage(browser.context);
   results.chromium = browser.context.browser() ? browser.context.browser().version() : null;
   await page.goto(server.url);
   await page.waitForFunction(() => document.querySelector('#conn').textContent.startsWith('live'), null, { timeout: 60000 });
+  const traced = async (fn) => {
+    const { result, frames } = await traceFrames(browser.context, page, fn);
+    return { ...result, trace: frames };
+  };
   const start = async (body) => {
     const r = await api(server.url, 'POST', '/api/runs', body);
     if (r.status !== 201) throw new Error(`POST /api/runs: ${r.status} ${r.text}`);
@@ -43,7 +52,7 @@ try {
   const replanPeriod = info.k * info.ts; // s of simulation time between replans
   const rate = Math.round(10 * replanPeriod * 100) / 100;
   results.play_rate = rate;
-  const play = await page.evaluate(async ([id, rate, seconds]) => {
+  const play = await traced(() => page.evaluate(async ([id, rate, seconds]) => {
     const app = window.dtmpc;
     app.selectRun(id);
     app.player.setRate(rate);
@@ -58,10 +67,10 @@ try {
     const dt = (performance.now() - t0) / 1000;
     app.player.pause();
     return { ...app.perfStats(), replans_per_s: (i1 - i0) / dt, replans_shown: i1 - i0 };
-  }, [rec, rate, Math.min(seconds, (info.count * replanPeriod) / rate - 0.5)]);
+  }, [rec, rate, Math.min(seconds, (info.count * replanPeriod) / rate - 0.5)]));
   results.phases.play = play;
 
-  const scrub = await page.evaluate(async ([seconds]) => {
+  const scrub = await traced(() => page.evaluate(async ([seconds]) => {
     const app = window.dtmpc;
     const n = app.player.run.count;
     app.resetPerf();
@@ -80,7 +89,7 @@ try {
       requestAnimationFrame(f);
     });
     return { ...app.perfStats(), seeks: frames };
-  }, [seconds]);
+  }, [seconds]));
   results.phases.scrub = scrub;
 
   // live at 10 replans/s
@@ -88,12 +97,14 @@ try {
   await page.waitForFunction((id) => window.dtmpc.hub.get(id) && window.dtmpc.hub.get(id).count >= 1, live, { timeout: 60000 });
   await page.evaluate((id) => { window.dtmpc.selectRun(id); window.dtmpc.resetPerf(); }, live);
   const t0 = Date.now();
-  await waitState(live, 'finished');
-  const liveStats = await page.evaluate((id) => {
-    const app = window.dtmpc;
-    const r = app.hub.get(id);
-    return { ...app.perfStats(), replans: r.count, latency_ms: app.latency() };
-  }, live);
+  const liveStats = await traced(async () => {
+    await waitState(live, 'finished');
+    return page.evaluate((id) => {
+      const app = window.dtmpc;
+      const r = app.hub.get(id);
+      return { ...app.perfStats(), replans: r.count, latency_ms: app.latency() };
+    }, live);
+  });
   liveStats.replans_per_s = liveStats.replans / ((Date.now() - t0) / 1000);
   results.phases.live = liveStats;
   if (page.problems.length) results.page_problems = page.problems;
@@ -102,11 +113,14 @@ try {
   await server.stop();
 }
 const f = (v) => (Number.isFinite(v) ? v.toFixed(2) : String(v));
-console.log(`render benchmark: ${scenario}, ${results.run.count} replans, ${results.run.minBranches}..${results.run.maxBranches} branches, chromium ${results.chromium}`);
+console.log(`render benchmark: ${scenario}, ${results.run.count} replans, ${results.run.minBranches}..${results.run.maxBranches} branches, viewport 1400x${height}, chromium ${results.chromium}`);
 for (const [name, p] of Object.entries(results.phases)) {
   console.log(`  ${name.padEnd(5)} frames ${p.frames}: work p50 ${f(p.work_p50)} p95 ${f(p.work_p95)} max ${f(p.work_max)} ms; ` +
     `frame interval p50 ${f(p.interval_p50)} p95 ${f(p.interval_p95)} max ${f(p.interval_max)} ms` +
     (p.replans_per_s ? `; ${f(p.replans_per_s)} replans/s` : ''));
+  const tr = p.trace;
+  console.log(`        trace, ${tr.frames} frames: frame CPU (main thread + raster) p50 ${f(tr.frame_cpu_p50)} p95 ${f(tr.frame_cpu_p95)} max ${f(tr.frame_cpu_max)} ms; ` +
+    `main-thread CPU p95 ${f(tr.main_cpu_p95)} ms (wall ${f(tr.main_wall_p95)}), raster CPU p95 ${f(tr.raster_cpu_p95)} ms`);
   console.log(`        mean ms per draw (sync part): ${Object.entries(p.views).map(([k, v]) => `${k} ${f(v.mean_ms)} (${v.draws})`).join(', ')}`);
 }
 const lat = results.phases.live.latency_ms;
