@@ -12,6 +12,7 @@ import { boxCorners, covarianceEllipse, readCovariance, normalQuantile, visibili
 import { maneuverColor, withAlpha } from '../lib/colors.js';
 import { EQUATIONS } from '../lib/equations.js';
 import { fmt } from '../lib/format.js';
+import { bindSceneInput } from './scene_input.js';
 
 export class SceneView extends View {
   constructor(app, root) {
@@ -35,7 +36,7 @@ export class SceneView extends View {
       this.invalidate();
     });
     for (const c of [this.follow, this.teach, this.editMode]) c.addEventListener('change', () => this.invalidate());
-    this._bindPointer();
+    bindSceneInput(this);
     // the canvas size, kept from the observer: reading clientWidth every frame could force a layout
     this.size = { w: this.canvas.clientWidth, h: this.canvas.clientHeight };
     new ResizeObserver((entries) => {
@@ -499,86 +500,5 @@ export class SceneView extends View {
     g.fillRect(12, h - 16, px, 3);
     g.font = '11px system-ui, sans-serif';
     g.fillText(`${len} m`, 12, h - 20);
-  }
-
-  _bindPointer() {
-    const cv = this.canvas;
-    const pos = (ev) => {
-      const r = cv.getBoundingClientRect();
-      return [ev.clientX - r.left, ev.clientY - r.top];
-    };
-    cv.addEventListener('wheel', (ev) => {
-      ev.preventDefault();
-      const [x, y] = pos(ev);
-      this.tf.zoomAt(x, y, Math.exp(-ev.deltaY * 0.0015));
-      this.invalidate();
-    }, { passive: false });
-    cv.addEventListener('pointerdown', (ev) => {
-      const [x, y] = pos(ev);
-      const [wx, wy] = this.tf.toWorld(x, y);
-      let handle = null;
-      if (this.editMode.checked && this.app.editor) {
-        handle = this.app.editor.sceneHandles().find((h) => {
-          const [hx, hy] = this.tf.toScreen(h.x, h.y);
-          return h.kind !== 'ego' && Math.hypot(hx - x, hy - y) < 10;
-        });
-      }
-      this.drag = { x, y, wx, wy, handle };
-      cv.setPointerCapture(ev.pointerId);
-    });
-    cv.addEventListener('pointermove', (ev) => {
-      const [x, y] = pos(ev);
-      if (this.drag) {
-        if (this.drag.handle) {
-          const [wx, wy] = this.tf.toWorld(x, y);
-          this.app.editor.dragHandle(this.drag.handle, wx, wy, 'move');
-        } else {
-          this.follow.checked = false;
-          this.tf.pan(x - this.drag.x, y - this.drag.y);
-          this.drag.x = x;
-          this.drag.y = y;
-        }
-        this.invalidate();
-        return;
-      }
-      this.showTooltip(x, y);
-    });
-    const end = (ev) => {
-      if (this.drag && this.drag.handle) {
-        const [x, y] = pos(ev);
-        const [wx, wy] = this.tf.toWorld(x, y);
-        this.app.editor.dragHandle(this.drag.handle, wx, wy, 'end');
-      }
-      this.drag = null;
-    };
-    cv.addEventListener('pointerup', end);
-    cv.addEventListener('pointercancel', end);
-    cv.addEventListener('pointerleave', () => { this.tooltip.hidden = true; });
-  }
-
-  /** Teaching mode: the topmost element under the pointer names its equation. */
-  showTooltip(x, y) {
-    if (!this.teach.checked) {
-      this.tooltip.hidden = true;
-      return;
-    }
-    const [wx, wy] = this.tf.toWorld(x, y);
-    let found = null;
-    for (let i = this.hits.length - 1; i >= 0; --i) {
-      if (this.hits[i].test(wx, wy)) { found = this.hits[i]; break; }
-    }
-    if (!found) {
-      this.tooltip.hidden = true;
-      return;
-    }
-    this.tooltip.innerHTML = '';
-    const b = document.createElement('b');
-    b.textContent = found.eq.label;
-    this.tooltip.append(b, ` — ${found.eq.name}`, document.createElement('br'), found.eq.formula,
-      document.createElement('br'), found.value);
-    this.tooltip.dataset.label = found.eq.label;
-    this.tooltip.hidden = false;
-    this.tooltip.style.left = `${Math.min(x + 14, this.canvas.clientWidth - 360)}px`;
-    this.tooltip.style.top = `${y + 14}px`;
   }
 }
