@@ -107,6 +107,38 @@ try {
   });
   liveStats.replans_per_s = liveStats.replans / ((Date.now() - t0) / 1000);
   results.phases.live = liveStats;
+
+  // edit -> first new plan drawn: the phantom moved in the editor (phantom_cleared),
+  // timed from the change event to the scene's first drawing of the new run's replan 0
+  await page.evaluate(async () => {
+    const ed = window.dtmpc.editor;
+    if (ed.name !== 'phantom_cleared') await ed.load('phantom_cleared');
+  });
+  const edits = [];
+  for (let i = 0; i < 3; ++i) {
+    edits.push(await page.evaluate(async (i) => {
+      const app = window.dtmpc;
+      const ed = app.editor;
+      const before = ed.runId;
+      const input = document.querySelector('[data-field="/agents/0/s_m"]');
+      input.value = String(i % 2 === 0 ? 24.5 : 29.5);
+      const t0 = performance.now();
+      input.dispatchEvent(new Event('change'));
+      return new Promise((resolve) => {
+        const f = () => {
+          const id = ed.runId;
+          const run = id && id !== before && app.hub.get(id);
+          if (run && run.count > 0 && app.scene.drawnKey && app.scene.drawnKey.startsWith(`${id}|`)) {
+            const r = run.records[0].raw;
+            resolve({ ms: performance.now() - t0, solve_ms: r.solver.solve_ms, setup_ms: r.solver.setup_ms });
+          } else requestAnimationFrame(f);
+        };
+        requestAnimationFrame(f);
+      });
+    }, i));
+    await page.waitForTimeout(500);
+  }
+  results.edit = edits.map((e) => ({ ...e, beyond_replan_ms: e.ms - e.solve_ms - e.setup_ms }));
   if (page.problems.length) results.page_problems = page.problems;
 } finally {
   await browser.close();
@@ -125,4 +157,6 @@ for (const [name, p] of Object.entries(results.phases)) {
 }
 const lat = results.phases.live.latency_ms;
 console.log(`  replan-to-browser latency (emitted_unix_ms to the page's parse), ${lat.n} replans: median ${f(lat.median)} p95 ${f(lat.p95)} max ${f(lat.max)} ms`);
+console.log(`  edit to first new plan drawn (phantom moved, ${results.edit.length} edits): ` +
+  results.edit.map((e) => `${f(e.ms)} ms = replan ${f(e.solve_ms + e.setup_ms)} ms + ${f(e.beyond_replan_ms)} ms`).join('; '));
 if (opt('--json', null)) fs.writeFileSync(opt('--json'), JSON.stringify(results, null, 1) + '\n');

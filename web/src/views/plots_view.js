@@ -12,6 +12,7 @@ import { toCsv } from '../lib/csv.js';
 
 const SYNC_KEY = 'dtmpc-time';
 const HISTORY_S = 3; // executed history shown left of a horizon plot
+const HISTORY_MS = 250; // throttle of the per-replan history charts during a live run
 
 /** One uPlot chart with a title, equation label, PNG/CSV export and a marker. */
 class Chart {
@@ -155,6 +156,9 @@ export class PlotsView extends View {
     this.lastRunVersion = null;
     this.lastIndex = null;
     this.lastRunId = null;
+    this.lastHistories = -Infinity;
+    this.historiesDue = false;
+    this.historyTimer = null;
     new ResizeObserver(() => { for (const c of Object.values(this.charts)) c.resize(); }).observe(root);
   }
 
@@ -168,7 +172,22 @@ export class PlotsView extends View {
     const indexChanged = frame.index !== this.lastIndex || run.id !== this.lastRunId;
     const errors = [];
     if (indexChanged || runChanged) this.horizon(run, record, errors);
-    if (runChanged) this.histories(run, errors);
+    // the per-replan histories redraw at most every HISTORY_MS while replans stream in
+    // (a new run or a finished one redraws at once)
+    const now = performance.now();
+    if (runChanged) this.historiesDue = true;
+    if (this.historiesDue) {
+      const wait = run.id === this.lastRunId && run.active ? this.lastHistories + HISTORY_MS - now : 0;
+      if (wait <= 0) {
+        this.histories(run, errors);
+        this.historiesDue = false;
+        this.lastHistories = now;
+        this.historyErrors = errors.slice();
+      } else if (!this.historyTimer) {
+        this.historyTimer = setTimeout(() => { this.historyTimer = null; this.invalidate(); }, wait);
+      }
+    }
+    if (!runChanged) errors.push(...(this.historyErrors || []));
     for (const c of Object.values(this.charts)) c.redrawMarker();
     this.lastRunId = run.id;
     this.lastRunVersion = run.version;
