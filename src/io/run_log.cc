@@ -12,13 +12,12 @@
 
 namespace dtmpc {
 
-nlohmann::json log_number(double v) {
+nlohmann::json log_number(double v, int digits) {
   if (!std::isfinite(v)) return nlohmann::json();  // JSON has no infinity
   // Round through the decimal text: nlohmann writes the shortest text that
   // reads back as the double, which for the rounded value has <= 6 digits.
   char buf[32];
-  const auto written =
-      std::to_chars(buf, buf + sizeof buf, v, std::chars_format::general, kLogSignificantDigits);
+  const auto written = std::to_chars(buf, buf + sizeof buf, v, std::chars_format::general, digits);
   double rounded = v;
   std::from_chars(buf, written.ptr, rounded);
   return rounded;
@@ -129,28 +128,30 @@ nlohmann::json verdict_to_json(const PlannerStep& p, double tolerance) {
 /// Per predicted object, columns over the support points 0..N (what the
 /// page's s-t bands and ellipses are drawn from): the centre's pose, its
 /// projection on the ego route (eq:cartesian2frenet) with the projected
-/// standard deviations (eq:projection), and the occupancy ellipse of g_crc
-/// (semi-axes [major, minor], occupancy_ellipse()) without and with the
-/// epsilon of eq:collision_ellipse.
+/// standard deviations (eq:projection), whether that projection is used
+/// (near_route, 1/0), and the semi-axes [major along heading_rad, minor] of
+/// the occupancy ellipse of g_crc (occupancy_ellipse()); the ellipse of
+/// eq:collision_ellipse adds world.ellipse_epsilon_m to both. Written with
+/// kPredictionSignificantDigits: a prediction is uncertain by sigma >= the
+/// sensor's (0.2 m by default), 5 digits resolve 1 cm up to 999 m.
 nlohmann::json predictions_to_json(const OcpScene& scene, const OcpOptions& o) {
   const double quantile = chance_quantile(o.risk_alpha);
-  const double eps = o.ellipse_epsilon_m;
+  auto p = [](double v) { return log_number(v, kPredictionSignificantDigits); };
   nlohmann::json out = nlohmann::json::array();
   for (const ObjectPrediction& ob : scene.objects) {
     nlohmann::json x = nlohmann::json::array(), y = x, heading = x, s = x, d = x, sig_lon = x,
-                   sig_lat = x, near = x, ellipse = x, ellipse_eps = x;
+                   sig_lat = x, near = x, ellipse = x;
     for (const ObjectPrediction::Sample& smp : ob.samples) {
-      x.push_back(num(smp.x_m));
-      y.push_back(num(smp.y_m));
-      heading.push_back(num(smp.heading_rad));
-      s.push_back(num(smp.s_m));
-      d.push_back(num(smp.d_m));
-      sig_lon.push_back(num(std::sqrt(std::max(0.0, smp.variance_lon_m2))));
-      sig_lat.push_back(num(std::sqrt(std::max(0.0, smp.variance_lat_m2))));
-      near.push_back(smp.near_route);
+      x.push_back(p(smp.x_m));
+      y.push_back(p(smp.y_m));
+      heading.push_back(p(smp.heading_rad));
+      s.push_back(p(smp.s_m));
+      d.push_back(p(smp.d_m));
+      sig_lon.push_back(p(std::sqrt(std::max(0.0, smp.variance_lon_m2))));
+      sig_lat.push_back(p(std::sqrt(std::max(0.0, smp.variance_lat_m2))));
+      near.push_back(smp.near_route ? 1 : 0);
       const EllipseObstacle e = occupancy_ellipse(ob, smp, quantile);
-      ellipse.push_back({num(e.semi_major_m), num(e.semi_minor_m)});
-      ellipse_eps.push_back({num(e.semi_major_m + eps), num(e.semi_minor_m + eps)});
+      ellipse.push_back({p(e.semi_major_m), p(e.semi_minor_m)});
     }
     out.push_back({{"id", ob.id},
                    {"existence_probability", num(ob.existence_probability)},
@@ -164,8 +165,7 @@ nlohmann::json predictions_to_json(const OcpScene& scene, const OcpOptions& o) {
                    {"sigma_lon_m", sig_lon},
                    {"sigma_lat_m", sig_lat},
                    {"near_route", near},
-                   {"ellipse_m", ellipse},
-                   {"ellipse_eps_m", ellipse_eps}});
+                   {"ellipse_m", ellipse}});
   }
   return out;
 }

@@ -108,10 +108,11 @@ TEST_F(RunLogTest, RecordHasTheSchemaTwoBlocks) {
   const size_t n1 = static_cast<size_t>(scenario_->config.ocp.num_steps) + 1;
   EXPECT_EQ(pred.at("s_m").size(), n1);
   EXPECT_EQ(pred.at("ellipse_m").size(), n1);
-  // The eps-inflated ellipse is the ellipse plus epsilon on both semi-axes.
-  const double eps = scenario_->config.ocp.ellipse_epsilon_m;
-  EXPECT_NEAR(pred.at("ellipse_eps_m").at(5).at(0).get<double>(),
-              pred.at("ellipse_m").at(5).at(0).get<double>() + eps, 2e-5);
+  // The occupancy ellipse holds at least the object's rectangle (sqrt 2 times its half-sides).
+  EXPECT_GE(pred.at("ellipse_m").at(5).at(0).get<double>(),
+            std::sqrt(2.0) * 0.5 * pred.at("length_m").get<double>());
+  EXPECT_EQ(pred.at("near_route").at(0), 1);
+  EXPECT_EQ(log_number(1.23456789, kPredictionSignificantDigits).dump(), "1.2346");
   // Along-route uncertainty grows with prediction time.
   EXPECT_GT(pred.at("sigma_lon_m").at(60).get<double>(),
             pred.at("sigma_lon_m").at(0).get<double>());
@@ -124,6 +125,8 @@ TEST_F(RunLogTest, RecordHasTheSchemaTwoBlocks) {
 }
 
 TEST_F(RunLogTest, TwoBranchRecordStaysBelow32KiB) {
+  // phantom_cleared predicts one object; four (s_shape_two_groups) make ~30 KB,
+  // measured by tests/server/server_bench.
   const nlohmann::json r0 = step_to_json(*run_, 0);
   ASSERT_EQ(r0.at("plan").at("branches").size(), 2u);
   ASSERT_EQ(r0.at("plan").at("branches").at(0).at("states").size(), 61u);

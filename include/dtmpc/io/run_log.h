@@ -22,14 +22,16 @@
 // adds "index" (0-based replan number), "t_pin_s" (the solve's wall-clock
 // budget), "verdict" (the shared evaluator's judgement), "perception" (the
 // planner's input), "truth" (the simulator's state at the replan),
-// "predictions" (per object and support point: ego-route s/d, sigmas,
-// occupancy-ellipse semi-axes with and without epsilon) and "ticks" (the
+// "predictions" (per object, columns over the support points: pose,
+// ego-route s/d, sigmas, occupancy-ellipse semi-axes) and "ticks" (the
 // ticks executed until the next replan, rows as in "trajectory").
 //
 // Numbers: every double is written with at most kLogSignificantDigits
-// significant digits (the shortest decimal that reads back as the rounded
-// value), so a record has the same text in a file and on the wire and an
-// M = 2, N = 60 record stays well below 32 KiB. Non-finite numbers are null.
+// significant digits, the predictions with kPredictionSignificantDigits (the
+// shortest decimal that reads back as the rounded value), so a record has
+// the same text in a file and on the wire and an M = 2, N = 60 record stays
+// below 32 KiB (30 KB with four predicted objects). Non-finite numbers are
+// null.
 
 #include <string>
 
@@ -45,9 +47,12 @@ inline constexpr const char* kRunLogSchema = "dtmpc.run/2";
 /// and 1 us at 1 s, far below the simulator's noise.
 inline constexpr int kLogSignificantDigits = 6;
 
-/// `value` rounded to kLogSignificantDigits significant digits, as the JSON
-/// number the log writes (null when not finite).
-nlohmann::json log_number(double value);
+/// Significant digits of the predicted objects' columns (see step_to_json).
+inline constexpr int kPredictionSignificantDigits = 5;
+
+/// `value` rounded to `digits` significant digits, as the JSON number the
+/// log writes (null when not finite).
+nlohmann::json log_number(double value, int digits = kLogSignificantDigits);
 
 nlohmann::json summary_to_json(const RunSummary& summary);
 /// The planner's part of a replan record (the schema-1 fields).
