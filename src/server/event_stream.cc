@@ -87,7 +87,7 @@ void register_event_stream(httplib::Server& http, ApiContext& ctx) {
               if (batch.empty()) return write_all(sink, ": heartbeat\n\n") ? true : fail();
               for (const SseDelivery& d : batch) {
                 if (!write_all(sink, d.event->frame)) return fail();
-                if (!d.replay) state->events->note_delivery(SteadyClock::now() - d.event->made);
+                if (!d.replay) state->events->note_delivery(*d.event, SteadyClock::now());
               }
               return true;
             },

@@ -54,7 +54,11 @@ void register_scenario_routes(httplib::Server& http, ApiContext& ctx) {
                          {{"samples", s.latency_samples},
                           {"median", s.latency_median_us},
                           {"p95", s.latency_p95_us},
-                          {"max", s.latency_max_us}}}});
+                          {"max", s.latency_max_us}}},
+                        {"queued_latency_us",
+                         {{"median", s.queued_median_us},
+                          {"p95", s.queued_p95_us},
+                          {"max", s.queued_max_us}}}});
            }));
 
   http.Get("/api/scenarios", guarded([&ctx](const httplib::Request&, httplib::Response& res) {

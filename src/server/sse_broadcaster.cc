@@ -58,6 +58,7 @@ std::uint64_t SseBroadcaster::publish(std::string_view type, int run_id, std::st
   std::lock_guard lock(mutex_);
   if (shut_down_) return 0;
   event->id = ++last_id_;
+  event->published = SteadyClock::now();
   const std::string id = std::to_string(event->id);
   std::string& f = event->frame;
   f.reserve(data.size() + type.size() + id.size() + 24);
@@ -148,13 +149,16 @@ void SseBroadcaster::note_disconnect() {
   ++disconnects_;
 }
 
-void SseBroadcaster::note_delivery(SteadyClock::duration latency) {
-  const float us = std::chrono::duration<float, std::micro>(latency).count();
+void SseBroadcaster::note_delivery(const SseEvent& event, SteadyClock::time_point written) {
+  const float us = std::chrono::duration<float, std::micro>(written - event.made).count();
+  const float queued = std::chrono::duration<float, std::micro>(written - event.published).count();
   std::lock_guard lock(latency_mutex_);
   if (latency_us_.size() < kLatencySamples) {
     latency_us_.push_back(us);
+    queued_us_.push_back(queued);
   } else {
     latency_us_[latency_next_] = us;
+    queued_us_[latency_next_] = queued;
   }
   latency_next_ = (latency_next_ + 1) % kLatencySamples;
 }
@@ -176,19 +180,23 @@ BroadcasterStats SseBroadcaster::stats() const {
     s.lagging = lagging_;
     s.disconnects = disconnects_;
   }
-  std::vector<float> v;
+  std::vector<float> v, q;
   {
     std::lock_guard lock(latency_mutex_);
     v = latency_us_;
+    q = queued_us_;
   }
   s.latency_samples = v.size();
-  if (!v.empty()) {
-    std::sort(v.begin(), v.end());
-    auto at = [&](double q) { return v[static_cast<std::size_t>(q * (v.size() - 1) + 0.5)]; };
-    s.latency_median_us = at(0.5);
-    s.latency_p95_us = at(0.95);
-    s.latency_max_us = v.back();
-  }
+  auto summarize = [](std::vector<float>& x, double* median, double* p95, double* max) {
+    if (x.empty()) return;
+    std::sort(x.begin(), x.end());
+    auto at = [&](double f) { return x[static_cast<std::size_t>(f * (x.size() - 1) + 0.5)]; };
+    *median = at(0.5);
+    *p95 = at(0.95);
+    *max = x.back();
+  };
+  summarize(v, &s.latency_median_us, &s.latency_p95_us, &s.latency_max_us);
+  summarize(q, &s.queued_median_us, &s.queued_p95_us, &s.queued_max_us);
   return s;
 }
 

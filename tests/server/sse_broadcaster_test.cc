@@ -121,12 +121,16 @@ TEST(SseBroadcasterTest, HistoryDropsWholeFinishedRuns) {
 
 TEST(SseBroadcasterTest, LatencyStatistics) {
   SseBroadcaster b;
-  for (int i = 1; i <= 100; ++i) b.note_delivery(std::chrono::microseconds(i));
+  SseEvent e;
+  e.made = SteadyClock::now();
+  e.published = e.made + std::chrono::microseconds(10);
+  for (int i = 1; i <= 100; ++i) b.note_delivery(e, e.made + std::chrono::microseconds(i));
   const BroadcasterStats s = b.stats();
   EXPECT_EQ(s.latency_samples, 100u);
   EXPECT_NEAR(s.latency_median_us, 50.5, 1.0);
   EXPECT_NEAR(s.latency_p95_us, 95.0, 1.0);
   EXPECT_FLOAT_EQ(s.latency_max_us, 100.0f);
+  EXPECT_NEAR(s.queued_max_us, 90.0, 0.01);
 }
 
 }  // namespace

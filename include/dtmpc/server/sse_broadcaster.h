@@ -36,9 +36,10 @@ using SteadyClock = std::chrono::steady_clock;
 /// One framed event, shared read-only by the history and every client.
 struct SseEvent {
   std::uint64_t id = 0;
-  int run_id = 0;                ///< the run it belongs to (history eviction); 0: none
-  std::string frame;             ///< the complete SSE frame, ready to write
-  SteadyClock::time_point made;  ///< when its record was made (latency statistics)
+  int run_id = 0;                     ///< the run it belongs to (history eviction); 0: none
+  std::string frame;                  ///< the complete SSE frame, ready to write
+  SteadyClock::time_point made;       ///< when its record was made (latency statistics)
+  SteadyClock::time_point published;  ///< when it was framed and queued
 };
 using SseEventPtr = std::shared_ptr<const SseEvent>;
 
@@ -99,9 +100,11 @@ struct BroadcasterStats {
   std::uint64_t lagging = 0;      ///< clients closed because their queue overflowed
   std::uint64_t disconnects = 0;  ///< streams ended by the client (failed write)
   /// Record made -> frame written to the socket [us], live deliveries only,
-  /// over the last kLatencySamples deliveries.
+  /// over the last kLatencySamples deliveries; and its part from publishing
+  /// (framed and queued) to written, i.e. without the record's serialization.
   std::size_t latency_samples = 0;
   double latency_median_us = 0.0, latency_p95_us = 0.0, latency_max_us = 0.0;
+  double queued_median_us = 0.0, queued_p95_us = 0.0, queued_max_us = 0.0;
 };
 
 class SseBroadcaster {
@@ -129,9 +132,9 @@ class SseBroadcaster {
   void shutdown();
 
   /// For the stream handlers: a write to the client failed, or a live frame
-  /// was written `latency` after its record was made.
+  /// has been written (latency statistics).
   void note_disconnect();
-  void note_delivery(SteadyClock::duration latency);
+  void note_delivery(const SseEvent& event, SteadyClock::time_point written);
 
   BroadcasterStats stats() const;
   std::uint64_t last_id() const;
@@ -153,6 +156,7 @@ class SseBroadcaster {
 
   mutable std::mutex latency_mutex_;
   std::vector<float> latency_us_;  ///< ring of the last kLatencySamples
+  std::vector<float> queued_us_;   ///< the same deliveries, from publishing
   std::size_t latency_next_ = 0;
 };
 
