@@ -142,7 +142,7 @@ function readPredictions(pred) {
     if (Array.isArray(p.samples)) {
       return { id: p.id, p: num(p.existence_probability ?? 1), samples: p.samples.map((q, i) => ({
         index: q.index ?? i, s: num(q.s_m), d: num(q.d_m), sigmaLon: num(q.sigma_lon_m), sigmaLat: num(q.sigma_lat_m),
-        x: num(q.x_m), y: num(q.y_m), psi: num(q.heading_rad ?? q.psi_rad ?? 0), near: q.near_route !== false,
+        x: num(q.x_m), y: num(q.y_m), psi: num(q.heading_rad ?? q.psi_rad ?? 0), near: q.near_route === undefined ? true : Boolean(q.near_route),
         axes: q.ellipse_m || q.semi_axes_m || null, axesEps: q.ellipse_eps_m || q.semi_axes_eps_m || null })) };
     }
     const n = Math.max(...['s_m', 'x_m', 'sigma_lon_m'].map((k) => (Array.isArray(p[k]) ? p[k].length : 0)));
@@ -151,7 +151,7 @@ function readPredictions(pred) {
     for (let i = 0; i < n; ++i) {
       samples.push({ index: i, s: num(at('s_m', i)), d: num(at('d_m', i)), sigmaLon: num(at('sigma_lon_m', i)),
         sigmaLat: num(at('sigma_lat_m', i)), x: num(at('x_m', i)), y: num(at('y_m', i)),
-        psi: num(at('heading_rad', i) ?? 0), near: at('near_route', i) !== false,
+        psi: num(at('heading_rad', i) ?? 0), near: at('near_route', i) === undefined ? true : Boolean(at('near_route', i)),
         axes: at('ellipse_m', i) || null, axesEps: at('ellipse_eps_m', i) || null });
     }
     return { id: p.id, p: num(p.existence_probability ?? 1), length: num(p.length_m), width: num(p.width_m), samples };

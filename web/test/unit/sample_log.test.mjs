@@ -28,7 +28,10 @@ test('the sample log reads: world, records, perception, truth, predictions', () 
   const pred = r0.predictions.find((p) => p.id === 'phantom');
   assert.equal(pred.samples.length, json.world.num_steps + 1);
   const s0 = pred.samples[0];
-  assert.ok(Number.isFinite(s0.x) && Array.isArray(s0.axes) && s0.axesEps[0] > s0.axes[0]);
+  assert.ok(Number.isFinite(s0.x) && Array.isArray(s0.axes) && s0.axes[0] >= s0.axes[1]);
+  assert.equal(typeof s0.near, 'boolean');
+  // near_route is written as 1/0: a 0 must read as false
+  assert.equal(pred.samples.some((q) => !q.near), json.steps[0].predictions[0].near_route.includes(0));
   assert.ok(r0.tPin > 0 && r0.verdict && typeof r0.verdict.label === 'string');
   assert.ok(r0.ticks.length > 0);
 });
