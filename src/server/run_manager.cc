@@ -2,6 +2,7 @@
 
 #include <chrono>
 #include <cstdio>
+#include <ctime>
 
 #include "dtmpc/io/run_log.h"
 #include "dtmpc/scenario/scenario_loader.h"
@@ -38,6 +39,7 @@ struct RunManager::Run {
   bool pause = false;
   int replans = 0;
   double t_s = 0.0;
+  double cpu_ms = 0.0;  ///< CPU time of the run's worker thread so far
   std::string error;
   std::optional<std::string> log_text;
   nlohmann::json summary;
@@ -59,7 +61,8 @@ struct RunManager::Run {
                         {"t_s", log_number(t_s)},
                         {"duration_s", c.loop.duration_s},
                         {"realtime_factor", spec.realtime_factor},
-                        {"log_available", log_text.has_value()}};
+                        {"log_available", log_text.has_value()},
+                        {"cpu_ms", log_number(cpu_ms)}};
     if (!error.empty()) j["error"] = error;
     return j;
   }
@@ -68,6 +71,14 @@ struct RunManager::Run {
 namespace {
 
 bool is_active(RunState s) { return s == RunState::kRunning || s == RunState::kPaused; }
+
+/// CPU time [ms] of the calling thread (the planner's work, unaffected by
+/// other processes' load).
+double thread_cpu_ms() {
+  timespec ts{};
+  ::clock_gettime(CLOCK_THREAD_CPUTIME_ID, &ts);
+  return ts.tv_sec * 1e3 + ts.tv_nsec * 1e-6;
+}
 
 std::int64_t unix_ms() {
   return std::chrono::duration_cast<std::chrono::milliseconds>(
@@ -196,6 +207,7 @@ void RunManager::execute(std::shared_ptr<SseBroadcaster> events,
           std::lock_guard lock(run->mutex);
           run->replans = i + 1;
           run->t_s = t;
+          run->cpu_ms = thread_cpu_ms();
         }
         lanes->release();
         holding = false;
@@ -221,6 +233,7 @@ void RunManager::execute(std::shared_ptr<SseBroadcaster> events,
     } else {
       run->state = RunState::kFinished;
     }
+    run->cpu_ms = thread_cpu_ms();
     if (have_result) {
       run->summary = summary_to_json(result.summary);
       run->log_text = run_log_text(scenario, result);

@@ -1,7 +1,7 @@
 // Benchmarks of the dashboard server's targets (issue 9; docs/dashboard.md,
 // "Server targets"). Not a test: it measures and reports, it asserts nothing.
 //
-//   build/ci/tests/server/server_bench [--trials N] [--json FILE]
+//   build/ci/tests/server/server_bench [--trials N] [--json FILE] [--only PART]
 //
 // Each part starts the real `dtmpc serve` on 127.0.0.1 port 0:
 //   1. event size: every `replan` frame on the wire of M = 2 replans
@@ -22,6 +22,8 @@
 #include <cstdio>
 #include <fstream>
 #include <iostream>
+#include <iterator>
+#include <sstream>
 #include <thread>
 
 #include "server_test_util.h"
@@ -62,7 +64,8 @@ nlohmann::json scenario_file(const std::string& name) {
 int start_run(const ServerProcess& server, const nlohmann::json& body) {
   const httplib::Result r = post_json(server, "/api/runs", body);
   if (!r || r->status != 201) {
-    throw std::runtime_error("POST /api/runs failed: " + (r ? r->body : httplib::to_string(r.error())));
+    throw std::runtime_error("POST /api/runs failed: " +
+                             (r ? r->body : httplib::to_string(r.error())));
   }
   return nlohmann::json::parse(r->body).at("run_id");
 }
@@ -121,12 +124,14 @@ nlohmann::json bench_event_size(const TempDir& user) {
   for (const char* name : {"phantom_cleared", "phantom_persistent", "s_shape_two_groups",
                            "corner_180_two_groups", "limited_fov_intersection"}) {
     const std::uint64_t after = get_json(server, "/api/stats").at("last_event_id");
-    const int id = start_run(server, {{"scenario", name}, {"overrides", {{"loop.duration_s", 4.0}}}});
+    const int id =
+        start_run(server, {{"scenario", name}, {"overrides", {{"loop.duration_s", 4.0}}}});
     const std::vector<SseEvent> events = read_events(
         server,
         [&](const std::vector<SseEvent>& ev) {
           return std::any_of(ev.begin(), ev.end(), [&](const SseEvent& e) {
-            return e.type == "run_state" && e.data.find("\"state\":\"running\"") == std::string::npos &&
+            return e.type == "run_state" &&
+                   e.data.find("\"state\":\"running\"") == std::string::npos &&
                    e.data.find("\"run_id\":" + std::to_string(id) + ",") != std::string::npos;
           });
         },
@@ -135,8 +140,8 @@ nlohmann::json bench_event_size(const TempDir& user) {
     for (const SseEvent& e : events) {
       if (e.type != "replan") continue;
       // On the wire: "id: N\nevent: replan\ndata: " + data + "\n\n".
-      const double bytes =
-          static_cast<double>(e.data.size() + e.id.size() + std::string("id: \nevent: replan\ndata: \n\n").size());
+      const double bytes = static_cast<double>(
+          e.data.size() + e.id.size() + std::string("id: \nevent: replan\ndata: \n\n").size());
       const nlohmann::json r = nlohmann::json::parse(e.data);
       all.push_back(bytes);
       if (r.at("plan").at("branches").size() == 2 &&
@@ -152,44 +157,90 @@ nlohmann::json bench_event_size(const TempDir& user) {
           {"two_branch_by_scenario", per_scenario}};
 }
 
-/// Median replan (setup + solve) [ms] of a real-time phantom_persistent run,
-/// and the server-side latency statistics of that run.
+/// CPU time [ms] the process `pid` has used (user + system, all threads).
+double cpu_ms(pid_t pid) {
+  std::ifstream in("/proc/" + std::to_string(pid) + "/stat");
+  std::string text((std::istreambuf_iterator<char>(in)), std::istreambuf_iterator<char>());
+  std::istringstream rest(text.substr(text.rfind(')') + 2));
+  std::string field;
+  double utime = 0, stime = 0;
+  for (int i = 3; i <= 15 && rest >> field; ++i) {
+    if (i == 14) utime = std::stod(field);
+    if (i == 15) stime = std::stod(field);
+  }
+  return 1000.0 * (utime + stime) / static_cast<double>(::sysconf(_SC_CLK_TCK));
+}
+
+/// Median replan (setup + solve) [ms] of a real-time phantom_persistent run
+/// (two branches throughout; a 2 s budget so that no solve is cut at the
+/// default 0.2 s on a loaded machine), the server's latency statistics, and
+/// the server process's CPU time per replan.
 std::pair<double, nlohmann::json> timed_run(const ServerProcess& server, int streams) {
   Streams s(server, streams);
-  const int id = start_run(server, {{"scenario", "phantom_persistent"},
-                                    {"realtime_factor", 1.0},
-                                    {"overrides", {{"loop.duration_s", 6.0}}}});
-  wait_ended(server, id);
+  const double cpu0 = cpu_ms(server.pid());
+  const int id =
+      start_run(server, {{"scenario", "phantom_persistent"},
+                         {"realtime_factor", 1.0},
+                         {"overrides", {{"loop.duration_s", 6.0}, {"solver.time_budget_s", 2.0}}}});
+  const nlohmann::json ended = wait_ended(server, id);
+  std::fprintf(stderr, "    run %d %s, %d replans\n", id,
+               ended.at("state").get<std::string>().c_str(), ended.at("replans").get<int>());
+  const double cpu = cpu_ms(server.pid()) - cpu0;
+  const double planner_cpu = ended.at("cpu_ms").get<double>() / ended.at("replans").get<double>();
   const nlohmann::json stats = get_json(server, "/api/stats");
   s.stop();
   std::vector<double> replan_ms;
-  for (const nlohmann::json& step : run_log(server, id).at("steps")) {
+  const nlohmann::json log = run_log(server, id);  // (a range-for over run_log(...).at() dangles)
+  for (const nlohmann::json& step : log.at("steps")) {
     replan_ms.push_back(step.at("solver").at("setup_ms").get<double>() +
                         step.at("solver").at("solve_ms").get<double>());
   }
-  return {stats_of(replan_ms).median, stats.at("latency_us")};
+  nlohmann::json latency = stats.at("latency_us");
+  latency["queued"] = stats.at("queued_latency_us");
+  latency["server_cpu_ms_per_replan"] = cpu / std::max<std::size_t>(1, replan_ms.size());
+  latency["planner_cpu_ms_per_replan"] = planner_cpu;
+  return {stats_of(replan_ms).median, latency};
 }
 
 nlohmann::json bench_clients(const TempDir& user, int trials) {
   nlohmann::json out = nlohmann::json::object();
-  std::vector<double> none, eight;
+  std::vector<double> none, eight, cpu_none, cpu_eight, planner_none, planner_eight;
   nlohmann::json latency1, latency8;
   for (int t = 0; t < trials; ++t) {
     for (int streams : {0, 8, 1}) {
       // A fresh server per trial: the latency statistics are per process.
       ServerProcess server({"--no-autostart", "--scenario-dir", user.str()});
       const auto [median, latency] = timed_run(server, streams);
-      if (streams == 0) none.push_back(median);
-      if (streams == 8) eight.push_back(median), latency8.push_back(latency);
+      const double cpu = latency.at("server_cpu_ms_per_replan");
+      const double planner = latency.at("planner_cpu_ms_per_replan");
+      if (streams == 0) {
+        none.push_back(median);
+        cpu_none.push_back(cpu);
+        planner_none.push_back(planner);
+      }
+      if (streams == 8) {
+        eight.push_back(median);
+        cpu_eight.push_back(cpu);
+        planner_eight.push_back(planner);
+        latency8.push_back(latency);
+      }
       if (streams == 1) latency1.push_back(latency);
-      std::fprintf(stderr, "  trial %d, %d streams: median replan %.2f ms, latency p95 %.0f us\n",
-                   t, streams, median, latency.at("p95").get<double>());
+      std::fprintf(stderr,
+                   "  trial %d, %d streams: median replan %.2f ms (wall), planner thread CPU %.2f "
+                   "ms/replan, server CPU %.2f ms/replan, latency p95 %.0f us\n",
+                   t, streams, median, planner, cpu, latency.at("p95").get<double>());
     }
   }
   const Stats a = stats_of(none), b = stats_of(eight);
   out["median_replan_ms_no_stream"] = none;
   out["median_replan_ms_8_streams"] = eight;
   out["slowdown_percent"] = 100.0 * (b.median / a.median - 1.0);
+  out["server_cpu_ms_per_replan_no_stream"] = cpu_none;
+  out["server_cpu_ms_per_replan_8_streams"] = cpu_eight;
+  out["planner_cpu_ms_per_replan_no_stream"] = planner_none;
+  out["planner_cpu_ms_per_replan_8_streams"] = planner_eight;
+  out["planner_cpu_slowdown_percent"] =
+      100.0 * (stats_of(planner_eight).median / stats_of(planner_none).median - 1.0);
   out["latency_us_1_stream"] = latency1;
   out["latency_us_8_streams"] = latency8;
   return out;
@@ -259,28 +310,40 @@ nlohmann::json bench_shutdown(const TempDir& user, int trials) {
 int main(int argc, char** argv) {
   using namespace dtmpc::testing;
   int trials = 3;
-  std::string json_out;
+  std::string json_out, only;
   for (int i = 1; i < argc; ++i) {
     const std::string a = argv[i];
     if (a == "--trials" && i + 1 < argc) {
       trials = std::stoi(argv[++i]);
     } else if (a == "--json" && i + 1 < argc) {
       json_out = argv[++i];
+    } else if (a == "--only" && i + 1 < argc) {
+      only = argv[++i];
     } else {
-      std::cerr << "usage: server_bench [--trials N] [--json FILE]\n";
+      std::cerr << "usage: server_bench [--trials N] [--json FILE] "
+                   "[--only size|streams|edit|shutdown]\n";
       return 2;
     }
   }
   TempDir user("bench");
   nlohmann::json report;
-  std::cerr << "event size ...\n";
-  report["event_size"] = bench_event_size(user);
-  std::cerr << "streams vs planner ...\n";
-  report["streams"] = bench_clients(user, trials);
-  std::cerr << "edit -> first plan ...\n";
-  report["edit"] = bench_edit(user, 5 * trials);
-  std::cerr << "shutdown ...\n";
-  report["shutdown"] = bench_shutdown(user, trials);
+  auto part = [&](const char* name) { return only.empty() || only == name; };
+  if (part("size")) {
+    std::cerr << "event size ...\n";
+    report["event_size"] = bench_event_size(user);
+  }
+  if (part("streams")) {
+    std::cerr << "streams vs planner ...\n";
+    report["streams"] = bench_clients(user, trials);
+  }
+  if (part("edit")) {
+    std::cerr << "edit -> first plan ...\n";
+    report["edit"] = bench_edit(user, 5 * trials);
+  }
+  if (part("shutdown")) {
+    std::cerr << "shutdown ...\n";
+    report["shutdown"] = bench_shutdown(user, trials);
+  }
   report["machine"] = {{"hardware_concurrency", std::thread::hardware_concurrency()}};
   std::cout << report.dump(2) << "\n";
   if (!json_out.empty()) std::ofstream(json_out) << report.dump(2) << "\n";

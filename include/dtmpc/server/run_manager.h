@@ -82,7 +82,9 @@ class RunManager {
   ControlResult control(int id, Control what);
 
   /// Every retained run: id, label, kind, group, planner, backend, model,
-  /// scenario, state, replans, t_s, duration_s, realtime_factor (and error).
+  /// scenario, state, replans, t_s, duration_s, realtime_factor, log_available,
+  /// cpu_ms (CPU time of its worker thread: replans, ticks, serialization),
+  /// and error.
   nlohmann::json list() const;
 
   /// The run log of an ended run (run_log_text, identical to `dtmpc run
