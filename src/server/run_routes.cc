@@ -85,7 +85,8 @@ Prepared prepare(const ApiContext& ctx, const nlohmann::json& body) {
     p.document = body.at("document");
     if (!p.document.is_object()) throw field_error("/document", "expected a JSON object");
     p.base = "/document";
-    p.name = p.document.value("name", std::string("edited"));
+    const auto name = p.document.find("name");
+    p.name = name != p.document.end() && name->is_string() ? name->get<std::string>() : "edited";
   }
   if (body.contains("label")) p.label = get_string(body, "label");
   p.realtime_factor = ctx.options->default_realtime_factor;

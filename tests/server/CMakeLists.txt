@@ -17,10 +17,10 @@ dtmpc_test(server_parts_test http_security_test.cc sse_broadcaster_test.cc stati
 target_link_libraries(server_parts_test PRIVATE dtmpc_server)
 
 # The server benchmark (not a test; see the header of server_bench.cc):
-#   build/ci/tests/server/server_bench [--trials N] [--json FILE]
+#   build/ci/tests/server/server_bench [--trials N] [--json FILE] [--only PART]
 add_executable(server_bench server_bench.cc)
-target_link_libraries(server_bench PRIVATE dtmpc_warnings nlohmann_json::nlohmann_json
-                                           PkgConfig::HTTPLIB Threads::Threads)
+target_link_libraries(server_bench PRIVATE dtmpc_lib dtmpc_warnings PkgConfig::HTTPLIB
+                                           Threads::Threads)
 target_include_directories(server_bench PRIVATE ${PROJECT_SOURCE_DIR}/tests)
 target_compile_definitions(server_bench PRIVATE DTMPC_BINARY="$<TARGET_FILE:dtmpc>"
                                                 DTMPC_SOURCE_DIR="${PROJECT_SOURCE_DIR}")

@@ -15,16 +15,22 @@
 //   4. edit -> first new plan: POST /api/runs with an edited document (the
 //      phantom 5 m closer) until the first replan event of the new run is
 //      read, minus that replan's own setup + solve time;
-//   5. shutdown: SIGTERM during a run with streams open -> process exit.
+//   5. shutdown: SIGTERM during a run with streams open -> process exit;
+//   6. serialization (in this process, no server): CPU and wall time of
+//      step_to_json + dump of phantom_cleared's first (M = 2) record.
 
 #include <algorithm>
 #include <atomic>
 #include <cstdio>
+#include <ctime>
 #include <fstream>
 #include <iostream>
 #include <iterator>
 #include <sstream>
 #include <thread>
+
+#include "dtmpc/io/run_log.h"
+#include "dtmpc/scenario/scenario_loader.h"
 
 #include "server_test_util.h"
 
@@ -304,6 +310,26 @@ nlohmann::json bench_shutdown(const TempDir& user, int trials) {
   return {{"sigterm_to_exit_ms", to_json(stats_of(ms))}};
 }
 
+nlohmann::json bench_serialize(int trials) {
+  const Scenario scenario =
+      load_scenario("phantom_cleared", {"loop.duration_s=0.4", "solver.time_budget_s=2.0"});
+  const RunResult run = run_closed_loop(scenario);
+  std::vector<double> cpu, wall;
+  std::size_t bytes = 0;
+  constexpr int kRepetitions = 200;
+  for (int t = 0; t < trials; ++t) {
+    const Clock::time_point w0 = Clock::now();
+    const std::clock_t c0 = std::clock();
+    for (int i = 0; i < kRepetitions; ++i) bytes = step_to_json(run, 0).dump().size();
+    cpu.push_back(1e3 * static_cast<double>(std::clock() - c0) / CLOCKS_PER_SEC / kRepetitions);
+    wall.push_back(ms_since(w0) / kRepetitions);
+  }
+  return {{"record_bytes", bytes},
+          {"branches", run.steps.at(0).plan.num_branches()},
+          {"cpu_ms", to_json(stats_of(cpu))},
+          {"wall_ms", to_json(stats_of(wall))}};
+}
+
 }  // namespace
 }  // namespace dtmpc::testing
 
@@ -321,7 +347,7 @@ int main(int argc, char** argv) {
       only = argv[++i];
     } else {
       std::cerr << "usage: server_bench [--trials N] [--json FILE] "
-                   "[--only size|streams|edit|shutdown]\n";
+                   "[--only size|streams|edit|serialize|shutdown]\n";
       return 2;
     }
   }
@@ -339,6 +365,10 @@ int main(int argc, char** argv) {
   if (part("edit")) {
     std::cerr << "edit -> first plan ...\n";
     report["edit"] = bench_edit(user, 5 * trials);
+  }
+  if (part("serialize")) {
+    std::cerr << "serialization ...\n";
+    report["serialize"] = bench_serialize(trials);
   }
   if (part("shutdown")) {
     std::cerr << "shutdown ...\n";
