@@ -80,10 +80,18 @@ double thread_cpu_ms() {
   return ts.tv_sec * 1e3 + ts.tv_nsec * 1e-6;
 }
 
-std::int64_t unix_ms() {
-  return std::chrono::duration_cast<std::chrono::milliseconds>(
-             std::chrono::system_clock::now().time_since_epoch())
-      .count();
+/// Wall clock [ms since the Unix epoch] with microsecond resolution, written
+/// with 3 decimals: the page subtracts it from its own arrival time to measure
+/// the replan-to-browser latency (target p95 <= 5 ms), which whole
+/// milliseconds would quantise by up to 1 ms.
+std::string unix_ms_text() {
+  const auto us = std::chrono::duration_cast<std::chrono::microseconds>(
+                      std::chrono::system_clock::now().time_since_epoch())
+                      .count();
+  char text[32];
+  std::snprintf(text, sizeof text, "%lld.%03lld", static_cast<long long>(us / 1000),
+                static_cast<long long>(us % 1000));
+  return text;
 }
 
 }  // namespace
@@ -196,7 +204,7 @@ void RunManager::execute(std::shared_ptr<SseBroadcaster> events,
       result = run_closed_loop(scenario, {}, [&](const RunResult& r, int i) {
         const SteadyClock::time_point made = SteadyClock::now();
         const std::string body = step_to_json(r, i).dump();
-        std::string data = "{\"emitted_unix_ms\":" + std::to_string(unix_ms()) +
+        std::string data = "{\"emitted_unix_ms\":" + unix_ms_text() +
                            ",\"run_id\":" + std::to_string(run->id) + ",";
         data.append(body, 1, std::string::npos);
         events->publish("replan", run->id, data, made);
@@ -255,7 +263,10 @@ RunManager::ControlResult RunManager::control(int id, Control what) {
   }
   {
     std::lock_guard lock(run->mutex);
-    if (!is_active(run->state)) return ControlResult::kEnded;
+    if (!is_active(run->state)) {
+      // stopping a run that has already ended asks for what is already true
+      return what == Control::kStop ? ControlResult::kAlreadyEnded : ControlResult::kEnded;
+    }
     switch (what) {
       case Control::kPause:
         run->pause = true;

@@ -296,6 +296,19 @@ void register_run_routes(httplib::Server& http, ApiContext& ctx) {
                   throw ApiError{404, "no run " + std::to_string(id)};
                 case RunManager::ControlResult::kEnded:
                   throw ApiError{409, "run " + std::to_string(id) + " has ended; cannot " + what};
+                case RunManager::ControlResult::kAlreadyEnded:
+                  // idempotent: the run is already where a stop would take it
+                  for (const nlohmann::json& r : ctx.runs->list()) {
+                    if (r.at("run_id") == id) {
+                      send_json(res, 200,
+                                {{"run_id", id},
+                                 {"requested", what},
+                                 {"state", r.at("state")},
+                                 {"already_ended", true}});
+                      return;
+                    }
+                  }
+                  throw ApiError{404, "no run " + std::to_string(id)};
                 case RunManager::ControlResult::kOk:
                   send_json(res, 200, {{"run_id", id}, {"requested", what}});
                   return;

@@ -242,6 +242,12 @@ TEST_F(ServerApiTest, PauseResumeStop) {
   run = wait_for_state(id, {"stopped", "finished", "failed"});
   EXPECT_EQ(run.at("state"), "stopped");
   EXPECT_EQ(c.Post((base + "/pause").c_str(), "", "application/json")->status, 409);
+  // Stopping a run that has ended is idempotent: 200, its state unchanged.
+  const auto again = c.Post((base + "/stop").c_str(), "", "application/json");
+  ASSERT_TRUE(again);
+  EXPECT_EQ(again->status, 200) << again->body;
+  EXPECT_EQ(nlohmann::json::parse(again->body).at("state"), "stopped");
+  EXPECT_EQ(get_json(*server_, base).at("state"), "stopped");
   EXPECT_EQ(c.Post("/api/runs/999/stop", "", "application/json")->status, 404);
   const nlohmann::json log = nlohmann::json::parse(c.Get((base + "/log").c_str())->body);
   EXPECT_TRUE(log.at("stopped_early").get<bool>());

@@ -64,7 +64,14 @@ TEST(ServerEventsTest, ReplanEventsAreTheLogRecordsAndResumeWithoutDuplicates) {
     if (e.type != "replan") continue;
     nlohmann::json r = nlohmann::json::parse(e.data);
     EXPECT_EQ(r.at("run_id"), id);
-    EXPECT_GT(r.at("emitted_unix_ms").get<std::int64_t>(), 1'600'000'000'000);
+    EXPECT_GT(r.at("emitted_unix_ms").get<double>(), 1'600'000'000'000.0);
+    // sub-millisecond resolution: "<ms>.<3 digits>" (microseconds)
+    EXPECT_NE(e.data.find("\"emitted_unix_ms\":"), std::string::npos);
+    const size_t at = e.data.find("\"emitted_unix_ms\":") + 18;
+    const size_t end = e.data.find(',', at);
+    const std::string text = e.data.substr(at, end - at);
+    ASSERT_GE(text.size(), 4u) << text;
+    EXPECT_EQ(text[text.size() - 4], '.') << text;
     EXPECT_LE(e.data.size(), 32u * 1024u);
     r.erase("run_id");
     r.erase("emitted_unix_ms");

@@ -78,7 +78,9 @@ class RunManager {
   Started start(std::vector<RunSpec> specs);
 
   enum class Control { kPause, kResume, kStop };
-  enum class ControlResult { kOk, kUnknown, kEnded };
+  /// kEnded: pause/resume of a run that has ended (refused); kAlreadyEnded:
+  /// stop of a run that has ended — idempotent, nothing changes.
+  enum class ControlResult { kOk, kUnknown, kEnded, kAlreadyEnded };
   ControlResult control(int id, Control what);
 
   /// Every retained run: id, label, kind, group, planner, backend, model,
