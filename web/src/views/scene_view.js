@@ -20,6 +20,7 @@ export class SceneView extends View {
     this.canvas = root.querySelector('canvas');
     this.ctx = this.canvas.getContext('2d');
     this.tooltip = root.querySelector('#tooltip');
+    this.status = root.querySelector('#scene-status'); // a failed replan says so over the scene
     this.tf = new ViewTransform({ scale: 9 });
     this.follow = root.querySelector('#follow-ego');
     this.teach = root.querySelector('#teach-mode');
@@ -117,9 +118,11 @@ export class SceneView extends View {
       this.drawObjects(g, world, record, errors);
       this.drawZPlan(g, world, record, errors);
       this.drawPlan(g, record);
+      this.drawFallback(g, record);
       this.drawEgo(g, world, record);
       this.drawOverlayRuns(g, world, run, record);
     }
+    this.showStatus(record && !editing ? record : null);
     if (editing) this.drawEditHandles(g);
     this.drawScaleBar(g, w, h);
     this.error(errors.join('; '));
@@ -369,11 +372,14 @@ export class SceneView extends View {
     for (const b of record.branches) {
       const col = b.cols;
       const color = maneuverColor(b.maneuver);
-      const alpha = 0.25 + 0.75 * Math.max(0, Math.min(1, b.weight));
+      // a rejected replan's plan is not executed: drawn faint and dashed
+      const alpha = record.accepted ? 0.25 + 0.75 * Math.max(0, Math.min(1, b.weight)) : 0.3;
       this.path(g, col.x, col.y, Math.min(c, col.x.length - 1), col.x.length);
       g.strokeStyle = withAlpha(color, alpha);
       g.lineWidth = 3;
+      if (!record.accepted) g.setLineDash([6, 4]);
       g.stroke();
+      g.setLineDash([]);
       drawn.push({ maneuver: b.maneuver, color, alpha, screen: this.sampleScreen(col, c) });
       const xs = Array.from(col.x.subarray(c));
       const ys = Array.from(col.y.subarray(c));
@@ -398,6 +404,38 @@ export class SceneView extends View {
         (x, y) => distanceToPolyline(x, y, Array.from(col.x.subarray(0, k + 1)), Array.from(col.y.subarray(0, k + 1))) < 5 / this.tf.scale);
     }
     this.lastBranches = drawn;
+  }
+
+  /** The ticks this replan's period executed from the fallback (the Z-plan's
+   *  full braking after a failed or late solve): a thick red path. */
+  drawFallback(g, record) {
+    const ticks = record.ticks.filter((t) => t.fallback && Number.isFinite(t.x_m));
+    if (ticks.length === 0) return;
+    const pts = ticks.map((t) => [t.x_m, t.y_m]);
+    if (pts.length === 1) pts.push(pts[0]);
+    this.poly(g, pts, false);
+    g.strokeStyle = '#d50000';
+    g.lineWidth = 6;
+    g.stroke();
+    const xs = pts.map((p) => p[0]);
+    const ys = pts.map((p) => p[1]);
+    this.hit(EQUATIONS.zplan, `fallback executed: ${ticks.length} tick(s) of the Z-plan (full braking) from t = ${fmt(ticks[0].t_s, 2, 's')}`,
+      (x, y) => distanceToPolyline(x, y, xs, ys) < 5 / this.tf.scale);
+  }
+
+  /** The DOM line over the scene: empty for an accepted replan; a rejected one
+   *  names the solver's status and says that the fallback is executed. */
+  showStatus(record) {
+    if (!this.status) return;
+    let text = '';
+    if (record && !record.accepted) {
+      const s = record.solver;
+      const fb = record.ticks.filter((t) => t.fallback).length;
+      text = `replan ${record.index + 1} failed (${record.note || s.status || 'not accepted'}${s.status && record.note !== s.status ? `, ${s.status}` : ''}): ` +
+        `its plan (dashed) is not executed; ${fb ? `the fallback (Z-plan, red) drives ${fb} tick(s)` : 'the last accepted plan continues'}`;
+    }
+    if (this.status.textContent !== text) this.status.textContent = text;
+    this.status.hidden = text === '';
   }
 
   /** Screen points of a branch beyond index `from` (exposed for pixel tests). */

@@ -79,7 +79,8 @@ test('the canvas shows the ego and both branches where the event puts them', asy
     a.scene.tf.fit(Math.min(...xs), Math.min(...ys), Math.max(...xs), Math.max(...ys), 40);
     a.scene.invalidate();
   }, [id, k]);
-  await page.waitForTimeout(300); // a few animation frames
+  // the scene has drawn this instant with this transform (a loaded machine may skip frames)
+  await waitFor(() => { const a = window.dtmpc; return a.scene.drawnKey !== null && a.scene.drawnKey === a.scene.key(a.player.frame()); }, null, 'the scene to draw the fitted replan');
   const check = await app(() => {
     const a = window.dtmpc;
     const rec = a.player.record;
@@ -158,6 +159,29 @@ test('a recorded run log (dtmpc run --out) plays in the same views', async () =>
   await waitFor((k) => document.querySelector('#playback').dataset.index === String(k), k, `replan ${k}`);
   const numbers = await page.locator('[data-testid=replan-numbers]').textContent();
   assert.ok(numbers.includes(`v = ${log.steps[k].ego_measured[3].toFixed(3)} m/s`), numbers);
+});
+
+test('a failed replan shows as such, with the fallback in the scene', async () => {
+  // the sample log with replan k marked as the closed loop writes a rejected
+  // solve: accepted false, a note, and its period's ticks from the fallback
+  const log = JSON.parse(fs.readFileSync(path.join(REPO, 'tests/server/data/sample_run.json'), 'utf8'));
+  const k = 3;
+  log.steps[k].accepted = false;
+  log.steps[k].note = 'test: solver failed';
+  for (const t of log.steps[k].ticks) t.fallback = true;
+  assert.ok(log.steps[k].ticks.length > 0, 'sample replan has ticks');
+  await page.locator('#open-log').setInputFiles({ name: 'failed_replan.json', mimeType: 'application/json', buffer: Buffer.from(JSON.stringify(log)) });
+  await waitFor(() => window.dtmpc.player.run && window.dtmpc.player.run.label === 'failed_replan.json', null, 'the file run');
+  const status = page.locator('[data-testid=scene-status]');
+  await page.locator('[data-testid=scrub]').fill(String(k - 1));
+  await waitFor((k) => document.querySelector('#playback').dataset.index === String(k), k - 1, `replan ${k - 1}`);
+  assert.equal(await status.isHidden(), true, 'an accepted replan shows no failure');
+  await page.locator('[data-testid=scrub]').fill(String(k));
+  await waitFor(() => !document.querySelector('[data-testid=scene-status]').hidden, null, 'the failure line');
+  const text = await status.textContent();
+  assert.match(text, new RegExp(`^replan ${k + 1} failed \\(test: solver failed`));
+  assert.match(text, new RegExp(`fallback \\(Z-plan, red\\) drives ${log.steps[k].ticks.length} tick`));
+  assert.match(await page.locator('[data-testid=replan-numbers]').textContent(), /REJECTED \(test: solver failed\), fallback/);
 });
 
 test('export: the run log as the server has it, a plot as CSV, the scene as PNG', async () => {
@@ -293,9 +317,9 @@ test('a reconnect resumes the stream without gaps or duplicates', async () => {
 });
 
 test('no console error or uncaught exception during the session', () => {
-  // chromium logs every 4xx answer of fetch(); the refused edit (422), the
-  // refused overwrite (409) and the stop of an editor run that finished just
-  // before the page heard of it (409) are the page working as intended
-  const expected = /^console\.error: Failed to load resource: the server responded with a status of (422|409) .*\/api\/(validate|scenarios\/webtest_saved_|runs\/\d+\/stop)/;
+  // chromium logs every 4xx answer of fetch(); the refused edit (422) and the
+  // refused overwrite (409) are the page working as intended (stopping the
+  // editor's previous run, which may have just finished, is idempotent: 200)
+  const expected = /^console\.error: Failed to load resource: the server responded with a status of (422 .*\/api\/validate|409 .*\/api\/scenarios\/webtest_saved_)/;
   assert.deepEqual(page.problems.filter((p) => !expected.test(p)), []);
 });
