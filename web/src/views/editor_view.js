@@ -1,8 +1,9 @@
 // Scenario editor: pick a scenario, edit agents, occluders and configuration in
 // this panel or by dragging in the scene (edit mode); every edit is validated by
-// the server's strict loader (POST /api/validate) and an invalid one is refused
-// with the loader's message next to the field its JSON pointer names. A valid
-// edit restarts the run from t = 0 with the edited scenario (live replan).
+// the server's strict loader (POST /api/runs with replan live on, else
+// POST /api/validate) and an invalid one is refused with the loader's message
+// next to the field its JSON pointer names. A valid edit restarts the run from
+// t = 0 with the edited scenario (live replan).
 import { View, el, download } from './view.js';
 import { getJson, postJson, errorList } from '../lib/api.js';
 import { getPointer, setPointer, nearestPointer } from '../lib/pointer.js';
@@ -267,14 +268,21 @@ export class EditorView extends View {
     this.validateTimer = setTimeout(() => this.validate(), delayMs);
   }
 
-  /** POST /api/validate; on 200 the draft becomes the document (and the run restarts). */
+  /**
+   * Validates the draft with the server's strict loader. With "replan live" on,
+   * that is POST /api/runs itself (it loads the document with the same loader, plus
+   * the dashboard's run limits), so a valid edit costs one round trip to its new
+   * run; otherwise POST /api/validate. On success the draft becomes the document;
+   * a refusal changes nothing (no run started or stopped) and shows each message
+   * at the field its JSON pointer names.
+   */
   async validate() {
     const draft = clone(this.draft);
     this.validating += 1;
     this.status.textContent = 'validating…';
     let r;
     try {
-      r = await postJson('/api/validate', draft);
+      r = this.liveBox.checked ? await this.postRun(draft) : await postJson('/api/validate', draft);
     } catch (e) {
       this.validating -= 1;
       this.error(`validate: ${e.message}`);
@@ -282,21 +290,35 @@ export class EditorView extends View {
     }
     this.validating -= 1;
     this.clearErrors();
-    if (r.status === 200 && r.body && r.body.ok) {
+    if (r.ok) {
       this.doc = draft;
-      this.status.textContent = 'valid';
       this.status.dataset.state = 'valid';
       this.error('');
-      if (this.liveBox.checked) await this.startRun();
+      if (this.liveBox.checked) this.started(r);
+      else this.status.textContent = 'valid';
       return true;
     }
+    if (r.status !== 422 && r.status !== 400) {
+      // not a verdict on the document (e.g. 429: too many runs): say so, keep the draft
+      this.status.textContent = `not run (${r.status}): ${errorList(r.body).map((e) => e.message).join('; ')}`;
+      this.status.dataset.state = 'error';
+      return false;
+    }
+    this.showErrors(r);
+    return false;
+  }
+
+  /** The loader's messages next to their fields (pointers into the document). */
+  showErrors(r) {
     const errs = errorList(r.body);
     this.status.textContent = `refused (${r.status}): the run was not changed`;
     this.status.dataset.state = 'invalid';
     const unplaced = [];
     const known = new Set(this.fields.keys());
-    for (const e of errs) {
-      const at = nearestPointer(e.pointer || '', known);
+    for (const e0 of errs) {
+      // POST /api/runs names pointers into its body: {"document": ...}
+      const e = { ...e0, pointer: (e0.pointer || '').replace(/^\/document(?=\/|$)/, '') };
+      const at = nearestPointer(e.pointer, known);
       if (at === null) {
         unplaced.push(`${e.pointer || '(document)'}: ${e.message}`);
         continue;
@@ -307,7 +329,6 @@ export class EditorView extends View {
         (at === e.pointer ? e.message : `${e.pointer}: ${e.message}`);
     }
     this.error(unplaced.join('\n'));
-    return false;
   }
 
   clearErrors() {
@@ -317,21 +338,32 @@ export class EditorView extends View {
     }
   }
 
+  /** POST /api/runs of `doc` from t = 0 (the server validates it first). */
+  postRun(doc) {
+    const label = `${this.name}${JSON.stringify(doc) === JSON.stringify(this.loadedDoc ?? null) ? '' : ' (edited)'}`;
+    return postJson('/api/runs', { document: doc, label });
+  }
+
+  /** A run of the editor's document was started (201): follow it and stop the
+   *  editor's previous run (stopping one that has just ended is harmless). */
+  started(r) {
+    const prev = this.runId && this.app.hub.get(this.runId);
+    if (prev && prev.active) postJson(`/api/runs/${encodeURIComponent(prev.id)}/stop`, {}).catch(() => {});
+    this.runId = String(r.body.run_id);
+    this.status.textContent = `valid: run ${this.runId} started from t = 0 with this scenario`;
+    this.app.follow(this.runId);
+    return this.runId;
+  }
+
   /** Starts the (last valid) document from t = 0; stops the editor's previous run. */
   async startRun() {
     if (!this.doc) return null;
-    const prev = this.runId && this.app.hub.get(this.runId);
-    if (prev && prev.active) postJson(`/api/runs/${encodeURIComponent(prev.id)}/stop`, {}).catch(() => {});
-    const label = `${this.name}${JSON.stringify(this.doc) === JSON.stringify(this.loadedDoc ?? null) ? '' : ' (edited)'}`;
-    const r = await postJson('/api/runs', { document: this.doc, label });
+    const r = await this.postRun(this.doc);
     if (!r.ok) {
       this.error(`start run: ${errorList(r.body).map((e) => `${e.pointer || ''} ${e.message}`).join('; ')}`);
       return null;
     }
-    this.runId = String(r.body.run_id);
-    this.status.textContent = `run ${this.runId} started from t = 0 with this scenario`;
-    this.app.follow(this.runId);
-    return this.runId;
+    return this.started(r);
   }
 
   downloadDoc() {

@@ -64,8 +64,9 @@ test('the canvas shows the ego and both branches where the event puts them', asy
   const id = String(r.json.run_id);
   await app((id) => window.dtmpc.follow(id), id);
   await waitFinished(id);
-  // the first replan whose branch ends are more than 2 m apart (from the event data)
-  const k = await app((id) => window.dtmpc.hub.get(id).records.findIndex((r) => r.branches.length === 2 &&
+  // the first accepted replan whose branch ends are more than 2 m apart (from the
+  // event data; a rejected replan's plan is drawn faint and dashed, as not executed)
+  const k = await app((id) => window.dtmpc.hub.get(id).records.findIndex((r) => r.accepted && r.branches.length === 2 &&
     Math.hypot(r.branches[0].cols.x.at(-1) - r.branches[1].cols.x.at(-1), r.branches[0].cols.y.at(-1) - r.branches[1].cols.y.at(-1)) > 2), id);
   assert.ok(k >= 0, 'no replan of s_shape_two_groups with diverging branches');
   await app(([id, k]) => {
@@ -291,6 +292,26 @@ test('the race view shows three backends side by side', async () => {
   for (const cell of row('solve [ms]')) assert.match(cell, /^\d+\.\d$/);
 });
 
+test('DT vs conventional: both planners on the same scenario, overlaid', async () => {
+  await page.locator('#tabs button[data-tab=compare]').click();
+  await page.locator('[data-testid=compare-start]').click();
+  await waitFor(() => {
+    const ids = window.dtmpc.compare.ids;
+    return ids.length === 2 && ids.every((id) => { const r = window.dtmpc.hub.get(id); return r && r.state === 'finished'; });
+  }, null, 'the two compared runs to finish');
+  const got = await app(() => {
+    const a = window.dtmpc;
+    const runs = a.compare.ids.map((id) => a.hub.get(id));
+    return { planners: runs.map((r) => r.planner).sort(), scenarios: runs.map((r) => r.scenario),
+      rows: [...document.querySelectorAll('[data-testid=compare-table] tr[data-planner]')].map((tr) => tr.dataset.planner).sort(),
+      series: a.compare.u ? a.compare.u.series.slice(1).map((s) => s.label) : [] };
+  });
+  assert.deepEqual(got.planners, ['conventional', 'dt']);
+  assert.equal(got.scenarios[0], got.scenarios[1]);
+  assert.deepEqual(got.rows, ['conventional', 'dt']);
+  for (const l of ['v dt', 'v conventional', 'a dt', 'a conventional']) assert.ok(got.series.includes(l), `${l} in ${got.series}`);
+});
+
 test('a reconnect resumes the stream without gaps or duplicates', async () => {
   const r = await api(server.url, 'POST', '/api/runs', { scenario: 'phantom_cleared', realtime_factor: 1, label: 'reconnect' });
   assert.equal(r.status, 201, r.text);
@@ -320,6 +341,6 @@ test('no console error or uncaught exception during the session', () => {
   // chromium logs every 4xx answer of fetch(); the refused edit (422) and the
   // refused overwrite (409) are the page working as intended (stopping the
   // editor's previous run, which may have just finished, is idempotent: 200)
-  const expected = /^console\.error: Failed to load resource: the server responded with a status of (422 .*\/api\/validate|409 .*\/api\/scenarios\/webtest_saved_)/;
+  const expected = /^console\.error: Failed to load resource: the server responded with a status of (422 .*\/api\/(validate|runs)|409 .*\/api\/scenarios\/webtest_saved_)/;
   assert.deepEqual(page.problems.filter((p) => !expected.test(p)), []);
 });
