@@ -88,7 +88,7 @@ test('the canvas shows the ego and both branches where the event puts them', asy
     const tf = a.scene.tf;
     const g = a.scene.canvas.getContext('2d');
     const dpr = window.devicePixelRatio || 1;
-    const px = (x, y) => Array.from(g.getImageData(Math.round(x * dpr), Math.round(y * dpr), 1, 1).data);
+    const px = (x, y) => Array.from(g.getImageData(Math.floor(x * dpr), Math.floor(y * dpr), 1, 1).data); // the pixel whose area holds (x, y)
     const [ex, ey] = tf.toScreen(rec.ego.x, rec.ego.y); // from ego_measured of the event
     const branches = rec.branches.map((b) => ({ maneuver: b.maneuver, weight: b.weight,
       pts: Array.from(b.cols.x, (x, i) => tf.toScreen(x, b.cols.y[i])) }));
@@ -96,8 +96,10 @@ test('the canvas shows the ego and both branches where the event puts them', asy
     const out = [];
     branches.forEach((b, m) => {
       let chosen = null;
+      // midpoints of the drawn segments (a support point at a polyline's end lies
+      // on the stroke's butt end, half outside it)
       for (let i = b.pts.length - 1; i > rec.sharedUntil && !chosen; --i) {
-        const p = b.pts[i];
+        const p = [(b.pts[i][0] + b.pts[i - 1][0]) / 2, (b.pts[i][1] + b.pts[i - 1][1]) / 2];
         if (p[0] < 5 || p[1] < 5 || p[0] > tf.width - 5 || p[1] > tf.height - 5) continue;
         const far = branches.every((o, n) => n === m || o.pts.every((q, j) => j === 0 || segDist(p, o.pts[j - 1], q) > 6));
         if (far && Math.hypot(p[0] - ex, p[1] - ey) > 30) chosen = p;
