@@ -5,9 +5,9 @@
 #include <iostream>
 #include <mutex>
 
-#include "dtmpc/planner/planner.h"
 #include "dtmpc/server/connections.h"
 #include "dtmpc/server/http_security.h"
+#include "dtmpc/solvers/backend_registry.h"
 
 #include "api.h"
 #include <sys/socket.h>
@@ -16,26 +16,16 @@ namespace dtmpc::server {
 
 namespace {
 
-/// The backends the API offers, probed once: a backend that cannot be
-/// created is listed as unavailable with the reason.
-nlohmann::json probe_backends() {
-  const std::pair<const char*, const char*> kBackends[] = {
-      {"ipopt", "Ipopt interior point, exact sparse Hessian, MUMPS (multiple shooting)"},
-      {"slsqp", "NLopt SLSQP (condensed single shooting)"},
-      {"ceres", "Ceres least squares with an augmented-Lagrangian loop"},
-  };
+/// The backends the API offers: the solver registry's entries (the same list
+/// as loop.solver and `dtmpc compare`), with the page's field names; an
+/// unavailable one carries the registry's reason.
+nlohmann::json api_backends() {
   nlohmann::json out = nlohmann::json::array();
-  for (const auto& [name, description] : kBackends) {
-    std::string reason;
-    try {
-      (void)make_solver(name, RunConfig{});
-    } catch (const std::exception& e) {
-      reason = e.what();
-    }
-    out.push_back({{"name", name},
-                   {"available", reason.empty()},
-                   {"reason", reason},
-                   {"description", description}});
+  for (const BackendInfo& b : solver_backends()) {
+    out.push_back({{"name", b.name},
+                   {"available", b.available},
+                   {"reason", b.unavailable_reason},
+                   {"description", b.description}});
   }
   return out;
 }
@@ -120,7 +110,7 @@ DashboardServer::DashboardServer(ServerOptions options)
   m.ctx.runs = &m.runs;
   m.ctx.events = m.events;
   m.ctx.files = &m.files;
-  m.ctx.backends = probe_backends();
+  m.ctx.backends = api_backends();
   m.ctx.started_unix_ms = unix_ms_now();
   m.policy.widened = !is_loopback_address(o.bind_address);
   m.policy.allowed_hosts = o.allowed_hosts;
