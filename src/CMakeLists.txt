@@ -71,6 +71,8 @@ target_link_libraries(dtmpc_lib
   PUBLIC Eigen3::Eigen Ceres::ceres nlohmann_json::nlohmann_json
   PRIVATE dtmpc_warnings PkgConfig::IPOPT NLopt::nlopt_cxx CycloneDDS::ddsc Threads::Threads ${CMAKE_DL_LIBS})
 
+add_subdirectory(dds)
+
 add_executable(dtmpc
   cli/main.cc
   cli/allocator.cc

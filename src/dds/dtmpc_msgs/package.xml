@@ -1,0 +1,24 @@
+<?xml version="1.0"?>
+<?xml-model href="http://download.ros.org/schema/package_format3.xsd" schematypens="http://www.w3.org/2001/XMLSchema"?>
+<package format="3">
+  <name>dtmpc_msgs</name>
+  <version>0.1.0</version>
+  <description>
+    Messages of dtmpc, the decision-theoretic MPC planner (Tas, Brusius, Stiller): its inputs
+    (ego state, objects, routes, visibility, maneuver weights) and its plan. dtmpc itself speaks
+    them over plain Cyclone DDS; this package lets a ROS 2 workspace use them (docs/ros2.md).
+  </description>
+  <maintainer email="maintainers@users.noreply.dtmpc.example">dtmpc maintainers</maintainer>
+  <license>BSD-3-Clause</license>
+
+  <buildtool_depend>ament_cmake</buildtool_depend>
+  <buildtool_depend>rosidl_default_generators</buildtool_depend>
+  <depend>std_msgs</depend>
+  <depend>geometry_msgs</depend>
+  <exec_depend>rosidl_default_runtime</exec_depend>
+  <member_of_group>rosidl_interface_packages</member_of_group>
+
+  <export>
+    <build_type>ament_cmake</build_type>
+  </export>
+</package>
