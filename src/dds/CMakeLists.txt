@@ -39,3 +39,15 @@ idlc_generate(TARGET dtmpc_msgs_idl FILES ${idl_files} BASE_DIR ${idl_dir} INCLU
 add_library(dtmpc_msgs_c STATIC)
 target_link_libraries(dtmpc_msgs_c PRIVATE dtmpc_msgs_idl PUBLIC CycloneDDS::ddsc)
 target_include_directories(dtmpc_msgs_c PUBLIC ${CMAKE_CURRENT_BINARY_DIR})
+
+# The loopback configuration, compiled in from its one source file.
+file(READ ${CMAKE_CURRENT_SOURCE_DIR}/cyclonedds-loopback.xml DTMPC_LOOPBACK_XML)
+configure_file(loopback_config.cc.in ${CMAKE_CURRENT_BINARY_DIR}/loopback_config.cc @ONLY)
+
+add_library(dtmpc_dds STATIC
+  adapter.cc
+  entities.cc
+  qos.cc
+  ${CMAKE_CURRENT_BINARY_DIR}/loopback_config.cc
+)
+target_link_libraries(dtmpc_dds PUBLIC dtmpc_lib dtmpc_msgs_c CycloneDDS::ddsc PRIVATE dtmpc_warnings)

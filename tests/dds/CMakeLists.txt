@@ -6,3 +6,6 @@ dtmpc_test(dds_msg_idl_test msg_idl_test.cc)
 target_link_libraries(dds_msg_idl_test PRIVATE dtmpc_msg_idl)
 target_compile_definitions(dds_msg_idl_test
   PRIVATE DTMPC_MSGS_DIR="${PROJECT_SOURCE_DIR}/src/dds/dtmpc_msgs")
+
+dtmpc_test(dds_adapter_test adapter_test.cc)
+target_link_libraries(dds_adapter_test PRIVATE dtmpc_dds)

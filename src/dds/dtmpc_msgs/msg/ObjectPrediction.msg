@@ -1,6 +1,7 @@
 # One predicted object over the support points 0..N (the run log's predictions[i], columnar: each
-# array has one entry per support point, covariance_m2 three [xx, xy, yy], the ellipses two
-# [semi-major along heading_rad, semi-minor]).
+# array has one entry per support point, covariance_m2 three [xx, xy, yy], ellipse_m two
+# [semi-major along heading_rad, semi-minor]; with epsilon of eq:collision_ellipse added to both
+# it is the ellipse g_crc keeps clear).
 string id
 float64 existence_probability
 float64 length_m
@@ -17,5 +18,4 @@ float64[] sigma_lat_m
 float64[] speed_along_mps  # velocity component along the ego route
 bool[] near_route
 bool[] follow            # in the ego lane ahead: the follow-drive constraint applies
-float64[] ellipse_m      # occupancy ellipse of g_crc
-float64[] ellipse_eps_m  # the same enlarged by epsilon (eq:collision_ellipse)
+float64[] ellipse_m      # occupancy ellipse (without epsilon)
