@@ -48,6 +48,7 @@ add_library(dtmpc_dds STATIC
   adapter.cc
   entities.cc
   qos.cc
+  ros_views.cc
   ${CMAKE_CURRENT_BINARY_DIR}/loopback_config.cc
 )
 target_link_libraries(dtmpc_dds PUBLIC dtmpc_lib dtmpc_msgs_c CycloneDDS::ddsc PRIVATE dtmpc_warnings)

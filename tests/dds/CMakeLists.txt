@@ -9,3 +9,7 @@ target_compile_definitions(dds_msg_idl_test
 
 dtmpc_test(dds_adapter_test adapter_test.cc)
 target_link_libraries(dds_adapter_test PRIVATE dtmpc_dds)
+
+# DDS domain ids of the tests (each test its own): 100-103 serialization_test.
+dtmpc_test(dds_serialization_test serialization_test.cc)
+target_link_libraries(dds_serialization_test PRIVATE dtmpc_dds)
