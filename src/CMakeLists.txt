@@ -9,6 +9,7 @@ add_library(dtmpc_lib
   ocp/evaluator.cc
   ocp/scene.cc
   planner/braking_reference.cc
+  planner/command_queue.cc
   planner/decision.cc
   planner/planner.cc
   planner/prediction.cc

@@ -2,10 +2,10 @@
 
 #include <algorithm>
 #include <cmath>
-#include <deque>
 #include <limits>
 #include <numeric>
 
+#include "dtmpc/planner/replan_deadline.h"
 #include "dtmpc/sim/sensor.h"
 #include "dtmpc/sim/world.h"
 #include "dtmpc/solvers/backend_registry.h"
@@ -115,127 +115,108 @@ RunSummary summarize(const RunResult& run) {
   return s;
 }
 
-RunResult run_closed_loop(const Scenario& scenario, const ProgressCallback& progress) {
-  RunResult run;
-  run.scenario = scenario.name;
-  run.config = scenario.config;
-  const RunConfig& cfg = scenario.config;
-  const OcpOptions& o = cfg.ocp;
-  const int k = o.pinned_steps;
-  const int nu = kMpccInputDim;
-  const double dt = o.sample_time_s;
-  const VehicleModelKind sim_model = cfg.loop.sim_model.value_or(cfg.loop.planner_model);
-
-  World world(scenario);
-  Sensor sensor(scenario, cfg.sensor);
-  Planner planner(scenario, make_solver(cfg.loop.solver, backend_options(cfg)));
-  const RouteSpec& ego_route = scenario.route(scenario.ego.route);
-  const Route& route = *ego_route.route;
-
-  // Initial true ego state on its route.
+struct LoopSimulation::State {
+  State(const Scenario& scenario, const Planner& planner)
+      : world(scenario), sensor(scenario, scenario.config.sensor), queue(planner) {}
+  World world;
+  Sensor sensor;
+  CommandQueue queue;
   EgoTruth ego;
+  double ego_s = 0.0;
+};
+
+LoopSimulation::LoopSimulation(const Scenario& scenario, const Planner& helpers)
+    : scenario_(scenario), planner_(helpers), state_(std::make_unique<State>(scenario, helpers)) {
+  run_.scenario = scenario.name;
+  run_.config = scenario.config;
+  const RunConfig& cfg = scenario.config;
+  const VehicleModelKind sim_model = cfg.loop.sim_model.value_or(cfg.loop.planner_model);
+  const Route& route = *scenario.route(scenario.ego.route).route;
+  // Initial true ego state on its route.
+  EgoTruth& ego = state_->ego;
   const Eigen::Vector2d p0 = route.frenet_to_cartesian(scenario.ego.s_m, scenario.ego.d_m);
   ego.state = {p0.x(), p0.y(), route.heading(scenario.ego.s_m), scenario.ego.speed_mps};
   if (sim_model == VehicleModelKind::kDynamic) {
     ego.state.push_back(0.0);
     ego.state.push_back(scenario.ego.speed_mps * route.curvature(scenario.ego.s_m));
   }
-  double ego_s = scenario.ego.s_m;
+  state_->ego_s = scenario.ego.s_m;
+  // Inputs committed for the coming ticks start with a steady hold, as if a previous plan had
+  // pinned them.
+  state_->queue.hold(planner_.mpcc_state(ego.state, state_->ego_s));
+  total_ticks_ = static_cast<int>(std::llround(cfg.loop.duration_s / cfg.ocp.sample_time_s));
+}
 
-  // Inputs committed for the coming ticks (each {delta, a, s_dot}); starts with
-  // a steady hold, as if a previous plan had pinned it.
-  std::deque<std::vector<double>> queue;
-  std::deque<bool> queue_is_z;
-  {
-    const std::vector<double> hold = planner.hold_input(planner.mpcc_state(ego.state, ego_s));
-    for (int i = 0; i < k; ++i) {
-      queue.push_back(hold);
-      queue_is_z.push_back(false);
+double LoopSimulation::time_s() const { return tick_ * scenario_.config.ocp.sample_time_s; }
+
+const LoopSimulation::Request& LoopSimulation::begin_replan() {
+  State& st = *state_;
+  request_.time_s = time_s();
+  // Perception and the measured MPCC state.
+  request_.perception = st.sensor.sense(st.world, st.ego, st.ego_s);
+  request_.x0 = planner_.mpcc_state(request_.perception.ego_state, st.ego_s);
+  // Pinned inputs: the next k committed ones; missing ones are the Z-plan.
+  request_.pinned = st.queue.pinned(request_.x0);
+  return request_;
+}
+
+void LoopSimulation::finish_replan(PlannerStep step) {
+  State& st = *state_;
+  const RunConfig& cfg = scenario_.config;
+  const OcpOptions& o = cfg.ocp;
+  const int k = o.pinned_steps;
+  const double dt = o.sample_time_s;
+  const VehicleModelKind sim_model = cfg.loop.sim_model.value_or(cfg.loop.planner_model);
+  const Route& route = *scenario_.route(scenario_.ego.route).route;
+  // Commit: after the pinned k inputs, the C segment of an accepted plan; else nothing new.
+  st.queue.commit(step);
+  run_.steps.push_back(std::move(step));
+
+  // Execute k ticks.
+  for (int i = 0; i < k && tick_ < total_ticks_; ++i, ++tick_) {
+    CommandQueue::Command c = st.queue.pop();
+    std::vector<double>& u = c.input;
+    u[1] = step_ego(sim_model, cfg, &st.ego.state, u[0], u[1]);
+    st.ego_s = route.cartesian_to_frenet(st.ego.state[0], st.ego.state[1], st.ego_s, 10.0).s;
+    st.world.step(dt, st.ego_s);
+    Tick tk;
+    tk.time_s = (tick_ + 1) * dt;
+    tk.ego = st.ego.state;
+    tk.s_m = st.ego_s;
+    tk.delta_rad = u[0];
+    tk.accel_mps2 = u[1];
+    tk.fallback = c.z_plan;
+    tk.z_plan = c.z_plan;
+    const OrientedBox ego_box{st.ego.position(), st.ego.state[2], o.vehicle.length_m,
+                              o.vehicle.width_m};
+    tk.min_gap_m = std::numeric_limits<double>::infinity();
+    for (int a = 0; a < st.world.num_agents(); ++a) {
+      if (!st.world.spec(a).real) continue;
+      const OrientedBox box = st.world.agent_box(a);
+      if (boxes_overlap(ego_box, box)) tk.collision = true;
+      tk.min_gap_m = std::min(tk.min_gap_m, box_distance(ego_box, box));
     }
+    run_.ticks.push_back(tk);
   }
-  // Validated inputs of the last accepted plan that follow the queue (its C
-  // segment is already in the queue; nothing after 2k is validated).
-  std::optional<Plan> accepted;
+}
 
-  const int total_ticks = static_cast<int>(std::llround(cfg.loop.duration_s / dt));
-  int tick = 0;
-  while (tick < total_ticks) {
-    const double t = tick * dt;
-    // Perception and the measured MPCC state.
-    const Perception perception = sensor.sense(world, ego, ego_s);
-    std::vector<double> x0 = planner.mpcc_state(perception.ego_state, ego_s);
-    // Pinned inputs: the next k committed ones; missing ones are the Z-plan
-    // (full braking along the route from the state the queue leads to).
-    if (static_cast<int>(queue.size()) < k) {
-      const std::vector<double> from =
-          planner.predict_state(x0, std::vector<std::vector<double>>(queue.begin(), queue.end()));
-      const std::vector<double> z = planner.z_plan_inputs(from, k - static_cast<int>(queue.size()));
-      for (size_t i = 0; i < z.size(); i += nu) {
-        queue.emplace_back(z.begin() + i, z.begin() + i + nu);
-        queue_is_z.push_back(true);
-      }
-    }
-    std::vector<double> pinned;
-    for (int i = 0; i < k; ++i) pinned.insert(pinned.end(), queue[i].begin(), queue[i].end());
-    PlannerStep step = planner.replan(t, x0, pinned, perception);
-    // The real-time deadline: a plan that took longer than its budget is not
-    // executed. In the iterations budget mode the solver's iteration budget
-    // is the deadline and no clock may change the outcome.
-    if (step.solved && !cfg.solver.deterministic() &&
-        step.summary.wall_time_s + step.setup_ms * 1e-3 > step.time_budget_s) {
-      step.solved = false;
-      step.deadline_missed = true;
-      step.note = "over the time budget";
-    }
-    // Commit: after the pinned k inputs, the C segment of an accepted plan; else
-    // nothing new (the queue runs out into the Z-plan).
-    while (static_cast<int>(queue.size()) > k) {
-      queue.pop_back();
-      queue_is_z.pop_back();
-    }
-    if (step.solved) {
-      for (int i = k; i < 2 * k; ++i) {
-        const double* u = step.plan.input(0, i);
-        queue.emplace_back(u, u + nu);
-        queue_is_z.push_back(false);
-      }
-      accepted = step.plan;
-    }
-    run.steps.push_back(std::move(step));
+RunResult LoopSimulation::result() {
+  run_.summary = summarize(run_);
+  return run_;
+}
 
-    // Execute k ticks.
-    for (int i = 0; i < k && tick < total_ticks; ++i, ++tick) {
-      std::vector<double> u = queue.front();
-      const bool z = queue_is_z.front();
-      queue.pop_front();
-      queue_is_z.pop_front();
-      u[1] = step_ego(sim_model, cfg, &ego.state, u[0], u[1]);
-      ego_s = route.cartesian_to_frenet(ego.state[0], ego.state[1], ego_s, 10.0).s;
-      world.step(dt, ego_s);
-      Tick tk;
-      tk.time_s = (tick + 1) * dt;
-      tk.ego = ego.state;
-      tk.s_m = ego_s;
-      tk.delta_rad = u[0];
-      tk.accel_mps2 = u[1];
-      tk.fallback = z;
-      tk.z_plan = z;
-      const OrientedBox ego_box{ego.position(), ego.state[2], o.vehicle.length_m,
-                                o.vehicle.width_m};
-      tk.min_gap_m = std::numeric_limits<double>::infinity();
-      for (int a = 0; a < world.num_agents(); ++a) {
-        if (!world.spec(a).real) continue;
-        const OrientedBox box = world.agent_box(a);
-        if (boxes_overlap(ego_box, box)) tk.collision = true;
-        tk.min_gap_m = std::min(tk.min_gap_m, box_distance(ego_box, box));
-      }
-      run.ticks.push_back(tk);
-    }
-    if (progress) progress(tick * dt, cfg.loop.duration_s);
+RunResult run_closed_loop(const Scenario& scenario, const ProgressCallback& progress) {
+  Planner planner(scenario,
+                  make_solver(scenario.config.loop.solver, backend_options(scenario.config)));
+  LoopSimulation sim(scenario, planner);
+  while (!sim.done()) {
+    const LoopSimulation::Request& r = sim.begin_replan();
+    PlannerStep step = planner.replan(r.time_s, r.x0, r.pinned, r.perception);
+    enforce_replan_deadline(scenario.config, &step);
+    sim.finish_replan(std::move(step));
+    if (progress) progress(sim.time_s(), scenario.config.loop.duration_s);
   }
-  (void)accepted;
-  run.summary = summarize(run);
-  return run;
+  return sim.result();
 }
 
 }  // namespace dtmpc

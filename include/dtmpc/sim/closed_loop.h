@@ -8,9 +8,11 @@
 // step is logged and counted.
 
 #include <functional>
+#include <memory>
 #include <string>
 #include <vector>
 
+#include "dtmpc/planner/command_queue.h"
 #include "dtmpc/planner/planner.h"
 #include "dtmpc/scenario/scenario.h"
 
@@ -66,6 +68,50 @@ struct RunResult {
   std::vector<PlannerStep> steps;
   std::vector<Tick> ticks;
   RunSummary summary;
+};
+
+/// The simulated side of the closed loop, shared by the in-process loop (run_closed_loop) and the
+/// simulator across processes (`dtmpc sim --dds`, the planner in `dtmpc node`): the scripted
+/// world, the sensor, the true ego and the inputs committed to it (CommandQueue). Each replan is
+/// begin_replan() (sense, measure the MPCC state, pin k inputs), then whatever plans, then
+/// finish_replan(step) (commit the step, execute k ticks with their collision checks). Whether the
+/// step came from a Planner in this process or from a DDS message, the ticks are the same code.
+class LoopSimulation {
+ public:
+  /// What the planner is asked at one replan.
+  struct Request {
+    double time_s = 0.0;
+    Perception perception;
+    std::vector<double> x0;      ///< measured MPCC state (Planner::mpcc_state)
+    std::vector<double> pinned;  ///< k * {delta, a, s_dot} executing during the solve
+  };
+
+  /// Keeps references to `scenario` and `helpers` (a planner of the scenario, used only for its
+  /// route-following helpers: hold, prediction and Z-plan inputs), which must outlive it.
+  LoopSimulation(const Scenario& scenario, const Planner& helpers);
+
+  /// The run's duration (loop.duration_s) has been simulated.
+  bool done() const { return tick_ >= total_ticks_; }
+  double time_s() const;
+  /// Senses the world at the current tick and forms the replan request.
+  const Request& begin_replan();
+  /// Commits `step` (accepted: its C segment follows the pinned inputs; otherwise the committed
+  /// inputs run out into the Z-plan) and executes up to k ticks. Records the step and the ticks.
+  void finish_replan(PlannerStep step);
+  /// The run so far (steps and ticks; the summary is filled by result()).
+  const RunResult& run() const { return run_; }
+  /// The finished run with its summary.
+  RunResult result();
+
+ private:
+  const Scenario& scenario_;
+  const Planner& planner_;
+  struct State;
+  std::unique_ptr<State> state_;
+  RunResult run_;
+  Request request_;
+  int tick_ = 0;
+  int total_ticks_ = 0;
 };
 
 /// progress(t_s, duration_s) is called after every replan (may be empty).
