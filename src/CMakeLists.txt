@@ -13,6 +13,7 @@ add_library(dtmpc_lib
   planner/decision.cc
   planner/planner.cc
   planner/prediction.cc
+  planner/weight_override.cc
   sim/closed_loop.cc
   sim/geometry.cc
   sim/sensor.cc
@@ -84,11 +85,14 @@ add_executable(dtmpc
   cli/compare_request.cc
   cli/compare_run.cc
   cli/compare_tables.cc
+  cli/dds_options.cc
+  cli/node.cc
   cli/not_yet.cc
   cli/report.cc
   cli/run.cc
   cli/run_options.cc
+  cli/sim.cc
   cli/sweep.cc
 )
-target_link_libraries(dtmpc PRIVATE dtmpc_lib dtmpc_warnings)
+target_link_libraries(dtmpc PRIVATE dtmpc_lib dtmpc_dds dtmpc_warnings)
 set_source_files_properties(cli/report.cc PROPERTIES COMPILE_DEFINITIONS DTMPC_SOURCE_DIR="${PROJECT_SOURCE_DIR}")

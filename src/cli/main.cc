@@ -44,6 +44,8 @@ constexpr Command kCommands[] = {
      dtmpc::cli::sweep_command},
     {"serve", "browser dashboard (cpp-httplib)", dtmpc::cli::serve_command},
     {"node", "Cyclone DDS node speaking ROS 2 wire conventions", dtmpc::cli::node_command},
+    {"sim", "closed-loop simulation with the plans of a node over DDS (--dds)",
+     dtmpc::cli::sim_command},
     {"version", "print version and build information", version_command},
 };
 

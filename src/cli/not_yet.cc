@@ -26,11 +26,4 @@ int serve_command(int argc, char** argv, int first) {
                        argc, argv, first);
 }
 
-int node_command(int argc, char** argv, int first) {
-  return not_available("node",
-                       "Run the planner as a Cyclone DDS node that ROS 2 (rmw_cyclonedds_cpp) "
-                       "understands.",
-                       argc, argv, first);
-}
-
 }  // namespace dtmpc::cli

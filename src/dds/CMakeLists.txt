@@ -46,6 +46,8 @@ configure_file(loopback_config.cc.in ${CMAKE_CURRENT_BINARY_DIR}/loopback_config
 
 add_library(dtmpc_dds STATIC
   adapter.cc
+  dds_sim.cc
+  node.cc
   entities.cc
   qos.cc
   ros_views.cc

@@ -147,6 +147,8 @@ LoopSimulation::LoopSimulation(const Scenario& scenario, const Planner& helpers)
   total_ticks_ = static_cast<int>(std::llround(cfg.loop.duration_s / cfg.ocp.sample_time_s));
 }
 
+LoopSimulation::~LoopSimulation() = default;
+
 double LoopSimulation::time_s() const { return tick_ * scenario_.config.ocp.sample_time_s; }
 
 const LoopSimulation::Request& LoopSimulation::begin_replan() {

@@ -89,6 +89,9 @@ class LoopSimulation {
   /// Keeps references to `scenario` and `helpers` (a planner of the scenario, used only for its
   /// route-following helpers: hold, prediction and Z-plan inputs), which must outlive it.
   LoopSimulation(const Scenario& scenario, const Planner& helpers);
+  ~LoopSimulation();
+  LoopSimulation(const LoopSimulation&) = delete;
+  LoopSimulation& operator=(const LoopSimulation&) = delete;
 
   /// The run's duration (loop.duration_s) has been simulated.
   bool done() const { return tick_ >= total_ticks_; }
