@@ -10,6 +10,37 @@ target_compile_definitions(dds_msg_idl_test
 dtmpc_test(dds_adapter_test adapter_test.cc)
 target_link_libraries(dds_adapter_test PRIVATE dtmpc_dds)
 
-# DDS domain ids of the tests (each test its own): 100-103 serialization_test.
+# DDS domain ids of the tests (each test its own): 100-104 serialization_test.
 dtmpc_test(dds_serialization_test serialization_test.cc)
 target_link_libraries(dds_serialization_test PRIVATE dtmpc_dds)
+
+# Tests that run the dtmpc executable as node and sim processes. They stop their processes by pid
+# (tests/dds/child_process.h) and bound every wait; the children bound their own life as well
+# (--run-for, --wait-for-node), so nothing outlives a test killed at the CTest timeout.
+function(dtmpc_dds_process_test name)
+  add_executable(${name} ${ARGN})
+  target_link_libraries(${name} PRIVATE dtmpc_lib dtmpc_dds dtmpc_warnings GTest::gtest
+                                        GTest::gtest_main)
+  target_include_directories(${name} PRIVATE ${PROJECT_SOURCE_DIR}/tests)
+  target_compile_definitions(${name} PRIVATE DTMPC_EXE="$<TARGET_FILE:dtmpc>")
+  add_dependencies(${name} dtmpc)
+  gtest_discover_tests(${name} TEST_PREFIX "${name}." DISCOVERY_TIMEOUT 60
+                       PROPERTIES TIMEOUT 900)
+endfunction()
+
+# 120-121: two_process_loop_test.
+dtmpc_dds_process_test(dds_two_process_loop_test two_process_loop_test.cc)
+
+# 110: discovery_test.
+dtmpc_dds_process_test(dds_discovery_test discovery_test.cc)
+
+# 140: ddsperf ping/pong (cyclonedds-tools) with the loopback configuration.
+find_program(DTMPC_DDSPERF ddsperf REQUIRED)
+add_test(NAME dds_ddsperf_pingpong
+         COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/ddsperf_pingpong.sh
+                 ${PROJECT_SOURCE_DIR}/src/dds/cyclonedds-loopback.xml 140
+                 ${CMAKE_CURRENT_BINARY_DIR}/ddsperf)
+set_tests_properties(dds_ddsperf_pingpong PROPERTIES TIMEOUT 120 LABELS dds)
+
+# 130-133: fault_test.
+dtmpc_dds_process_test(dds_fault_test fault_test.cc)
