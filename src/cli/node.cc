@@ -4,6 +4,7 @@
 #include "dtmpc/dds/node.h"
 
 #include <csignal>
+#include <cstdio>
 #include <iostream>
 
 #include "dtmpc/dds/topics.h"
@@ -76,6 +77,20 @@ int node_command(int argc, char** argv, int first) {
   std::cout << "dtmpc node: " << s.replans << " replans (" << s.accepted << " accepted), "
             << s.stale_commands << " Z-plan commands for stale inputs, " << s.rejected_samples
             << " rejected samples, " << s.route_updates << " route updates\n";
+  if (s.wall_s > 0.0) {
+    std::printf(
+        "dtmpc node: CPU %.3f s over %.1f s wall, of which %.3f s in Planner::replan; beside "
+        "the solves %.2f %% of one core\n",
+        s.cpu_s, s.wall_s, s.planning_cpu_s, 100.0 * (s.cpu_s - s.planning_cpu_s) / s.wall_s);
+  }
+  const auto times = [](const char* what, const dds::RecentTimes& t) {
+    if (t.empty()) return;
+    std::printf("dtmpc node: %s: median %.3f ms, p99 %.3f ms, max %.3f ms over %zu replans\n", what,
+                t.quantile(0.5), t.quantile(0.99), t.quantile(1.0), t.size());
+  };
+  times("Planner::replan beyond setup + solve (scene, evaluation)", s.evaluation_ms);
+  times("Plan encoded and written", s.plan_write_ms);
+  times("ROS views (paths, markers) encoded and written after it", s.views_write_ms);
   return 0;
 }
 

@@ -66,6 +66,7 @@ int sim_command(int argc, char** argv, int first) {
   std::signal(SIGTERM, stop_sim);
   double next_report = 1.0;
   RunResult run;
+  dds::TransportLatency latency;
   try {
     run = dds::run_dds_simulation(
         scenario, domain, options, std::cerr,
@@ -74,7 +75,7 @@ int sim_command(int argc, char** argv, int first) {
           std::fprintf(stderr, "  t = %4.1f / %.1f s\n", t, duration);
           next_report = std::floor(t) + 1.0;
         },
-        &g_stop);
+        &g_stop, &latency);
   } catch (const dds::NoNodeError& e) {
     std::cerr << "dtmpc sim: " << e.what() << "\n";
     return 1;
@@ -82,6 +83,15 @@ int sim_command(int argc, char** argv, int first) {
   std::signal(SIGINT, SIG_DFL);
   std::signal(SIGTERM, SIG_DFL);
   print_summary(std::cout, run.summary);
+  if (!latency.added_ms.empty()) {
+    std::printf(
+        "transport latency per replan (plan round trip - node's setup + solve): median %.3f ms, "
+        "p99 %.3f ms, max %.3f ms over %zu plans\n",
+        latency.added_ms.quantile(0.5), latency.added_ms.quantile(0.99),
+        latency.added_ms.quantile(1.0), latency.added_ms.size());
+    std::printf("  of which decoding the Plan here: median %.3f ms, p99 %.3f ms\n",
+                latency.decode_ms.quantile(0.5), latency.decode_ms.quantile(0.99));
+  }
   if (const auto out = p.maybe("out")) {
     write_file_atomically(*out, run_to_json(run).dump(1) + "\n");
     std::cout << "log written to " << *out << "\n";

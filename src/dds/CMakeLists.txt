@@ -42,6 +42,7 @@ target_include_directories(dtmpc_msgs_c PUBLIC ${CMAKE_CURRENT_BINARY_DIR})
 
 # The loopback configuration, compiled in from its one source file.
 file(READ ${CMAKE_CURRENT_SOURCE_DIR}/cyclonedds-loopback.xml DTMPC_LOOPBACK_XML)
+set_property(DIRECTORY APPEND PROPERTY CMAKE_CONFIGURE_DEPENDS cyclonedds-loopback.xml)
 configure_file(loopback_config.cc.in ${CMAKE_CURRENT_BINARY_DIR}/loopback_config.cc @ONLY)
 
 add_library(dtmpc_dds STATIC

@@ -1,14 +1,17 @@
 #include "dtmpc/dds/dds_sim.h"
 
+#include <algorithm>
 #include <chrono>
 #include <cmath>
 #include <cstdio>
+#include <limits>
 #include <optional>
 #include <thread>
 
 #include "dtmpc/dds/adapter.h"
 #include "dtmpc/dds/qos.h"
 #include "dtmpc/dds/topics.h"
+#include "dtmpc/planner/command_queue.h"
 #include "dtmpc/solvers/backend_registry.h"
 
 namespace dtmpc::dds {
@@ -100,7 +103,10 @@ class SimTransport {
         if (std::abs(m.t_s - stamp_s) > 1e-6) return;
         PlannerStep step;
         std::string error;
-        if (!decode(m, config, &step, nullptr, &error)) {
+        const auto t0 = Clock::now();
+        const bool decoded = decode(m, config, &step, nullptr, &error);
+        decode_ms.add(std::chrono::duration<double, std::milli>(Clock::now() - t0).count());
+        if (!decoded) {
           *why = "the node's plan was rejected: " + error;
           found.reset();
           return;
@@ -108,15 +114,26 @@ class SimTransport {
         found = std::move(step);
       });
       if (found || !why->empty()) return found;
+      // A node that leaves the domain (killed, restarted) will not answer: no need to wait for
+      // the deadline. Checked every kMatchPoll at least.
+      if (plans_.matched() == 0) {
+        *why = "the dtmpc node left the domain before answering";
+        return std::nullopt;
+      }
       const auto now = Clock::now();
       if (now >= deadline) return std::nullopt;
       const dds_duration_t timeout =
-          std::chrono::duration_cast<std::chrono::nanoseconds>(deadline - now).count();
+          std::chrono::duration_cast<std::chrono::nanoseconds>(std::min(deadline - now, kMatchPoll))
+              .count();
       check(dds_waitset_wait(waitset_.get(), nullptr, 0, timeout), "dds_waitset_wait");
     }
   }
 
+  RecentTimes decode_ms;
+
  private:
+  static constexpr Clock::duration kMatchPoll = std::chrono::milliseconds(50);
+
   std::string frame_id_;
   Entity participant_;
   Writer<msg::EgoState> ego_;
@@ -147,7 +164,8 @@ PlannerStep fallback_step(const LoopSimulation::Request& r, const RunConfig& con
 
 RunResult run_dds_simulation(const Scenario& scenario, dds_domainid_t domain,
                              const SimOptions& options, std::ostream& log,
-                             const ProgressCallback& progress, const std::atomic<bool>* stop) {
+                             const ProgressCallback& progress, const std::atomic<bool>* stop,
+                             TransportLatency* latency) {
   const RunConfig& cfg = scenario.config;
   // The planner here is only the vehicle's route-following helper (hold, Z-plan inputs).
   const Planner helpers(scenario, make_solver(cfg.loop.solver, backend_options(cfg)));
@@ -188,18 +206,27 @@ RunResult run_dds_simulation(const Scenario& scenario, dds_domainid_t domain,
       why = "no dtmpc node on the domain";
       fresh_node = true;
     } else {
+      const auto sent = Clock::now();
       dds.publish(r, scenario);
       const double budget = fresh_node
                                 ? std::max(cfg.solver.time_budget_s, cfg.loop.initial_time_budget_s)
                                 : cfg.solver.time_budget_s;
       const double wait_s = budget + options.plan_margin_s;
       step = dds.wait_plan(r.time_s, Clock::now() + wall(wait_s), cfg, &why);
+      if (step && latency != nullptr && step->summary.status != SolveStatus::kNotRun) {
+        const double round_trip_ms =
+            std::chrono::duration<double, std::milli>(Clock::now() - sent).count();
+        latency->added_ms.add(round_trip_ms - step->setup_ms - step->summary.wall_time_s * 1e3);
+      }
       if (!step && why.empty()) {
         why = "no plan from the node within " + fixed(wait_s, 2) + " s";
         fresh_node = true;
       }
     }
-    if (step && step->pinned != r.pinned) {
+    std::vector<double> executed = r.pinned;  // as the planner takes them (its own copy)
+    if (!r.x0.empty())
+      clip_pinned_at_standstill(r.x0[StateIndex::kV], cfg.ocp.sample_time_s, &executed);
+    if (step && step->pinned != executed) {
       why = "the node planned for other pinned inputs than the vehicle executes";
       step.reset();
     }
@@ -224,6 +251,7 @@ RunResult run_dds_simulation(const Scenario& scenario, dds_domainid_t domain,
     }
     if (progress) progress(sim.time_s(), cfg.loop.duration_s);
   }
+  if (latency != nullptr) latency->decode_ms = dds.decode_ms;
   return sim.result();
 }
 

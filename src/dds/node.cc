@@ -16,6 +16,9 @@
 #include "dtmpc/planner/weight_override.h"
 #include "dtmpc/solvers/backend_registry.h"
 
+#include <sys/resource.h>
+#include <time.h>
+
 namespace dtmpc::dds {
 namespace {
 
@@ -51,6 +54,20 @@ struct StampOrder {
     received = Clock::now();
   }
 };
+
+/// CPU time [s] of the whole process (every thread, user + system).
+double process_cpu_s() {
+  rusage u{};
+  getrusage(RUSAGE_SELF, &u);
+  return u.ru_utime.tv_sec + u.ru_stime.tv_sec + 1e-6 * (u.ru_utime.tv_usec + u.ru_stime.tv_usec);
+}
+
+/// CPU time [s] of the calling thread.
+double thread_cpu_s() {
+  timespec t{};
+  clock_gettime(CLOCK_THREAD_CPUTIME_ID, &t);
+  return t.tv_sec + 1e-9 * t.tv_nsec;
+}
 
 std::string backwards(double t, double previous) {
   return "header.stamp " + fixed(t, 3) + " s is not after the previous sample's " +
@@ -172,6 +189,8 @@ void PlannerNode::Impl::run() {
   next_watchdog = start + period;
   next_diagnostics = start;
   next_summary = start + std::chrono::seconds(5);
+  const Clock::time_point run_start = Clock::now();
+  const double cpu_start = process_cpu_s();
   while (!stop.load()) {
     Clock::time_point wake = std::min({next_watchdog, next_diagnostics, end});
     if (ego_pending) {
@@ -216,6 +235,8 @@ void PlannerNode::Impl::run() {
           << "\n";
     }
   }
+  stats.wall_s = seconds(Clock::now() - run_start);
+  stats.cpu_s = process_cpu_s() - cpu_start;
 }
 
 void PlannerNode::Impl::reject(const std::string& topic, const std::string& error) {
@@ -377,7 +398,12 @@ void PlannerNode::Impl::plan() {
     const bool reported = !ego->pinned.empty();
     if (!reported && mirror->empty()) mirror->hold(x0);
     const std::vector<double> pinned = reported ? ego->pinned : mirror->pinned(x0);
+    const double cpu0 = thread_cpu_s();
+    const Clock::time_point wall0 = Clock::now();
     step = planner->replan(t, x0, pinned, perception);
+    stats.planning_cpu_s += thread_cpu_s() - cpu0;
+    stats.evaluation_ms.add(seconds(Clock::now() - wall0) * 1e3 - step.setup_ms -
+                            step.summary.wall_time_s * 1e3);
     enforce_replan_deadline(scenario->config, &step);
     if (!reported) {
       mirror->commit(step);
@@ -406,6 +432,7 @@ void PlannerNode::Impl::command_z_plan(const std::string& reason) {
   step.solved = false;
   step.note = "stale inputs: " + reason;
   step.summary = SolveSummary();
+  step.setup_ms = 0.0;
   step.summary.solver = scenario->config.loop.solver;
   step.summary.message = step.note;
   ++stats.stale_commands;
@@ -418,11 +445,14 @@ void PlannerNode::Impl::command_z_plan(const std::string& reason) {
 
 void PlannerNode::Impl::publish(const PlannerStep& step) {
   const RunConfig& cfg = scenario->config;
+  const Clock::time_point t0 = Clock::now();
   {
     OwnedSample<msg::Plan> m;
     encode(step, index++, nx, cfg, opt.frame_id, m.get());
     plan_writer.write(*m);
   }
+  const Clock::time_point t1 = Clock::now();
+  stats.plan_write_ms.add(seconds(t1 - t0) * 1e3);
   const int M = step.plan.num_branches();
   while (static_cast<int>(branch_writers.size()) < M) {
     const QosPtr qos = ros_qos();
@@ -448,6 +478,7 @@ void PlannerNode::Impl::publish(const PlannerStep& step) {
   OwnedSample<msg::MarkerArray> markers;
   encode_markers(step, cfg, opt.frame_id, markers.get());
   markers_writer.write(*markers);
+  stats.views_write_ms.add(seconds(Clock::now() - t1) * 1e3);
 }
 
 void PlannerNode::Impl::publish_diagnostics() {

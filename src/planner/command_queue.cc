@@ -1,8 +1,18 @@
 #include "dtmpc/planner/command_queue.h"
 
+#include <algorithm>
 #include <stdexcept>
 
 namespace dtmpc {
+
+void clip_pinned_at_standstill(double v0, double sample_time_s, std::vector<double>* pinned) {
+  double v = v0;
+  for (size_t i = 0; i + kMpccInputDim <= pinned->size(); i += kMpccInputDim) {
+    double& a = (*pinned)[i + InputIndex::kAccel];
+    a = std::max(a, -v / sample_time_s);
+    v = std::max(0.0, v + a * sample_time_s);
+  }
+}
 
 CommandQueue::CommandQueue(const Planner& planner)
     : planner_(planner), k_(planner.config().ocp.pinned_steps) {}

@@ -9,6 +9,7 @@
 
 #include "dtmpc/ocp/multiple_shooting.h"
 #include "dtmpc/planner/braking_reference.h"
+#include "dtmpc/planner/command_queue.h"
 #include "dtmpc/planner/prediction.h"
 #include "dtmpc/safety/chance_constraints.h"
 #include "dtmpc/safety/collision_ellipse.h"
@@ -467,17 +468,7 @@ PlannerStep Planner::replan(double time_s, const std::vector<double>& x0,
     step.note = step.summary.message;
     return step;
   }
-  // Pinned decelerations past standstill are clipped (the vehicle does not
-  // reverse; the simulator and the vehicle stop there too), so the pinned
-  // rollout never reaches negative speeds the OCP's bound v >= 0 excludes.
-  {
-    double v = x0[StateIndex::kV];
-    for (int i = 0; i < o.pinned_steps; ++i) {
-      double& a = step.pinned[i * kMpccInputDim + InputIndex::kAccel];
-      a = std::max(a, -v / o.sample_time_s);
-      v = std::max(0.0, v + a * o.sample_time_s);
-    }
-  }
+  clip_pinned_at_standstill(x0[StateIndex::kV], o.sample_time_s, &step.pinned);
   const std::vector<double>& pinned_ok = step.pinned;
   step.scene = build_scene(x0, perception, &step.decision);
   // At and near standstill g_cnt contains the braking rollout: feasible by

@@ -312,6 +312,7 @@ TEST(SimFaults, NodeRestartedMidRunTheSimFallsBackAndResumes) {
       ++missing;
       const std::string note = s.value("note", "");
       EXPECT_TRUE(note == "no dtmpc node on the domain" ||
+                  note == "the dtmpc node left the domain before answering" ||
                   note.rfind("no plan from the node within", 0) == 0)
           << note;
     }

@@ -13,8 +13,13 @@
 #include <dds/ddsi/ddsi_serdata.h>
 #include <gtest/gtest.h>
 
+#include "dtmpc/dds/adapter.h"
 #include "dtmpc/dds/qos.h"
+#include "dtmpc/dds/ros_views.h"
 #include "dtmpc/dds/types.h"
+#include "dtmpc/io/run_log.h"
+#include "dtmpc/scenario/scenario_loader.h"
+#include "dtmpc/sim/closed_loop.h"
 
 #include "dds/dds_test_util.h"
 #include "dtmpc_msgs/msg/Object.h"
@@ -60,6 +65,26 @@ class Wire {
     testing::use_loopback_config();
     participant_ = make_participant(domain);
   }
+  /// The bytes on the wire of `sample` (encapsulation header included), as a typed writer on
+  /// `topic` sends them.
+  template <class T>
+  Bytes serialized(const T& sample, const std::string& topic) {
+    Writer<T> w(participant_.get(), topic, ros_qos().get());
+    Reader<T> r(participant_.get(), topic, ros_qos().get());
+    EXPECT_TRUE(testing::wait_for([&] { return w.matched() == 1; }));
+    w.write(sample);
+    ddsi_serdata* sd = nullptr;
+    dds_sample_info_t info;
+    EXPECT_TRUE(testing::wait_for([&] {
+      return check(dds_takecdr(r.entity(), &sd, 1, &info, DDS_ANY_STATE), "dds_takecdr") == 1;
+    }));
+    if (sd == nullptr) return {};
+    Bytes bytes(ddsi_serdata_size(sd));
+    ddsi_serdata_to_ser(sd, 0, bytes.size(), bytes.data());
+    ddsi_serdata_unref(sd);
+    return bytes;
+  }
+
   template <class T>
   Bytes round_trip(const T& sample, const Bytes& golden, const std::string& topic, T* decoded,
                    QosPtr qos = ros_qos()) {
@@ -344,6 +369,37 @@ TEST(Xcdr1Golden, DtmpcMsgsObject) {
   ASSERT_EQ(back->routes._length, 1u);
   EXPECT_STREQ(back->routes._buffer[0].route, "r");
   EXPECT_EQ(back->routes._buffer[0].s_on_route_m, 12.0);
+}
+
+// The size of what a node publishes per replan, for docs/ros2.md: a Plan of M = 2 branches over
+// N = 60 steps (phantom_cleared, the paper's horizon) and its MarkerArray. The Plan must hold at
+// least its branches' states and inputs as doubles (a lower bound that catches a layout that
+// drops them) and stays far below what a replan period carries over loopback (< 1 MiB).
+TEST(PlanSize, TwoBranchesOverSixtyStepsOnTheWire) {
+  const Scenario s =
+      load_scenario("phantom_cleared", {"loop.duration_s=0.4", "solver.time_budget_s=5.0"});
+  const RunResult run = run_closed_loop(s);
+  ASSERT_FALSE(run.steps.empty());
+  const PlannerStep& step = run.steps.back();
+  ASSERT_TRUE(step.solved) << step.note;
+  const int M = step.plan.num_branches(), N = s.config.ocp.num_steps;
+  ASSERT_EQ(M, 2);
+  ASSERT_EQ(N, 60);
+  const int nx = mpcc_state_dim(run.config.loop.planner_model);
+  OwnedSample<msg::Plan> plan;
+  encode(step, 0, nx, run.config, kDefaultFrameId, plan.get());
+  OwnedSample<msg::MarkerArray> markers;
+  encode_markers(step, run.config, kDefaultFrameId, markers.get());
+  Wire wire(104);
+  const Bytes plan_bytes = wire.serialized(*plan, "rt/dtmpc_test/plan");
+  const Bytes marker_bytes = wire.serialized(*markers, "rt/dtmpc_test/markers");
+  const size_t branch_doubles = static_cast<size_t>(M) * ((N + 1) * nx + N * 3);
+  EXPECT_GE(plan_bytes.size(), 8 * branch_doubles);
+  EXPECT_LT(plan_bytes.size(), 1u << 20);
+  std::cout << "serialized Plan (M = " << M << ", N = " << N << ", nx = " << nx
+            << "): " << plan_bytes.size() << " bytes; MarkerArray: " << marker_bytes.size()
+            << " bytes; run-log record: " << step_to_json(step, nx).dump().size()
+            << " bytes of JSON\n";
 }
 
 }  // namespace

@@ -6,10 +6,10 @@
 // stamp. Simulated time stands still while it waits, so the two processes reproduce the
 // in-process loop (lockstep); with realtime_factor > 0 it also paces itself to the wall clock.
 //
-// When no plan comes (no node on the domain, a node that was killed, a plan later than the
-// node's budget plus plan_margin_s, a plan for other pinned inputs, or one that does not decode)
-// the replan is logged as not accepted with the reason, and the vehicle falls back exactly as in
-// `dtmpc run`: it finishes what the last accepted plan committed, then brakes on its Z-plan.
+// When no plan comes (no node on the domain, a node that left it while solving, a plan later than
+// the node's budget plus plan_margin_s, a plan for other pinned inputs, or one that does not
+// decode) the replan is logged as not accepted with the reason, and the vehicle falls back exactly
+// as in `dtmpc run`: it finishes what the last accepted plan committed, then brakes on its Z-plan.
 // Every such tick is flagged "fallback" in the log. When the node returns, its plans are executed
 // again.
 
@@ -17,9 +17,11 @@
 #include <functional>
 #include <ostream>
 #include <string>
+#include <vector>
 
 #include <dds/dds.h>
 
+#include "dtmpc/dds/recent_times.h"
 #include "dtmpc/scenario/scenario.h"
 #include "dtmpc/sim/closed_loop.h"
 
@@ -36,6 +38,17 @@ struct SimOptions {
   bool verbose = true;
 };
 
+/// Wall-clock cost of the transport, per replan the node answered: from publishing the perception
+/// to holding the decoded plan, minus the node's own setup and solve times as its plan reports
+/// them (SolverSummary setup_ms + solve_ms). What remains is what the second process adds to the
+/// in-process loop: encoding, DDS over loopback both ways, the node's input handling, its safety
+/// evaluation after the solve and its publishing of the ROS views (an upper bound, as the
+/// evaluation also runs in process). [ms]
+struct TransportLatency {
+  RecentTimes added_ms;
+  RecentTimes decode_ms;  ///< of which decoding the Plan in this process
+};
+
 /// No node appeared within SimOptions::wait_for_node_s.
 struct NoNodeError : std::runtime_error {
   using std::runtime_error::runtime_error;
@@ -47,6 +60,7 @@ struct NoNodeError : std::runtime_error {
 RunResult run_dds_simulation(const Scenario& scenario, dds_domainid_t domain,
                              const SimOptions& options, std::ostream& log,
                              const ProgressCallback& progress = {},
-                             const std::atomic<bool>* stop = nullptr);
+                             const std::atomic<bool>* stop = nullptr,
+                             TransportLatency* latency = nullptr);
 
 }  // namespace dtmpc::dds

@@ -24,6 +24,7 @@
 #include <dds/dds.h>
 
 #include "dtmpc/dds/adapter.h"
+#include "dtmpc/dds/recent_times.h"
 #include "dtmpc/scenario/scenario.h"
 
 namespace dtmpc::dds {
@@ -47,6 +48,16 @@ struct NodeStats {
   int stale_commands = 0;    ///< Z-plan commands for stale inputs
   int rejected_samples = 0;  ///< input samples rejected as semantically bad
   int route_updates = 0;     ///< route maps that changed the planner's routes
+  /// CPU budget of the node beside its solves (the 5 % target of docs/ros2.md): wall time of
+  /// run(), process CPU during it (user + system, every thread, Cyclone's included) and the
+  /// planning thread's CPU inside Planner::replan. [s]
+  double wall_s = 0.0;
+  double cpu_s = 0.0;
+  double planning_cpu_s = 0.0;
+  /// Where a replan's wall time goes beside the solve (docs/ros2.md, "Measured figures"):
+  /// Planner::replan beyond its reported setup and solve (scene, safety evaluation: the same in
+  /// process), encoding and writing the Plan, then the ROS views (paths, markers) after it. [ms]
+  RecentTimes evaluation_ms, plan_write_ms, views_write_ms;
 };
 
 class PlannerNode {

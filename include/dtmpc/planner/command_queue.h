@@ -15,6 +15,13 @@
 
 namespace dtmpc {
 
+/// The pinned inputs as the planner executes them from measured speed v0 [m/s]: decelerations
+/// past standstill are clipped (the vehicle does not reverse; the simulator and the vehicle stop
+/// there too), a_i >= -v_i / t_s, so the pinned rollout never reaches the negative speeds the
+/// OCP's bound v >= 0 excludes. `pinned` holds k * {delta, a, s_dot}; only the a entries change.
+/// Planner::replan applies it, and `dtmpc sim --dds` to check that a plan answers its request.
+void clip_pinned_at_standstill(double v0, double sample_time_s, std::vector<double>* pinned);
+
 class CommandQueue {
  public:
   /// Uses `planner`'s route-following helpers (hold, prediction, Z-plan inputs), which must
