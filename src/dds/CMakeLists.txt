@@ -49,6 +49,7 @@ add_library(dtmpc_dds STATIC
   adapter.cc
   dds_sim.cc
   node.cc
+  plan_feed.cc
   entities.cc
   qos.cc
   ros_views.cc
