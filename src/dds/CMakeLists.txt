@@ -47,6 +47,7 @@ configure_file(loopback_config.cc.in ${CMAKE_CURRENT_BINARY_DIR}/loopback_config
 
 add_library(dtmpc_dds STATIC
   adapter.cc
+  plan_adapter.cc
   dds_sim.cc
   node.cc
   plan_feed.cc
