@@ -142,9 +142,8 @@ Bytes golden_path() {
   return b;
 }
 
-TEST(Xcdr1Golden, NavMsgsPath) {
-  Wire wire(100);
-  OwnedSample<msg::Path> path;
+/// The path golden_path() encodes: stamp 1.5 s, frame "map", one pose at (1, 2) stamped 1.6 s.
+void fill_known_path(msg::Path* path) {
   path->header.stamp = {1, 500000000};
   path->header.frame_id = dds_string_dup("map");
   path->poses._buffer = static_cast<geometry_msgs_msg_dds__PoseStamped_*>(
@@ -153,6 +152,12 @@ TEST(Xcdr1Golden, NavMsgsPath) {
   path->poses._release = true;
   path->poses._buffer[0] = {{{1, 600000000}, dds_string_dup("map")},
                             {{1.0, 2.0, 0.0}, {0.0, 0.0, 0.0, 1.0}}};
+}
+
+TEST(Xcdr1Golden, NavMsgsPath) {
+  Wire wire(100);
+  OwnedSample<msg::Path> path;
+  fill_known_path(path.get());
   OwnedSample<msg::Path> back;
   EXPECT_EQ(wire.round_trip(*path, golden_path(), "rt/dtmpc_test/path", back.get()), golden_path());
   EXPECT_EQ(back->header.stamp.sec, 1);
@@ -171,14 +176,7 @@ TEST(Xcdr1Golden, NavMsgsPath) {
 TEST(Xcdr1Golden, Xcdr2EncodingOfThePathDiffers) {
   Wire wire(103);
   OwnedSample<msg::Path> path;
-  path->header.stamp = {1, 500000000};
-  path->header.frame_id = dds_string_dup("map");
-  path->poses._buffer = static_cast<geometry_msgs_msg_dds__PoseStamped_*>(
-      dds_alloc(sizeof(geometry_msgs_msg_dds__PoseStamped_)));
-  path->poses._length = path->poses._maximum = 1;
-  path->poses._release = true;
-  path->poses._buffer[0] = {{{1, 600000000}, dds_string_dup("map")},
-                            {{1.0, 2.0, 0.0}, {0.0, 0.0, 0.0, 1.0}}};
+  fill_known_path(path.get());
   QosPtr xcdr2 = ros_qos();
   const dds_data_representation_id_t v2 = DDS_DATA_REPRESENTATION_XCDR2;
   dds_qset_data_representation(xcdr2.get(), 1, &v2);
