@@ -211,7 +211,11 @@ RunResult run_dds_simulation(const Scenario& scenario, dds_domainid_t domain,
       const double budget = fresh_node
                                 ? std::max(cfg.solver.time_budget_s, cfg.loop.initial_time_budget_s)
                                 : cfg.solver.time_budget_s;
-      const double wait_s = budget + options.plan_margin_s;
+      // In the iterations budget mode no clock may change the outcome: wait as long as for a
+      // node to appear.
+      const double wait_s = cfg.solver.deterministic()
+                                ? std::max(budget + options.plan_margin_s, options.wait_for_node_s)
+                                : budget + options.plan_margin_s;
       step = dds.wait_plan(r.time_s, Clock::now() + wall(wait_s), cfg, &why);
       if (step && latency != nullptr && step->summary.status != SolveStatus::kNotRun) {
         const double round_trip_ms =

@@ -79,6 +79,7 @@ void encode(const PlannerStep& p, int index, int nx, const RunConfig& config,
   out->index = index;
   out->t_s = p.time_s;
   out->accepted = p.solved;
+  out->deadline_missed = p.deadline_missed;
   out->note = dup(p.note);
   assign(out->ego_measured, p.x0);
   assign(out->pinned_inputs, p.pinned);
@@ -139,6 +140,7 @@ void encode(const PlannerStep& p, int index, int nx, const RunConfig& config,
   os.raw_status = dup(s.raw_status_name);
   os.message = dup(s.message);
   os.iterations = s.iterations;
+  os.iteration_budget = p.iteration_budget;
   os.solve_ms = s.wall_time_s * 1e3;
   os.setup_ms = p.setup_ms;
   os.derivative_ms = s.derivative_time_s * 1e3;
@@ -225,6 +227,7 @@ bool decode(const msg::Plan& in, const RunConfig& config, PlannerStep* out, int*
   PlannerStep p;
   p.time_s = in.t_s;
   p.solved = in.accepted;
+  p.deadline_missed = in.deadline_missed;
   p.note = str(in.note);
   p.x0 = doubles(in.ego_measured);
   p.pinned = doubles(in.pinned_inputs);
@@ -305,6 +308,7 @@ bool decode(const msg::Plan& in, const RunConfig& config, PlannerStep* out, int*
   ps.raw_status_name = str(s.raw_status);
   ps.message = str(s.message);
   ps.iterations = s.iterations;
+  p.iteration_budget = s.iteration_budget;
   ps.wall_time_s = s.solve_ms * 1e-3;
   p.setup_ms = s.setup_ms;
   ps.derivative_time_s = s.derivative_ms * 1e-3;

@@ -7,11 +7,11 @@
 // in-process loop (lockstep); with realtime_factor > 0 it also paces itself to the wall clock.
 //
 // When no plan comes (no node on the domain, a node that left it while solving, a plan later than
-// the node's budget plus plan_margin_s, a plan for other pinned inputs, or one that does not
-// decode) the replan is logged as not accepted with the reason, and the vehicle falls back exactly
-// as in `dtmpc run`: it finishes what the last accepted plan committed, then brakes on its Z-plan.
-// Every such tick is flagged "fallback" in the log. When the node returns, its plans are executed
-// again.
+// the node's budget plus plan_margin_s (in the iterations budget mode: wait_for_node_s), a plan
+// for other pinned inputs, or one that does not decode) the replan is logged as not accepted with
+// the reason, and the vehicle falls back exactly as in `dtmpc run`: it finishes what the last
+// accepted plan committed, then brakes on its Z-plan. Every such tick is flagged "fallback" in the
+// log. When the node returns, its plans are executed again.
 
 #include <atomic>
 #include <functional>

@@ -1,8 +1,8 @@
 #pragma once
 // The real-time deadline of a replan (paper Section V-A): the solve runs while the k pinned inputs
 // execute, so a plan whose setup and solve took longer than its wall-clock budget t_pin arrives
-// too late to be executed (in the wall-clock budget mode). Applied by every loop that executes plans (sim/closed_loop.h and
-// `dtmpc node`), so they judge lateness alike.
+// too late to be executed (in the wall-clock budget mode). Applied by every loop that executes
+// plans (sim/closed_loop.h and `dtmpc node`), so they judge lateness alike.
 
 #include "dtmpc/planner/planner.h"
 

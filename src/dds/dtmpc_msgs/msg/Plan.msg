@@ -11,6 +11,7 @@ int32 index             # replan number of this node, 0-based
 float64 t_s             # stamp of the ego state the plan starts from [s]
 bool accepted
 string note             # why the plan was not accepted (empty when it was)
+bool deadline_missed    # the budget ran out: the solver stopped at it, or the plan came too late
 float64[] ego_measured  # the measured MPCC state x_0 (state_layout)
 float64[] pinned_inputs # k rows of input_layout executed during the solve
 int32 shared_until_index  # branches share support points 0..shared_until_index (2k)

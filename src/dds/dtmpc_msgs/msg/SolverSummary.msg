@@ -4,6 +4,7 @@ string status      # success, acceptable, max_iterations, time_limit, infeasible
 string raw_status  # the backend's own status name
 string message
 int32 iterations
+int32 iteration_budget  # iterations the budget stood for (solver.budget_mode iterations); 0: wall clock
 float64 solve_ms
 float64 setup_ms       # scene, OCP and NLP construction
 float64 derivative_ms
