@@ -9,9 +9,11 @@ add_library(dtmpc_lib
   ocp/evaluator.cc
   ocp/scene.cc
   planner/braking_reference.cc
+  planner/command_queue.cc
   planner/decision.cc
   planner/planner.cc
   planner/prediction.cc
+  planner/weight_override.cc
   sim/closed_loop.cc
   sim/geometry.cc
   sim/sensor.cc
@@ -92,6 +94,8 @@ target_link_libraries(dtmpc_server
   PUBLIC dtmpc_lib PkgConfig::HTTPLIB Threads::Threads
   PRIVATE dtmpc_warnings)
 
+add_subdirectory(dds)
+
 add_executable(dtmpc
   cli/main.cc
   cli/allocator.cc
@@ -102,14 +106,16 @@ add_executable(dtmpc
   cli/compare_request.cc
   cli/compare_run.cc
   cli/compare_tables.cc
-  cli/not_yet.cc
+  cli/dds_options.cc
+  cli/node.cc
   cli/report.cc
   cli/run.cc
   cli/run_options.cc
   cli/serve.cc
+  cli/sim.cc
   cli/sweep.cc
 )
-target_link_libraries(dtmpc PRIVATE dtmpc_lib dtmpc_server dtmpc_warnings)
+target_link_libraries(dtmpc PRIVATE dtmpc_lib dtmpc_server dtmpc_dds dtmpc_warnings)
 # The built page that `dtmpc serve` offers unless --web-dir says otherwise.
 set(DTMPC_WEB_DIST_DIR "${PROJECT_SOURCE_DIR}/web/dist" CACHE PATH
     "Directory of the built dashboard page served by dtmpc serve")
