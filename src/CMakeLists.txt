@@ -1,6 +1,13 @@
 # The planner library (everything but the CLI) and the dtmpc executable.
 
 add_library(dtmpc_lib
+  campaign/audit.cc
+  campaign/local_executor.cc
+  campaign/slurm.cc
+  campaign/spec.cc
+  campaign/statistics.cc
+  campaign/store.cc
+  campaign/summary.cc
   core/version.cc
   eval/bench.cc
   environment/perception.cc
@@ -76,6 +83,7 @@ add_executable(dtmpc
   cli/allocator.cc
   cli/args.cc
   cli/bench.cc
+  cli/campaign.cc
   cli/compare.cc
   cli/compare_json.cc
   cli/compare_request.cc

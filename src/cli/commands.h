@@ -13,5 +13,6 @@ int report_command(int argc, char** argv, int first);
 int sweep_command(int argc, char** argv, int first);
 int serve_command(int argc, char** argv, int first);
 int node_command(int argc, char** argv, int first);
+int campaign_command(int argc, char** argv, int first);
 
 }  // namespace dtmpc::cli

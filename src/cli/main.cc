@@ -39,6 +39,8 @@ constexpr Command kCommands[] = {
     {"compare", "compare solver backends on a scenario", dtmpc::cli::compare_command},
     {"bench", "replanning-time benchmark (paper Table II and scaling rows)",
      dtmpc::cli::bench_command},
+    {"campaign", "risk audit: many randomized episodes, locally or on Slurm",
+     dtmpc::cli::campaign_command},
     {"report", "regenerate docs/results.md and its figures", dtmpc::cli::report_command},
     {"sweep", "scenarios over many noise seeds: failed replans by cause",
      dtmpc::cli::sweep_command},
