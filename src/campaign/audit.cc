@@ -84,11 +84,13 @@ EpisodeAudit audit_run(const Scenario& scenario, const RunResult& run) {
     world.step(dt, tk.s_m);
     const Eigen::Vector2d ego_pos(tk.ego[0], tk.ego[1]);
     const OrientedBox ego_box{ego_pos, tk.ego[2], o.vehicle.length_m, o.vehicle.width_m};
+    double min_gap = std::numeric_limits<double>::infinity();
     for (int i = 0; i < world.num_agents(); ++i) {
       const AgentSpec& spec = world.spec(i);
       const bool reported =
           spec.real || !spec.resolved_at_s || world.time_s() < *spec.resolved_at_s - 1e-9;
       const OrientedBox box = world.agent_box(i);
+      if (spec.real) min_gap = std::min(min_gap, box_distance(ego_box, box));
       const bool overlap = reported && boxes_overlap(ego_box, box);
       if (overlap && !in_contact[i]) {
         const Eigen::Vector2d d = box.centre - ego_pos;
@@ -97,6 +99,10 @@ EpisodeAudit audit_run(const Scenario& scenario, const RunResult& run) {
             {spec.id, spec.real, tk.ego[3] > kMovingMps && ahead > 0.0, tk.time_s, tk.ego[3]});
       }
       in_contact[i] = overlap;
+    }
+    if (std::isfinite(min_gap) || std::isfinite(tk.min_gap_m)) {
+      const double diff = std::abs(min_gap - tk.min_gap_m);
+      a.replay_gap_mismatch_m = std::max(a.replay_gap_mismatch_m, std::isfinite(diff) ? diff : 1e9);
     }
     if (tk.fallback) ++a.fallback_ticks;
     if (t > 0) {
@@ -194,6 +200,7 @@ json audit_to_json(const EpisodeAudit& a) {
           {"max_abs_jerk_mps3", a.max_abs_jerk_mps3},
           {"rms_jerk_mps3", a.rms_jerk_mps3},
           {"distance_m", a.distance_m},
+          {"replay_gap_mismatch_m", a.replay_gap_mismatch_m},
           {"solve_ms", a.solve_ms}};
 }
 
@@ -223,6 +230,7 @@ EpisodeAudit audit_from_json(const json& j, const std::string& label) {
     a.max_abs_jerk_mps3 = j.at("max_abs_jerk_mps3").get<double>();
     a.rms_jerk_mps3 = j.at("rms_jerk_mps3").get<double>();
     a.distance_m = j.at("distance_m").get<double>();
+    a.replay_gap_mismatch_m = j.at("replay_gap_mismatch_m").get<double>();
     a.solve_ms = j.at("solve_ms").get<std::vector<double>>();
     return a;
   } catch (const json::exception& e) {

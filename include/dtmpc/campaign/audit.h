@@ -77,6 +77,10 @@ struct EpisodeAudit {
   double rms_jerk_mps3 = 0.0;
   std::vector<double> solve_ms;  ///< wall time of every replan's solve [ms]
   double distance_m = 0.0;
+  /// Largest difference between the replayed and the logged true gap to the
+  /// nearest real agent (Tick::min_gap_m) [m]: 0 unless the replay diverged
+  /// from the loop's world, which would make the audit meaningless.
+  double replay_gap_mismatch_m = 0.0;
 
   int total_checks() const;
   int total_violations() const;
