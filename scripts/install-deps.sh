@@ -19,6 +19,7 @@ packages=(
   nlohmann-json3-dev     # nlohmann-json
   libgtest-dev libgmock-dev  # GoogleTest
   libbenchmark-dev       # Google Benchmark
+  slurm-wlm munge        # Slurm + munge: dtmpc campaign --slurm; the test starts a one-node cluster
 )
 
 missing=()
