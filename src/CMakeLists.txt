@@ -20,6 +20,7 @@ add_library(dtmpc_lib
   planner/planner.cc
   planner/prediction.cc
   sim/closed_loop.cc
+  sim/faults.cc
   sim/geometry.cc
   sim/sensor.cc
   sim/world.cc

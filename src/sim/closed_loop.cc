@@ -115,7 +115,27 @@ RunSummary summarize(const RunResult& run) {
   return s;
 }
 
-RunResult run_closed_loop(const Scenario& scenario, const ProgressCallback& progress) {
+namespace {
+
+/// A replan that was not attempted or whose planner call threw: logged like a
+/// rejected solve, so the loop falls back and the log says why.
+PlannerStep failed_step(double time_s, const std::vector<double>& x0,
+                        const std::vector<double>& pinned, SolveStatus status,
+                        const std::string& why) {
+  PlannerStep step;
+  step.time_s = time_s;
+  step.x0 = x0;
+  step.pinned = pinned;
+  step.summary.status = status;
+  step.summary.message = why;
+  step.note = why;
+  return step;
+}
+
+}  // namespace
+
+RunResult run_closed_loop(const Scenario& scenario, const ProgressCallback& progress,
+                          const LoopHooks& hooks) {
   RunResult run;
   run.scenario = scenario.name;
   run.config = scenario.config;
@@ -128,7 +148,9 @@ RunResult run_closed_loop(const Scenario& scenario, const ProgressCallback& prog
 
   World world(scenario);
   Sensor sensor(scenario, cfg.sensor);
-  Planner planner(scenario, make_solver(cfg.loop.solver, backend_options(cfg)));
+  std::unique_ptr<Solver> solver = make_solver(cfg.loop.solver, backend_options(cfg));
+  if (hooks.solver_decorator) solver = hooks.solver_decorator(std::move(solver));
+  Planner planner(scenario, std::move(solver));
   const RouteSpec& ego_route = scenario.route(scenario.ego.route);
   const Route& route = *ego_route.route;
 
@@ -157,13 +179,32 @@ RunResult run_closed_loop(const Scenario& scenario, const ProgressCallback& prog
   // segment is already in the queue; nothing after 2k is validated).
   std::optional<Plan> accepted;
 
+  // The last usable measurement and the inputs executed since.
+  std::vector<double> last_measured = planner.mpcc_state(ego.state, ego_s);
+  std::vector<std::vector<double>> executed_since;
+
   const int total_ticks = static_cast<int>(std::llround(cfg.loop.duration_s / dt));
   int tick = 0;
   while (tick < total_ticks) {
     const double t = tick * dt;
-    // Perception and the measured MPCC state.
-    const Perception perception = sensor.sense(world, ego, ego_s);
-    std::vector<double> x0 = planner.mpcc_state(perception.ego_state, ego_s);
+    // Perception and the measured MPCC state (without a usable measurement:
+    // the last one rolled forward over the inputs executed since).
+    Perception perception = sensor.sense(world, ego, ego_s);
+    std::string unusable;
+    if (hooks.perception_filter && !hooks.perception_filter(&perception)) {
+      unusable = "perception frame dropped";
+    } else if (std::string why; !perception.IsValid(&why)) {
+      unusable = "perception rejected: " + why;
+    } else if (perception.ego_state.size() != ego.state.size()) {
+      unusable = "perception rejected: ego_state has " +
+                 std::to_string(perception.ego_state.size()) + " values, expected " +
+                 std::to_string(ego.state.size());
+    }
+    if (unusable.empty()) {
+      last_measured = planner.mpcc_state(perception.ego_state, ego_s);
+      executed_since.clear();
+    }
+    std::vector<double> x0 = planner.predict_state(last_measured, executed_since);
     // Pinned inputs: the next k committed ones; missing ones are the Z-plan
     // (full braking along the route from the state the queue leads to).
     if (static_cast<int>(queue.size()) < k) {
@@ -177,7 +218,17 @@ RunResult run_closed_loop(const Scenario& scenario, const ProgressCallback& prog
     }
     std::vector<double> pinned;
     for (int i = 0; i < k; ++i) pinned.insert(pinned.end(), queue[i].begin(), queue[i].end());
-    PlannerStep step = planner.replan(t, x0, pinned, perception);
+    PlannerStep step;
+    if (!unusable.empty()) {
+      step = failed_step(t, x0, pinned, SolveStatus::kNotRun, unusable);
+    } else {
+      try {
+        step = planner.replan(t, x0, pinned, perception);
+      } catch (const std::exception& e) {
+        step = failed_step(t, x0, pinned, SolveStatus::kNumericalError,
+                           std::string("planner threw: ") + e.what());
+      }
+    }
     // The real-time deadline: a plan that took longer than its budget is not
     // executed. In the iterations budget mode the solver's iteration budget
     // is the deadline and no clock may change the outcome.
@@ -210,6 +261,7 @@ RunResult run_closed_loop(const Scenario& scenario, const ProgressCallback& prog
       queue.pop_front();
       queue_is_z.pop_front();
       u[1] = step_ego(sim_model, cfg, &ego.state, u[0], u[1]);
+      executed_since.push_back(u);
       ego_s = route.cartesian_to_frenet(ego.state[0], ego.state[1], ego_s, 10.0).s;
       world.step(dt, ego_s);
       Tick tk;

@@ -6,6 +6,14 @@
 // as that plan was covered by the safety constraints (its support points up
 // to 2k), then that plan's Z-plan: full braking. Never a crash; every such
 // step is logged and counted.
+//
+// Faults never abort a run: a dropped perception frame, a perception that
+// fails Perception::IsValid (NaN or Inf, a covariance that is not positive
+// semi-definite, ...) and a planner that throws end as a failed replan whose
+// PlannerStep::note says why, and the vehicle falls back as above. Without a
+// usable measurement the planner's state is the last measured one rolled
+// forward over the inputs executed since (dead reckoning with the planner's
+// model). Fault injection plugs in through LoopHooks (sim/loop_hooks.h).
 
 #include <functional>
 #include <string>
@@ -13,6 +21,7 @@
 
 #include "dtmpc/planner/planner.h"
 #include "dtmpc/scenario/scenario.h"
+#include "dtmpc/sim/loop_hooks.h"
 
 namespace dtmpc {
 
@@ -76,7 +85,8 @@ using ProgressCallback = std::function<void(double, double)>;
 /// executed and counts as a deadline miss; in the iterations mode the
 /// solver's iteration budget is the deadline and the run reads no clock that
 /// could change its outcome.
-RunResult run_closed_loop(const Scenario& scenario, const ProgressCallback& progress = {});
+RunResult run_closed_loop(const Scenario& scenario, const ProgressCallback& progress = {},
+                          const LoopHooks& hooks = {});
 
 /// Summary metrics of a run (RunResult::summary), from its ticks and steps.
 RunSummary summarize(const RunResult& run);
