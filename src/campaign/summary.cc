@@ -9,6 +9,7 @@
 #include "dtmpc/campaign/audit.h"
 #include "dtmpc/campaign/statistics.h"
 #include "dtmpc/io/atomic_file.h"
+#include "dtmpc/plot/figure.h"
 
 namespace dtmpc {
 
@@ -197,11 +198,48 @@ std::string summary_markdown(const json& summary) {
   return md.str();
 }
 
+std::string summary_plot_svg(const json& summary) {
+  plot::Figure fig;
+  fig.set_title("Z-plan stop-constraint violations (Clopper-Pearson 95 %)")
+      .set_x_label("scenario (in summary order)")
+      .set_y_label("violation rate", "-")
+      .set_legend(plot::LegendPosition::kTopRight);
+  const json& scenarios = summary.at("scenarios");
+  double top = 0.0;
+  int i = 0;
+  for (const json& s : scenarios) {
+    ++i;
+    const double lo = s.at("violation_ci95")[0], hi = s.at("violation_ci95")[1];
+    top = std::max(top, hi);
+    fig.add_line({i == 1 ? "95 % interval" : "", {1.0 * i, 1.0 * i}, {lo, hi}, "#1f77b4", 2.0});
+    if (!s.at("violation_rate").is_null()) {
+      fig.add_line({i == 1 ? "empirical rate" : "",
+                    {1.0 * i},
+                    {s.at("violation_rate").get<double>()},
+                    "#d62728",
+                    1.5,
+                    false,
+                    true});
+    }
+    if (!s.at("alpha").is_null()) {
+      const double alpha = s.at("alpha").get<double>();
+      top = std::max(top, alpha);
+      fig.add_line(
+          {i == 1 ? "alpha" : "", {i - 0.3, i + 0.3}, {alpha, alpha}, "#444444", 1.0, true});
+    }
+    fig.add_text(1.0 * i, hi, s.at("label").get<std::string>(),
+                 {"#222222", 10.0, plot::TextAnchor::kStart, 6.0, 4.0});
+  }
+  fig.set_x_range(0.5, i + 0.5).set_y_range(0.0, top > 0.0 ? 1.15 * top : 1.0);
+  return fig.to_svg();
+}
+
 json write_campaign_summary(const CampaignSpec& spec, const CampaignStore& store) {
   const json summary = summarize_campaign(spec, store);
   const std::filesystem::path dir(store.directory());
   write_file_atomically((dir / "summary.json").string(), summary.dump(1) + "\n");
   write_file_atomically((dir / "summary.md").string(), summary_markdown(summary));
+  write_file_atomically((dir / "violations.svg").string(), summary_plot_svg(summary));
   return summary;
 }
 

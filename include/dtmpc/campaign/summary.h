@@ -36,7 +36,12 @@ nlohmann::json summarize_campaign(const CampaignSpec& spec, const CampaignStore&
 /// executors) and the solve-time table.
 std::string summary_markdown(const nlohmann::json& summary);
 
-/// Writes DIR/summary.json and DIR/summary.md atomically; returns the summary.
+/// The plot of a summary: each scenario's empirical violation rate with its
+/// Clopper-Pearson 95 % interval, against alpha (SVG).
+std::string summary_plot_svg(const nlohmann::json& summary);
+
+/// Writes DIR/summary.json, DIR/summary.md and DIR/violations.svg atomically;
+/// returns the summary.
 nlohmann::json write_campaign_summary(const CampaignSpec& spec, const CampaignStore& store);
 
 }  // namespace dtmpc
