@@ -132,6 +132,19 @@ PlannerStep failed_step(double time_s, const std::vector<double>& x0,
   return step;
 }
 
+/// "object X reported inside the ego" when a perceived object's footprint
+/// overlaps the ego's measured one, else "".
+std::string object_inside_ego(const Perception& p, const VehicleParams& vehicle) {
+  const OrientedBox ego{
+      {p.ego_state[0], p.ego_state[1]}, p.ego_state[2], vehicle.length_m, vehicle.width_m};
+  for (const PerceivedObject& ob : p.objects) {
+    if (boxes_overlap(ego, {{ob.x_m, ob.y_m}, ob.heading_rad, ob.length_m, ob.width_m})) {
+      return "object " + ob.id + " reported inside the ego: no plan, Z-plan";
+    }
+  }
+  return "";
+}
+
 }  // namespace
 
 RunResult run_closed_loop(const Scenario& scenario, const ProgressCallback& progress,
@@ -204,6 +217,12 @@ RunResult run_closed_loop(const Scenario& scenario, const ProgressCallback& prog
       last_measured = planner.mpcc_state(perception.ego_state, ego_s);
       executed_since.clear();
     }
+    // An object reported overlapping the ego's measured footprint: a contact
+    // has happened or the perception is wrong; either way no plan is made and
+    // the vehicle brakes (the soft g_crc rows would let a solver accept a
+    // plan through the object).
+    std::string inside;
+    if (unusable.empty()) inside = object_inside_ego(perception, o.vehicle);
     std::vector<double> x0 = planner.predict_state(last_measured, executed_since);
     // Pinned inputs: the next k committed ones; missing ones are the Z-plan
     // (full braking along the route from the state the queue leads to).
@@ -221,6 +240,8 @@ RunResult run_closed_loop(const Scenario& scenario, const ProgressCallback& prog
     PlannerStep step;
     if (!unusable.empty()) {
       step = failed_step(t, x0, pinned, SolveStatus::kNotRun, unusable);
+    } else if (!inside.empty()) {
+      step = failed_step(t, x0, pinned, SolveStatus::kNotRun, inside);
     } else {
       try {
         step = planner.replan(t, x0, pinned, perception);

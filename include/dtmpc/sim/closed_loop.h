@@ -9,7 +9,8 @@
 //
 // Faults never abort a run: a dropped perception frame, a perception that
 // fails Perception::IsValid (NaN or Inf, a covariance that is not positive
-// semi-definite, ...) and a planner that throws end as a failed replan whose
+// semi-definite, ...), an object reported overlapping the ego's measured
+// footprint and a planner that throws end as a failed replan whose
 // PlannerStep::note says why, and the vehicle falls back as above. Without a
 // usable measurement the planner's state is the last measured one rolled
 // forward over the inputs executed since (dead reckoning with the planner's
