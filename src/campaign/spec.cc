@@ -295,8 +295,12 @@ Scenario episode_scenario(const CampaignSpec& spec, const EpisodeId& id) {
   const CampaignEntry& entry = entry_of(spec, id);
   const std::string where = "/scenarios/" + std::to_string(id.entry);
   json doc = read_json_file(entry.file);
+  // The defaults.json beside the scenario, else the built-in defaults (as load_scenario).
   const fs::path defaults_path = fs::path(entry.file).parent_path() / "defaults.json";
-  const json defaults = read_json_file(defaults_path.string());
+  std::error_code ec;
+  const bool defaults_file = fs::exists(defaults_path, ec);
+  const json defaults = defaults_file ? read_json_file(defaults_path.string())
+                                      : json{{"config", config_to_json(RunConfig{})}};
 
   // What the spec applies, in order (a later value on the same path wins), and
   // where in the spec each comes from (for errors).
@@ -315,7 +319,8 @@ Scenario episode_scenario(const CampaignSpec& spec, const EpisodeId& id) {
   if (budget_key && !budget_set) values.emplace_back(kBudgetModePath, "iterations", where);
   for (const auto& [k, v, from] : values) apply_value(&doc, k, v, spec.file, from, entry.file);
   try {
-    return scenario_from_json(doc, defaults, entry.file, defaults_path.string());
+    return scenario_from_json(doc, defaults, entry.file,
+                              defaults_file ? defaults_path.string() : kBuiltInDefaults);
   } catch (const ScenarioError& e) {
     std::string cause;
     for (const auto& [k, v, from] : values) {

@@ -100,6 +100,8 @@ TEST_F(CampaignSpecTest, FactorValuesAreSeededPerEpisodeAndLandInTheScenario) {
     EXPECT_EQ(sc.config.sensor.seed, f["/config/sensor/seed"].get<std::uint64_t>());
     EXPECT_EQ(sc.config.sensor.range_m, range);
     EXPECT_EQ(sc.config.loop.duration_s, 1.0);
+    // Campaigns count the time budget in solver iterations unless they say otherwise.
+    EXPECT_TRUE(sc.config.solver.deterministic());
     seeds.insert(sc.config.sensor.seed);
     speeds.insert(v);
   }
@@ -116,6 +118,13 @@ TEST_F(CampaignSpecTest, FactorValuesAreSeededPerEpisodeAndLandInTheScenario) {
   const CampaignSpec spec_swapped = read_campaign_spec(write(swapped, "swapped.json"));
   EXPECT_EQ(episode_factors(spec_swapped, {1, 2, 0})["/ego/speed_mps"],
             episode_factors(spec, {0, 2, 0})["/ego/speed_mps"]);
+}
+
+TEST_F(CampaignSpecTest, ASpecMayChooseTheWallClockBudget) {
+  json doc = base();
+  doc["set"]["/config/solver/budget_mode"] = "wall_clock";
+  const CampaignSpec spec = read_campaign_spec(write(doc));
+  EXPECT_FALSE(episode_scenario(spec, {0, 0, 0}).config.solver.deterministic());
 }
 
 TEST_F(CampaignSpecTest, ErrorsNameTheFileThePointerAndTheReason) {

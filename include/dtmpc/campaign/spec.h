@@ -100,8 +100,8 @@ nlohmann::json episode_factors(const CampaignSpec& spec, const EpisodeId& id);
 
 /// The episode's scenario: the entry's scenario document with its fixed
 /// values and the episode's factor values applied, over the defaults.json
-/// next to it. Throws ScenarioError naming the campaign file and the value's
-/// path when a value does not fit.
+/// next to it (the built-in defaults without one, as load_scenario). Throws ScenarioError naming
+/// the campaign file and the value's path when a value does not fit.
 Scenario episode_scenario(const CampaignSpec& spec, const EpisodeId& id);
 
 /// splitmix64, the counter-based generator of the factor values.
