@@ -21,6 +21,7 @@ packages=(
   nlohmann-json3-dev     # nlohmann-json
   libgtest-dev libgmock-dev  # GoogleTest
   libbenchmark-dev       # Google Benchmark
+  slurm-wlm munge        # Slurm + munge: dtmpc campaign --slurm; the test starts a one-node cluster
 )
 # Dashboard front end (web/): Node.js >= 18 with npm runs `npm ci` and the web
 # build. A node/npm already on PATH (e.g. NodeSource's nodejs, which bundles npm)

@@ -14,5 +14,6 @@ int sweep_command(int argc, char** argv, int first);
 int serve_command(int argc, char** argv, int first);
 int node_command(int argc, char** argv, int first);
 int sim_command(int argc, char** argv, int first);
+int campaign_command(int argc, char** argv, int first);
 
 }  // namespace dtmpc::cli

@@ -115,6 +115,37 @@ RunSummary summarize(const RunResult& run) {
   return s;
 }
 
+namespace {
+
+/// A replan that was not attempted or whose planner call threw: logged like a
+/// rejected solve, so the loop falls back and the log says why.
+PlannerStep failed_step(const LoopSimulation::Request& r, SolveStatus status,
+                        const std::string& why) {
+  PlannerStep step;
+  step.time_s = r.time_s;
+  step.x0 = r.x0;
+  step.pinned = r.pinned;
+  step.summary.status = status;
+  step.summary.message = why;
+  step.note = why;
+  return step;
+}
+
+/// "object X reported inside the ego" when a perceived object's footprint
+/// overlaps the ego's measured one, else "".
+std::string object_inside_ego(const Perception& p, const VehicleParams& vehicle) {
+  const OrientedBox ego{
+      {p.ego_state[0], p.ego_state[1]}, p.ego_state[2], vehicle.length_m, vehicle.width_m};
+  for (const PerceivedObject& ob : p.objects) {
+    if (boxes_overlap(ego, {{ob.x_m, ob.y_m}, ob.heading_rad, ob.length_m, ob.width_m})) {
+      return "object " + ob.id + " reported inside the ego: no plan, Z-plan";
+    }
+  }
+  return "";
+}
+
+}  // namespace
+
 struct LoopSimulation::State {
   State(const Scenario& scenario, const Planner& planner)
       : world(scenario), sensor(scenario, scenario.config.sensor), queue(planner) {}
@@ -125,10 +156,17 @@ struct LoopSimulation::State {
   double ego_s = 0.0;
   /// The truth at the replan begun last (finished into RunResult::contexts).
   ReplanContext context;
+  /// The last usable measurement and the inputs executed since (dead reckoning
+  /// when a frame is dropped or rejected).
+  std::vector<double> last_measured;
+  std::vector<std::vector<double>> executed_since;
 };
 
-LoopSimulation::LoopSimulation(const Scenario& scenario, const Planner& helpers)
-    : scenario_(scenario), planner_(helpers), state_(std::make_unique<State>(scenario, helpers)) {
+LoopSimulation::LoopSimulation(const Scenario& scenario, const Planner& helpers, LoopHooks hooks)
+    : scenario_(scenario),
+      planner_(helpers),
+      hooks_(std::move(hooks)),
+      state_(std::make_unique<State>(scenario, helpers)) {
   run_.scenario = scenario.name;
   run_.config = scenario.config;
   const RunConfig& cfg = scenario.config;
@@ -143,6 +181,7 @@ LoopSimulation::LoopSimulation(const Scenario& scenario, const Planner& helpers)
     ego.state.push_back(scenario.ego.speed_mps * route.curvature(scenario.ego.s_m));
   }
   state_->ego_s = scenario.ego.s_m;
+  state_->last_measured = planner_.mpcc_state(ego.state, state_->ego_s);
   // Inputs committed for the coming ticks start with a steady hold, as if a previous plan had
   // pinned them.
   state_->queue.hold(planner_.mpcc_state(ego.state, state_->ego_s));
@@ -156,9 +195,29 @@ double LoopSimulation::time_s() const { return tick_ * scenario_.config.ocp.samp
 const LoopSimulation::Request& LoopSimulation::begin_replan() {
   State& st = *state_;
   request_.time_s = time_s();
-  // Perception and the measured MPCC state.
+  // Perception and the measured MPCC state (without a usable measurement: the last one rolled
+  // forward over the inputs executed since).
   request_.perception = st.sensor.sense(st.world, st.ego, st.ego_s);
-  request_.x0 = planner_.mpcc_state(request_.perception.ego_state, st.ego_s);
+  request_.fault.clear();
+  Perception& perception = request_.perception;
+  if (hooks_.perception_filter && !hooks_.perception_filter(&perception)) {
+    request_.fault = "perception frame dropped";
+  } else if (std::string why; !perception.IsValid(&why)) {
+    request_.fault = "perception rejected: " + why;
+  } else if (perception.ego_state.size() != st.ego.state.size()) {
+    request_.fault = "perception rejected: ego_state has " +
+                     std::to_string(perception.ego_state.size()) + " values, expected " +
+                     std::to_string(st.ego.state.size());
+  }
+  if (request_.fault.empty()) {
+    st.last_measured = planner_.mpcc_state(perception.ego_state, st.ego_s);
+    st.executed_since.clear();
+    // An object reported overlapping the ego's measured footprint: a contact has happened or the
+    // perception is wrong; either way no plan is made and the vehicle brakes (the soft g_crc rows
+    // would let a solver accept a plan through the object).
+    request_.fault = object_inside_ego(perception, scenario_.config.ocp.vehicle);
+  }
+  request_.x0 = planner_.predict_state(st.last_measured, st.executed_since);
   // Pinned inputs: the next k committed ones; missing ones are the Z-plan.
   request_.pinned = st.queue.pinned(request_.x0);
   // What surrounded this replan, for the run log and the dashboard (never the planner's input).
@@ -193,6 +252,7 @@ void LoopSimulation::finish_replan(PlannerStep step) {
     CommandQueue::Command c = st.queue.pop();
     std::vector<double>& u = c.input;
     u[1] = step_ego(sim_model, cfg, &st.ego.state, u[0], u[1]);
+    st.executed_since.push_back(u);
     st.ego_s = route.cartesian_to_frenet(st.ego.state[0], st.ego.state[1], st.ego_s, 10.0).s;
     st.world.step(dt, st.ego_s);
     Tick tk;
@@ -224,13 +284,25 @@ RunResult LoopSimulation::result() {
 }
 
 RunResult run_closed_loop(const Scenario& scenario, const ProgressCallback& progress,
-                          const ReplanCallback& on_replan) {
-  Planner planner(scenario,
-                  make_solver(scenario.config.loop.solver, backend_options(scenario.config)));
-  LoopSimulation sim(scenario, planner);
+                          const ReplanCallback& on_replan, const LoopHooks& hooks) {
+  std::unique_ptr<Solver> solver =
+      make_solver(scenario.config.loop.solver, backend_options(scenario.config));
+  if (hooks.solver_decorator) solver = hooks.solver_decorator(std::move(solver));
+  Planner planner(scenario, std::move(solver));
+  LoopSimulation sim(scenario, planner, hooks);
   while (!sim.done()) {
     const LoopSimulation::Request& r = sim.begin_replan();
-    PlannerStep step = planner.replan(r.time_s, r.x0, r.pinned, r.perception);
+    PlannerStep step;
+    if (!r.fault.empty()) {
+      step = failed_step(r, SolveStatus::kNotRun, r.fault);
+    } else {
+      try {
+        step = planner.replan(r.time_s, r.x0, r.pinned, r.perception);
+      } catch (const std::exception& e) {
+        step =
+            failed_step(r, SolveStatus::kNumericalError, std::string("planner threw: ") + e.what());
+      }
+    }
     enforce_replan_deadline(scenario.config, &step);
     sim.finish_replan(std::move(step));
     if (progress) progress(sim.time_s(), scenario.config.loop.duration_s);

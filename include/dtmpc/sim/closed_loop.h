@@ -6,6 +6,15 @@
 // as that plan was covered by the safety constraints (its support points up
 // to 2k), then that plan's Z-plan: full braking. Never a crash; every such
 // step is logged and counted.
+//
+// Faults never abort a run: a dropped perception frame, a perception that
+// fails Perception::IsValid (NaN or Inf, a covariance that is not positive
+// semi-definite, ...), an object reported overlapping the ego's measured
+// footprint and a planner that throws end as a failed replan whose
+// PlannerStep::note says why, and the vehicle falls back as above. Without a
+// usable measurement the planner's state is the last measured one rolled
+// forward over the inputs executed since (dead reckoning with the planner's
+// model). Fault injection plugs in through LoopHooks (sim/loop_hooks.h).
 
 #include <functional>
 #include <memory>
@@ -16,6 +25,7 @@
 #include "dtmpc/planner/command_queue.h"
 #include "dtmpc/planner/planner.h"
 #include "dtmpc/scenario/scenario.h"
+#include "dtmpc/sim/loop_hooks.h"
 
 namespace dtmpc {
 
@@ -111,11 +121,16 @@ class LoopSimulation {
     Perception perception;
     std::vector<double> x0;      ///< measured MPCC state (Planner::mpcc_state)
     std::vector<double> pinned;  ///< k * {delta, a, s_dot} executing during the solve
+    /// Non-empty when no plan may be made from this request (a dropped or invalid perception
+    /// frame, an object reported inside the ego): the reason, for the failed replan's note.
+    /// x0 is then the last usable measurement rolled forward over the inputs executed since.
+    std::string fault;
   };
 
   /// Keeps references to `scenario` and `helpers` (a planner of the scenario, used only for its
   /// route-following helpers: hold, prediction and Z-plan inputs), which must outlive it.
-  LoopSimulation(const Scenario& scenario, const Planner& helpers);
+  /// `hooks.perception_filter` sees every perception before the request is formed.
+  LoopSimulation(const Scenario& scenario, const Planner& helpers, LoopHooks hooks = {});
   ~LoopSimulation();
   LoopSimulation(const LoopSimulation&) = delete;
   LoopSimulation& operator=(const LoopSimulation&) = delete;
@@ -136,6 +151,7 @@ class LoopSimulation {
  private:
   const Scenario& scenario_;
   const Planner& planner_;
+  LoopHooks hooks_;
   struct State;
   std::unique_ptr<State> state_;
   RunResult run_;
@@ -162,7 +178,7 @@ using ReplanCallback = std::function<bool(const RunResult&, int)>;
 /// solver's iteration budget is the deadline and the run reads no clock that
 /// could change its outcome.
 RunResult run_closed_loop(const Scenario& scenario, const ProgressCallback& progress = {},
-                          const ReplanCallback& on_replan = {});
+                          const ReplanCallback& on_replan = {}, const LoopHooks& hooks = {});
 
 /// Summary metrics of a run (RunResult::summary), from its ticks and steps.
 RunSummary summarize(const RunResult& run);
