@@ -54,18 +54,21 @@ std::string budget_description(const SolverOptions& o) {
 }
 
 void print_summary(std::ostream& out, const RunSummary& s) {
-  auto f = [](double v, int prec = 2) {
-    std::ostringstream o;
+  // A value with its unit; a value that does not exist (no agent, no solved
+  // replan: +inf) is "n/a" without a unit.
+  auto f = [](double v, int prec = 2, const char* unit = "") {
     if (!std::isfinite(v)) return std::string("n/a");
-    o << std::fixed << std::setprecision(prec) << v;
+    std::ostringstream o;
+    o << std::fixed << std::setprecision(prec) << v << unit;
     return o.str();
   };
   out << "  collisions            " << s.collisions << (s.collisions > 0 ? "   <-- COLLISION" : "")
       << "\n"
-      << "  min clearance         " << f(s.min_clearance_m) << " m (circle-ellipse, planned)\n"
-      << "  min true gap          " << f(s.min_true_gap_m) << " m (to real agents)\n"
-      << "  min chance margin     " << f(s.min_chance_margin_m) << " m (Z-plan "
-      << f(s.min_z_plan_margin_m) << " m)\n"
+      << "  min clearance         " << f(s.min_clearance_m, 2, " m")
+      << " (circle-ellipse, planned)\n"
+      << "  min true gap          " << f(s.min_true_gap_m, 2, " m") << " (to real agents)\n"
+      << "  min chance margin     " << f(s.min_chance_margin_m, 2, " m") << " (Z-plan "
+      << f(s.min_z_plan_margin_m, 2, " m") << ")\n"
       << "  max deceleration      " << f(s.max_decel_mps2) << " m/s^2\n"
       << "  jerk max / rms        " << f(s.max_abs_jerk_mps3) << " / " << f(s.rms_jerk_mps3)
       << " m/s^3\n"

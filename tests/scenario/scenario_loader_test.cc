@@ -745,6 +745,8 @@ TEST_F(LoadScenario, ByNameFromTheScenarioDirectory) {
   EXPECT_EQ(e.file, path("nothere.json"));
   EXPECT_EQ(e.reason,
             "no scenario named \"nothere\" in " + dir_.string() + " (available: other, s)");
+  // A whole-file error has no JSON pointer: "<file>: <reason>", never "<file>: : <reason>".
+  EXPECT_EQ(std::string(e.what()), path("nothere.json") + ": " + e.reason);
   ::unsetenv("DTMPC_SCENARIO_DIR");
   EXPECT_EQ(scenario_directory(), testing::source_path("scenarios"));
 }
