@@ -8,6 +8,7 @@
 #include <cstdio>
 
 #include "dtmpc/environment/perception.h"
+#include "dtmpc/sim/closed_loop.h"
 #include "dtmpc/sim/sensor.h"
 #include "dtmpc/sim/world.h"
 #include "dtmpc/solvers/backend_registry.h"
@@ -49,16 +50,8 @@ InstanceResult solve_first_replan(const Scenario& scenario, const std::string& b
   World world(scenario);
   Sensor sensor(scenario, cfg.sensor);
   Planner planner(scenario, make_solver(backend, backend_options(cfg)));
-  const RouteSpec& ego_route = scenario.route(scenario.ego.route);
-  const Route& route = *ego_route.route;
   EgoTruth ego;
-  const Eigen::Vector2d p0 = route.frenet_to_cartesian(scenario.ego.s_m, scenario.ego.d_m);
-  ego.state = {p0.x(), p0.y(), route.heading(scenario.ego.s_m), scenario.ego.speed_mps};
-  const VehicleModelKind sim_model = cfg.loop.sim_model.value_or(cfg.loop.planner_model);
-  if (sim_model == VehicleModelKind::kDynamic) {
-    ego.state.push_back(0.0);
-    ego.state.push_back(scenario.ego.speed_mps * route.curvature(scenario.ego.s_m));
-  }
+  ego.state = initial_ego_state(scenario, cfg.loop.sim_model.value_or(cfg.loop.planner_model));
   const double ego_s = scenario.ego.s_m;
   const Perception perception = sensor.sense(world, ego, ego_s);
   const std::vector<double> x0 = planner.mpcc_state(perception.ego_state, ego_s);

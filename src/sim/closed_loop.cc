@@ -115,6 +115,18 @@ RunSummary summarize(const RunResult& run) {
   return s;
 }
 
+std::vector<double> initial_ego_state(const Scenario& scenario, VehicleModelKind sim_model) {
+  const Route& route = *scenario.route(scenario.ego.route).route;
+  const EgoSpec& e = scenario.ego;
+  const Eigen::Vector2d p0 = route.frenet_to_cartesian(e.s_m, e.d_m);
+  std::vector<double> state = {p0.x(), p0.y(), route.heading(e.s_m), e.speed_mps};
+  if (sim_model == VehicleModelKind::kDynamic) {
+    state.push_back(0.0);
+    state.push_back(e.speed_mps * route.curvature(e.s_m));
+  }
+  return state;
+}
+
 RunResult run_closed_loop(const Scenario& scenario, const ProgressCallback& progress) {
   RunResult run;
   run.scenario = scenario.name;
@@ -132,14 +144,8 @@ RunResult run_closed_loop(const Scenario& scenario, const ProgressCallback& prog
   const RouteSpec& ego_route = scenario.route(scenario.ego.route);
   const Route& route = *ego_route.route;
 
-  // Initial true ego state on its route.
   EgoTruth ego;
-  const Eigen::Vector2d p0 = route.frenet_to_cartesian(scenario.ego.s_m, scenario.ego.d_m);
-  ego.state = {p0.x(), p0.y(), route.heading(scenario.ego.s_m), scenario.ego.speed_mps};
-  if (sim_model == VehicleModelKind::kDynamic) {
-    ego.state.push_back(0.0);
-    ego.state.push_back(scenario.ego.speed_mps * route.curvature(scenario.ego.s_m));
-  }
+  ego.state = initial_ego_state(scenario, sim_model);
   double ego_s = scenario.ego.s_m;
 
   // Inputs committed for the coming ticks (each {delta, a, s_dot}); starts with
