@@ -42,6 +42,9 @@ dtmpc_require(HTTPLIB_FOUND "cpp-httplib (pkg-config module 'cpp-httplib')" "lib
 find_package(nlohmann_json 3.10 QUIET)
 dtmpc_require(nlohmann_json_FOUND "nlohmann-json" "nlohmann-json3-dev")
 
+find_package(tinyxml2 QUIET CONFIG)
+dtmpc_require(tinyxml2_FOUND "tinyxml2 (the XML parser of the CommonRoad import)" "libtinyxml2-dev")
+
 find_package(Threads REQUIRED)
 
 if(DTMPC_BUILD_TESTS)

@@ -17,6 +17,7 @@ packages=(
   cyclonedds-tools       # idlc, ddsperf
   libcpp-httplib-dev     # cpp-httplib
   nlohmann-json3-dev     # nlohmann-json
+  libtinyxml2-dev        # tinyxml2: the XML parser of the CommonRoad import (src/commonroad)
   libgtest-dev libgmock-dev  # GoogleTest
   libbenchmark-dev       # Google Benchmark
 )

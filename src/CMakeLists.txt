@@ -1,6 +1,10 @@
 # The planner library (everything but the CLI) and the dtmpc executable.
 
 add_library(dtmpc_lib
+  commonroad/document.cc
+  commonroad/import.cc
+  commonroad/lanelet_network.cc
+  commonroad/solution.cc
   core/version.cc
   eval/bench.cc
   environment/perception.cc
@@ -13,6 +17,8 @@ add_library(dtmpc_lib
   planner/planner.cc
   planner/prediction.cc
   sim/closed_loop.cc
+  sim/commonroad_judge.cc
+  sim/goal.cc
   sim/geometry.cc
   sim/sensor.cc
   sim/world.cc
@@ -57,6 +63,7 @@ add_library(dtmpc_lib
   scenario/config_json.cc
   scenario/config_layering.cc
   scenario/scenario_loader.cc
+  scenario/benchmark_json.cc
   scenario/scene_json.cc
   scenario/strict_json.cc
   vehicle/integrators.cc
@@ -69,7 +76,7 @@ target_compile_definitions(dtmpc_lib PRIVATE DTMPC_IPOPT_VERSION="${IPOPT_VERSIO
 set_source_files_properties(scenario/scenario_loader.cc PROPERTIES COMPILE_DEFINITIONS DTMPC_SOURCE_SCENARIO_DIR="${PROJECT_SOURCE_DIR}/scenarios")
 target_link_libraries(dtmpc_lib
   PUBLIC Eigen3::Eigen Ceres::ceres nlohmann_json::nlohmann_json
-  PRIVATE dtmpc_warnings PkgConfig::IPOPT NLopt::nlopt_cxx CycloneDDS::ddsc Threads::Threads ${CMAKE_DL_LIBS})
+  PRIVATE dtmpc_warnings tinyxml2::tinyxml2 PkgConfig::IPOPT NLopt::nlopt_cxx CycloneDDS::ddsc Threads::Threads ${CMAKE_DL_LIBS})
 
 add_executable(dtmpc
   cli/main.cc

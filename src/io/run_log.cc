@@ -24,7 +24,7 @@ nlohmann::json rows(const std::vector<double>& v, int width) {
 }  // namespace
 
 nlohmann::json summary_to_json(const RunSummary& s) {
-  return {{"collisions", s.collisions},
+  nlohmann::json j = {{"collisions", s.collisions},
           {"min_clearance_m", num(s.min_clearance_m)},
           {"min_true_gap_m", num(s.min_true_gap_m)},
           {"min_chance_margin_m", num(s.min_chance_margin_m)},
@@ -47,6 +47,17 @@ nlohmann::json summary_to_json(const RunSummary& s) {
           {"late_replans", s.late_replans},
           {"infeasible_replans", s.infeasible_replans},
           {"fallback_steps", s.fallback_steps}};
+  if (s.goal_reached) {
+    j["goal_reached"] = *s.goal_reached;
+    j["goal_note"] = s.goal_note;
+  }
+  if (!s.commonroad_collision_note.empty()) {
+    j["commonroad_collision_free"] = s.commonroad_collision_free
+                                         ? nlohmann::json(*s.commonroad_collision_free)
+                                         : nlohmann::json(nullptr);
+    j["commonroad_collision_note"] = s.commonroad_collision_note;
+  }
+  return j;
 }
 
 nlohmann::json step_to_json(const PlannerStep& p, int nx) {

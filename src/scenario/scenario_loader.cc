@@ -48,9 +48,12 @@ Scenario build_scenario(const json& doc, const json& defaults, const std::string
 }  // namespace
 
 Scenario scenario_from_json(const nlohmann::json& scenario, const nlohmann::json& defaults,
-                            const std::string& file, const std::string& defaults_file) {
-  return build_scenario(scenario, defaults, file, defaults_file, {});
+                            const std::string& file, const std::string& defaults_file,
+                            const std::vector<std::string>& overrides) {
+  return build_scenario(scenario, defaults, file, defaults_file, overrides);
 }
+
+nlohmann::json builtin_defaults() { return {{"config", config_to_json(RunConfig{})}}; }
 
 nlohmann::json scenario_to_json(const Scenario& s) {
   json doc = internal::scene_to_json(s);

@@ -7,6 +7,7 @@
 #include <cmath>
 #include <cstddef>
 #include <functional>
+#include <initializer_list>
 #include <map>
 #include <memory>
 #include <numbers>
@@ -22,6 +23,7 @@
 #include "dtmpc/route/route.h"
 #include "dtmpc/scenario/limits.h"
 
+#include "benchmark_json.h"
 #include "strict_json.h"
 
 namespace dtmpc::internal {
@@ -81,7 +83,8 @@ const KindNames<AgentBehavior::Kind> kBehaviorKinds = {
     {{"constant_speed", AgentBehavior::Kind::kConstantSpeed},
      {"static", AgentBehavior::Kind::kStatic},
      {"brake_at_time", AgentBehavior::Kind::kBrakeAtTime},
-     {"brake_at_last_moment", AgentBehavior::Kind::kBrakeAtLastMoment}},
+     {"brake_at_last_moment", AgentBehavior::Kind::kBrakeAtLastMoment},
+     {"recorded_trajectory", AgentBehavior::Kind::kRecordedTrajectory}},
     [](const std::string& key, const std::string& type, const std::vector<std::string>& type_keys,
        const std::vector<std::string>&) {
       return json_quoted(key) + " does not apply to behavior " + json_quoted(type) +
@@ -116,6 +119,7 @@ void visit_ego(V& v, E& ego) {
   v.along("s_m", ego.s_m, route);
   v.number("d_m", ego.d_m, kOptional, any_finite());
   v.number("speed_mps", ego.speed_mps, kRequired, non_negative());
+  v.optional_number("heading_rad", ego.heading_rad, any_finite());
 }
 
 template <class V, class B>
@@ -125,6 +129,10 @@ void visit_behavior(V& v, B& b, const AgentSpec& agent, const RouteSpec* route) 
   v.when(b.kind, Kind::kStatic, [&] {
     v.relation(agent.speed_mps == 0.0,
                "a static agent needs speed_mps 0, got " + format_number(agent.speed_mps));
+    v.optional_number("heading_rad", b.heading_rad, any_finite());
+  });
+  v.when(b.kind, Kind::kRecordedTrajectory, [&] {
+    v.document("trajectory", b.trajectory, read_recorded_trajectory, recorded_trajectory_to_json);
   });
   v.when(b.kind, Kind::kBrakeAtTime, [&] {
     v.number("time_s", b.time_s, kRequired, non_negative());
@@ -142,12 +150,29 @@ template <class V, class A>
 void visit_agent(V& v, A& a) {
   v.text("id", a.id, kRequired);
   const RouteSpec* route = v.route("route", a.route);
-  v.along("s_m", a.s_m, route);
-  v.number("d_m", a.d_m, kOptional, any_finite());
-  v.number("speed_mps", a.speed_mps, kRequired, non_negative());
+  // A recorded trajectory gives the initial position and speed (its first
+  // state, projected on the route).
+  const bool replays = v.replays_trajectory(a);
+  if (replays) {
+    v.derived({"s_m", "d_m", "speed_mps"},
+              "is given by the recorded trajectory (its first state); remove it");
+  } else {
+    v.along("s_m", a.s_m, route);
+    v.number("d_m", a.d_m, kOptional, any_finite());
+    v.number("speed_mps", a.speed_mps, kRequired, non_negative());
+  }
   v.number("length_m", a.length_m, kOptional, positive());
   v.number("width_m", a.width_m, kOptional, positive());
   v.object("behavior", kOptional, [&] { visit_behavior(v, a.behavior, a, route); });
+  if (replays) {
+    v.on_read([&] {
+      const RecordedState& first = a.behavior.trajectory.front();
+      const FrenetPoint f = route->route->cartesian_to_frenet(first.x_m, first.y_m);
+      a.s_m = f.s;
+      a.d_m = f.d;
+      a.speed_mps = first.speed_mps;
+    });
+  }
   v.boolean("real", a.real);
   v.number("existence_probability", a.existence_probability, kOptional, probability());
   v.optional_number("resolved_at_s", a.resolved_at_s, non_negative());
@@ -203,6 +228,9 @@ void visit_scene(V& v, S& s) {
   v.list("occluders", s.occluders, kOptional, [&](auto& o) { visit_occluder(v, o); });
   v.list("intersections", s.intersections, kOptional,
          [&](auto& x) { visit_intersection(v, x, s.ego); });
+  v.optional_document("goal", s.goal, read_goal, goal_to_json);
+  v.optional_document("commonroad", s.commonroad, read_commonroad_origin,
+                      commonroad_origin_to_json);
   v.external("config");  // config_layering.h
 }
 
@@ -435,6 +463,46 @@ class SceneReader {
   /// A key that the caller reads.
   void external(const char* key) { collect(key); }
 
+  /// A member read by its own reader `read(j, file, path)`
+  /// (benchmark_json.h).
+  template <class T, class Read, class Write>
+  void document(const char* key, T& out, Read read, Write) {
+    if (collect(key)) return;
+    const ObjectReader& r = reader();
+    out = read(r.require(key), file_, r.path(key));
+  }
+  template <class T, class Read, class Write>
+  void optional_document(const char* key, std::optional<T>& out, Read read, Write) {
+    if (collect(key)) return;
+    const ObjectReader& r = reader();
+    if (const json* j = r.find(key)) out = read(*j, file_, r.path(key));
+  }
+
+  /// Whether the agent being read has behavior "recorded_trajectory" (false
+  /// while collecting keys, so that its derived keys are known keys).
+  bool replays_trajectory(const AgentSpec&) const {
+    const Frame& f = stack_.back();
+    if (f.collecting || !f.j->is_object()) return false;
+    const auto b = f.j->find("behavior");
+    if (b == f.j->end() || !b->is_object()) return false;
+    const auto type = b->find("type");
+    return type != b->end() && *type == "recorded_trajectory";
+  }
+
+  /// Keys whose values follow from other members: present is an error.
+  void derived(std::initializer_list<const char*> keys, const std::string& reason) {
+    for (const char* key : keys) {
+      if (collect(key)) continue;
+      if (reader().find(key)) fail(file_, reader().path(key), reason);
+    }
+  }
+
+  /// Runs `body` in the reading pass (values that follow from those read).
+  template <class Body>
+  void on_read(Body&& body) {
+    if (!stack_.back().collecting) body();
+  }
+
  private:
   struct Frame {
     const json* j = nullptr;
@@ -645,6 +713,20 @@ class SceneWriter {
   void relation(bool, const std::string&) {}
   void editor_hint(const char*) {}
   void external(const char*) {}
+  template <class T, class Read, class Write>
+  void document(const char* key, const T& v, Read, Write write) {
+    set(key, write(v));
+  }
+  template <class T, class Read, class Write>
+  void optional_document(const char* key, const std::optional<T>& v, Read, Write write) {
+    if (v) set(key, write(*v));
+  }
+  bool replays_trajectory(const AgentSpec& a) const {
+    return a.behavior.kind == AgentBehavior::Kind::kRecordedTrajectory;
+  }
+  void derived(std::initializer_list<const char*>, const std::string&) {}
+  template <class Body>
+  void on_read(Body&&) {}
 
  private:
   template <class T>

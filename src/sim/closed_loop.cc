@@ -6,6 +6,7 @@
 #include <limits>
 #include <numeric>
 
+#include "dtmpc/sim/commonroad_judge.h"
 #include "dtmpc/sim/sensor.h"
 #include "dtmpc/sim/world.h"
 #include "dtmpc/solvers/backend_registry.h"
@@ -119,12 +120,39 @@ std::vector<double> initial_ego_state(const Scenario& scenario, VehicleModelKind
   const Route& route = *scenario.route(scenario.ego.route).route;
   const EgoSpec& e = scenario.ego;
   const Eigen::Vector2d p0 = route.frenet_to_cartesian(e.s_m, e.d_m);
-  std::vector<double> state = {p0.x(), p0.y(), route.heading(e.s_m), e.speed_mps};
+  std::vector<double> state = {p0.x(), p0.y(), e.heading_rad.value_or(route.heading(e.s_m)),
+                               e.speed_mps};
   if (sim_model == VehicleModelKind::kDynamic) {
     state.push_back(0.0);
     state.push_back(e.speed_mps * route.curvature(e.s_m));
   }
   return state;
+}
+
+std::vector<EgoSample> ego_samples(const RunResult& run) {
+  std::vector<EgoSample> out;
+  auto sample = [](double t, const std::vector<double>& x) {
+    return EgoSample{t, x[0], x[1], x[2], x[3]};
+  };
+  if (!run.initial_ego.empty()) out.push_back(sample(0.0, run.initial_ego));
+  for (const Tick& t : run.ticks) out.push_back(sample(t.time_s, t.ego));
+  return out;
+}
+
+void judge_benchmark(const Scenario& scenario, RunResult* run) {
+  const std::vector<EgoSample> samples = ego_samples(*run);
+  if (scenario.goal) {
+    const GoalVerdict g = judge_goal(*scenario.goal, samples);
+    run->summary.goal_reached = g.reached;
+    run->summary.goal_note = g.note;
+  }
+  if (scenario.commonroad) {
+    const VehicleParams& v = scenario.config.ocp.vehicle;
+    const CollisionVerdict c =
+        judge_collisions(scenario, samples, scenario.commonroad->time_step_s, v.length_m, v.width_m);
+    run->summary.commonroad_collision_free = c.collision_free;
+    run->summary.commonroad_collision_note = c.note;
+  }
 }
 
 RunResult run_closed_loop(const Scenario& scenario, const ProgressCallback& progress) {
@@ -146,6 +174,17 @@ RunResult run_closed_loop(const Scenario& scenario, const ProgressCallback& prog
 
   EgoTruth ego;
   ego.state = initial_ego_state(scenario, sim_model);
+  run.initial_ego = ego.state;
+  // The goal region ends the run at the first state that reaches it.
+  auto reaches_goal = [&](double t, const std::vector<double>& x) {
+    if (!scenario.goal) return false;
+    const EgoSample s{t, x[0], x[1], x[2], x[3]};
+    for (const GoalState& g : scenario.goal->states) {
+      if (goal_state_met(g, s)) return true;
+    }
+    return false;
+  };
+  bool goal_reached = reaches_goal(0.0, ego.state);
   double ego_s = scenario.ego.s_m;
 
   // Inputs committed for the coming ticks (each {delta, a, s_dot}); starts with
@@ -165,7 +204,7 @@ RunResult run_closed_loop(const Scenario& scenario, const ProgressCallback& prog
 
   const int total_ticks = static_cast<int>(std::llround(cfg.loop.duration_s / dt));
   int tick = 0;
-  while (tick < total_ticks) {
+  while (tick < total_ticks && !goal_reached) {
     const double t = tick * dt;
     // Perception and the measured MPCC state.
     const Perception perception = sensor.sense(world, ego, ego_s);
@@ -230,17 +269,23 @@ RunResult run_closed_loop(const Scenario& scenario, const ProgressCallback& prog
                                 o.vehicle.width_m};
       tk.min_gap_m = std::numeric_limits<double>::infinity();
       for (int a = 0; a < world.num_agents(); ++a) {
-        if (!world.spec(a).real) continue;
+        if (!world.spec(a).real || !world.agent(a).present) continue;
         const OrientedBox box = world.agent_box(a);
         if (boxes_overlap(ego_box, box)) tk.collision = true;
         tk.min_gap_m = std::min(tk.min_gap_m, box_distance(ego_box, box));
       }
       run.ticks.push_back(tk);
+      if (reaches_goal(tk.time_s, tk.ego)) {
+        goal_reached = true;
+        ++tick;
+        break;
+      }
     }
     if (progress) progress(tick * dt, cfg.loop.duration_s);
   }
   (void)accepted;
   run.summary = summarize(run);
+  judge_benchmark(scenario, &run);
   return run;
 }
 

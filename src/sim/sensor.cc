@@ -56,6 +56,7 @@ Perception Sensor::sense(const World& world, const EgoTruth& ego, double ego_s_m
 
   for (int i = 0; i < world.num_agents(); ++i) {
     const AgentSpec& spec = world.spec(i);
+    if (!world.agent(i).present) continue;  // a recorded trajectory not (yet / any more) running
     const bool resolved = spec.resolved_at_s && world.time_s() >= *spec.resolved_at_s - 1e-9;
     const double existence = resolved ? (spec.real ? 1.0 : 0.0) : spec.existence_probability;
     if (existence <= 0.0) continue;

@@ -5,6 +5,7 @@
 // Loaded from JSON by load_scenario(); see scenarios/schema.json and
 // docs/scenarios.md for the file format.
 
+#include <array>
 #include <memory>
 #include <optional>
 #include <string>
@@ -29,6 +30,18 @@ struct EgoSpec {
   double s_m = 0.0;   ///< initial position along the route
   double d_m = 0.0;   ///< initial lateral offset
   double speed_mps = 10.0;
+  /// Initial heading [rad], counter-clockwise from +x; unset = the route's
+  /// heading at s_m (a benchmark's initial state gives it).
+  std::optional<double> heading_rad;
+};
+
+/// One recorded state of an agent (e.g. a CommonRoad trajectory state).
+struct RecordedState {
+  double t_s = 0.0;            ///< time from the start of the run [s]
+  double x_m = 0.0;            ///< centre of the footprint [m]
+  double y_m = 0.0;            ///< [m]
+  double heading_rad = 0.0;    ///< heading of the footprint's length axis [rad]
+  double speed_mps = 0.0;      ///< speed along the heading [m/s], >= 0
 };
 
 /// Scripted behaviour of an agent along its route.
@@ -38,6 +51,12 @@ struct AgentBehavior {
     kStatic,             ///< stands still
     kBrakeAtTime,        ///< brakes with `decel_mps2` from `time_s` to a stop
     kBrakeAtLastMoment,  ///< cruises, then brakes with `decel_mps2` to stop exactly at `stop_s_m`
+    /// Replays `trajectory`: the agent is present from its first to its last
+    /// state only (before and after it is neither perceived nor collides),
+    /// its pose and speed are interpolated linearly between states (the
+    /// heading along the shorter arc), and its route position is the
+    /// projection of that pose on its route.
+    kRecordedTrajectory,
   };
   Kind kind = Kind::kConstantSpeed;
   double decel_mps2 = 4.0;
@@ -48,6 +67,11 @@ struct AgentBehavior {
   /// position along the ego route [m]; unset = stay.
   std::optional<double> resume_after_ego_s_m;
   double resume_accel_mps2 = 2.0;
+  /// kStatic: absolute heading of the standing agent [rad]; unset = its
+  /// route's heading at s_m.
+  std::optional<double> heading_rad;
+  /// kRecordedTrajectory: at least one state, times strictly increasing.
+  std::vector<RecordedState> trajectory;
 };
 
 struct AgentSpec {
@@ -92,6 +116,43 @@ struct IntersectionSpec {
   std::optional<double> crossing_speed_mps;
 };
 
+/// One goal state: the conditions the ego state must meet at one time, all of
+/// them (a CommonRoad goal state). Absent conditions always hold.
+struct GoalState {
+  struct Circle {
+    Eigen::Vector2d centre = Eigen::Vector2d::Zero();
+    double radius_m = 1.0;
+  };
+  /// The ego's position (the centre of its footprint) lies in one of these
+  /// polygons or circles (boundary included); none of either = anywhere.
+  std::vector<std::vector<Eigen::Vector2d>> polygons;
+  std::vector<Circle> circles;
+  std::optional<std::array<double, 2>> time_s;     ///< closed interval of the run time [s]
+  std::optional<std::array<double, 2>> speed_mps;  ///< closed interval [m/s]
+  /// Closed angle interval [lo, hi] [rad], hi - lo <= 2 pi; a heading is in
+  /// it when one of its 2 pi multiples is.
+  std::optional<std::array<double, 2>> heading_rad;
+};
+
+/// The goal region: reached at the first time the ego state meets one of the
+/// goal states; reaching it ends the run.
+struct GoalSpec {
+  std::vector<GoalState> states;  ///< at least one
+};
+
+/// Where a scenario imported from a CommonRoad file came from; with it the
+/// run is also judged as CommonRoad would (sim/commonroad_judge.h) and its
+/// trajectory can be written as a CommonRoad solution.
+struct CommonRoadOrigin {
+  std::string benchmark_id;        ///< e.g. "ZAM_Tutorial-1_1_T-1"
+  std::string version;             ///< the file's commonRoadVersion, e.g. "2020a"
+  std::string planning_problem_id; ///< the planning problem the ego solves
+  double time_step_s = 0.1;        ///< the file's timeStepSize [s]
+  /// The planning problem's initial time step: run time t is CommonRoad time
+  /// step initial_time_step + t / time_step_s.
+  int initial_time_step = 0;
+};
+
 struct Scenario {
   std::string name;
   std::string description;
@@ -101,6 +162,8 @@ struct Scenario {
   std::vector<AgentSpec> agents;
   std::vector<OccluderSpec> occluders;
   std::vector<IntersectionSpec> intersections;
+  std::optional<GoalSpec> goal;                ///< unset: the run lasts loop.duration_s
+  std::optional<CommonRoadOrigin> commonroad;  ///< set for imported CommonRoad scenarios
   RunConfig config;
 
   const RouteSpec& route(const std::string& id) const;  ///< throws std::out_of_range

@@ -74,10 +74,16 @@ nlohmann::json config_to_json(const RunConfig& config);
 /// ({"config": {...}}, which must set every configuration key). The
 /// scenario's "config" is deep-merged over the defaults' before parsing.
 /// `defaults_file` labels errors found in `defaults`. Scenario::source is set
-/// to `file`.
+/// to `file`. `overrides` are applied last, as in load_scenario().
 Scenario scenario_from_json(const nlohmann::json& scenario, const nlohmann::json& defaults,
                             const std::string& file,
-                            const std::string& defaults_file = "defaults.json");
+                            const std::string& defaults_file = "defaults.json",
+                            const std::vector<std::string>& overrides = {});
+
+/// The built-in defaults document {"config": config_to_json(RunConfig{})}:
+/// the C++ in-class defaults, which equal scenarios/defaults.json (a test
+/// keeps them equal). For scenarios made in code or imported (CommonRoad).
+nlohmann::json builtin_defaults();
 
 /// The scenario as a document that scenario_from_json() turns back into the
 /// same scenario (with any defaults: the full configuration is written).

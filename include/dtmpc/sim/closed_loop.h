@@ -8,11 +8,13 @@
 // step is logged and counted.
 
 #include <functional>
+#include <optional>
 #include <string>
 #include <vector>
 
 #include "dtmpc/planner/planner.h"
 #include "dtmpc/scenario/scenario.h"
+#include "dtmpc/sim/goal.h"
 
 namespace dtmpc {
 
@@ -58,19 +60,31 @@ struct RunSummary {
   int infeasible_replans = 0;  ///< status infeasible (part of solver_failures)
   int fallback_steps = 0;      ///< ticks executed from the fallback (Z-plan)
   int z_plan_steps = 0;        ///< the same count (kept for log readers)
+  /// Scenarios with a goal region (Scenario::goal): whether the ego reached
+  /// it, judged on the initial state and every tick (sim/goal.h), and how or
+  /// why not. Unset without a goal.
+  std::optional<bool> goal_reached;
+  std::string goal_note;
+  /// CommonRoad scenarios (Scenario::commonroad): no overlap of the ego's
+  /// rectangle with a recorded obstacle at any time step, judged as
+  /// CommonRoad would (sim/commonroad_judge.h). Unset when not a CommonRoad
+  /// scenario (note empty) or when it cannot be judged (the note says why).
+  std::optional<bool> commonroad_collision_free;
+  std::string commonroad_collision_note;
 };
 
 struct RunResult {
   std::string scenario;
   RunConfig config;
+  std::vector<double> initial_ego;  ///< true ego state at t = 0 (layout of Tick::ego)
   std::vector<PlannerStep> steps;
   std::vector<Tick> ticks;
   RunSummary summary;
 };
 
 /// The true initial ego state of `scenario` in the layout of `sim_model`
-/// (sim/sensor.h EgoTruth): on the ego route at (s_m, d_m) with the route's
-/// heading and the ego speed; the dynamic bicycle starts without side slip at
+/// (sim/sensor.h EgoTruth): on the ego route at (s_m, d_m) with the ego's
+/// heading_rad (default: the route's heading) and the ego speed; the dynamic bicycle starts without side slip at
 /// the yaw rate of the route's curvature.
 std::vector<double> initial_ego_state(const Scenario& scenario, VehicleModelKind sim_model);
 
@@ -81,10 +95,21 @@ using ProgressCallback = std::function<void(double, double)>;
 /// budget mode a replan whose setup and solve exceed its time budget is not
 /// executed and counts as a deadline miss; in the iterations mode the
 /// solver's iteration budget is the deadline and the run reads no clock that
-/// could change its outcome.
+/// could change its outcome. The run
+/// lasts loop.duration_s, or ends at the first tick that reaches the
+/// scenario's goal region.
 RunResult run_closed_loop(const Scenario& scenario, const ProgressCallback& progress = {});
 
-/// Summary metrics of a run (RunResult::summary), from its ticks and steps.
+/// Summary metrics of a run (RunResult::summary), from its ticks and steps
+/// (without the goal and CommonRoad verdicts, which need the scenario: see
+/// judge_benchmark()).
 RunSummary summarize(const RunResult& run);
+
+/// The executed ego motion of `run`: its initial state and every tick.
+std::vector<EgoSample> ego_samples(const RunResult& run);
+
+/// Fills the goal and CommonRoad verdicts of run->summary from the scenario
+/// the run was made of.
+void judge_benchmark(const Scenario& scenario, RunResult* run);
 
 }  // namespace dtmpc

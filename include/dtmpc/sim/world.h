@@ -1,6 +1,7 @@
 #pragma once
 // Ground truth of a closed-loop run: the scripted agents moving along their
-// routes. The ego is simulated by the closed loop (sim/closed_loop.h).
+// routes, the standing ones, and those replaying a recorded trajectory. The
+// ego is simulated by the closed loop (sim/closed_loop.h).
 
 #include <vector>
 
@@ -19,7 +20,32 @@ struct AgentTruth {
   bool braking = false;  ///< committed to its scripted stop
   bool stopped = false;  ///< reached its scripted stop
   bool resumed = false;  ///< driving on after a stop
+  /// Whether the agent is in the world now: false before the first and after
+  /// the last state of a recorded trajectory (it is then neither perceived
+  /// nor collides); always true for the other behaviours.
+  bool present = true;
 };
+
+/// The true pose of an agent at one time.
+struct AgentPose {
+  Eigen::Vector2d position = Eigen::Vector2d::Zero();  ///< centre of the footprint [m]
+  double heading_rad = 0.0;
+  double speed_mps = 0.0;
+  bool present = true;  ///< see AgentTruth::present
+};
+
+/// A recorded trajectory at time `t_s` (AgentBehavior::Kind::kRecordedTrajectory):
+/// linear interpolation between the neighbouring states, the heading along
+/// the shorter arc; present iff t_s lies within [first, last] state time
+/// (1e-9 s tolerance); outside, the nearest end state with present = false.
+/// `trajectory` must not be empty.
+AgentPose recorded_pose(const std::vector<RecordedState>& trajectory, double t_s);
+
+/// The true pose at time `t_s` of an agent whose pose is a function of time
+/// alone: kStatic (its route position, heading_rad or the route's heading)
+/// and kRecordedTrajectory. Throws std::invalid_argument for the scripted
+/// kinds, whose pose depends on the closed loop.
+AgentPose time_only_pose(const AgentSpec& agent, const Route& route, double t_s);
 
 class World {
  public:
@@ -44,6 +70,7 @@ class World {
  private:
   const Scenario& scenario_;
   std::vector<AgentTruth> agents_;
+  std::vector<AgentPose> poses_;  // kRecordedTrajectory: the replayed pose
   std::vector<const Route*> routes_;
   std::vector<Polygon> occluders_;
   double time_s_ = 0.0;

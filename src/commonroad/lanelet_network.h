@@ -1,0 +1,77 @@
+#pragma once
+// The lanelet network of a CommonRoad document as a graph: which lanelets
+// contain a point, lanelet paths (successors and lane changes to same-
+// direction neighbours) and the centerline of a path, from which the
+// importer builds dtmpc routes.
+
+#include <optional>
+#include <string>
+#include <vector>
+
+#include <Eigen/Core>
+
+#include "dtmpc/commonroad/document.h"
+
+namespace dtmpc::commonroad {
+
+/// One lanelet of a path and how it is entered from the previous one.
+struct PathStep {
+  enum class Via { kStart, kSuccessor, kLaneChange };
+  std::string lanelet;
+  Via via = Via::kStart;
+  /// kLaneChange: where along the lanelet section the change begins, as a
+  /// fraction of its centerline length in [0, 1].
+  double change_at = 0.0;
+};
+using LaneletPath = std::vector<PathStep>;
+
+/// Cost of a lane change in the shortest-path search [m of driving]: a path
+/// stays in its lane unless the goal needs another.
+inline constexpr double kLaneChangeCost = 50.0;
+/// Length over which a route blends from one lane's centerline to the
+/// neighbour's [m] (less where the lanelet is shorter).
+inline constexpr double kLaneChangeLength = 40.0;
+
+class LaneletNetwork {
+ public:
+  /// Keeps a reference to `doc`.
+  explicit LaneletNetwork(const Document& doc);
+
+  const Lanelet& lanelet(const std::string& id) const { return doc_.lanelets.at(id); }
+
+  /// Lanelets whose polygon contains `p` (boundary included) and, when
+  /// `heading_rad` is given, whose direction there is within 90 degrees of
+  /// it; in file order.
+  std::vector<std::string> containing(const Eigen::Vector2d& p,
+                                      std::optional<double> heading_rad = std::nullopt) const;
+
+  /// The lanelet whose centerline passes closest to `p`, and that distance.
+  std::pair<std::string, double> nearest(const Eigen::Vector2d& p) const;
+
+  /// Fraction in [0, 1] of the centerline length of `lanelet` at the foot of
+  /// the perpendicular from `p`.
+  double fraction_along(const std::string& lanelet, const Eigen::Vector2d& p) const;
+
+  /// The shortest path (driven length, lane changes at kLaneChangeCost) from
+  /// `from` to one of `targets`; nullopt when none is reachable. A path to
+  /// `from` itself is that one lanelet.
+  std::optional<LaneletPath> shortest_path(const std::string& from,
+                                           const std::vector<std::string>& targets) const;
+
+  /// The successor to follow from `lanelet` without a goal: the straight one
+  /// of an intersection's incoming, else the first listed; nullopt at a dead end.
+  std::optional<std::string> straight_successor(const std::string& lanelet) const;
+
+  /// The centerline of `path`, starting at the beginning of its first
+  /// lanelet; lane changes blend over kLaneChangeLength from their change_at.
+  /// Consecutive points closer than 1 mm are merged.
+  std::vector<Eigen::Vector2d> centerline(const LaneletPath& path) const;
+
+  /// Mean half width of the lanelets of `path` [m].
+  double half_width(const LaneletPath& path) const;
+
+ private:
+  const Document& doc_;
+};
+
+}  // namespace dtmpc::commonroad
