@@ -165,12 +165,12 @@ void visit_agent(V& v, A& a) {
   v.number("width_m", a.width_m, kOptional, positive());
   v.object("behavior", kOptional, [&] { visit_behavior(v, a.behavior, a, route); });
   if (replays) {
-    v.on_read([&] {
-      const RecordedState& first = a.behavior.trajectory.front();
+    v.on_read(a, [&](auto& agent) {  // generic: not instantiated for the writer
+      const RecordedState& first = agent.behavior.trajectory.front();
       const FrenetPoint f = route->route->cartesian_to_frenet(first.x_m, first.y_m);
-      a.s_m = f.s;
-      a.d_m = f.d;
-      a.speed_mps = first.speed_mps;
+      agent.s_m = f.s;
+      agent.d_m = f.d;
+      agent.speed_mps = first.speed_mps;
     });
   }
   v.boolean("real", a.real);
@@ -497,10 +497,11 @@ class SceneReader {
     }
   }
 
-  /// Runs `body` in the reading pass (values that follow from those read).
-  template <class Body>
-  void on_read(Body&& body) {
-    if (!stack_.back().collecting) body();
+  /// Runs `body(object)` in the reading pass (values that follow from those
+  /// read).
+  template <class T, class Body>
+  void on_read(T& object, Body&& body) {
+    if (!stack_.back().collecting) body(object);
   }
 
  private:
@@ -725,8 +726,8 @@ class SceneWriter {
     return a.behavior.kind == AgentBehavior::Kind::kRecordedTrajectory;
   }
   void derived(std::initializer_list<const char*>, const std::string&) {}
-  template <class Body>
-  void on_read(Body&&) {}
+  template <class T, class Body>
+  void on_read(const T&, Body&&) {}
 
  private:
   template <class T>
