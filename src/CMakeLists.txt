@@ -88,6 +88,7 @@ add_executable(dtmpc
   cli/compare_request.cc
   cli/compare_run.cc
   cli/compare_tables.cc
+  cli/import_commonroad.cc
   cli/not_yet.cc
   cli/report.cc
   cli/run.cc

@@ -7,6 +7,7 @@
 namespace dtmpc::cli {
 
 int run_command(int argc, char** argv, int first);
+int import_commonroad_command(int argc, char** argv, int first);
 int compare_command(int argc, char** argv, int first);
 int bench_command(int argc, char** argv, int first);
 int report_command(int argc, char** argv, int first);

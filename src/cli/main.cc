@@ -1,5 +1,6 @@
 // dtmpc — the command-line front end of the decision-theoretic MPC library.
 
+#include <algorithm>
 #include <cstring>
 #include <iostream>
 #include <string>
@@ -36,6 +37,8 @@ int version_command(int argc, char** argv, int first) {
 constexpr Command kCommands[] = {
     {"run", "closed-loop simulation of a scenario (default: phantom_cleared)",
      dtmpc::cli::run_command},
+    {"import-commonroad", "convert a CommonRoad scenario (.xml) into a dtmpc scenario file",
+     dtmpc::cli::import_commonroad_command},
     {"compare", "compare solver backends on a scenario", dtmpc::cli::compare_command},
     {"bench", "replanning-time benchmark (paper Table II and scaling rows)",
      dtmpc::cli::bench_command},
@@ -52,7 +55,9 @@ void print_help() {
                "Decision-theoretic MPC: motion planning with weighted maneuver preferences\n"
                "under uncertainty (Tas, Brusius, Stiller).\n\ncommands:\n";
   for (const Command& c : kCommands) {
-    std::cout << "  " << c.name << std::string(10 - std::strlen(c.name), ' ') << c.summary << "\n";
+    const std::size_t width = std::max<std::size_t>(10, std::strlen(c.name) + 2);
+    std::cout << "  " << c.name << std::string(width - std::strlen(c.name), ' ') << c.summary
+              << "\n";
   }
   std::cout << "\nRun 'dtmpc <command> --help' for the options of a command.\n";
 }

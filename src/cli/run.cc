@@ -1,9 +1,11 @@
 // dtmpc run — closed-loop simulation of one scenario with a JSON log.
 
+#include <algorithm>
 #include <cmath>
 #include <cstdio>
 #include <iostream>
 
+#include "dtmpc/commonroad/solution.h"
 #include "dtmpc/io/atomic_file.h"
 #include "dtmpc/io/run_log.h"
 #include "dtmpc/scenario/scenario_loader.h"
@@ -20,11 +22,21 @@ int run_command(int argc, char** argv, int first) {
               "Simulate SCENARIO in closed loop (perception noise, scripted agents, the planner\n"
               "replanning every k steps) and print a summary; --out writes the full JSON log.\n"
               "Without SCENARIO the built-in default phantom_cleared runs.");
-  p.positional("SCENARIO", "scenario name (see scenarios/) or path to a scenario .json file",
+  p.positional("SCENARIO",
+               "scenario name (see scenarios/), path to a scenario .json file, or a CommonRoad "
+               "scenario .xml (imported as by import-commonroad)",
                false);
   add_run_options(p);
+  add_commonroad_options(p);
   p.option("out", "FILE.json",
            "write the JSON log (steps, trajectory, summary) atomically to FILE");
+  p.option("commonroad-solution", "OUT.xml",
+           "CommonRoad scenario: write the executed trajectory atomically as a CommonRoad "
+           "solution file (vehicle model ST, vehicle type 2)");
+  p.option("cost-function", "ID",
+           "cost function id of the CommonRoad solution's benchmark id (JB1, SA1, WX1, SM1, "
+           "SM2, SM3, MW1, TR1)",
+           "SM1");
   p.flag("quiet", "no progress output");
   p.flag("deterministic",
          "measure each replan's budget in solver iterations instead of wall-clock time (the "
@@ -34,10 +46,26 @@ int run_command(int argc, char** argv, int first) {
 
   Scenario scenario = load_configured_scenario(p, "phantom_cleared");
   if (p.has("deterministic")) scenario.config.solver.budget_mode = BudgetMode::kIterations;
+  const auto solution_file = p.maybe("commonroad-solution");
+  if (solution_file && !scenario.commonroad) {
+    throw UsageError("--commonroad-solution needs a CommonRoad scenario (.xml or imported)");
+  }
+  if (solution_file) {  // checked before the run, not after it
+    const std::string cost = p.get("cost-function");
+    if (std::find(commonroad::kCostFunctions.begin(), commonroad::kCostFunctions.end(), cost) ==
+        commonroad::kCostFunctions.end()) {
+      throw UsageError("--cost-function: unknown CommonRoad cost function '" + cost + "'");
+    }
+    if (std::abs(scenario.config.ocp.sample_time_s - scenario.commonroad->time_step_s) > 1e-9) {
+      throw UsageError("--commonroad-solution needs the CommonRoad time step as sample time (" +
+                       std::to_string(scenario.commonroad->time_step_s) + " s)");
+    }
+  }
   const bool quiet = p.has("quiet");
   std::cout << "dtmpc run: " << scenario.name << " (" << to_string(scenario.config.loop.planner)
             << " planner, " << to_string(scenario.config.loop.planner_model) << " model, "
-            << scenario.config.loop.solver << ", " << scenario.config.loop.duration_s << " s)\n"
+            << scenario.config.loop.solver << ", " << scenario.config.loop.duration_s << " s"
+            << (scenario.goal ? ", ends at the goal region" : "") << ")\n"
             << "  budget per replan: " << budget_description(scenario.config.solver) << "\n";
   double next_report = 1.0;
   const RunResult run = run_closed_loop(scenario, [&](double t, double duration) {
@@ -46,6 +74,13 @@ int run_command(int argc, char** argv, int first) {
     next_report = std::floor(t) + 1.0;
   });
   print_summary(std::cout, run.summary);
+  if (solution_file) {
+    const commonroad::Solution solution =
+        commonroad::make_solution(scenario, run, p.get("cost-function"));
+    write_file_atomically(*solution_file, commonroad::solution_xml(solution));
+    std::cout << "CommonRoad solution " << solution.benchmark_id << " ("
+              << solution.states.size() << " states) written to " << *solution_file << "\n";
+  }
   if (const auto out = p.maybe("out")) {
     write_file_atomically(*out, run_to_json(run).dump(1) + "\n");
     std::cout << "log written to " << *out << "\n";

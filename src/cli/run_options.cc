@@ -2,6 +2,7 @@
 
 #include <cmath>
 #include <iomanip>
+#include <iostream>
 #include <sstream>
 
 #include "dtmpc/scenario/scenario_loader.h"
@@ -33,7 +34,31 @@ Scenario load_configured_scenario(const ArgParser& p, const std::string& fallbac
   if (auto v = p.maybe("sim-model")) overrides.push_back("loop.sim_model=\"" + *v + "\"");
   if (auto v = p.maybe("solver")) overrides.push_back("loop.solver=\"" + *v + "\"");
   const std::string name = p.maybe("SCENARIO").value_or(fallback);
-  return load_scenario(name, overrides);
+  if (!name.ends_with(".xml")) return load_scenario(name, overrides);
+  Scenario s =
+      commonroad::load_commonroad_scenario(name, commonroad_import_options(p), overrides);
+  for (const std::string& w : s.commonroad->import_warnings) std::cerr << "warning: " << w << "\n";
+  return s;
+}
+
+void add_commonroad_options(ArgParser& p) {
+  p.option("planning-problem", "ID",
+           "CommonRoad file: the planning problem to solve (default: the only one)");
+  p.option("existence-probability", "P",
+           "CommonRoad file: existence probability the perception reports for every obstacle, "
+           "in [0, 1]",
+           "1");
+  p.option("default-speed-limit", "MPS",
+           "CommonRoad file: speed limit of routes without a maximum-speed sign [m/s] (default: "
+           "the larger of 13.89 and the ego's initial speed)");
+}
+
+commonroad::ImportOptions commonroad_import_options(const ArgParser& p) {
+  commonroad::ImportOptions o;
+  o.planning_problem_id = p.maybe("planning-problem");
+  if (p.maybe("existence-probability")) o.existence_probability = p.get_double("existence-probability");
+  if (p.maybe("default-speed-limit")) o.default_speed_limit_mps = p.get_double("default-speed-limit");
+  return o;
 }
 
 std::string budget_description(const SolverOptions& o) {
@@ -82,6 +107,16 @@ void print_summary(std::ostream& out, const RunSummary& s) {
       << s.time_limit_replans << ", plan too late " << s.late_replans << ")\n"
       << "  solver failures       " << s.solver_failures << " (infeasible " << s.infeasible_replans
       << "), fallback ticks " << s.fallback_steps << "\n";
+  if (s.goal_reached) {
+    out << "  goal reached          " << (*s.goal_reached ? "yes" : "no") << " (" << s.goal_note
+        << ")\n";
+  }
+  if (!s.commonroad_collision_note.empty()) {
+    out << "  CommonRoad collision-free "
+        << (s.commonroad_collision_free ? (*s.commonroad_collision_free ? "yes" : "no")
+                                        : "not judged")
+        << " (" << s.commonroad_collision_note << ")\n";
+  }
 }
 
 }  // namespace dtmpc::cli

@@ -67,9 +67,6 @@ class Importer {
       throw ImportError(doc_.file, 0, "the default speed limit must be > 0 m/s");
     }
     json doc = json::object();
-    doc["$comment"] = "Imported from the CommonRoad scenario " + doc_.benchmark_id +
-                      " (format " + doc_.version + ", planning problem " + pp.id +
-                      ") by dtmpc import-commonroad; see docs/commonroad.md for the mapping.";
     doc["name"] = doc_.benchmark_id;
     const std::string ego_route = ego(pp, &doc);
     doc["goal"] = goal(pp);
@@ -82,10 +79,12 @@ class Importer {
                          {"time_step_s", doc_.time_step_s},
                          {"initial_time_step", t0_}};
     if (const std::optional<double> d = duration(pp)) doc["duration_s"] = *d;
-    doc["description"] = "CommonRoad " + doc_.benchmark_id + ", planning problem " + pp.id +
-                         ": " + std::to_string(doc_.lanelets.size()) + " lanelets, " +
+    doc["description"] = "Imported from CommonRoad " + doc_.benchmark_id + " (format " +
+                         doc_.version + "), planning problem " + pp.id + ": " +
+                         std::to_string(doc_.lanelets.size()) + " lanelets, " +
                          std::to_string(doc["agents"].size()) + " obstacles, ego route " +
-                         ego_route + " (" + fixed(ego_route_length_, 1) + " m).";
+                         ego_route + " (" + fixed(ego_route_length_, 1) +
+                         " m). Mapping: docs/commonroad.md.";
     const int steps = std::max(1, static_cast<int>(std::lround(6.0 / doc_.time_step_s)));
     doc["config"] = {{"horizon", {{"sample_time_s", doc_.time_step_s}, {"num_steps", steps}}},
                      {"vehicle",
@@ -495,7 +494,10 @@ Scenario load_commonroad_scenario(const std::string& path, const ImportOptions& 
                                   std::vector<std::string>* warnings) {
   ImportResult r = import_commonroad(path, options);
   if (warnings) *warnings = r.warnings;
-  return scenario_from_json(r.scenario, builtin_defaults(), path, "built-in defaults", overrides);
+  Scenario s =
+      scenario_from_json(r.scenario, builtin_defaults(), path, kBuiltInDefaults, overrides);
+  s.commonroad->import_warnings = std::move(r.warnings);
+  return s;
 }
 
 }  // namespace dtmpc::commonroad

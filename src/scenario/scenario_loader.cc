@@ -10,6 +10,8 @@
 #include <filesystem>
 #include <stdexcept>
 
+#include "dtmpc/commonroad/import.h"
+
 #include "config_layering.h"
 #include "scene_json.h"
 #include "strict_json.h"
@@ -84,6 +86,9 @@ std::vector<std::string> list_scenarios(const std::string& directory) {
 }
 
 Scenario load_scenario(const std::string& name_or_path, const std::vector<std::string>& overrides) {
+  if (name_or_path.ends_with(".xml")) {
+    return commonroad::load_commonroad_scenario(name_or_path, {}, overrides);
+  }
   const bool is_name = name_or_path.find('/') == std::string::npos &&
                        !name_or_path.ends_with(".json") && !name_or_path.empty();
   std::string file = name_or_path;
@@ -108,7 +113,7 @@ Scenario load_scenario(const std::string& name_or_path, const std::vector<std::s
   // which equal scenarios/defaults.json, stand in for one.
   std::error_code ec;
   if (!fs::exists(defaults_file, ec)) {
-    return build_scenario(doc, json{{"config", config_to_json(RunConfig{})}}, file,
+    return build_scenario(doc, builtin_defaults(), file,
                           kBuiltInDefaults, overrides);
   }
   const json defaults = read_json_file(defaults_file);

@@ -151,6 +151,9 @@ struct CommonRoadOrigin {
   /// The planning problem's initial time step: run time t is CommonRoad time
   /// step initial_time_step + t / time_step_s.
   int initial_time_step = 0;
+  /// What the import read over or could not map exactly ("<file>:<line>:
+  /// <message>"; commonroad/import.h). Not part of the scenario document.
+  std::vector<std::string> import_warnings;
 };
 
 struct Scenario {

@@ -99,9 +99,12 @@ std::string scenario_directory();
 inline constexpr const char* kBuiltInDefaults = "built-in defaults";
 
 /// Loads a scenario by name ("phantom" -> <scenario_directory()>/phantom.json;
-/// a name is anything without '/' that does not end in ".json") or by path.
-/// The defaults are the defaults.json next to the scenario file when there is
-/// one (it must set every key), else the built-in defaults.
+/// a name is anything without '/' that does not end in ".json" or ".xml") or
+/// by path. A path ending in ".xml" is a CommonRoad file, imported with the
+/// default options over the built-in defaults (commonroad/import.h
+/// load_commonroad_scenario(); its warnings in Scenario::commonroad). For a
+/// JSON file the defaults are the defaults.json next to the scenario file
+/// when there is one (it must set every key), else the built-in defaults.
 /// `overrides` are "dotted.path=value" strings into the merged config, e.g.
 /// "costs.drive.weight=2.5", "loop.planner=conventional",
 /// "costs.comfort.accel_range_mps2=[-2,1]" or "costs.comfort.accel_range_mps2.0=-2";
