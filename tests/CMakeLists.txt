@@ -9,7 +9,7 @@ function(dtmpc_test name)
 endfunction()
 
 # One directory per area, mirroring include/dtmpc/<area>/.
-foreach(area IN ITEMS deps uncertainty safety costs route vehicle ocp solvers environment planner sim scenario io cli plot results layering)
+foreach(area IN ITEMS deps uncertainty safety costs route vehicle ocp solvers environment planner sim scenario commonroad io cli plot results layering)
   if(EXISTS ${CMAKE_CURRENT_SOURCE_DIR}/${area}/CMakeLists.txt)
     add_subdirectory(${area})
   endif()
