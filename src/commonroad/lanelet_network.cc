@@ -196,7 +196,15 @@ std::vector<Eigen::Vector2d> LaneletNetwork::centerline(const LaneletPath& path)
     }
     i = j;
   }
-  return out;
+  std::vector<Eigen::Vector2d> even = {out.front()};
+  for (std::size_t k = 1; k < out.size(); ++k) {
+    const int pieces =
+        std::max(1, static_cast<int>(std::ceil((out[k] - out[k - 1]).norm() / kMaxVertexSpacing)));
+    for (int q = 1; q <= pieces; ++q) {
+      even.push_back(out[k - 1] + (static_cast<double>(q) / pieces) * (out[k] - out[k - 1]));
+    }
+  }
+  return even;
 }
 
 double LaneletNetwork::half_width(const LaneletPath& path) const {

@@ -31,6 +31,8 @@ inline constexpr double kLaneChangeCost = 50.0;
 /// Length over which a route blends from one lane's centerline to the
 /// neighbour's [m] (less where the lanelet is shorter).
 inline constexpr double kLaneChangeLength = 40.0;
+/// Longest segment of a route centerline [m].
+inline constexpr double kMaxVertexSpacing = 2.0;
 
 class LaneletNetwork {
  public:
@@ -64,7 +66,10 @@ class LaneletNetwork {
 
   /// The centerline of `path`, starting at the beginning of its first
   /// lanelet; lane changes blend over kLaneChangeLength from their change_at.
-  /// Consecutive points closer than 1 mm are merged.
+  /// Consecutive points closer than 1 mm are merged; segments longer than
+  /// kMaxVertexSpacing are subdivided evenly (the route's spline through
+  /// uneven knots, e.g. 70 m next to 4 m on a straight, would swing off the
+  /// lane between them).
   std::vector<Eigen::Vector2d> centerline(const LaneletPath& path) const;
 
   /// Mean half width of the lanelets of `path` [m].
