@@ -167,7 +167,7 @@ Scenario every_field_scenario() {
   cross.speed_limit_mps = 8.5;
   cross.lane_half_width_m = 1.5;
   s.routes = {main, cross};
-  s.ego = {.route = "main", .s_m = 2.5, .d_m = 0.25, .speed_mps = 9.5};
+  s.ego = {.route = "main", .s_m = 2.5, .d_m = 0.25, .speed_mps = 9.5, .heading_rad = 0.125};
 
   AgentSpec agent;
   agent.route = "main";
@@ -186,6 +186,7 @@ Scenario every_field_scenario() {
   parked.id = "parked";
   parked.s_m = 45.0;
   parked.behavior.kind = AgentBehavior::Kind::kStatic;
+  parked.behavior.heading_rad = 0.5;
   AgentSpec braking = agent;
   braking.id = "braking";
   braking.s_m = 50.0;
@@ -202,8 +203,32 @@ Scenario every_field_scenario() {
                        .decel_mps2 = 6.5,
                        .stop_s_m = 33.0,
                        .resume_after_ego_s_m = 70.0,
-                       .resume_accel_mps2 = 1.25};
-  s.agents = {constant, parked, braking, crossing};
+                       .resume_accel_mps2 = 1.25,
+                       .heading_rad = std::nullopt,
+                       .trajectory = {}};
+  // Position and speed follow from the first state (projected on the route).
+  AgentSpec replay = agent;
+  replay.id = "replay";
+  replay.behavior.kind = AgentBehavior::Kind::kRecordedTrajectory;
+  replay.behavior.trajectory = {{0.5, 20.0, 0.25, 0.0125, 4.5}, {0.75, 21.0, 0.3, 0.0135, 4.25}};
+  const FrenetPoint f = main.route->cartesian_to_frenet(20.0, 0.25);
+  replay.s_m = f.s;
+  replay.d_m = f.d;
+  replay.speed_mps = 4.5;
+  s.agents = {constant, parked, braking, crossing, replay};
+  GoalState goal;
+  goal.polygons = {{{100.0, 0.0}, {110.0, 0.0}, {110.0, 5.0}}};
+  goal.circles = {{.centre = {105.0, 2.0}, .radius_m = 2.5}};
+  goal.time_s = std::array<double, 2>{4.5, 6.5};
+  goal.speed_mps = std::array<double, 2>{1.5, 9.0};
+  goal.heading_rad = std::array<double, 2>{-0.25, 0.75};
+  s.goal = GoalSpec{{goal}};
+  s.commonroad = CommonRoadOrigin{.benchmark_id = "ZAM_Every-1_1_T-1",
+                                  .version = "2020a",
+                                  .planning_problem_id = "12",
+                                  .time_step_s = 0.05,
+                                  .initial_time_step = 3,
+                                  .import_warnings = {}};
 
   s.occluders = {{.id = "house", .polygon = {{63.0, -20.0}, {75.0, -20.0}, {75.0, -5.0}}}};
   IntersectionSpec yield;
@@ -305,15 +330,15 @@ TEST(ScenarioFromJson, UnknownKeysNameTheirPath) {
   ScenarioError e = load_error(doc);
   EXPECT_EQ(e.path, "/agents/2/behavior/decel");
   EXPECT_EQ(e.reason,
-            "unknown key \"decel\"; accepted keys: decel_mps2, resume_accel_mps2, "
-            "resume_after_ego_s_m, stop_s_m, time_s, type");
+            "unknown key \"decel\"; accepted keys: decel_mps2, heading_rad, resume_accel_mps2, "
+            "resume_after_ego_s_m, stop_s_m, time_s, trajectory, type");
 
   doc = minimal_scenario();
   doc["ego"]["sped_mps"] = 3;
   e = load_error(doc);
   EXPECT_STREQ(e.what(),
                "s.json: /ego/sped_mps: unknown key \"sped_mps\" (did you mean \"speed_mps\"?); "
-               "accepted keys: d_m, route, s_m, speed_mps");
+               "accepted keys: d_m, heading_rad, route, s_m, speed_mps");
 
   doc = minimal_scenario();
   doc["agent"] = json::array();
@@ -381,7 +406,7 @@ TEST(ScenarioFromJson, WrongTypesAndValues) {
   doc["agents"][0]["behavior"] = {{"type", "teleport"}};
   EXPECT_EQ(load_error(doc).reason,
             "unknown value \"teleport\" (expected one of: constant_speed, static, brake_at_time, "
-            "brake_at_last_moment)");
+            "brake_at_last_moment, recorded_trajectory)");
   doc["agents"][0]["behavior"] = {{"type", "static"}};
   EXPECT_EQ(load_error(doc).reason, "a static agent needs speed_mps 0, got 1");
   doc["agents"][0]["behavior"] = {{"type", "constant_speed"}, {"decel_mps2", 2}};

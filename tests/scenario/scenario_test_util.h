@@ -197,6 +197,7 @@ inline void expect_scenario_eq(const Scenario& a, const Scenario& b) {
   EXPECT_EQ(a.ego.s_m, b.ego.s_m);
   EXPECT_EQ(a.ego.d_m, b.ego.d_m);
   EXPECT_EQ(a.ego.speed_mps, b.ego.speed_mps);
+  EXPECT_EQ(a.ego.heading_rad, b.ego.heading_rad);
   ASSERT_EQ(a.agents.size(), b.agents.size());
   for (std::size_t i = 0; i < a.agents.size(); ++i) {
     const AgentSpec& x = a.agents[i];
@@ -215,6 +216,17 @@ inline void expect_scenario_eq(const Scenario& a, const Scenario& b) {
     EXPECT_EQ(x.behavior.stop_s_m, y.behavior.stop_s_m);
     EXPECT_EQ(x.behavior.resume_after_ego_s_m, y.behavior.resume_after_ego_s_m);
     EXPECT_EQ(x.behavior.resume_accel_mps2, y.behavior.resume_accel_mps2);
+    EXPECT_EQ(x.behavior.heading_rad, y.behavior.heading_rad);
+    ASSERT_EQ(x.behavior.trajectory.size(), y.behavior.trajectory.size());
+    for (std::size_t k = 0; k < x.behavior.trajectory.size(); ++k) {
+      const RecordedState& p = x.behavior.trajectory[k];
+      const RecordedState& q = y.behavior.trajectory[k];
+      EXPECT_EQ(p.t_s, q.t_s);
+      EXPECT_EQ(p.x_m, q.x_m);
+      EXPECT_EQ(p.y_m, q.y_m);
+      EXPECT_EQ(p.heading_rad, q.heading_rad);
+      EXPECT_EQ(p.speed_mps, q.speed_mps);
+    }
     EXPECT_EQ(x.real, y.real);
     EXPECT_EQ(x.existence_probability, y.existence_probability);
     EXPECT_EQ(x.resolved_at_s, y.resolved_at_s);
@@ -237,6 +249,31 @@ inline void expect_scenario_eq(const Scenario& a, const Scenario& b) {
     EXPECT_EQ(x.crossing_merge_s_m, y.crossing_merge_s_m);
     EXPECT_EQ(x.crossing_stop_s_m, y.crossing_stop_s_m);
     EXPECT_EQ(x.crossing_speed_mps, y.crossing_speed_mps);
+  }
+  ASSERT_EQ(a.goal.has_value(), b.goal.has_value());
+  if (a.goal) {
+    ASSERT_EQ(a.goal->states.size(), b.goal->states.size());
+    for (std::size_t i = 0; i < a.goal->states.size(); ++i) {
+      const GoalState& x = a.goal->states[i];
+      const GoalState& y = b.goal->states[i];
+      EXPECT_EQ(x.polygons, y.polygons);
+      ASSERT_EQ(x.circles.size(), y.circles.size());
+      for (std::size_t k = 0; k < x.circles.size(); ++k) {
+        EXPECT_EQ(x.circles[k].centre, y.circles[k].centre);
+        EXPECT_EQ(x.circles[k].radius_m, y.circles[k].radius_m);
+      }
+      EXPECT_EQ(x.time_s, y.time_s);
+      EXPECT_EQ(x.speed_mps, y.speed_mps);
+      EXPECT_EQ(x.heading_rad, y.heading_rad);
+    }
+  }
+  ASSERT_EQ(a.commonroad.has_value(), b.commonroad.has_value());
+  if (a.commonroad) {
+    EXPECT_EQ(a.commonroad->benchmark_id, b.commonroad->benchmark_id);
+    EXPECT_EQ(a.commonroad->version, b.commonroad->version);
+    EXPECT_EQ(a.commonroad->planning_problem_id, b.commonroad->planning_problem_id);
+    EXPECT_EQ(a.commonroad->time_step_s, b.commonroad->time_step_s);
+    EXPECT_EQ(a.commonroad->initial_time_step, b.commonroad->initial_time_step);
   }
   expect_config_eq(a.config, b.config);
 }

@@ -239,9 +239,12 @@ TEST(Structs, SizesAreThoseTheLoaderKnows) {
   EXPECT_EQ(sizeof(LoopConfig), 72u);
   EXPECT_EQ(sizeof(RunConfig), 1128u);
   EXPECT_EQ(sizeof(RouteSpec), 64u);
-  EXPECT_EQ(sizeof(EgoSpec), 56u);
-  EXPECT_EQ(sizeof(AgentBehavior), 56u);
-  EXPECT_EQ(sizeof(AgentSpec), 224u);
+  EXPECT_EQ(sizeof(EgoSpec), 72u);
+  EXPECT_EQ(sizeof(AgentBehavior), 96u);
+  EXPECT_EQ(sizeof(AgentSpec), 264u);
+  EXPECT_EQ(sizeof(RecordedState), 40u);
+  EXPECT_EQ(sizeof(GoalState), 120u);
+  EXPECT_EQ(sizeof(CommonRoadOrigin), 136u);
   EXPECT_EQ(sizeof(OccluderSpec), 56u);
   EXPECT_EQ(sizeof(IntersectionSpec), 112u);
 #else
