@@ -1,0 +1,65 @@
+#!/usr/bin/env bash
+# Proves the Docker recipe without a Docker engine: builds docker/Dockerfile,
+# unchanged, with Debian's podman and runs the main job and the test command
+# inside the built image. Slow (a full build and test run inside the image,
+# without ccache); not part of CI. From the repository root, as root:
+#
+#   bash docker/verify.sh              # everything, with wall times
+#   bash docker/verify.sh --base-only  # only make the base image
+#
+# No image registry is needed: the base image debian:bookworm is made locally
+# with debootstrap from the Debian archive and imported under the name the
+# Dockerfile's FROM asks for. `podman build --isolation chroot` and
+# `buildah run --isolation chroot` work where a plain `podman run` cannot
+# (machines that refuse setrlimit).
+#
+# With Docker instead: docker build -f docker/Dockerfile -t dtmpc . &&
+#   docker run --rm dtmpc && docker run --rm dtmpc bash scripts/test.sh
+set -euo pipefail
+cd "$(dirname "$0")/.."
+
+base_only=0
+[[ ${1:-} == --base-only ]] && base_only=1
+image=localhost/dtmpc:verify
+base=docker.io/library/debian:bookworm
+work=${DTMPC_VERIFY_DIR:-/var/tmp/dtmpc-verify}
+
+tools=()
+for t in podman buildah debootstrap; do command -v "$t" >/dev/null || tools+=("$t"); done
+if ((${#tools[@]})); then
+  echo "verify: installing ${tools[*]} (the verification's tools, not dtmpc's dependencies)"
+  DEBIAN_FRONTEND=noninteractive apt-get install -y -q --no-install-recommends \
+    podman buildah debootstrap uidmap fuse-overlayfs containers-storage
+fi
+
+seconds() { date +%s; }
+report() { printf 'verify: %-34s %s (%d s)\n' "$1" "$2" "$3"; }
+
+t0=$(seconds)
+if podman image exists "$base"; then
+  report "base image $base" "present" 0
+else
+  rm -rf "$work/rootfs"
+  mkdir -p "$work"
+  debootstrap --variant=minbase bookworm "$work/rootfs" http://deb.debian.org/debian
+  tar -C "$work/rootfs" -c . | podman import - "$base"
+  rm -rf "$work/rootfs"
+  report "base image $base" "made with debootstrap" $(($(seconds) - t0))
+fi
+((base_only)) && exit 0
+
+t1=$(seconds)
+podman build --isolation chroot -f docker/Dockerfile -t "$image" .
+report "podman build docker/Dockerfile" "ok" $(($(seconds) - t1))
+
+container=$(buildah from "$image")
+trap 'buildah rm "$container" >/dev/null' EXIT
+t2=$(seconds)
+# The image's default command, headless: the closed-loop run of the default scenario.
+buildah run --isolation chroot "$container" -- ./build/release/src/dtmpc run
+report "main job (dtmpc run)" "ok" $(($(seconds) - t2))
+
+t3=$(seconds)
+buildah run --isolation chroot "$container" -- bash scripts/test.sh
+report "test command (scripts/test.sh)" "ok" $(($(seconds) - t3))
+report "total" "ok" $(($(seconds) - t0))
