@@ -38,8 +38,8 @@ int import_commonroad_command(int argc, char** argv, int first) {
   }
   // The document must load as it will be loaded: checked before it is
   // written, so a file written is a file that loads.
-  const Scenario scenario = scenario_from_json(imported.scenario, builtin_defaults(), file,
-                                               kBuiltInDefaults);
+  const Scenario scenario =
+      scenario_from_json(imported.scenario, builtin_defaults(), file, kBuiltInDefaults);
   const std::string text = imported.scenario.dump(1) + "\n";
   if (const auto out = p.maybe("out")) {
     write_file_atomically(*out, text);

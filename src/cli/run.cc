@@ -78,8 +78,8 @@ int run_command(int argc, char** argv, int first) {
     const commonroad::Solution solution =
         commonroad::make_solution(scenario, run, p.get("cost-function"));
     write_file_atomically(*solution_file, commonroad::solution_xml(solution));
-    std::cout << "CommonRoad solution " << solution.benchmark_id << " ("
-              << solution.states.size() << " states) written to " << *solution_file << "\n";
+    std::cout << "CommonRoad solution " << solution.benchmark_id << " (" << solution.states.size()
+              << " states) written to " << *solution_file << "\n";
   }
   if (const auto out = p.maybe("out")) {
     write_file_atomically(*out, run_to_json(run).dump(1) + "\n");

@@ -35,8 +35,7 @@ Scenario load_configured_scenario(const ArgParser& p, const std::string& fallbac
   if (auto v = p.maybe("solver")) overrides.push_back("loop.solver=\"" + *v + "\"");
   const std::string name = p.maybe("SCENARIO").value_or(fallback);
   if (!name.ends_with(".xml")) return load_scenario(name, overrides);
-  Scenario s =
-      commonroad::load_commonroad_scenario(name, commonroad_import_options(p), overrides);
+  Scenario s = commonroad::load_commonroad_scenario(name, commonroad_import_options(p), overrides);
   for (const std::string& w : s.commonroad->import_warnings) std::cerr << "warning: " << w << "\n";
   return s;
 }
@@ -56,8 +55,10 @@ void add_commonroad_options(ArgParser& p) {
 commonroad::ImportOptions commonroad_import_options(const ArgParser& p) {
   commonroad::ImportOptions o;
   o.planning_problem_id = p.maybe("planning-problem");
-  if (p.maybe("existence-probability")) o.existence_probability = p.get_double("existence-probability");
-  if (p.maybe("default-speed-limit")) o.default_speed_limit_mps = p.get_double("default-speed-limit");
+  if (p.maybe("existence-probability"))
+    o.existence_probability = p.get_double("existence-probability");
+  if (p.maybe("default-speed-limit"))
+    o.default_speed_limit_mps = p.get_double("default-speed-limit");
   return o;
 }
 

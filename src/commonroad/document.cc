@@ -160,8 +160,8 @@ class Reader {
       if (!known.count(c->Name())) {
         std::string list;
         for (const std::string& k : known) list += (list.empty() ? "" : ", ") + k;
-        fail(c->GetLineNum(), "unknown element <" + std::string(c->Name()) + "> in <" +
-                                  e->Name() + "> (known: " + list + ")");
+        fail(c->GetLineNum(), "unknown element <" + std::string(c->Name()) + "> in <" + e->Name() +
+                                  "> (known: " + list + ")");
       }
     }
   }
@@ -301,9 +301,9 @@ class Reader {
   }
 
   ObstacleState state(const XMLElement* e, bool initial) {
-    expect_children(e, {"position", "orientation", "time", "velocity", "acceleration", "yawRate",
-                        "slipAngle", "steeringAngle", "rollAngle", "rollRate", "pitchAngle",
-                        "pitchRate", "jerk"});
+    expect_children(
+        e, {"position", "orientation", "time", "velocity", "acceleration", "yawRate", "slipAngle",
+            "steeringAngle", "rollAngle", "rollRate", "pitchAngle", "pitchRate", "jerk"});
     ObstacleState s;
     s.line = e->GetLineNum();
     const XMLElement* pos = child(e, "position");
@@ -399,9 +399,9 @@ class Reader {
         expect_children(c, {"length", "width", "orientation", "center"});
         const XMLElement* center = c->FirstChildElement("center");
         const XMLElement* orient = c->FirstChildElement("orientation");
-        g->polygons.push_back(rectangle_corners(
-            child_number(c, "length"), child_number(c, "width"),
-            center ? point(center) : Eigen::Vector2d::Zero(), orient ? number(orient) : 0.0));
+        g->polygons.push_back(rectangle_corners(child_number(c, "length"), child_number(c, "width"),
+                                                center ? point(center) : Eigen::Vector2d::Zero(),
+                                                orient ? number(orient) : 0.0));
       } else if (name == "circle") {
         expect_children(c, {"radius", "center"});
         const XMLElement* center = c->FirstChildElement("center");
@@ -416,8 +416,9 @@ class Reader {
       } else if (name == "lanelet") {
         g->lanelets.push_back(required_attribute(c, "ref"));
       } else {
-        fail(c->GetLineNum(), "a goal position given as a <point> is not supported (a point "
-                              "has no area the ego could reach)");
+        fail(c->GetLineNum(),
+             "a goal position given as a <point> is not supported (a point "
+             "has no area the ego could reach)");
       }
     }
   }
@@ -431,8 +432,8 @@ class Reader {
       if (other.id == p.id) fail(p.line, "duplicate planning problem id " + p.id);
     }
     const XMLElement* init = child(e, "initialState");
-    expect_children(init, {"position", "orientation", "time", "velocity", "acceleration",
-                           "yawRate", "slipAngle"});
+    expect_children(init, {"position", "orientation", "time", "velocity", "acceleration", "yawRate",
+                           "slipAngle"});
     const XMLElement* pos = child(init, "position");
     expect_children(pos, {"point"});
     p.position = point(child(pos, "point"));
@@ -459,7 +460,8 @@ class Reader {
 
   void check_references() const {
     auto lanelet_ref = [&](const std::string& id, int line, const std::string& what) {
-      if (!doc_.lanelets.count(id)) fail(line, what + " refers to lanelet " + id + ", which does not exist");
+      if (!doc_.lanelets.count(id))
+        fail(line, what + " refers to lanelet " + id + ", which does not exist");
     };
     for (const auto& [id, l] : doc_.lanelets) {
       for (const auto& r : l.predecessors) lanelet_ref(r, l.line, "lanelet " + id);

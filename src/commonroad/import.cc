@@ -79,12 +79,11 @@ class Importer {
                          {"time_step_s", doc_.time_step_s},
                          {"initial_time_step", t0_}};
     if (const std::optional<double> d = duration(pp)) doc["duration_s"] = *d;
-    doc["description"] = "Imported from CommonRoad " + doc_.benchmark_id + " (format " +
-                         doc_.version + "), planning problem " + pp.id + ": " +
-                         std::to_string(doc_.lanelets.size()) + " lanelets, " +
-                         std::to_string(doc["agents"].size()) + " obstacles, ego route " +
-                         ego_route + " (" + fixed(ego_route_length_, 1) +
-                         " m). Mapping: docs/commonroad.md.";
+    doc["description"] =
+        "Imported from CommonRoad " + doc_.benchmark_id + " (format " + doc_.version +
+        "), planning problem " + pp.id + ": " + std::to_string(doc_.lanelets.size()) +
+        " lanelets, " + std::to_string(doc["agents"].size()) + " obstacles, ego route " +
+        ego_route + " (" + fixed(ego_route_length_, 1) + " m). Mapping: docs/commonroad.md.";
     const int steps = std::max(1, static_cast<int>(std::lround(6.0 / doc_.time_step_s)));
     doc["config"] = {{"horizon", {{"sample_time_s", doc_.time_step_s}, {"num_steps", steps}}},
                      {"vehicle",
@@ -100,8 +99,7 @@ class Importer {
     throw ImportError(doc_.file, line, reason);
   }
   void warn(int line, const std::string& message) {
-    warnings_.push_back(doc_.file + (line > 0 ? ":" + std::to_string(line) : "") + ": " +
-                        message);
+    warnings_.push_back(doc_.file + (line > 0 ? ":" + std::to_string(line) : "") + ": " + message);
   }
 
   const PlanningProblem& planning_problem() const {
@@ -112,15 +110,14 @@ class Importer {
       }
       std::vector<std::string> ids;
       for (const PlanningProblem& p : pps) ids.push_back(p.id);
-      fail(0, "no planning problem " + *options_.planning_problem_id + " (planning problems: " +
-                  joined(ids) + ")");
+      fail(0, "no planning problem " + *options_.planning_problem_id +
+                  " (planning problems: " + joined(ids) + ")");
     }
     if (pps.size() > 1) {
       std::vector<std::string> ids;
       for (const PlanningProblem& p : pps) ids.push_back(p.id);
-      fail(pps[1].line, "the file has " + std::to_string(pps.size()) +
-                            " planning problems (" + joined(ids) +
-                            "); choose one with --planning-problem");
+      fail(pps[1].line, "the file has " + std::to_string(pps.size()) + " planning problems (" +
+                            joined(ids) + "); choose one with --planning-problem");
     }
     return pps.front();
   }
@@ -136,8 +133,8 @@ class Importer {
     for (const json& r : routes_) {
       if (r["points"] == vertices_json(vertices)) return r["id"];
     }
-    for (int n = 2; std::any_of(routes_.begin(), routes_.end(),
-                                [&](const json& r) { return r["id"] == id; });
+    for (int n = 2;
+         std::any_of(routes_.begin(), routes_.end(), [&](const json& r) { return r["id"] == id; });
          ++n) {
       id = (label.empty() ? "lanelets_" + joined(ids, "_") : label) + "#" + std::to_string(n);
     }
@@ -193,11 +190,10 @@ class Importer {
     const std::vector<std::string> starts = net_.containing(pp.position, pp.orientation_rad);
     if (starts.empty()) {
       fail(pp.line, "the planning problem's initial position (" + fixed(pp.position.x()) + ", " +
-                        fixed(pp.position.y()) +
-                        ") lies on no lanelet driven in its orientation");
+                        fixed(pp.position.y()) + ") lies on no lanelet driven in its orientation");
     }
-    const bool positioned =
-        std::all_of(pp.goals.begin(), pp.goals.end(), [](const GoalState& g) { return g.has_position(); });
+    const bool positioned = std::all_of(pp.goals.begin(), pp.goals.end(),
+                                        [](const GoalState& g) { return g.has_position(); });
     LaneletPath path;
     if (positioned) {
       const std::vector<std::string> targets = goal_lanelets(pp);
@@ -212,7 +208,7 @@ class Importer {
         double len = 0.0;
         for (std::size_t i = 1; i < p->size(); ++i) {
           len += (*p)[i].via == PathStep::Via::kLaneChange ? kLaneChangeCost
-                                                          : net_.lanelet((*p)[i].lanelet).length();
+                                                           : net_.lanelet((*p)[i].lanelet).length();
         }
         if (len < best) {
           best = len;
@@ -231,7 +227,8 @@ class Importer {
       double ahead = net_.lanelet(starts.front()).length();
       double needed = 100.0;
       for (const GoalState& g : pp.goals) {
-        if (g.time_steps) needed = std::max(needed, 100.0 + pp.velocity_mps * t_of(g.time_steps->hi) * 1.5);
+        if (g.time_steps)
+          needed = std::max(needed, 100.0 + pp.velocity_mps * t_of(g.time_steps->hi) * 1.5);
       }
       std::set<std::string> seen = {starts.front()};
       while (ahead < needed) {
@@ -245,7 +242,8 @@ class Importer {
       for (const PathStep& s : path) ids.push_back(s.lanelet);
       warn(pp.goals.front().line,
            "the goal has no position: the ego route follows successors (straight through "
-           "intersections) over lanelets " + joined(ids));
+           "intersections) over lanelets " +
+               joined(ids));
     }
     // Lane changes in the first section start at the ego's position.
     for (std::size_t i = 1; i < path.size() && path[i].via == PathStep::Via::kLaneChange; ++i) {
@@ -292,11 +290,13 @@ class Importer {
       }
       json polygons = json::array();
       for (const auto& poly : g.polygons) polygons.push_back(vertices_json(poly));
-      for (const std::string& id : g.lanelets) polygons.push_back(vertices_json(net_.lanelet(id).polygon()));
+      for (const std::string& id : g.lanelets)
+        polygons.push_back(vertices_json(net_.lanelet(id).polygon()));
       if (!polygons.empty()) s["polygons"] = std::move(polygons);
       if (!g.circles.empty()) {
         json circles = json::array();
-        for (const auto& c : g.circles) circles.push_back({{"center", point_json(c.center)}, {"radius_m", c.radius_m}});
+        for (const auto& c : g.circles)
+          circles.push_back({{"center", point_json(c.center)}, {"radius_m", c.radius_m}});
         s["circles"] = std::move(circles);
       }
       states.push_back(std::move(s));
@@ -347,7 +347,8 @@ class Importer {
     for (std::size_t k = 0; k < cands.size(); ++k) {
       if (cands[k].empty()) continue;
       const std::string cur = path.empty() ? "" : path.back().lanelet;
-      if (!cur.empty() && std::find(cands[k].begin(), cands[k].end(), cur) != cands[k].end()) continue;
+      if (!cur.empty() && std::find(cands[k].begin(), cands[k].end(), cur) != cands[k].end())
+        continue;
       if (cur.empty()) {
         path.push_back({pick(cands[k], k), PathStep::Via::kStart, 0.0});
         continue;
@@ -355,7 +356,8 @@ class Importer {
       const Lanelet& l = net_.lanelet(cur);
       std::vector<std::string> succ, adj;
       for (const std::string& c : cands[k]) {
-        if (std::find(l.successors.begin(), l.successors.end(), c) != l.successors.end()) succ.push_back(c);
+        if (std::find(l.successors.begin(), l.successors.end(), c) != l.successors.end())
+          succ.push_back(c);
         if (l.adjacent_left == c || l.adjacent_right == c) adj.push_back(c);
       }
       if (!succ.empty()) {
@@ -401,10 +403,12 @@ class Importer {
         std::vector<Eigen::Vector2d> vertices;
         std::string label;
         if (path.empty()) {
-          warn(o.line, "dynamic obstacle " + o.id +
-                           " drives on no lanelet in its direction; its route is its recorded path");
+          warn(o.line,
+               "dynamic obstacle " + o.id +
+                   " drives on no lanelet in its direction; its route is its recorded path");
           for (const Footprint& f : poses) {
-            if (vertices.empty() || (f.centre - vertices.back()).norm() >= 0.5) vertices.push_back(f.centre);
+            if (vertices.empty() || (f.centre - vertices.back()).norm() >= 0.5)
+              vertices.push_back(f.centre);
           }
           if (vertices.size() < 2) {
             const Eigen::Vector2d u(std::cos(poses[0].heading), std::sin(poses[0].heading));
@@ -430,7 +434,8 @@ class Importer {
                            " has states with a negative velocity (reversing); dtmpc's agents "
                            "report speed 0 there (the recorded positions are kept)");
         }
-        agent["behavior"] = {{"type", "recorded_trajectory"}, {"trajectory", std::move(trajectory)}};
+        agent["behavior"] = {{"type", "recorded_trajectory"},
+                             {"trajectory", std::move(trajectory)}};
       } else {
         const Footprint& f = poses.front();
         const std::vector<std::string> on = net_.containing(f.centre);
@@ -448,8 +453,9 @@ class Importer {
         };
         if (vertices.empty() || !within(vertices)) {
           if (on.empty()) {
-            warn(o.line, "static obstacle " + o.id + " stands on no lanelet; its route is a 10 m "
-                                                     "line along it");
+            warn(o.line, "static obstacle " + o.id +
+                             " stands on no lanelet; its route is a 10 m "
+                             "line along it");
           }
           const Eigen::Vector2d u(std::cos(f.heading), std::sin(f.heading));
           vertices = {f.centre - 5.0 * u, f.centre + 5.0 * u};

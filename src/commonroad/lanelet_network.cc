@@ -19,7 +19,8 @@ struct Polyline {
   std::vector<double> cum;  // cumulative length at each point
   explicit Polyline(std::vector<Eigen::Vector2d> p) : pts(std::move(p)) {
     cum.push_back(0.0);
-    for (std::size_t i = 1; i < pts.size(); ++i) cum.push_back(cum.back() + (pts[i] - pts[i - 1]).norm());
+    for (std::size_t i = 1; i < pts.size(); ++i)
+      cum.push_back(cum.back() + (pts[i] - pts[i - 1]).norm());
   }
   double length() const { return cum.back(); }
   Eigen::Vector2d at(double tau) const {
@@ -140,7 +141,8 @@ std::optional<LaneletPath> LaneletNetwork::shortest_path(
       parent[next] = id;
       open.push({nc, next});
     };
-    for (const std::string& s : l.successors) relax(s, lanelet(s).length(), PathStep::Via::kSuccessor);
+    for (const std::string& s : l.successors)
+      relax(s, lanelet(s).length(), PathStep::Via::kSuccessor);
     for (const auto& adj : {l.adjacent_left, l.adjacent_right}) {
       if (adj) relax(*adj, kLaneChangeCost, PathStep::Via::kLaneChange);
     }
@@ -187,7 +189,8 @@ std::vector<Eigen::Vector2d> LaneletNetwork::centerline(const LaneletPath& path)
         Eigen::Vector2d p = lanes[0].at(tau);
         for (std::size_t k = 1; k < lanes.size(); ++k) {
           const double start = path[i + k].change_at;
-          const double span = std::max(1e-6, std::min(kLaneChangeLength / std::max(base.length(), 1e-6), 1.0 - start));
+          const double span = std::max(
+              1e-6, std::min(kLaneChangeLength / std::max(base.length(), 1e-6), 1.0 - start));
           const double w = smoothstep((tau - start) / span);
           p = (1.0 - w) * p + w * lanes[k].at(tau);
         }

@@ -6,9 +6,9 @@
 #include <cstdlib>
 #include <stdexcept>
 
-#include <tinyxml2.h>
-
 #include "dtmpc/commonroad/document.h"
+
+#include <tinyxml2.h>
 
 namespace dtmpc::commonroad {
 namespace {
@@ -111,7 +111,8 @@ std::string solution_xml(const Solution& solution) {
 Solution read_solution_text(const std::string& text, const std::string& file) {
   tinyxml2::XMLDocument doc;
   if (doc.Parse(text.data(), text.size()) != tinyxml2::XML_SUCCESS) {
-    throw ImportError(file, doc.ErrorLineNum(), std::string("not well-formed XML: ") + doc.ErrorStr());
+    throw ImportError(file, doc.ErrorLineNum(),
+                      std::string("not well-formed XML: ") + doc.ErrorStr());
   }
   const tinyxml2::XMLElement* root = doc.RootElement();
   if (!root || std::string(root->Name()) != "CommonRoadSolution") {
@@ -147,7 +148,8 @@ Solution read_solution_text(const std::string& text, const std::string& file) {
       const tinyxml2::XMLElement* c = e->FirstChildElement(name);
       double v = 0.0;
       if (!c || c->QueryDoubleText(&v) != tinyxml2::XML_SUCCESS) {
-        throw ImportError(file, e->GetLineNum(), std::string("<stState> needs a numeric <") + name + ">");
+        throw ImportError(file, e->GetLineNum(),
+                          std::string("<stState> needs a numeric <") + name + ">");
       }
       return v;
     };

@@ -12,8 +12,8 @@ namespace dtmpc::internal {
 namespace {
 
 // A closed interval [lo, hi] whose ends pass `check`.
-std::array<double, 2> read_interval(const json& j, const std::string& file,
-                                    const std::string& path, const Check& check) {
+std::array<double, 2> read_interval(const json& j, const std::string& file, const std::string& path,
+                                    const Check& check) {
   if (!j.is_array() || j.size() != 2) {
     fail(file, path,
          std::string("expected a [lo, hi] pair, got ") +
@@ -22,8 +22,8 @@ std::array<double, 2> read_interval(const json& j, const std::string& file,
   const double lo = read_number(j[0], file, pointer_child(path, 0), check);
   const double hi = read_number(j[1], file, pointer_child(path, 1), check);
   if (lo > hi) {
-    fail(file, path, "lo must not exceed hi, got [" + format_number(lo) + ", " +
-                         format_number(hi) + "]");
+    fail(file, path,
+         "lo must not exceed hi, got [" + format_number(lo) + ", " + format_number(hi) + "]");
   }
   return {lo, hi};
 }
@@ -31,7 +31,8 @@ std::array<double, 2> read_interval(const json& j, const std::string& file,
 json interval_json(const std::array<double, 2>& v) { return json::array({v[0], v[1]}); }
 
 GoalState read_goal_state(const json& j, const std::string& file, const std::string& path) {
-  const ObjectReader r(j, file, path, {"polygons", "circles", "time_s", "speed_mps", "heading_rad"});
+  const ObjectReader r(j, file, path,
+                       {"polygons", "circles", "time_s", "speed_mps", "heading_rad"});
   GoalState g;
   if (const json* polygons = r.find("polygons")) {
     expect_array(*polygons, file, r.path("polygons"));
@@ -59,7 +60,8 @@ GoalState read_goal_state(const json& j, const std::string& file, const std::str
       g.circles.push_back(circle);
     }
   }
-  if (const json* t = r.find("time_s")) g.time_s = read_interval(*t, file, r.path("time_s"), non_negative());
+  if (const json* t = r.find("time_s"))
+    g.time_s = read_interval(*t, file, r.path("time_s"), non_negative());
   if (const json* v = r.find("speed_mps")) {
     g.speed_mps = read_interval(*v, file, r.path("speed_mps"), non_negative());
   }
@@ -154,9 +156,9 @@ json goal_to_json(const GoalSpec& goal) {
 
 CommonRoadOrigin read_commonroad_origin(const json& j, const std::string& file,
                                         const std::string& path) {
-  const ObjectReader r(j, file, path,
-                       {"benchmark_id", "version", "planning_problem_id", "time_step_s",
-                        "initial_time_step"});
+  const ObjectReader r(
+      j, file, path,
+      {"benchmark_id", "version", "planning_problem_id", "time_step_s", "initial_time_step"});
   CommonRoadOrigin o;
   auto non_empty = [&](const char* key) {
     std::string v = r.required_string(key);
@@ -167,8 +169,8 @@ CommonRoadOrigin read_commonroad_origin(const json& j, const std::string& file,
   o.version = non_empty("version");
   o.planning_problem_id = non_empty("planning_problem_id");
   o.time_step_s = r.required_number("time_step_s", positive());
-  o.initial_time_step = read_int(r.require("initial_time_step"), file,
-                                 r.path("initial_time_step"), non_negative());
+  o.initial_time_step =
+      read_int(r.require("initial_time_step"), file, r.path("initial_time_step"), non_negative());
   return o;
 }
 

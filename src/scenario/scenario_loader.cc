@@ -113,8 +113,7 @@ Scenario load_scenario(const std::string& name_or_path, const std::vector<std::s
   // which equal scenarios/defaults.json, stand in for one.
   std::error_code ec;
   if (!fs::exists(defaults_file, ec)) {
-    return build_scenario(doc, builtin_defaults(), file,
-                          kBuiltInDefaults, overrides);
+    return build_scenario(doc, builtin_defaults(), file, kBuiltInDefaults, overrides);
   }
   const json defaults = read_json_file(defaults_file);
   return build_scenario(doc, defaults, file, defaults_file, overrides);

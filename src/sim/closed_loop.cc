@@ -148,8 +148,8 @@ void judge_benchmark(const Scenario& scenario, RunResult* run) {
   }
   if (scenario.commonroad) {
     const VehicleParams& v = scenario.config.ocp.vehicle;
-    const CollisionVerdict c =
-        judge_collisions(scenario, samples, scenario.commonroad->time_step_s, v.length_m, v.width_m);
+    const CollisionVerdict c = judge_collisions(scenario, samples, scenario.commonroad->time_step_s,
+                                                v.length_m, v.width_m);
     run->summary.commonroad_collision_free = c.collision_free;
     run->summary.commonroad_collision_note = c.note;
   }

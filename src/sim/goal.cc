@@ -132,7 +132,8 @@ GoalVerdict judge_goal(const GoalSpec& goal, const std::vector<EgoSample>& sampl
       if (!better) continue;
       best_failures = f.size();
       best_in_window = in_window;
-      best = "the closest sample" + std::string(g.time_s && in_window ? " in the time window" : "") +
+      best = "the closest sample" +
+             std::string(g.time_s && in_window ? " in the time window" : "") +
              ", t = " + fixed(s.t_s) + " s, has " + joined(f);
     }
   }

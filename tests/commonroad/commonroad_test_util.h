@@ -19,8 +19,7 @@ inline std::string two_lane_document(const std::string& obstacles, const std::st
                                      const std::string& extra = "") {
   auto bound = [](const char* name, double y) {
     return std::string("<") + name + "><point><x>0</x><y>" + std::to_string(y) +
-           "</y></point><point><x>100</x><y>" + std::to_string(y) + "</y></point></" + name +
-           ">";
+           "</y></point><point><x>100</x><y>" + std::to_string(y) + "</y></point></" + name + ">";
   };
   return std::string(
              "<?xml version=\"1.0\" encoding=\"UTF-8\"?>\n"

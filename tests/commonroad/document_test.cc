@@ -1,9 +1,9 @@
 // Reading CommonRoad files (commonroad/document.h): the samples, and bad
 // files rejected with the file and the XML line.
 
-#include <gtest/gtest.h>
-
 #include "dtmpc/commonroad/document.h"
+
+#include <gtest/gtest.h>
 
 #include "commonroad_test_util.h"
 
@@ -27,10 +27,9 @@ TEST(ReadDocument, TheSamplesAsTheirReadmeDescribesThem) {
     std::size_t lanelets;
     int dynamic, fixed;
   };
-  for (const Expected& e : {Expected{"ZAM_Tutorial-1_1_T-1", 3, 1, 0},
-                            Expected{"ZAM_Tutorial-1_2_T-1", 3, 2, 1},
-                            Expected{"FRA_Anglet-1_1_T-1", 20, 8, 0},
-                            Expected{"USA_US101-4_1_T-1", 12, 22, 0}}) {
+  for (const Expected& e :
+       {Expected{"ZAM_Tutorial-1_1_T-1", 3, 1, 0}, Expected{"ZAM_Tutorial-1_2_T-1", 3, 2, 1},
+        Expected{"FRA_Anglet-1_1_T-1", 20, 8, 0}, Expected{"USA_US101-4_1_T-1", 12, 22, 0}}) {
     SCOPED_TRACE(e.name);
     const Document d = read_document(sample(e.name));
     EXPECT_EQ(d.version, "2020a");
@@ -76,12 +75,13 @@ ImportError expect_error(const std::string& text) {
 }
 
 TEST(ReadDocument, MalformedXmlNamesTheFileAndTheLine) {
-  const ImportError e = expect_error("<?xml version=\"1.0\"?>\n<commonRoad>\n<lanelet id=\"1\">\n"
-                                     "</commonRoad>\n");
+  const ImportError e = expect_error(
+      "<?xml version=\"1.0\"?>\n<commonRoad>\n<lanelet id=\"1\">\n"
+      "</commonRoad>\n");
   EXPECT_EQ(e.file, "bad.xml");
   EXPECT_GT(e.line, 0);
-  EXPECT_EQ(std::string(e.what()).rfind("bad.xml:" + std::to_string(e.line) + ": not well-formed", 0),
-            0u)
+  EXPECT_EQ(
+      std::string(e.what()).rfind("bad.xml:" + std::to_string(e.line) + ": not well-formed", 0), 0u)
       << e.what();
 }
 
@@ -99,8 +99,7 @@ TEST(ReadDocument, ANonNumberIsAnErrorWithItsLine) {
   doc.replace(doc.find(at), at.size(), "<velocity><exact>fast</exact>");
   const ImportError e = expect_error(doc);
   EXPECT_EQ(e.line, 5);
-  EXPECT_NE(e.reason.find("expected a finite number, got \"fast\""), std::string::npos)
-      << e.what();
+  EXPECT_NE(e.reason.find("expected a finite number, got \"fast\""), std::string::npos) << e.what();
 }
 
 TEST(ReadDocument, OccupancySetPredictionsAreRefused) {
@@ -117,10 +116,10 @@ TEST(ReadDocument, OccupancySetPredictionsAreRefused) {
 }
 
 TEST(ReadDocument, ATrafficLightIsAWarningWithItsLine) {
-  const Document d = read_document_text(
-      two_lane_document("", "<time><exact>5</exact></time>",
-                        "<trafficLight id=\"40\"><cycle/></trafficLight>\n"),
-      "light.xml");
+  const Document d =
+      read_document_text(two_lane_document("", "<time><exact>5</exact></time>",
+                                           "<trafficLight id=\"40\"><cycle/></trafficLight>\n"),
+                         "light.xml");
   ASSERT_EQ(d.warnings.size(), 1u);
   EXPECT_EQ(d.warnings[0].line, 5);
   EXPECT_NE(d.warnings[0].message.find("traffic light 40 is not supported"), std::string::npos);

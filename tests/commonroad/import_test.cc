@@ -1,12 +1,13 @@
 // CommonRoad -> dtmpc scenario (commonroad/import.h): the mapping of the
 // issue on the samples and on small documents.
 
+#include "dtmpc/commonroad/import.h"
+
 #include <algorithm>
 #include <cmath>
 
 #include <gtest/gtest.h>
 
-#include "dtmpc/commonroad/import.h"
 #include "dtmpc/route/route.h"
 #include "dtmpc/scenario/scenario_loader.h"
 

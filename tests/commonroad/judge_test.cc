@@ -25,10 +25,10 @@ TEST(Goal, EveryConditionOfAGoalStateMustHold) {
   g.time_s = std::array<double, 2>{1.0, 2.0};
   g.speed_mps = std::array<double, 2>{0.0, 5.0};
   EXPECT_TRUE(goal_state_met(g, {1.5, 5, 2, 0, 4}));
-  EXPECT_TRUE(goal_state_met(g, {1.0, 10, 4, 0, 5}));  // boundaries included
-  EXPECT_FALSE(goal_state_met(g, {0.9, 5, 2, 0, 4}));  // too early
+  EXPECT_TRUE(goal_state_met(g, {1.0, 10, 4, 0, 5}));   // boundaries included
+  EXPECT_FALSE(goal_state_met(g, {0.9, 5, 2, 0, 4}));   // too early
   EXPECT_FALSE(goal_state_met(g, {1.5, 11, 2, 0, 4}));  // outside
-  EXPECT_FALSE(goal_state_met(g, {1.5, 5, 2, 0, 6}));  // too fast
+  EXPECT_FALSE(goal_state_met(g, {1.5, 5, 2, 0, 6}));   // too fast
 }
 
 TEST(Goal, HeadingIntervalsWrapAround) {
@@ -47,8 +47,9 @@ TEST(Goal, TheVerdictSaysWhenAndWhyNot) {
   for (int k = 0; k <= 10; ++k) samples.push_back({0.1 * k, 10.0 * 0.1 * k, 0, 0, 10});
   GoalVerdict v = judge_goal(goal, samples);
   EXPECT_FALSE(v.reached);
-  EXPECT_EQ(v.note, "not reached: the run ended at t = 1.00 s, before the goal's time window "
-                    "[2.00, 3.00] s");
+  EXPECT_EQ(v.note,
+            "not reached: the run ended at t = 1.00 s, before the goal's time window "
+            "[2.00, 3.00] s");
   for (int k = 11; k <= 30; ++k) samples.push_back({0.1 * k, 10.0, 0, 0, 0});  // stops at x = 10
   v = judge_goal(goal, samples);
   EXPECT_FALSE(v.reached);

@@ -1,12 +1,13 @@
 // A closed-loop run of a CommonRoad sample, its verdicts and its solution
 // file (sim/closed_loop.h, commonroad/solution.h).
 
+#include "dtmpc/commonroad/solution.h"
+
 #include <cmath>
 
 #include <gtest/gtest.h>
 
 #include "dtmpc/commonroad/import.h"
-#include "dtmpc/commonroad/solution.h"
 #include "dtmpc/sim/closed_loop.h"
 
 #include "commonroad_test_util.h"

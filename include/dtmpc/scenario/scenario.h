@@ -37,11 +37,11 @@ struct EgoSpec {
 
 /// One recorded state of an agent (e.g. a CommonRoad trajectory state).
 struct RecordedState {
-  double t_s = 0.0;            ///< time from the start of the run [s]
-  double x_m = 0.0;            ///< centre of the footprint [m]
-  double y_m = 0.0;            ///< [m]
-  double heading_rad = 0.0;    ///< heading of the footprint's length axis [rad]
-  double speed_mps = 0.0;      ///< speed along the heading [m/s], >= 0
+  double t_s = 0.0;          ///< time from the start of the run [s]
+  double x_m = 0.0;          ///< centre of the footprint [m]
+  double y_m = 0.0;          ///< [m]
+  double heading_rad = 0.0;  ///< heading of the footprint's length axis [rad]
+  double speed_mps = 0.0;    ///< speed along the heading [m/s], >= 0
 };
 
 /// Scripted behaviour of an agent along its route.
@@ -144,10 +144,10 @@ struct GoalSpec {
 /// run is also judged as CommonRoad would (sim/commonroad_judge.h) and its
 /// trajectory can be written as a CommonRoad solution.
 struct CommonRoadOrigin {
-  std::string benchmark_id;        ///< e.g. "ZAM_Tutorial-1_1_T-1"
-  std::string version;             ///< the file's commonRoadVersion, e.g. "2020a"
-  std::string planning_problem_id; ///< the planning problem the ego solves
-  double time_step_s = 0.1;        ///< the file's timeStepSize [s]
+  std::string benchmark_id;         ///< e.g. "ZAM_Tutorial-1_1_T-1"
+  std::string version;              ///< the file's commonRoadVersion, e.g. "2020a"
+  std::string planning_problem_id;  ///< the planning problem the ego solves
+  double time_step_s = 0.1;         ///< the file's timeStepSize [s]
   /// The planning problem's initial time step: run time t is CommonRoad time
   /// step initial_time_step + t / time_step_s.
   int initial_time_step = 0;

@@ -84,8 +84,8 @@ struct RunResult {
 
 /// The true initial ego state of `scenario` in the layout of `sim_model`
 /// (sim/sensor.h EgoTruth): on the ego route at (s_m, d_m) with the ego's
-/// heading_rad (default: the route's heading) and the ego speed; the dynamic bicycle starts without side slip at
-/// the yaw rate of the route's curvature.
+/// heading_rad (default: the route's heading) and the ego speed; the dynamic bicycle starts without
+/// side slip at the yaw rate of the route's curvature.
 std::vector<double> initial_ego_state(const Scenario& scenario, VehicleModelKind sim_model);
 
 /// progress(t_s, duration_s) is called after every replan (may be empty).
