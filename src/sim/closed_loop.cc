@@ -129,32 +129,6 @@ std::vector<double> initial_ego_state(const Scenario& scenario, VehicleModelKind
   return state;
 }
 
-std::vector<EgoSample> ego_samples(const RunResult& run) {
-  std::vector<EgoSample> out;
-  auto sample = [](double t, const std::vector<double>& x) {
-    return EgoSample{t, x[0], x[1], x[2], x[3]};
-  };
-  if (!run.initial_ego.empty()) out.push_back(sample(0.0, run.initial_ego));
-  for (const Tick& t : run.ticks) out.push_back(sample(t.time_s, t.ego));
-  return out;
-}
-
-void judge_benchmark(const Scenario& scenario, RunResult* run) {
-  const std::vector<EgoSample> samples = ego_samples(*run);
-  if (scenario.goal) {
-    const GoalVerdict g = judge_goal(*scenario.goal, samples);
-    run->summary.goal_reached = g.reached;
-    run->summary.goal_note = g.note;
-  }
-  if (scenario.commonroad) {
-    const VehicleParams& v = scenario.config.ocp.vehicle;
-    const CollisionVerdict c = judge_collisions(scenario, samples, scenario.commonroad->time_step_s,
-                                                v.length_m, v.width_m);
-    run->summary.commonroad_collision_free = c.collision_free;
-    run->summary.commonroad_collision_note = c.note;
-  }
-}
-
 RunResult run_closed_loop(const Scenario& scenario, const ProgressCallback& progress) {
   RunResult run;
   run.scenario = scenario.name;
@@ -177,12 +151,7 @@ RunResult run_closed_loop(const Scenario& scenario, const ProgressCallback& prog
   run.initial_ego = ego.state;
   // The goal region ends the run at the first state that reaches it.
   auto reaches_goal = [&](double t, const std::vector<double>& x) {
-    if (!scenario.goal) return false;
-    const EgoSample s{t, x[0], x[1], x[2], x[3]};
-    for (const GoalState& g : scenario.goal->states) {
-      if (goal_state_met(g, s)) return true;
-    }
-    return false;
+    return scenario.goal && goal_met(*scenario.goal, ego_sample(t, x));
   };
   bool goal_reached = reaches_goal(0.0, ego.state);
   double ego_s = scenario.ego.s_m;

@@ -60,4 +60,27 @@ CollisionVerdict judge_collisions(const Scenario& scenario, const std::vector<Eg
   return v;
 }
 
+std::vector<EgoSample> ego_samples(const RunResult& run) {
+  std::vector<EgoSample> out;
+  if (!run.initial_ego.empty()) out.push_back(ego_sample(0.0, run.initial_ego));
+  for (const Tick& t : run.ticks) out.push_back(ego_sample(t.time_s, t.ego));
+  return out;
+}
+
+void judge_benchmark(const Scenario& scenario, RunResult* run) {
+  const std::vector<EgoSample> samples = ego_samples(*run);
+  if (scenario.goal) {
+    const GoalVerdict g = judge_goal(*scenario.goal, samples);
+    run->summary.goal_reached = g.reached;
+    run->summary.goal_note = g.note;
+  }
+  if (scenario.commonroad) {
+    const VehicleParams& v = scenario.config.ocp.vehicle;
+    const CollisionVerdict c = judge_collisions(scenario, samples, scenario.commonroad->time_step_s,
+                                                v.length_m, v.width_m);
+    run->summary.commonroad_collision_free = c.collision_free;
+    run->summary.commonroad_collision_note = c.note;
+  }
+}
+
 }  // namespace dtmpc

@@ -97,8 +97,17 @@ bool angle_in_interval(double heading_rad, const std::array<double, 2>& interval
   return a <= interval[1] + kValueTolerance || a - two_pi >= interval[0] - kValueTolerance;
 }
 
+EgoSample ego_sample(double t_s, const std::vector<double>& state) {
+  return {t_s, state.at(0), state.at(1), state.at(2), state.at(3)};
+}
+
 bool goal_state_met(const GoalState& goal, const EgoSample& sample) {
   return failures(goal, sample).empty();
+}
+
+bool goal_met(const GoalSpec& goal, const EgoSample& sample) {
+  return std::any_of(goal.states.begin(), goal.states.end(),
+                     [&](const GoalState& g) { return goal_state_met(g, sample); });
 }
 
 GoalVerdict judge_goal(const GoalSpec& goal, const std::vector<EgoSample>& samples) {

@@ -14,7 +14,6 @@
 
 #include "dtmpc/planner/planner.h"
 #include "dtmpc/scenario/scenario.h"
-#include "dtmpc/sim/goal.h"
 
 namespace dtmpc {
 
@@ -101,15 +100,8 @@ using ProgressCallback = std::function<void(double, double)>;
 RunResult run_closed_loop(const Scenario& scenario, const ProgressCallback& progress = {});
 
 /// Summary metrics of a run (RunResult::summary), from its ticks and steps
-/// (without the goal and CommonRoad verdicts, which need the scenario: see
-/// judge_benchmark()).
+/// (without the goal and CommonRoad verdicts, which need the scenario:
+/// judge_benchmark() in sim/commonroad_judge.h).
 RunSummary summarize(const RunResult& run);
-
-/// The executed ego motion of `run`: its initial state and every tick.
-std::vector<EgoSample> ego_samples(const RunResult& run);
-
-/// Fills the goal and CommonRoad verdicts of run->summary from the scenario
-/// the run was made of.
-void judge_benchmark(const Scenario& scenario, RunResult* run);
 
 }  // namespace dtmpc

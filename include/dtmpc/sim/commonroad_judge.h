@@ -13,6 +13,7 @@
 #include <vector>
 
 #include "dtmpc/scenario/scenario.h"
+#include "dtmpc/sim/closed_loop.h"
 #include "dtmpc/sim/goal.h"
 
 namespace dtmpc {
@@ -33,5 +34,12 @@ struct CollisionVerdict {
 /// `width_m`.
 CollisionVerdict judge_collisions(const Scenario& scenario, const std::vector<EgoSample>& samples,
                                   double time_step_s, double length_m, double width_m);
+
+/// The executed ego motion of `run`: its initial state and every tick.
+std::vector<EgoSample> ego_samples(const RunResult& run);
+
+/// Fills the goal and CommonRoad verdicts of run->summary from the scenario
+/// the run was made of (run_closed_loop() calls it).
+void judge_benchmark(const Scenario& scenario, RunResult* run);
 
 }  // namespace dtmpc

@@ -22,8 +22,15 @@ struct EgoSample {
   double speed_mps = 0.0;
 };
 
+/// A sample of a true ego state [x, y, psi, v, ...] (sim/sensor.h EgoTruth)
+/// at time `t_s`.
+EgoSample ego_sample(double t_s, const std::vector<double>& state);
+
 /// Whether `sample` meets every condition of `goal`.
 bool goal_state_met(const GoalState& goal, const EgoSample& sample);
+
+/// Whether `sample` meets one of the goal states of `goal`.
+bool goal_met(const GoalSpec& goal, const EgoSample& sample);
 
 /// Whether `heading_rad` lies in the closed angle interval [lo, hi]
 /// (hi - lo <= 2 pi) up to a multiple of 2 pi.
