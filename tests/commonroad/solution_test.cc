@@ -25,7 +25,9 @@ struct TutorialRun {
 const TutorialRun& tutorial() {
   static const TutorialRun r = [] {
     TutorialRun t;
-    t.scenario = load_commonroad_scenario(testing::sample("ZAM_Tutorial-1_1_T-1"), {}, {});
+    // The iterations budget: the outcome does not depend on the machine's load.
+    t.scenario = load_commonroad_scenario(testing::sample("ZAM_Tutorial-1_1_T-1"), {},
+                                          {"solver.budget_mode=iterations"});
     t.run = run_closed_loop(t.scenario);
     return t;
   }();
