@@ -19,6 +19,7 @@ packages=(
   cyclonedds-tools       # idlc, ddsperf
   libcpp-httplib-dev     # cpp-httplib
   nlohmann-json3-dev     # nlohmann-json
+  libtinyxml2-dev        # tinyxml2: the XML parser of the CommonRoad import (src/commonroad)
   libgtest-dev libgmock-dev  # GoogleTest
   libbenchmark-dev       # Google Benchmark
   slurm-wlm munge        # Slurm + munge: dtmpc campaign --slurm; the test starts a one-node cluster

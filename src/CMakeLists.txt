@@ -8,6 +8,10 @@ add_library(dtmpc_lib
   campaign/statistics.cc
   campaign/store.cc
   campaign/summary.cc
+  commonroad/document.cc
+  commonroad/import.cc
+  commonroad/lanelet_network.cc
+  commonroad/solution.cc
   core/version.cc
   eval/bench.cc
   environment/perception.cc
@@ -23,6 +27,8 @@ add_library(dtmpc_lib
   planner/weight_override.cc
   sim/closed_loop.cc
   sim/faults.cc
+  sim/commonroad_judge.cc
+  sim/goal.cc
   sim/geometry.cc
   sim/sensor.cc
   sim/world.cc
@@ -67,6 +73,7 @@ add_library(dtmpc_lib
   scenario/config_json.cc
   scenario/config_layering.cc
   scenario/scenario_loader.cc
+  scenario/benchmark_json.cc
   scenario/scene_json.cc
   scenario/strict_json.cc
   vehicle/integrators.cc
@@ -79,7 +86,7 @@ target_compile_definitions(dtmpc_lib PRIVATE DTMPC_IPOPT_VERSION="${IPOPT_VERSIO
 set_source_files_properties(scenario/scenario_loader.cc PROPERTIES COMPILE_DEFINITIONS DTMPC_SOURCE_SCENARIO_DIR="${PROJECT_SOURCE_DIR}/scenarios")
 target_link_libraries(dtmpc_lib
   PUBLIC Eigen3::Eigen Ceres::ceres nlohmann_json::nlohmann_json
-  PRIVATE dtmpc_warnings PkgConfig::IPOPT NLopt::nlopt_cxx CycloneDDS::ddsc Threads::Threads ${CMAKE_DL_LIBS})
+  PRIVATE dtmpc_warnings tinyxml2::tinyxml2 PkgConfig::IPOPT NLopt::nlopt_cxx CycloneDDS::ddsc Threads::Threads ${CMAKE_DL_LIBS})
 
 # The dashboard server (cpp-httplib); see include/dtmpc/server/dashboard_server.h.
 add_library(dtmpc_server
@@ -117,6 +124,7 @@ add_executable(dtmpc
   cli/compare_tables.cc
   cli/dds_options.cc
   cli/node.cc
+  cli/import_commonroad.cc
   cli/report.cc
   cli/run.cc
   cli/run_options.cc

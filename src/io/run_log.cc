@@ -183,29 +183,40 @@ nlohmann::json rows(const std::vector<double>& v, int width) {
 }  // namespace
 
 nlohmann::json summary_to_json(const RunSummary& s) {
-  return {{"collisions", s.collisions},
-          {"min_clearance_m", num(s.min_clearance_m)},
-          {"min_true_gap_m", num(s.min_true_gap_m)},
-          {"min_chance_margin_m", num(s.min_chance_margin_m)},
-          {"min_z_plan_margin_m", num(s.min_z_plan_margin_m)},
-          {"max_decel_mps2", num(s.max_decel_mps2)},
-          {"max_abs_jerk_mps3", num(s.max_abs_jerk_mps3)},
-          {"rms_jerk_mps3", num(s.rms_jerk_mps3)},
-          {"min_speed_mps", num(s.min_speed_mps)},
-          {"final_speed_mps", num(s.final_speed_mps)},
-          {"distance_travelled_m", num(s.distance_travelled_m)},
-          {"solve_ms",
-           {{"median", num(s.solve_ms_median)},
-            {"p95", num(s.solve_ms_p95)},
-            {"max", num(s.solve_ms_max)}}},
-          {"iterations_median", num(s.iterations_median)},
-          {"replans", s.replans},
-          {"solver_failures", s.solver_failures},
-          {"deadline_misses", s.deadline_misses},
-          {"time_limit_replans", s.time_limit_replans},
-          {"late_replans", s.late_replans},
-          {"infeasible_replans", s.infeasible_replans},
-          {"fallback_steps", s.fallback_steps}};
+  nlohmann::json j = {{"collisions", s.collisions},
+                      {"min_clearance_m", num(s.min_clearance_m)},
+                      {"min_true_gap_m", num(s.min_true_gap_m)},
+                      {"min_chance_margin_m", num(s.min_chance_margin_m)},
+                      {"min_z_plan_margin_m", num(s.min_z_plan_margin_m)},
+                      {"max_decel_mps2", num(s.max_decel_mps2)},
+                      {"max_abs_jerk_mps3", num(s.max_abs_jerk_mps3)},
+                      {"rms_jerk_mps3", num(s.rms_jerk_mps3)},
+                      {"min_speed_mps", num(s.min_speed_mps)},
+                      {"final_speed_mps", num(s.final_speed_mps)},
+                      {"distance_travelled_m", num(s.distance_travelled_m)},
+                      {"solve_ms",
+                       {{"median", num(s.solve_ms_median)},
+                        {"p95", num(s.solve_ms_p95)},
+                        {"max", num(s.solve_ms_max)}}},
+                      {"iterations_median", num(s.iterations_median)},
+                      {"replans", s.replans},
+                      {"solver_failures", s.solver_failures},
+                      {"deadline_misses", s.deadline_misses},
+                      {"time_limit_replans", s.time_limit_replans},
+                      {"late_replans", s.late_replans},
+                      {"infeasible_replans", s.infeasible_replans},
+                      {"fallback_steps", s.fallback_steps}};
+  if (s.goal_reached) {
+    j["goal_reached"] = *s.goal_reached;
+    j["goal_note"] = s.goal_note;
+  }
+  if (!s.commonroad_collision_note.empty()) {
+    j["commonroad_collision_free"] = s.commonroad_collision_free
+                                         ? nlohmann::json(*s.commonroad_collision_free)
+                                         : nlohmann::json(nullptr);
+    j["commonroad_collision_note"] = s.commonroad_collision_note;
+  }
+  return j;
 }
 
 nlohmann::json step_to_json(const PlannerStep& p, int nx) {

@@ -6,6 +6,8 @@
 #include <numeric>
 
 #include "dtmpc/planner/replan_deadline.h"
+#include "dtmpc/sim/commonroad_judge.h"
+#include "dtmpc/sim/goal.h"
 #include "dtmpc/sim/sensor.h"
 #include "dtmpc/sim/world.h"
 #include "dtmpc/solvers/backend_registry.h"
@@ -146,6 +148,19 @@ std::string object_inside_ego(const Perception& p, const VehicleParams& vehicle)
 
 }  // namespace
 
+std::vector<double> initial_ego_state(const Scenario& scenario, VehicleModelKind sim_model) {
+  const Route& route = *scenario.route(scenario.ego.route).route;
+  const EgoSpec& e = scenario.ego;
+  const Eigen::Vector2d p0 = route.frenet_to_cartesian(e.s_m, e.d_m);
+  std::vector<double> state = {p0.x(), p0.y(), e.heading_rad.value_or(route.heading(e.s_m)),
+                               e.speed_mps};
+  if (sim_model == VehicleModelKind::kDynamic) {
+    state.push_back(0.0);
+    state.push_back(e.speed_mps * route.curvature(e.s_m));
+  }
+  return state;
+}
+
 struct LoopSimulation::State {
   State(const Scenario& scenario, const Planner& planner)
       : world(scenario), sensor(scenario, scenario.config.sensor), queue(planner) {}
@@ -171,15 +186,12 @@ LoopSimulation::LoopSimulation(const Scenario& scenario, const Planner& helpers,
   run_.config = scenario.config;
   const RunConfig& cfg = scenario.config;
   const VehicleModelKind sim_model = cfg.loop.sim_model.value_or(cfg.loop.planner_model);
-  const Route& route = *scenario.route(scenario.ego.route).route;
   // Initial true ego state on its route.
   EgoTruth& ego = state_->ego;
-  const Eigen::Vector2d p0 = route.frenet_to_cartesian(scenario.ego.s_m, scenario.ego.d_m);
-  ego.state = {p0.x(), p0.y(), route.heading(scenario.ego.s_m), scenario.ego.speed_mps};
-  if (sim_model == VehicleModelKind::kDynamic) {
-    ego.state.push_back(0.0);
-    ego.state.push_back(scenario.ego.speed_mps * route.curvature(scenario.ego.s_m));
-  }
+  ego.state = initial_ego_state(scenario, sim_model);
+  run_.initial_ego = ego.state;
+  // The goal region ends the run at the first state that reaches it.
+  goal_reached_ = reaches_goal(0.0, ego.state);
   state_->ego_s = scenario.ego.s_m;
   state_->last_measured = planner_.mpcc_state(ego.state, state_->ego_s);
   // Inputs committed for the coming ticks start with a steady hold, as if a previous plan had
@@ -189,6 +201,10 @@ LoopSimulation::LoopSimulation(const Scenario& scenario, const Planner& helpers,
 }
 
 LoopSimulation::~LoopSimulation() = default;
+
+bool LoopSimulation::reaches_goal(double t_s, const std::vector<double>& ego) const {
+  return scenario_.goal && goal_met(*scenario_.goal, ego_sample(t_s, ego));
+}
 
 double LoopSimulation::time_s() const { return tick_ * scenario_.config.ocp.sample_time_s; }
 
@@ -267,12 +283,17 @@ void LoopSimulation::finish_replan(PlannerStep step) {
                               o.vehicle.width_m};
     tk.min_gap_m = std::numeric_limits<double>::infinity();
     for (int a = 0; a < st.world.num_agents(); ++a) {
-      if (!st.world.spec(a).real) continue;
+      if (!st.world.spec(a).real || !st.world.agent(a).present) continue;
       const OrientedBox box = st.world.agent_box(a);
       if (boxes_overlap(ego_box, box)) tk.collision = true;
       tk.min_gap_m = std::min(tk.min_gap_m, box_distance(ego_box, box));
     }
     run_.ticks.push_back(tk);
+    if (reaches_goal(tk.time_s, tk.ego)) {
+      goal_reached_ = true;
+      ++tick_;
+      break;
+    }
   }
   st.context.num_ticks = static_cast<int>(run_.ticks.size()) - st.context.first_tick;
   run_.contexts.push_back(std::move(st.context));
@@ -280,6 +301,7 @@ void LoopSimulation::finish_replan(PlannerStep step) {
 
 RunResult LoopSimulation::result() {
   run_.summary = summarize(run_);
+  judge_benchmark(scenario_, &run_);
   return run_;
 }
 

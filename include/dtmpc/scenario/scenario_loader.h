@@ -79,10 +79,16 @@ nlohmann::json config_to_json(const RunConfig& config);
 /// ({"config": {...}}, which must set every configuration key). The
 /// scenario's "config" is deep-merged over the defaults' before parsing.
 /// `defaults_file` labels errors found in `defaults`. Scenario::source is set
-/// to `file`.
+/// to `file`. `overrides` are applied last, as in load_scenario().
 Scenario scenario_from_json(const nlohmann::json& scenario, const nlohmann::json& defaults,
                             const std::string& file,
-                            const std::string& defaults_file = "defaults.json");
+                            const std::string& defaults_file = "defaults.json",
+                            const std::vector<std::string>& overrides = {});
+
+/// The built-in defaults document {"config": config_to_json(RunConfig{})}:
+/// the C++ in-class defaults, which equal scenarios/defaults.json (a test
+/// keeps them equal). For scenarios made in code or imported (CommonRoad).
+nlohmann::json builtin_defaults();
 
 /// The scenario as a document that scenario_from_json() turns back into the
 /// same scenario (with any defaults: the full configuration is written).
@@ -98,9 +104,12 @@ std::string scenario_directory();
 inline constexpr const char* kBuiltInDefaults = "built-in defaults";
 
 /// Loads a scenario by name ("phantom" -> <scenario_directory()>/phantom.json;
-/// a name is anything without '/' that does not end in ".json") or by path.
-/// The defaults are the defaults.json next to the scenario file when there is
-/// one (it must set every key), else the built-in defaults.
+/// a name is anything without '/' that does not end in ".json" or ".xml") or
+/// by path. A path ending in ".xml" is a CommonRoad file, imported with the
+/// default options over the built-in defaults (commonroad/import.h
+/// load_commonroad_scenario(); its warnings in Scenario::commonroad). For a
+/// JSON file the defaults are the defaults.json next to the scenario file
+/// when there is one (it must set every key), else the built-in defaults.
 /// `overrides` are "dotted.path=value" strings into the merged config, e.g.
 /// "costs.drive.weight=2.5", "loop.planner=conventional",
 /// "costs.comfort.accel_range_mps2=[-2,1]" or "costs.comfort.accel_range_mps2.0=-2";

@@ -18,6 +18,7 @@
 
 #include <functional>
 #include <memory>
+#include <optional>
 #include <string>
 #include <vector>
 
@@ -71,6 +72,17 @@ struct RunSummary {
   int infeasible_replans = 0;  ///< status infeasible (part of solver_failures)
   int fallback_steps = 0;      ///< ticks executed from the fallback (Z-plan)
   int z_plan_steps = 0;        ///< the same count (kept for log readers)
+  /// Scenarios with a goal region (Scenario::goal): whether the ego reached
+  /// it, judged on the initial state and every tick (sim/goal.h), and how or
+  /// why not. Unset without a goal.
+  std::optional<bool> goal_reached;
+  std::string goal_note;
+  /// CommonRoad scenarios (Scenario::commonroad): no overlap of the ego's
+  /// rectangle with a recorded obstacle at any time step, judged as
+  /// CommonRoad would (sim/commonroad_judge.h). Unset when not a CommonRoad
+  /// scenario (note empty) or when it cannot be judged (the note says why).
+  std::optional<bool> commonroad_collision_free;
+  std::string commonroad_collision_note;
 };
 
 /// Ground truth of one agent at a replan (what the perception may or may not
@@ -98,6 +110,7 @@ struct ReplanContext {
 struct RunResult {
   std::string scenario;
   RunConfig config;
+  std::vector<double> initial_ego;  ///< true ego state at t = 0 (layout of Tick::ego)
   std::vector<PlannerStep> steps;
   std::vector<ReplanContext> contexts;  ///< one per step, same index
   std::vector<Tick> ticks;
@@ -135,8 +148,8 @@ class LoopSimulation {
   LoopSimulation(const LoopSimulation&) = delete;
   LoopSimulation& operator=(const LoopSimulation&) = delete;
 
-  /// The run's duration (loop.duration_s) has been simulated.
-  bool done() const { return tick_ >= total_ticks_; }
+  /// The run's duration (loop.duration_s) has been simulated or the ego reached the goal region.
+  bool done() const { return tick_ >= total_ticks_ || goal_reached_; }
   double time_s() const;
   /// Senses the world at the current tick and forms the replan request.
   const Request& begin_replan();
@@ -158,7 +171,15 @@ class LoopSimulation {
   Request request_;
   int tick_ = 0;
   int total_ticks_ = 0;
+  bool goal_reached_ = false;
+  bool reaches_goal(double t_s, const std::vector<double>& ego) const;
 };
+
+/// The true initial ego state of `scenario` in the layout of `sim_model`
+/// (sim/sensor.h EgoTruth): on the ego route at (s_m, d_m) with the ego's
+/// heading_rad (default: the route's heading) and the ego speed; the dynamic bicycle starts without
+/// side slip at the yaw rate of the route's curvature.
+std::vector<double> initial_ego_state(const Scenario& scenario, VehicleModelKind sim_model);
 
 /// progress(t_s, duration_s) is called after every replan (may be empty).
 using ProgressCallback = std::function<void(double, double)>;
@@ -176,11 +197,14 @@ using ReplanCallback = std::function<bool(const RunResult&, int)>;
 /// budget mode a replan whose setup and solve exceed its time budget is not
 /// executed and counts as a deadline miss; in the iterations mode the
 /// solver's iteration budget is the deadline and the run reads no clock that
-/// could change its outcome.
+/// could change its outcome. The run lasts loop.duration_s, or ends at the
+/// first tick that reaches the scenario's goal region.
 RunResult run_closed_loop(const Scenario& scenario, const ProgressCallback& progress = {},
                           const ReplanCallback& on_replan = {}, const LoopHooks& hooks = {});
 
-/// Summary metrics of a run (RunResult::summary), from its ticks and steps.
+/// Summary metrics of a run (RunResult::summary), from its ticks and steps
+/// (without the goal and CommonRoad verdicts, which need the scenario:
+/// judge_benchmark() in sim/commonroad_judge.h).
 RunSummary summarize(const RunResult& run);
 
 }  // namespace dtmpc
