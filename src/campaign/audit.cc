@@ -19,7 +19,7 @@ using nlohmann::json;
 constexpr const char* kKinds[] = {"visibility", "yield", "follow", "follow_phantom"};
 constexpr double kMovingMps = 0.1;
 
-struct AgentSnapshot {
+struct ReplayedAgent {
   Eigen::Vector2d position;
   double heading_rad = 0.0;
   double speed_mps = 0.0;
@@ -67,9 +67,9 @@ EpisodeAudit audit_run(const Scenario& scenario, const RunResult& run) {
     replan_at_tick[static_cast<int>(std::llround(run.steps[j].time_s / dt))] = j;
   }
   World world(scenario);
-  std::map<int, std::vector<AgentSnapshot>> snapshots;  // step index -> agents
+  std::map<int, std::vector<ReplayedAgent>> snapshots;  // step index -> agents
   auto snapshot = [&] {
-    std::vector<AgentSnapshot> s;
+    std::vector<ReplayedAgent> s;
     for (int i = 0; i < world.num_agents(); ++i) {
       s.push_back({world.agent_position(i), world.agent_heading(i), world.agent(i).speed_mps});
     }
@@ -158,7 +158,7 @@ EpisodeAudit audit_run(const Scenario& scenario, const RunResult& run) {
       }
       const auto snap = snapshots.find(j);
       if (agent >= 0 && scenario.agents[agent].real && snap != snapshots.end()) {
-        const AgentSnapshot& s = snap->second[agent];
+        const ReplayedAgent& s = snap->second[agent];
         const FrenetPoint fp = route.cartesian_to_frenet(s.position.x(), s.position.y(), now.s_m);
         const double rear = fp.s - 0.5 * scenario.agents[agent].length_m;
         const double v = std::max(0.0, s.speed_mps * std::cos(s.heading_rad - route.heading(fp.s)));
