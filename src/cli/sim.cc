@@ -93,7 +93,7 @@ int sim_command(int argc, char** argv, int first) {
                 latency.decode_ms.quantile(0.5), latency.decode_ms.quantile(0.99));
   }
   if (const auto out = p.maybe("out")) {
-    write_file_atomically(*out, run_to_json(run).dump(1) + "\n");
+    write_file_atomically(*out, run_to_json(scenario, run).dump(1) + "\n");
     std::cout << "log written to " << *out << "\n";
   }
   if (g_stop.load()) {
