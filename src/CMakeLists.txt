@@ -7,6 +7,7 @@ add_library(dtmpc_lib
   io/atomic_file.cc
   io/run_log.cc
   ocp/evaluator.cc
+  ocp/weighted_cost.cc
   ocp/scene.cc
   planner/braking_reference.cc
   planner/decision.cc

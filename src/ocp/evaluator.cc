@@ -4,6 +4,8 @@
 #include <cmath>
 #include <limits>
 
+#include "dtmpc/ocp/weighted_cost.h"
+
 namespace dtmpc {
 
 double OcpEvaluation::max_violation_overall() const {
@@ -17,17 +19,14 @@ OcpEvaluation evaluate_plan(const OcpProblem& problem, const Plan& plan) {
   e.min_chance_margin_m = inf;
   e.z_plan_margin_m = inf;
   e.min_collision_distance = inf;
-  double z[64], out[16];
-  for (const CostTerm& t : problem.costs) {
-    for (size_t j = 0; j < t.sources.size(); ++j) z[j] = store[t.sources[j]];
-    t.block->value(z, out);
-    const double c = t.weight * out[0];
+  WeightedCost::for_each_value(problem, store.data(), [&](int t, double c) {
     e.total_cost += c;
-    e.cost_by_family[static_cast<int>(t.family)] += c;
-  }
+    e.cost_by_family[static_cast<int>(problem.costs[t].family)] += c;
+  });
   const int k = problem.layout.pinned_steps;
+  double z[kMaxBlockVars], out[kMaxBlockOutputs];
   for (const ConstraintTerm& t : problem.constraints) {
-    for (size_t j = 0; j < t.sources.size(); ++j) z[j] = store[t.sources[j]];
+    gather_locals(t.sources, store.data(), z);
     t.block->value(z, out);
     for (int r = 0; r < t.block->num_outputs(); ++r) {
       double viol = 0.0;

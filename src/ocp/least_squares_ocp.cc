@@ -9,13 +9,10 @@
 #include <Eigen/Eigenvalues>
 
 #include "dtmpc/ocp/block.h"
-#include "dtmpc/ocp/terms.h"
+#include "dtmpc/ocp/weighted_cost.h"
 
 namespace dtmpc {
 namespace {
-
-constexpr int kMaxLocal = 32;
-constexpr int kMaxOutputs = 16;
 
 /// A block with its fixed locals filled in and its free locals mapped to the
 /// (unique) variables of the least-squares block.
@@ -44,9 +41,6 @@ struct BoundBlock {
 
 std::shared_ptr<BoundBlock> bind_block(const OcpProblem& p, const Block& block,
                                        const std::vector<int>& sources) {
-  if (block.num_vars() > kMaxLocal || block.num_outputs() > kMaxOutputs) {
-    throw std::logic_error("least squares: block too large");
-  }
   auto b = std::make_shared<BoundBlock>();
   b->block = &block;
   for (int src : sources) {
@@ -73,15 +67,21 @@ bool all_finite(const double* v, int n) {
   return true;
 }
 
-/// r = sqrt(2 w J) of a cost block (J >= 0); with `above`, only where the
-/// block's first local is >= *above (zero below).
+/// Where a value residual is evaluated: everywhere, or only where the
+/// block's local `local` is >= `split` (zero below).
+struct Above {
+  int local = 0;
+  double split = 0.0;
+};
+
+/// r = sqrt(2 w J) of a cost block (J >= 0), restricted to `above` if set.
 LeastSquaresForm::Eval value_residual(std::shared_ptr<BoundBlock> b, double w,
-                                      std::optional<double> above) {
+                                      std::optional<Above> above) {
   return [b, w, above](const double* x, double* r, double* jac) {
-    double z[kMaxLocal], J = 0.0, bj[kMaxLocal];
+    double z[kMaxBlockVars], J = 0.0, bj[kMaxBlockVars];
     b->fill(x, z);
     const int nv = static_cast<int>(b->variables.size());
-    if (above && z[0] < *above) {
+    if (above && z[above->local] < above->split) {
       r[0] = 0.0;
       if (jac) std::fill(jac, jac + nv, 0.0);
       return true;
@@ -109,7 +109,7 @@ LeastSquaresForm::Eval value_residual(std::shared_ptr<BoundBlock> b, double w,
 LeastSquaresForm::Eval curvature_residual(std::shared_ptr<BoundBlock> b, double w) {
   return [b, w](const double* x, double* r, double* jac) {
     const int nv = static_cast<int>(b->variables.size());
-    double z[kMaxLocal], J = 0.0, bj[kMaxLocal];
+    double z[kMaxBlockVars], J = 0.0, bj[kMaxBlockVars];
     b->fill(x, z);
     std::fill(r, r + 1 + nv, 0.0);
     if (jac == nullptr) {
@@ -126,7 +126,7 @@ LeastSquaresForm::Eval curvature_residual(std::shared_ptr<BoundBlock> b, double 
     const int knl = b->block->num_nonlinear();
     Eigen::MatrixXd M = Eigen::MatrixXd::Zero(nv, nv);
     if (knl > 0) {
-      double h[kMaxLocal * kMaxLocal];
+      double h[kMaxBlockVars * kMaxBlockVars];
       b->block->hessian(z, &w, h);
       for (int a = 0; a < knl; ++a) {
         const int la = b->local[b->block->nonlinear()[a]];
@@ -152,7 +152,7 @@ LeastSquaresForm::Eval curvature_residual(std::shared_ptr<BoundBlock> b, double 
 
 LeastSquaresForm::Eval constraint_eval(std::shared_ptr<BoundBlock> b) {
   return [b](const double* x, double* g, double* jac) {
-    double z[kMaxLocal], bj[kMaxOutputs * kMaxLocal];
+    double z[kMaxBlockVars], bj[kMaxBlockOutputs * kMaxBlockVars];
     b->fill(x, z);
     const int R = b->block->num_outputs();
     if (jac == nullptr) {
@@ -170,22 +170,28 @@ LeastSquaresForm::Eval constraint_eval(std::shared_ptr<BoundBlock> b) {
 LeastSquaresOcpNlp::LeastSquaresOcpNlp(const OcpProblem& problem, CostResiduals residuals)
     : problem_(problem), ms_(problem, MultipleShootingNlp::SoftRows::kHard) {
   const OcpProblem& p = problem_;
-  for (const CostTerm& term : p.costs) {
+  // The terms of the weighted objective (ocp/weighted_cost.h) that read a
+  // variable, each with its weight w_t.
+  const WeightedCost cost(p, WeightedCost::Terms::kWithFreeLocal);
+  for (int t = 0; t < cost.size(); ++t) {
+    const CostTerm& term = cost.term(t);
     std::shared_ptr<BoundBlock> b = bind_block(p, *term.block, term.sources);
-    if (b->variables.empty()) continue;
-    using DriveBlock = FunctorBlock<terms::Drive>;
-    const auto* drive = dynamic_cast<const DriveBlock*>(term.block.get());
-    if (drive != nullptr && b->local[0] == 0) {
-      // J_drive = w_d (v - v_des)^2 above v_des, w_d log(1 + (v - v_des)^2) below.
-      const DriveCost& dc = drive->functor().cost;
-      const double v_des = dc.desired_speed_mps();
-      LeastSquaresForm::ResidualBlock above{b->variables, 1, LeastSquaresForm::Loss::kTrivial, 1.0,
-                                            value_residual(b, term.weight, v_des)};
-      LeastSquaresForm::ResidualBlock below{b->variables, 1, LeastSquaresForm::Loss::kCauchy,
-                                            2.0 * term.weight * dc.weight,
-                                            [v_des](const double* x, double* r, double* jac) {
-                                              r[0] = std::min(0.0, x[0] - v_des);
-                                              if (jac) jac[0] = x[0] < v_des ? 1.0 : 0.0;
+    const std::optional<LocalCauchyBranch>& cauchy = term.block->cauchy_branch();
+    if (cauchy && b->local[cauchy->local] >= 0) {
+      // The block's own value above the split; below it the declared Cauchy
+      // loss, 1/2 w loss_scale log(1 + r^2) of r = min(0, z - split).
+      const int v = b->local[cauchy->local];
+      const double split = cauchy->branch.split;
+      LeastSquaresForm::ResidualBlock above{
+          b->variables, 1, LeastSquaresForm::Loss::kTrivial, 1.0,
+          value_residual(b, term.weight, Above{cauchy->local, split})};
+      LeastSquaresForm::ResidualBlock below{{b->variables[v]},
+                                            1,
+                                            LeastSquaresForm::Loss::kCauchy,
+                                            term.weight * cauchy->branch.loss_scale,
+                                            [split](const double* x, double* r, double* jac) {
+                                              r[0] = std::min(0.0, x[0] - split);
+                                              if (jac) jac[0] = x[0] < split ? 1.0 : 0.0;
                                               return std::isfinite(r[0]);
                                             }};
       form_.residuals.push_back(std::move(above));

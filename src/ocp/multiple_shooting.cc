@@ -9,8 +9,6 @@
 namespace dtmpc {
 namespace {
 
-constexpr int kMaxLocal = 32;  // largest block: 2 nx + nu of the dynamic model = 17
-
 std::int64_t key(int r, int c) {
   return (static_cast<std::int64_t>(r) << 32) | static_cast<unsigned>(c);
 }
@@ -18,7 +16,7 @@ std::int64_t key(int r, int c) {
 }  // namespace
 
 MultipleShootingNlp::MultipleShootingNlp(const OcpProblem& problem, SoftRows soft_rows)
-    : problem_(problem) {
+    : problem_(problem), cost_(problem, WeightedCost::Terms::kWithFreeLocal) {
   const OcpProblem& p = problem_;
   num_vars_ = p.num_variables;
   store_ = p.storage;
@@ -59,13 +57,9 @@ MultipleShootingNlp::MultipleShootingNlp(const OcpProblem& problem, SoftRows sof
     return std::make_pair(var, any);
   };
 
-  for (int t = 0; t < static_cast<int>(p.costs.size()); ++t) {
-    const CostTerm& term = p.costs[t];
-    if (term.block->num_vars() > kMaxLocal) throw std::logic_error("block too large");
-    auto [var, any] = locals(term.sources);
-    if (!any) continue;
-    CostRef ref{t, var, hessian_positions(*term.block, var)};
-    cost_refs_.push_back(std::move(ref));
+  for (int t = 0; t < cost_.size(); ++t) {
+    const CostTerm& term = cost_.term(t);
+    cost_refs_.push_back({hessian_positions(*term.block, locals(term.sources).first)});
   }
 
   term_row_.assign(p.constraints.size(), -1);
@@ -73,7 +67,6 @@ MultipleShootingNlp::MultipleShootingNlp(const OcpProblem& problem, SoftRows sof
   int slack = 0;
   for (int t = 0; t < static_cast<int>(p.constraints.size()); ++t) {
     const ConstraintTerm& term = p.constraints[t];
-    if (term.block->num_vars() > kMaxLocal) throw std::logic_error("block too large");
     auto [var, any] = locals(term.sources);
     if (!any) continue;
     const int R = term.block->num_outputs();
@@ -154,8 +147,8 @@ void MultipleShootingNlp::get_initial_guess(double* x) const {
   for (const RowRef& ref : row_refs_) {
     if (!ref.soft) continue;
     const ConstraintTerm& term = p.constraints[ref.term];
-    double z[kMaxLocal];
-    for (size_t j = 0; j < term.sources.size(); ++j) z[j] = p.storage[term.sources[j]];
+    double z[kMaxBlockVars];
+    gather_locals(term.sources, p.storage.data(), z);
     term.block->value(z, g.data() + ref.first_row);
     for (int r = 0; r < term.block->num_outputs(); ++r) row_term[ref.first_row + r] = ref.term;
   }
@@ -198,20 +191,9 @@ void MultipleShootingNlp::set_point(const double* x) {
   }
 }
 
-void MultipleShootingNlp::gather(const std::vector<int>& sources, double* z) const {
-  for (size_t j = 0; j < sources.size(); ++j) z[j] = store_[sources[j]];
-}
-
 bool MultipleShootingNlp::eval_f(const double* x, double* f) {
   set_point(x);
-  double sum = 0.0;
-  double z[kMaxLocal], out[1];
-  for (const CostRef& ref : cost_refs_) {
-    const CostTerm& term = problem_.costs[ref.term];
-    gather(term.sources, z);
-    term.block->value(z, out);
-    sum += term.weight * out[0];
-  }
+  double sum = cost_.value(store_.data());
   const double rho = problem_.options.safety_slack_weight;
   for (int s = 0; s < num_slacks_; ++s) sum += rho * x[problem_.num_variables + s];
   *f = sum;
@@ -221,15 +203,7 @@ bool MultipleShootingNlp::eval_f(const double* x, double* f) {
 bool MultipleShootingNlp::eval_grad_f(const double* x, double* grad) {
   set_point(x);
   std::fill(grad, grad + num_vars_, 0.0);
-  double z[kMaxLocal], out[1], jac[kMaxLocal];
-  for (const CostRef& ref : cost_refs_) {
-    const CostTerm& term = problem_.costs[ref.term];
-    gather(term.sources, z);
-    term.block->jacobian(z, out, jac);
-    for (size_t j = 0; j < ref.var.size(); ++j) {
-      if (ref.var[j] >= 0) grad[ref.var[j]] += term.weight * jac[j];
-    }
-  }
+  cost_.add_gradient(store_.data(), grad);
   const double rho = problem_.options.safety_slack_weight;
   for (int s = 0; s < num_slacks_; ++s) grad[problem_.num_variables + s] = rho;
   for (int v = 0; v < num_vars_; ++v) {
@@ -240,11 +214,11 @@ bool MultipleShootingNlp::eval_grad_f(const double* x, double* grad) {
 
 bool MultipleShootingNlp::eval_g(const double* x, double* g) {
   set_point(x);
-  double z[kMaxLocal];
+  double z[kMaxBlockVars];
   bool ok = true;
   for (const RowRef& ref : row_refs_) {
     const ConstraintTerm& term = problem_.constraints[ref.term];
-    gather(term.sources, z);
+    gather_locals(term.sources, store_.data(), z);
     double* out = g + ref.first_row;
     term.block->value(z, out);
     for (int r = 0; r < term.block->num_outputs(); ++r) {
@@ -258,11 +232,11 @@ bool MultipleShootingNlp::eval_g(const double* x, double* g) {
 
 bool MultipleShootingNlp::eval_jacobian(const double* x, double* values) {
   set_point(x);
-  double z[kMaxLocal], out[kMaxLocal], jac[kMaxLocal * 8];
+  double z[kMaxBlockVars], out[kMaxBlockOutputs], jac[kMaxBlockOutputs * kMaxBlockVars];
   bool ok = true;
   for (const RowRef& ref : row_refs_) {
     const ConstraintTerm& term = problem_.constraints[ref.term];
-    gather(term.sources, z);
+    gather_locals(term.sources, store_.data(), z);
     term.block->jacobian(z, out, jac);
     const int n = term.block->num_outputs() * term.block->num_vars();
     for (int e = 0; e < n; ++e) {
@@ -280,23 +254,18 @@ bool MultipleShootingNlp::eval_hessian(const double* x, double sigma, const doub
                                        double* values) {
   set_point(x);
   std::fill(values, values + hess_pattern_.nnz(), 0.0);
-  double z[kMaxLocal], hess[kMaxLocal * kMaxLocal];
-  for (const CostRef& ref : cost_refs_) {
-    const CostTerm& term = problem_.costs[ref.term];
-    const int knl = term.block->num_nonlinear();
-    if (knl == 0) continue;
-    gather(term.sources, z);
-    const double w = sigma * term.weight;
-    term.block->hessian(z, &w, hess);
-    for (int e = 0; e < knl * knl; ++e) {
-      if (ref.hess_pos[e] >= 0) values[ref.hess_pos[e]] += hess[e];
+  cost_.for_each_hessian(store_.data(), sigma, [&](int t, const double* hess) {
+    const std::vector<int>& pos = cost_refs_[t].hess_pos;
+    for (size_t e = 0; e < pos.size(); ++e) {
+      if (pos[e] >= 0) values[pos[e]] += hess[e];
     }
-  }
+  });
+  double z[kMaxBlockVars], hess[kMaxBlockVars * kMaxBlockVars];
   for (const RowRef& ref : row_refs_) {
     const ConstraintTerm& term = problem_.constraints[ref.term];
     const int knl = term.block->num_nonlinear();
     if (knl == 0) continue;
-    gather(term.sources, z);
+    gather_locals(term.sources, store_.data(), z);
     term.block->hessian(z, lambda + ref.first_row, hess);
     for (int e = 0; e < knl * knl; ++e) {
       if (ref.hess_pos[e] >= 0) values[ref.hess_pos[e]] += hess[e];

@@ -12,6 +12,7 @@
 #include "dtmpc/ocp/nlp.h"
 #include "dtmpc/ocp/ocp_problem.h"
 #include "dtmpc/ocp/terms.h"
+#include "dtmpc/ocp/weighted_cost.h"
 #include "dtmpc/uncertainty/projection.h"
 #include "dtmpc/uncertainty/quantile.h"
 #include "dtmpc/vehicle/models.h"
@@ -81,19 +82,10 @@ OcpProblem build_typed(const Model& model, VehicleModelKind kind, const OcpOptio
     throw std::invalid_argument(
         "OCP initial guess does not match the layout (branches, N, nx, nu)");
   }
-  double weight_sum = 0.0;
-  for (const ManeuverBranch& b : scene.maneuvers) {
-    if (!(b.weight > 0.0) || !std::isfinite(b.weight)) {
-      throw std::invalid_argument("maneuver '" + b.name + "' has weight " +
-                                  std::to_string(b.weight) +
-                                  "; drop branches with zero weight before building the OCP");
-    }
-    weight_sum += b.weight;
-  }
-  for (const ManeuverBranch& b : scene.maneuvers) {
-    p.maneuver_names.push_back(b.name);
-    p.weights.push_back(b.weight / weight_sum);
-  }
+  // w_m of eq:parameters_homotopy_free_planning_cost; each cost term below
+  // carries maneuver_weight(p.weights, its branch) (ocp/weighted_cost.h).
+  p.weights = normalized_maneuver_weights(scene.maneuvers);
+  for (const ManeuverBranch& b : scene.maneuvers) p.maneuver_names.push_back(b.name);
 
   // Plan storage: the guess, with x_0 and the pinned inputs imposed and the
   // pinned states x_1..x_k rolled out from them (shared by all branches).
@@ -218,7 +210,7 @@ OcpProblem build_typed(const Model& model, VehicleModelKind kind, const OcpOptio
                      "lateral_acceleration");
       std::vector<int> comfort = xu;
       comfort.push_back(p.input_offset(sb, std::max(i - 1, 0)) + InputIndex::kAccel);
-      const double w = shared ? 1.0 : p.weights[m];
+      const double w = maneuver_weight(p.weights, b);
       add_cost(terms::Comfort<Model>{mi, o.comfort, dt}, comfort, w, CostFamily::kComfort, b, i);
       add_cost(terms::SteeringRate{o.steering_rate_weight, dt},
                {p.input_offset(sb, i) + InputIndex::kDelta,
@@ -262,7 +254,7 @@ OcpProblem build_typed(const Model& model, VehicleModelKind kind, const OcpOptio
     for (int m = 0; m < (shared ? 1 : M); ++m) {
       const int b = shared ? -1 : m;
       const int sb = shared ? 0 : m;
-      const double w = shared ? 1.0 : p.weights[m];
+      const double w = maneuver_weight(p.weights, b);
       // Widened where a feasible reference lies outside (OcpScene::reference_contouring).
       std::array<double, 2> lateral = {-o.corridor_half_width_m, o.corridor_half_width_m};
       std::array<double, 2> lag = {-o.max_lag_m, o.max_lag_m};
@@ -323,8 +315,8 @@ OcpProblem build_typed(const Model& model, VehicleModelKind kind, const OcpOptio
                               0.5 * (veh.width_m + ob.width_m), smp.follow, o.standstill_gap_m});
       }
       if (cc.objects.empty()) continue;
-      add_cost(std::move(cc), state_src(m, i, {StateIndex::kX, StateIndex::kY, kS}), p.weights[m],
-               CostFamily::kCollision, m, i);
+      add_cost(std::move(cc), state_src(m, i, {StateIndex::kX, StateIndex::kY, kS}),
+               maneuver_weight(p.weights, m), CostFamily::kCollision, m, i);
     }
   }
   // Safety constraints on 0..2k (shared): g_crc and g_chn, with slacks.

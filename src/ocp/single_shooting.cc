@@ -9,9 +9,6 @@
 namespace dtmpc {
 namespace {
 
-constexpr int kMaxLocal = 32;    // largest block: 2 nx + nu of the dynamic model = 17
-constexpr int kMaxOutputs = 16;  // largest output count: nx of the dynamic model = 7
-
 std::vector<int> merge_sorted(const std::vector<int>& a, const std::vector<int>& b) {
   std::vector<int> out;
   out.reserve(a.size() + b.size());
@@ -22,7 +19,9 @@ std::vector<int> merge_sorted(const std::vector<int>& a, const std::vector<int>&
 }  // namespace
 
 SingleShootingNlp::SingleShootingNlp(const OcpProblem& problem, double slack_scale)
-    : problem_(problem), slack_scale_(slack_scale) {
+    : problem_(problem),
+      cost_(problem, WeightedCost::Terms::kWithFreeLocal),
+      slack_scale_(slack_scale) {
   if (!(slack_scale > 0.0)) throw std::invalid_argument("single shooting: slack_scale must be > 0");
   const OcpProblem& p = problem_;
   store_ = p.storage;
@@ -36,8 +35,7 @@ SingleShootingNlp::SingleShootingNlp(const OcpProblem& problem, double slack_sca
   for (int t = 0; t < static_cast<int>(p.constraints.size()); ++t) {
     const ConstraintTerm& term = p.constraints[t];
     if (term.family != ConstraintFamily::kDynamics) continue;
-    const int K = term.block->num_vars();
-    if (K > kMaxLocal || term.block->num_outputs() != p.nx) {
+    if (term.block->num_outputs() != p.nx) {
       throw std::logic_error("single shooting: dynamics term " + std::to_string(t) +
                              " does not have nx outputs");
     }
@@ -106,8 +104,8 @@ SingleShootingNlp::SingleShootingNlp(const OcpProblem& problem, double slack_sca
     }
     for (int s : def.state) state_deps_[s] = deps;
     // The block must be x_{i+1} - Phi: identity in the next-state locals.
-    double z[kMaxLocal], out[kMaxOutputs], jac[kMaxOutputs * kMaxLocal];
-    gather(term.sources, z);
+    double z[kMaxBlockVars], out[kMaxBlockOutputs], jac[kMaxBlockOutputs * kMaxBlockVars];
+    gather_locals(term.sources, store_.data(), z);
     term.block->jacobian(z, out, jac);
     for (int c = 0; c < p.nx; ++c) {
       for (int c2 = 0; c2 < p.nx; ++c2) {
@@ -128,7 +126,6 @@ SingleShootingNlp::SingleShootingNlp(const OcpProblem& problem, double slack_sca
     const ConstraintTerm& term = p.constraints[t];
     const int K = term.block->num_vars();
     const int R = term.block->num_outputs();
-    if (K > kMaxLocal || R > kMaxOutputs) throw std::logic_error("block too large");
     RowRef ref;
     ref.term = t;
     ref.first_row = row;
@@ -205,17 +202,11 @@ SingleShootingNlp::SingleShootingNlp(const OcpProblem& problem, double slack_sca
   }
   num_rows_ = row;
 
-  // 3. Costs with a free local.
-  for (int t = 0; t < static_cast<int>(p.costs.size()); ++t) {
-    const CostTerm& term = p.costs[t];
-    if (term.block->num_vars() > kMaxLocal) throw std::logic_error("block too large");
-    CostRef ref{t, {}};
-    bool any = false;
-    for (int src : term.sources) {
-      ref.locals.push_back(local_of(src));
-      any = any || ref.locals.back().input >= 0 || ref.locals.back().state >= 0;
-    }
-    if (any) cost_refs_.push_back(std::move(ref));
+  // 3. Costs with a free local (cost_), the roles of their locals.
+  for (int t = 0; t < cost_.size(); ++t) {
+    CostRef ref;
+    for (int src : cost_.term(t).sources) ref.locals.push_back(local_of(src));
+    cost_refs_.push_back(std::move(ref));
   }
 
   sens_.setZero(num_states_, num_inputs_);
@@ -232,8 +223,8 @@ SingleShootingNlp::SingleShootingNlp(const OcpProblem& problem, double slack_sca
   for (int j = 0; j < num_slacks_; ++j) {
     const RowRef& ref = rows_[slack_term_[j]];
     const ConstraintTerm& term = p.constraints[ref.term];
-    double z[kMaxLocal], out[kMaxOutputs];
-    gather(term.sources, z);
+    double z[kMaxBlockVars], out[kMaxBlockOutputs];
+    gather_locals(term.sources, store_.data(), z);
     term.block->value(z, out);
     const int r = slack_output_[j];
     const double g = std::isfinite(out[r]) ? out[r] : 0.0;
@@ -275,10 +266,6 @@ void SingleShootingNlp::get_initial_guess(double* x) const {
   std::copy(initial_x_.begin(), initial_x_.end(), x);
 }
 
-void SingleShootingNlp::gather(const std::vector<int>& sources, double* z) const {
-  for (size_t j = 0; j < sources.size(); ++j) z[j] = store_[sources[j]];
-}
-
 void SingleShootingNlp::scatter_variable(int var, double value) {
   for (int j = var_store_begin_[var]; j < var_store_begin_[var + 1]; ++j)
     store_[var_store_[j]] = value;
@@ -291,10 +278,10 @@ void SingleShootingNlp::set_point(const double* x) {
   have_point_ = true;
   have_sens_ = false;
   for (int i = 0; i < num_inputs_; ++i) scatter_variable(input_var_[i], x[i]);
-  double z[kMaxLocal], out[kMaxOutputs];
+  double z[kMaxBlockVars], out[kMaxBlockOutputs];
   for (const DynamicsDef& def : defs_) {
     const ConstraintTerm& term = problem_.constraints[def.term];
-    gather(term.sources, z);
+    gather_locals(term.sources, store_.data(), z);
     for (int j : def.next) z[j] = 0.0;
     term.block->value(z, out);  // = -Phi(x_i, u_i)
     for (size_t c = 0; c < def.state.size(); ++c) {
@@ -314,11 +301,11 @@ void SingleShootingNlp::accumulate(const Local& l, double w, double* dense) cons
 
 void SingleShootingNlp::compute_sensitivities() {
   if (have_sens_) return;
-  double z[kMaxLocal], out[kMaxOutputs], jac[kMaxOutputs * kMaxLocal];
+  double z[kMaxBlockVars], out[kMaxBlockOutputs], jac[kMaxBlockOutputs * kMaxBlockVars];
   for (const DynamicsDef& def : defs_) {
     const ConstraintTerm& term = problem_.constraints[def.term];
     const int K = term.block->num_vars();
-    gather(term.sources, z);
+    gather_locals(term.sources, store_.data(), z);
     for (int j : def.next) z[j] = 0.0;
     term.block->jacobian(z, out, jac);
     for (size_t c = 0; c < def.state.size(); ++c) {
@@ -335,14 +322,7 @@ void SingleShootingNlp::compute_sensitivities() {
 
 bool SingleShootingNlp::eval_f(const double* x, double* f) {
   set_point(x);
-  double sum = 0.0;
-  double z[kMaxLocal], out[1];
-  for (const CostRef& ref : cost_refs_) {
-    const CostTerm& term = problem_.costs[ref.term];
-    gather(term.sources, z);
-    term.block->value(z, out);
-    sum += term.weight * out[0];
-  }
+  double sum = cost_.value(store_.data());
   const double rho = problem_.options.safety_slack_weight / slack_scale_;
   for (int s = 0; s < num_slacks_; ++s) sum += rho * x[num_inputs_ + s];
   *f = sum;
@@ -353,15 +333,12 @@ bool SingleShootingNlp::eval_grad_f(const double* x, double* grad) {
   set_point(x);
   compute_sensitivities();
   std::fill(grad, grad + num_variables(), 0.0);
-  double z[kMaxLocal], out[1], jac[kMaxLocal];
-  for (const CostRef& ref : cost_refs_) {
-    const CostTerm& term = problem_.costs[ref.term];
-    gather(term.sources, z);
-    term.block->jacobian(z, out, jac);
-    for (size_t j = 0; j < ref.locals.size(); ++j) {
-      if (jac[j] != 0.0) accumulate(ref.locals[j], term.weight * jac[j], grad);
+  cost_.for_each_gradient(store_.data(), [&](int t, const double* g) {
+    const std::vector<Local>& locals = cost_refs_[t].locals;
+    for (size_t j = 0; j < locals.size(); ++j) {
+      if (g[j] != 0.0) accumulate(locals[j], g[j], grad);
     }
-  }
+  });
   const double rho = problem_.options.safety_slack_weight / slack_scale_;
   for (int s = 0; s < num_slacks_; ++s) grad[num_inputs_ + s] = rho;
   for (int v = 0; v < num_variables(); ++v) {
@@ -372,11 +349,11 @@ bool SingleShootingNlp::eval_grad_f(const double* x, double* grad) {
 
 bool SingleShootingNlp::eval_g(const double* x, double* g) {
   set_point(x);
-  double z[kMaxLocal];
+  double z[kMaxBlockVars];
   bool ok = true;
   for (const RowRef& ref : rows_) {
     const ConstraintTerm& term = problem_.constraints[ref.term];
-    gather(term.sources, z);
+    gather_locals(term.sources, store_.data(), z);
     double* out = g + ref.first_row;
     term.block->value(z, out);
     for (int r = 0; r < term.block->num_outputs(); ++r) {
@@ -399,12 +376,12 @@ bool SingleShootingNlp::eval_g(const double* x, double* g) {
 bool SingleShootingNlp::eval_jacobian(const double* x, double* values) {
   set_point(x);
   compute_sensitivities();
-  double z[kMaxLocal], out[kMaxOutputs], jac[kMaxOutputs * kMaxLocal];
+  double z[kMaxBlockVars], out[kMaxBlockOutputs], jac[kMaxBlockOutputs * kMaxBlockVars];
   bool ok = true;
   for (const RowRef& ref : rows_) {
     const ConstraintTerm& term = problem_.constraints[ref.term];
     const int K = term.block->num_vars();
-    gather(term.sources, z);
+    gather_locals(term.sources, store_.data(), z);
     term.block->jacobian(z, out, jac);
     for (int r = 0; r < term.block->num_outputs(); ++r) {
       for (int j = 0; j < K; ++j) {

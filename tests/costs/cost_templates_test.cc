@@ -52,6 +52,21 @@ TEST(AsymmetricTerm, IsQuadraticAboveAndCauchyBelowTheOptimum) {
   EXPECT_LT(asymmetric_term(-8.0, 2.0, 3.0), asymmetric_term(12.0, 2.0, 3.0) / 10.0);
 }
 
+TEST(AsymmetricTerm, CauchyBranchIsTheTermBelowTheOptimumOnly) {
+  const double x_star = 2.0, w = 3.0;
+  const CauchyBranch b = asymmetric_term_cauchy_branch(x_star, w);
+  EXPECT_EQ(b.split, x_star);
+  // 1/2 rho(r^2), rho(s) = loss_scale log(1 + s), r = x - split: the term below x*.
+  const auto loss = [&](double x) {
+    return 0.5 * b.loss_scale * std::log1p((x - b.split) * (x - b.split));
+  };
+  for (double x : {-8.0, -1.0, 0.0, 1.5, 1.999}) {
+    EXPECT_NEAR(loss(x), asymmetric_term(x, x_star, w), 1e-12) << x;
+  }
+  // Above x* the term is the quadratic, which the loss is not.
+  EXPECT_GT(std::abs(loss(5.0) - asymmetric_term(5.0, x_star, w)), 1.0);
+}
+
 TEST(AsymmetricTerm, ValueSlopeAndCurvatureAgreeFromBothSidesOfTheOptimum) {
   // Nested Jets give value, first and second derivative at x* - h, x*, x* + h.
   using J1 = ceres::Jet<double, 1>;

@@ -28,6 +28,18 @@ TEST(DriveCost, IsAsymmetricAroundNinetyPercentOfTheSpeedLimit) {
   EXPECT_NEAR(drive_cost(10.0, c), 2.0 * std::log(1.0 + (10.0 - v_des) * (10.0 - v_des)), 1e-12);
 }
 
+TEST(DriveCost, CauchyBranchIsTheCostBelowTheDesiredSpeed) {
+  DriveCost c;
+  c.weight = 2.0;
+  const CauchyBranch b = drive_cost_cauchy_branch(c);
+  EXPECT_DOUBLE_EQ(b.split, c.desired_speed_mps());
+  for (double v : {0.0, 4.0, 10.0, 12.4}) {
+    EXPECT_NEAR(0.5 * b.loss_scale * std::log1p((v - b.split) * (v - b.split)), drive_cost(v, c),
+                1e-12)
+        << v;
+  }
+}
+
 TEST(Jerk, IsBackwardDifferenceOfAcceleration) {
   EXPECT_DOUBLE_EQ(jerk(1.0, 0.5, 0.1), 5.0);
   EXPECT_DOUBLE_EQ(jerk(-2.0, 1.0, 0.2), -15.0);

@@ -353,6 +353,25 @@ TEST(BlockTest, Drive) {
   }
 }
 
+TEST(BlockTest, DriveDeclaresItsCauchyBranchAndNoOtherCostDoes) {
+  const DriveCost cost{13.89, 0.9, 1.5};
+  const std::unique_ptr<Block> drive = make_block(terms::Drive{cost});
+  ASSERT_TRUE(drive->cauchy_branch().has_value());
+  const LocalCauchyBranch& b = *drive->cauchy_branch();
+  EXPECT_EQ(b.local, 0);
+  EXPECT_DOUBLE_EQ(b.branch.split, cost.desired_speed_mps());
+  // The declaration is the block's value below the split (what a
+  // least-squares transcription relies on), and not above it.
+  for (double v : {0.5, 6.0, 12.0}) {
+    double J = 0.0;
+    drive->value(&v, &J);
+    const double r = v - b.branch.split;
+    EXPECT_NEAR(0.5 * b.branch.loss_scale * std::log1p(r * r), J, 1e-12) << v;
+  }
+  EXPECT_FALSE(make_block(terms::SteeringRate{})->cauchy_branch().has_value());
+  EXPECT_FALSE(make_block(terms::Mpcc{})->cauchy_branch().has_value());
+}
+
 template <class Model>
 void CheckComfort(unsigned seed) {
   constexpr int nx = Model::kStateDim;

@@ -15,6 +15,7 @@
 #include "dtmpc/ocp/least_squares_ocp.h"
 #include "dtmpc/ocp/multiple_shooting.h"
 #include "dtmpc/ocp/single_shooting.h"
+#include "dtmpc/ocp/weighted_cost.h"
 #include "dtmpc/solver_options/backend_options.h"
 #include "dtmpc/solver_options/ipopt_options.h"
 #include "dtmpc/solvers/backend_registry.h"
@@ -220,18 +221,7 @@ struct DtMpcInstance {
 /// The cost of the terms that read no decision variable (constant for every
 /// transcription, included by the evaluator).
 double fixed_cost(const OcpProblem& p) {
-  double sum = 0.0, z[64], out[1];
-  for (const CostTerm& t : p.costs) {
-    bool fixed = true;
-    for (size_t j = 0; j < t.sources.size(); ++j) {
-      fixed = fixed && p.variable_id[t.sources[j]] < 0;
-      z[j] = p.storage[t.sources[j]];
-    }
-    if (!fixed) continue;
-    t.block->value(z, out);
-    sum += t.weight * out[0];
-  }
-  return sum;
+  return WeightedCost(p, WeightedCost::Terms::kFixed).value(p.storage.data());
 }
 
 /// Ipopt's evaluation of the instance: the reference of every backend.

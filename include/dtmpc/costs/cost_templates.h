@@ -42,4 +42,19 @@ T asymmetric_term(const T& x, double x_star, double weight) {
   return weight * log(constant<T>(1.0) + e * e);
 }
 
+/// A term's branch that is the Cauchy loss of a scalar residual: where
+/// x < `split`, the term equals 1/2 loss_scale log(1 + (x - split)^2), i.e.
+/// rho(r^2) / 2 with rho(s) = loss_scale log(1 + s) and r = x - split.
+/// Least-squares backends minimise such a branch under their robust loss.
+struct CauchyBranch {
+  double split = 0.0;
+  double loss_scale = 1.0;
+};
+
+/// J_asym's tolerant branch below `x_star` as a CauchyBranch:
+/// w log(1 + (x - x*)^2) = 1/2 (2 w) log(1 + (x - x*)^2).
+inline CauchyBranch asymmetric_term_cauchy_branch(double x_star, double weight) {
+  return {x_star, 2.0 * weight};
+}
+
 }  // namespace dtmpc

@@ -21,6 +21,10 @@ template <typename T>
 T drive_cost(const T& v, const DriveCost& c) {
   return asymmetric_term(v, c.desired_speed_mps(), c.weight);
 }
+/// J_drive below v_des: the Cauchy branch of its J_asym.
+inline CauchyBranch drive_cost_cauchy_branch(const DriveCost& c) {
+  return asymmetric_term_cauchy_branch(c.desired_speed_mps(), c.weight);
+}
 
 /// Finite-difference jerk j_i = (a_i - a_{i-1}) / t_s [m/s^3] (Section V-C).
 template <typename T>

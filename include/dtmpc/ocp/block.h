@@ -16,25 +16,52 @@
 // differences.
 //
 // Functor requirements:
-//   static constexpr int kNumVars, kNumOutputs;
+//   static constexpr int kNumVars, kNumOutputs;         // <= kMaxBlockVars, kMaxBlockOutputs
 //   static constexpr std::array<int, KNL> kNonlinear;   // ascending local indices
 //   template <typename T> void operator()(const T* z, T* out) const;
+// and, optionally, for a cost functor whose value is a Cauchy loss on one
+// side of a local (see LocalCauchyBranch):
+//   LocalCauchyBranch cauchy_branch() const;
 
 #include <algorithm>
 #include <array>
 #include <memory>
+#include <optional>
+#include <stdexcept>
 
 #include "dtmpc/core/scalar.h"
+#include "dtmpc/costs/cost_templates.h"
 
 namespace dtmpc {
 
+/// Largest number of locals K and of outputs R of any block (the largest
+/// block is h_dyn of the dynamic bicycle: K = 2 nx + nu = 17, R = nx = 7).
+/// Every evaluation loop (ocp/weighted_cost.h, the transcriptions, the
+/// evaluator) gathers locals and outputs into stack buffers of these sizes;
+/// FunctorBlock, the only kind of Block, checks its functor against them at
+/// compile time.
+inline constexpr int kMaxBlockVars = 32;
+inline constexpr int kMaxBlockOutputs = 16;
+
+/// A cost block's declaration that below `branch.split` in its local `local`
+/// its value is the Cauchy loss of the residual z_local - split:
+///   J(z) = 1/2 branch.loss_scale log(1 + (z_local - split)^2)  (z_local < split).
+/// A least-squares transcription (ocp/least_squares_ocp.h) writes such a block
+/// as its own value-type residual above the split plus this robust loss below
+/// it, from the declaration alone (J_drive: drive_cost_cauchy_branch()).
+struct LocalCauchyBranch {
+  int local = 0;
+  CauchyBranch branch;
+};
+
+/// Gathers a block's locals: z[j] = values[sources[j]].
+template <class Sources>
+void gather_locals(const Sources& sources, const double* values, double* z) {
+  for (size_t j = 0; j < sources.size(); ++j) z[j] = values[sources[j]];
+}
+
 class Block {
  public:
-  Block(int num_vars, int num_outputs, int num_nonlinear, const int* nonlinear)
-      : num_vars_(num_vars),
-        num_outputs_(num_outputs),
-        num_nonlinear_(num_nonlinear),
-        nonlinear_(nonlinear) {}
   virtual ~Block() = default;
   Block(const Block&) = delete;
   Block& operator=(const Block&) = delete;
@@ -44,6 +71,8 @@ class Block {
   int num_nonlinear() const { return num_nonlinear_; }
   /// Local indices (into z) of the variables the Hessian is taken over.
   const int* nonlinear() const { return nonlinear_; }
+  /// The functor's Cauchy branch, if it declares one.
+  const std::optional<LocalCauchyBranch>& cauchy_branch() const { return cauchy_branch_; }
 
   /// out[R] = f(z).
   virtual void value(const double* z, double* out) const = 0;
@@ -53,10 +82,21 @@ class Block {
   virtual void hessian(const double* z, const double* w, double* hess) const = 0;
 
  private:
+  template <class F>
+  friend class FunctorBlock;
+  Block(int num_vars, int num_outputs, int num_nonlinear, const int* nonlinear,
+        std::optional<LocalCauchyBranch> cauchy_branch)
+      : num_vars_(num_vars),
+        num_outputs_(num_outputs),
+        num_nonlinear_(num_nonlinear),
+        nonlinear_(nonlinear),
+        cauchy_branch_(cauchy_branch) {}
+
   int num_vars_;
   int num_outputs_;
   int num_nonlinear_;
   const int* nonlinear_;
+  std::optional<LocalCauchyBranch> cauchy_branch_;
 };
 
 template <class F>
@@ -65,8 +105,11 @@ class FunctorBlock final : public Block {
   static constexpr int K = F::kNumVars;
   static constexpr int R = F::kNumOutputs;
   static constexpr int KNL = static_cast<int>(F::kNonlinear.size());
+  static_assert(K >= 1 && K <= kMaxBlockVars, "block has more locals than kMaxBlockVars");
+  static_assert(R >= 1 && R <= kMaxBlockOutputs, "block has more outputs than kMaxBlockOutputs");
 
-  explicit FunctorBlock(F f) : Block(K, R, KNL, F::kNonlinear.data()), f_(std::move(f)) {}
+  explicit FunctorBlock(F f)
+      : Block(K, R, KNL, F::kNonlinear.data(), cauchy_branch_of(f)), f_(std::move(f)) {}
 
   const F& functor() const { return f_; }
 
@@ -142,6 +185,17 @@ class FunctorBlock final : public Block {
   }
 
  private:
+  static std::optional<LocalCauchyBranch> cauchy_branch_of(const F& f) {
+    if constexpr (requires { f.cauchy_branch(); }) {
+      static_assert(R == 1, "a Cauchy branch is declared by scalar cost functors only");
+      const LocalCauchyBranch b = f.cauchy_branch();
+      if (b.local < 0 || b.local >= K) throw std::logic_error("Cauchy branch of a missing local");
+      return b;
+    } else {
+      return std::nullopt;
+    }
+  }
+
   F f_;
   // Cache of the constant Jacobian columns (see jacobian()). A block is
   // evaluated by one thread at a time (each NLP owns its blocks).

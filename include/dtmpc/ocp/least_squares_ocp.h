@@ -24,17 +24,21 @@
 //                                  extra rows are not derivatives of a
 //                                  residual function: Ceres only uses them in
 //                                  its model and accepts steps by the cost.
-//   - J_drive, the asymmetric term of costs/cost_templates.h, split at v_des:
-//     above, the value-type residual of the block itself; below, the residual
-//     r = v - v_des under the Cauchy loss with scale 2 w w_drive, which is
-//     w w_drive log(1 + (v - v_des)^2), the block's own branch below v_des;
+//   - a cost block that declares a Cauchy branch (Block::cauchy_branch(),
+//     ocp/block.h) split at that branch: above, the value-type residual of
+//     the block itself; below, the residual r = min(0, z - split) under the
+//     Cauchy loss with scale w loss_scale, which is the block's declared
+//     value there. J_drive declares its J_asym branch below v_des
+//     (drive_cost_cauchy_branch: w w_drive log(1 + (v - v_des)^2));
 //   - every constraint term (h_dyn, g_acc, g_cnt, maneuver rows, g_crc,
 //     g_chn) as a constraint block with its bounds; the soft rows
 //     (ConstraintTerm::soft) as exact penalties with weight
 //     OcpOptions::safety_slack_weight per unit of violation (the slack
 //     formulation's minimisers, without slack variables).
 // Variable bounds stay bounds (Ceres projects onto boxes). No formula is
-// restated: every value and Jacobian comes from the OcpProblem's blocks.
+// restated: every value and Jacobian comes from the OcpProblem's blocks and
+// their declarations, the weights w_t from the weighted objective
+// (ocp/weighted_cost.h).
 
 #include "dtmpc/ocp/least_squares_form.h"
 #include "dtmpc/ocp/multiple_shooting.h"

@@ -15,6 +15,7 @@
 #include "dtmpc/ocp/nlp.h"
 #include "dtmpc/ocp/ocp_problem.h"
 #include "dtmpc/ocp/transcription.h"
+#include "dtmpc/ocp/weighted_cost.h"
 
 namespace dtmpc {
 
@@ -66,9 +67,7 @@ class MultipleShootingNlp final : public OcpTranscription {
   int first_slack() const { return problem_.num_variables; }
 
  private:
-  struct CostRef {
-    int term;
-    std::vector<int> var;       // per local variable, -1 when fixed
+  struct CostRef {              // per term of cost_
     std::vector<int> hess_pos;  // per (a, b) nonlinear pair, -1 when not stored
   };
   struct RowRef {
@@ -83,9 +82,9 @@ class MultipleShootingNlp final : public OcpTranscription {
   };
 
   void set_point(const double* x);
-  void gather(const std::vector<int>& sources, double* z) const;
 
   const OcpProblem& problem_;
+  WeightedCost cost_;  // the objective's terms with a free local
   int num_vars_ = 0;
   int num_rows_ = 0;
   int num_slacks_ = 0;

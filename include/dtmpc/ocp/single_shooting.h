@@ -31,6 +31,7 @@
 #include <Eigen/Core>
 
 #include "dtmpc/ocp/transcription.h"
+#include "dtmpc/ocp/weighted_cost.h"
 
 namespace dtmpc {
 
@@ -103,13 +104,13 @@ class SingleShootingNlp final : public OcpTranscription {
 
   void set_point(const double* x);
   void compute_sensitivities();
-  void gather(const std::vector<int>& sources, double* z) const;
   void scatter_variable(int var, double value);
   /// dense += w * d(local)/dp for a block local.
   void accumulate(const Local& l, double w, double* dense) const;
   std::vector<int> depends(const std::vector<Local>& locals) const;
 
   const OcpProblem& problem_;
+  WeightedCost cost_;  // the objective's terms with a free local
   int num_inputs_ = 0;
   int num_states_ = 0;
   int num_slacks_ = 0;
@@ -132,8 +133,8 @@ class SingleShootingNlp final : public OcpTranscription {
   std::vector<Mirror> mirrors_;  // two-sided soft rows: their lower halves
   double slack_scale_ = 1.0;
   std::vector<std::vector<int>> state_deps_;  // inputs each state depends on (sorted)
+  // Per term of cost_: the roles of its locals.
   struct CostRef {
-    int term;
     std::vector<Local> locals;
   };
   std::vector<CostRef> cost_refs_;

@@ -13,6 +13,7 @@
 #include <vector>
 
 #include "dtmpc/costs/cost_terms.h"
+#include "dtmpc/ocp/block.h"
 #include "dtmpc/route/mpcc.h"
 #include "dtmpc/safety/chance_constraints.h"
 #include "dtmpc/safety/collision_ellipse.h"
@@ -59,7 +60,8 @@ struct Dynamics {
   }
 };
 
-/// J_drive (eq:cost_driving_terms): z = [v_i].
+/// J_drive (eq:cost_driving_terms): z = [v_i]. Below v_des it is a Cauchy
+/// loss of v - v_des (block.h: LocalCauchyBranch).
 struct Drive {
   static constexpr int kNumVars = 1;
   static constexpr int kNumOutputs = 1;
@@ -69,6 +71,7 @@ struct Drive {
   void operator()(const T* z, T* out) const {
     out[0] = drive_cost(z[0], cost);
   }
+  LocalCauchyBranch cauchy_branch() const { return {0, drive_cost_cauchy_branch(cost)}; }
 };
 
 /// J_comf (eq:cost_comfort_terms): z = [x_i (nx), u_i (nu), a_{i-1}], with
