@@ -70,13 +70,14 @@ target_compile_definitions(dtmpc_lib PRIVATE DTMPC_IPOPT_VERSION="${IPOPT_VERSIO
 set_source_files_properties(scenario/scenario_loader.cc PROPERTIES COMPILE_DEFINITIONS DTMPC_SOURCE_SCENARIO_DIR="${PROJECT_SOURCE_DIR}/scenarios")
 target_link_libraries(dtmpc_lib
   PUBLIC Eigen3::Eigen Ceres::ceres nlohmann_json::nlohmann_json
-  PRIVATE dtmpc_warnings PkgConfig::IPOPT NLopt::nlopt_cxx CycloneDDS::ddsc Threads::Threads ${CMAKE_DL_LIBS})
+  PRIVATE dtmpc_warnings PkgConfig::IPOPT NLopt::nlopt_cxx Threads::Threads ${CMAKE_DL_LIBS})
 
 add_executable(dtmpc
   cli/main.cc
   cli/allocator.cc
   cli/args.cc
   cli/bench.cc
+  cli/build_info.cc
   cli/compare.cc
   cli/compare_json.cc
   cli/compare_request.cc
@@ -88,5 +89,6 @@ add_executable(dtmpc
   cli/run_options.cc
   cli/sweep.cc
 )
-target_link_libraries(dtmpc PRIVATE dtmpc_lib dtmpc_warnings)
+# Cyclone DDS: for the version report now (cli/build_info.cc), the DDS node later.
+target_link_libraries(dtmpc PRIVATE dtmpc_lib dtmpc_warnings CycloneDDS::ddsc)
 set_source_files_properties(cli/report.cc PROPERTIES COMPILE_DEFINITIONS DTMPC_SOURCE_DIR="${PROJECT_SOURCE_DIR}")

@@ -6,7 +6,9 @@ namespace dtmpc {
 
 inline constexpr const char* kVersion = "0.1.0";
 
-/// Compiler and solver-library versions this binary was built with, one per line.
+/// Compiler, Eigen and solver-library versions the planner library was built
+/// with, one "name: version" per line. Transport libraries (Cyclone DDS) are
+/// reported by the programs that use them (`dtmpc version`).
 std::string build_info();
 
 }  // namespace dtmpc

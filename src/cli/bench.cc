@@ -10,6 +10,7 @@
 #include "dtmpc/version.h"
 
 #include "args.h"
+#include "build_info.h"
 #include "commands.h"
 
 namespace dtmpc::cli {
@@ -56,9 +57,9 @@ int bench_command(int argc, char** argv, int first) {
   }
   std::cout << bench_table_markdown(rows);
   const double total = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
-  std::cout << "\n" << rows.size() << " cases in " << total << " s; " << build_info();
+  std::cout << "\n" << rows.size() << " cases in " << total << " s; " << program_build_info();
   if (auto out = p.maybe("json")) {
-    nlohmann::json doc = {{"rows", json}, {"build", build_info()}};
+    nlohmann::json doc = {{"rows", json}, {"build", program_build_info()}};
     write_file_atomically(*out, doc.dump(1) + "\n");
     std::cout << "rows written to " << *out << "\n";
   }

@@ -5,7 +5,7 @@
 #include <cmath>
 #include <string>
 
-#include "dtmpc/version.h"
+#include "build_info.h"
 
 namespace dtmpc::cli {
 namespace {
@@ -120,7 +120,7 @@ json compare_to_json(const CompareRequest& request, const CompareResults& result
   doc["time_budget_s"] = cfg.solver.time_budget_s;
   doc["instance_budget_s"] = request.instance_budget_s;
   doc["tolerance"] = request.tolerance;
-  doc["build"] = build_info();
+  doc["build"] = program_build_info();
   doc["instances"] = array_of(results.instances, instance_json);
   doc["growth"] = array_of(results.growth, growth_json);
   doc["closed_loop"] = array_of(results.loops, loop_json);

@@ -9,6 +9,7 @@
 
 #include "allocator.h"
 #include "args.h"
+#include "build_info.h"
 #include "commands.h"
 
 namespace {
@@ -25,7 +26,8 @@ int version_command(int argc, char** argv, int first) {
       "Print the dtmpc version, the solver libraries it was built with and the\n"
       "registered solver backends (solvers/backend_registry.h).");
   if (!p.parse(argc, argv, first)) return 0;
-  std::cout << "dtmpc " << dtmpc::kVersion << "\n" << dtmpc::build_info() << "solver backends:\n";
+  std::cout << "dtmpc " << dtmpc::kVersion << "\n"
+            << dtmpc::cli::program_build_info() << "solver backends:\n";
   for (const dtmpc::BackendInfo& b : dtmpc::solver_backends()) {
     std::cout << "  " << b.name << ": " << b.description
               << (b.available ? "" : " (not available: " + b.unavailable_reason + ")") << "\n";

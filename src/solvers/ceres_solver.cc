@@ -42,6 +42,7 @@
 #include <string>
 
 #include <ceres/ceres.h>
+#include <ceres/version.h>
 
 #include "dtmpc/ocp/least_squares_form.h"
 #include "dtmpc/ocp/least_squares_ocp.h"
@@ -617,5 +618,7 @@ std::unique_ptr<Solver> make_ceres_solver(CeresOptions options) {
   return std::make_unique<CeresSolver>(std::move(options));
 }
 std::unique_ptr<Solver> make_ceres_solver() { return make_ceres_solver(CeresOptions{}); }
+
+std::string ceres_library_version() { return CERES_VERSION_STRING; }
 
 }  // namespace dtmpc

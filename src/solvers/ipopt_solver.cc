@@ -10,6 +10,7 @@
 #include <sstream>
 
 #include "dtmpc/solver_options/ipopt_options.h"
+#include "dtmpc/solvers/library_versions.h"
 #include "dtmpc/solvers/solver.h"
 
 #include "mumps_interposer.h"
@@ -418,5 +419,9 @@ std::unique_ptr<Solver> make_ipopt_solver(IpoptOptions options) {
   return std::make_unique<IpoptSolver>(std::move(options));
 }
 std::unique_ptr<Solver> make_ipopt_solver() { return make_ipopt_solver(IpoptOptions{}); }
+
+std::string ipopt_library_version() {
+  return std::string(DTMPC_IPOPT_VERSION) + " (linear solver MUMPS)";
+}
 
 }  // namespace dtmpc

@@ -26,6 +26,7 @@
 
 #include "dtmpc/ocp/single_shooting.h"
 #include "dtmpc/solver_options/backend_options.h"
+#include "dtmpc/solvers/library_versions.h"
 #include "dtmpc/solvers/solver.h"
 
 #include "solve_start.h"
@@ -349,5 +350,11 @@ std::unique_ptr<Solver> make_slsqp_solver(SlsqpOptions options) {
   return std::make_unique<SlsqpSolver>(options);
 }
 std::unique_ptr<Solver> make_slsqp_solver() { return make_slsqp_solver(SlsqpOptions{}); }
+
+std::string nlopt_library_version() {
+  int major = 0, minor = 0, bugfix = 0;
+  nlopt::version(major, minor, bugfix);
+  return std::to_string(major) + "." + std::to_string(minor) + "." + std::to_string(bugfix);
+}
 
 }  // namespace dtmpc

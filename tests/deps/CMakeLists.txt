@@ -23,7 +23,8 @@ dtmpc_test(deps_httplib_json_smoke_test httplib_json_smoke_test.cc)
 target_link_libraries(deps_httplib_json_smoke_test
   PRIVATE PkgConfig::HTTPLIB nlohmann_json::nlohmann_json Threads::Threads)
 
-# Google Benchmark is not a GoogleTest: a benchmark executable, built by default and run by CTest.
+# Google Benchmark is not a GoogleTest: a benchmark executable, built by default and run by CTest,
+# that exits non-zero unless its run reports one benchmark with the closed-form result.
 add_executable(deps_benchmark_smoke benchmark_smoke.cc)
 target_link_libraries(deps_benchmark_smoke PRIVATE dtmpc_warnings benchmark::benchmark)
 add_test(NAME deps_benchmark_smoke COMMAND deps_benchmark_smoke --benchmark_min_time=0.01)

@@ -2,6 +2,8 @@
 // comfortably than the conventional MPC to a detection of uncertain existence,
 // without compromising safety.
 
+#include <string>
+
 #include <gtest/gtest.h>
 
 #include "sim/closed_loop_test_util.h"
@@ -46,14 +48,33 @@ TEST(PhantomTest, PersistentDetectionDecisionTheoreticKeepsMoreSpeedAtSimilarPea
 }
 
 TEST(PhantomTest, DecisionTheoreticPlansTwoWeightedBranchesWhileTheDetectionIsUnresolved) {
+  // The perception resolves the detection (as a phantom) at the scenario's
+  // resolved_at_s: every replan before it weighs both hypotheses 0.5 / 0.5,
+  // every replan after it plans the one remaining branch.
+  const Scenario scenario = load_scenario("phantom_cleared");
+  double resolved_at_s = -1.0;
+  for (const AgentSpec& a : scenario.agents) {
+    if (!a.real && a.resolved_at_s) resolved_at_s = *a.resolved_at_s;
+  }
+  ASSERT_GT(resolved_at_s, 0.0) << "phantom_cleared has no phantom that gets resolved";
   const RunResult dt = testing::run_planner("phantom_cleared", "dt");
-  ASSERT_FALSE(dt.steps.empty());
-  const PlannerStep& first = dt.steps.front();
-  ASSERT_EQ(first.plan.num_branches(), 2);
-  EXPECT_NEAR(first.plan.weights[0], 0.5, 1e-9);
-  EXPECT_NEAR(first.plan.weights[1], 0.5, 1e-9);
-  // After the detection is resolved (0.3 s) only one branch remains.
-  EXPECT_EQ(dt.steps[1].plan.num_branches(), 1);
+  int before = 0, after = 0;
+  for (const PlannerStep& step : dt.steps) {
+    SCOPED_TRACE("replan at " + std::to_string(step.time_s) + " s");
+    if (step.time_s < resolved_at_s) {
+      ASSERT_EQ(step.plan.num_branches(), 2);
+      EXPECT_NEAR(step.plan.weights[0], 0.5, 1e-9);
+      EXPECT_NEAR(step.plan.weights[1], 0.5, 1e-9);
+      ++before;
+    } else {
+      ASSERT_EQ(step.plan.num_branches(), 1);
+      EXPECT_EQ(step.plan.weights[0], 1.0);
+      ++after;
+    }
+  }
+  // Both phases occur in the run (the first replan is at 0 s).
+  EXPECT_GE(before, 1);
+  EXPECT_GE(after, 1);
 }
 
 }  // namespace

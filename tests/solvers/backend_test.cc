@@ -3,7 +3,6 @@
 // judged by evaluate_plan().
 
 #include <algorithm>
-#include <chrono>
 #include <cmath>
 #include <iostream>
 #include <memory>
@@ -262,8 +261,12 @@ TEST_P(BackendTest, EarlyStopsThatViolateAreNeverUsable) {
   // Stopped after a few iterations, a backend may return any point; the
   // evaluator judges it, and a plan that violates a hard constraint family
   // must not come back as usable (penalty methods hide violation otherwise).
+  // Every outcome is checked: a usable plan meets the hard families, an
+  // unusable one reports the iteration limit; 2 iterations are too few for
+  // every backend (the unusable outcome occurs) and 500 enough (the usable
+  // one does).
   DtMpcInstance inst;
-  for (const int iterations : {2, 8, 30}) {
+  for (const int iterations : {2, 8, 30, 500}) {
     auto nlp = solver_->transcribe(inst.problem);
     SolverOptions o = generous();
     o.max_iterations = iterations;
@@ -279,6 +282,13 @@ TEST_P(BackendTest, EarlyStopsThatViolateAreNeverUsable) {
               << hard << "\n";
     if (s.usable()) {
       EXPECT_LE(hard, 1e-3) << iterations << ": " << s.message;
+    } else {
+      EXPECT_EQ(s.status, SolveStatus::kMaxIterations) << iterations << ": " << s.message;
+    }
+    if (iterations == 2) {
+      EXPECT_FALSE(s.usable()) << s.message;
+    } else if (iterations == 500) {
+      EXPECT_TRUE(s.usable()) << s.message;
     }
   }
 }
@@ -442,22 +452,24 @@ TEST(SingleShooting, SensitivitiesMatchFiniteDifferences) {
   EXPECT_GT(checked, 10);
 }
 
-TEST(BackendBudget, EveryBackendStopsNearItsBudgetOnTheFullHorizon) {
+TEST(BackendBudget, EveryBackendStopsOnAnExhaustedBudgetOnTheFullHorizon) {
+  // How close to its budget a backend stops is a wall-clock property, measured
+  // by `dtmpc bench`; what a test can check is the outcome: a solve whose
+  // budget is used up before it starts reports the time limit, not a plan,
+  // and still returns a point of the right size.
   for (const std::string& name : solver_backend_names()) {
     DtMpcInstance inst(60);
     auto solver = make(name);
     auto nlp = solver->transcribe(inst.problem);
     SolverOptions o;
-    o.time_budget_s = 0.02;
+    o.time_budget_s = 0.0;
     std::vector<double> x;
     const SolveSummary s = solver->solve(*nlp, o, &x);
     std::cout << s.BriefReport() << "\n";
-    // One more evaluation or inner iteration may run after the check.
-    EXPECT_LT(s.wall_time_s, 0.25) << name;
-    if (!s.usable()) {
-      EXPECT_TRUE(s.status == SolveStatus::kTimeLimit || s.status == SolveStatus::kMaxIterations)
-          << name << ": " << to_string(s.status);
-    }
+    EXPECT_EQ(s.status, SolveStatus::kTimeLimit) << name << ": " << s.message;
+    EXPECT_FALSE(s.usable()) << name;
+    EXPECT_EQ(static_cast<int>(x.size()), nlp->num_variables()) << name;
+    EXPECT_LE(s.iterations, 1) << name;
   }
 }
 
