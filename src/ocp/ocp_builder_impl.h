@@ -55,6 +55,7 @@ OcpProblem build_typed(const Model& model, VehicleModelKind kind, const OcpOptio
   constexpr int nx = Model::kStateDim;
   constexpr int nu = Model::kInputDim;
   constexpr int kS = Model::kS;
+  static_assert(kS == StateIndex::s(nx), "s is the last MPCC state of every model");
   constexpr int kSDot = Model::kSDot;
   if (!scene.route || scene.route->empty()) throw std::invalid_argument("OCP scene has no route");
   const int M = static_cast<int>(scene.maneuvers.size());

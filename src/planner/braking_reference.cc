@@ -18,7 +18,7 @@ std::vector<std::array<double, 2>> braking_reference_contouring(const Planner& p
   const int nx = planner.state_dim();
   const int nu = Planner::input_dim();
   const int k = o.pinned_steps;
-  const int s_index = nx - 1;
+  const int s_index = StateIndex::s(nx);
   std::vector<std::array<double, 2>> errors;
   errors.reserve(o.num_steps + 1);
   std::vector<double> x = x0, next(nx);

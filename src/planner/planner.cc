@@ -70,12 +70,12 @@ std::vector<double> Planner::mpcc_state(const std::vector<double>& ego, double s
       x[5] = ego[3] * route_->curvature(s);  // steady cornering yaw rate
     }
   }
-  x[nx_ - 1] = s;
+  x[StateIndex::s(nx_)] = s;
   return x;
 }
 
 std::vector<double> Planner::hold_input(const std::vector<double>& x) const {
-  const double s = x[nx_ - 1];
+  const double s = x[StateIndex::s(nx_)];
   const double L = config_.ocp.vehicle.wheelbase_m();
   const double max_steer = config_.ocp.vehicle.max_steer_rad;
   return {std::clamp(std::atan(L * route_->curvature(s)), -max_steer, max_steer), 0.0,
@@ -88,7 +88,7 @@ std::vector<double> Planner::route_following_input(const std::vector<double>& x,
   std::vector<double> u = hold_input(x);
   // Steer back towards the route: feed-forward curvature plus a small
   // proportional correction of the lateral offset and the heading error.
-  const RoutePoint<double> r = route_->reference_point(x[nx_ - 1]);
+  const RoutePoint<double> r = route_->reference_point(x[StateIndex::s(nx_)]);
   const double d = -(r.x - x[0]) * r.sin_heading + (r.y - x[1]) * r.cos_heading;  // e_lon
   const double heading_error =
       std::remainder(x[StateIndex::kPsi] - std::atan2(r.sin_heading, r.cos_heading), 2 * M_PI);
@@ -184,7 +184,7 @@ OcpScene Planner::build_scene(const std::vector<double>& x0, const Perception& p
   OcpScene scene;
   scene.route = route_;
   scene.speed_limit_mps = speed_limit_mps_;
-  const double ego_s = x0[nx_ - 1];
+  const double ego_s = x0[StateIndex::s(nx_)];
   const double v0 = x0[StateIndex::kV];
   std::vector<PerceivedObject> objects;
   std::vector<double> accel;
@@ -331,8 +331,8 @@ Plan Planner::initial_guess(const std::vector<double>& x0, const std::vector<dou
       if (i >= k) {
         const double* x = b.state(i);
         const double v = std::max(0.0, x[StateIndex::kV]);
-        const double room =
-            *mb.stop_before_s_m - o.standstill_gap_m - (x[nx_ - 1] + 0.5 * o.vehicle.length_m);
+        const double room = *mb.stop_before_s_m - o.standstill_gap_m -
+                            (x[StateIndex::s(nx_)] + 0.5 * o.vehicle.length_m);
         const double a = room > 0.1 ? -v * v / (2.0 * room) : -o.ego_stop.decel_mps2;
         b.input(i)[InputIndex::kAccel] =
             std::clamp(a, std::max(o.accel_min_mps2, -v / o.sample_time_s), 0.0);
@@ -391,15 +391,16 @@ Plan Planner::initial_guess(const std::vector<double>& x0, const std::vector<dou
   // pinned inputs (s_dot included) are fixed in the NLP, so stages 0..k keep
   // the rollout's s.
   for (BranchTrajectory& b : plan.branches) {
-    double hint = b.state(k)[nx_ - 1];
+    double hint = b.state(k)[StateIndex::s(nx_)];
     for (int i = k + 1; i <= N; ++i) {
       double* x = b.state(i);
       hint = route_->cartesian_to_frenet(x[0], x[1], hint, 10.0).s;
-      x[nx_ - 1] = hint;
+      x[StateIndex::s(nx_)] = hint;
     }
     for (int i = k; i < N; ++i) {
       b.input(i)[InputIndex::kSDot] =
-          std::max(0.0, (b.state(i + 1)[nx_ - 1] - b.state(i)[nx_ - 1]) / o.sample_time_s);
+          std::max(0.0, (b.state(i + 1)[StateIndex::s(nx_)] - b.state(i)[StateIndex::s(nx_)]) /
+                            o.sample_time_s);
     }
   }
   return plan;
@@ -410,7 +411,7 @@ ZPlan Planner::make_z_plan(const Plan& plan) const {
   ZPlan z;
   z.start_index = plan.layout.safety_end();
   const double* x = plan.state(0, z.start_index);
-  z.start_s_m = x[nx_ - 1];
+  z.start_s_m = x[StateIndex::s(nx_)];
   z.start_speed_mps = std::max(0.0, x[StateIndex::kV]);
   const double front = z.start_s_m + 0.5 * o.vehicle.length_m;
   z.stop_s_m = stop_position(front, z.start_speed_mps, o.ego_stop);

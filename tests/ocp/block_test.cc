@@ -251,7 +251,7 @@ class PhysicalPoints {
       x[4] = uniform(-0.4, 0.4);  // v_y
       x[5] = uniform(-0.3, 0.3);  // r
     }
-    x[nx - 1] = testing::away_from_knots(*route_, s0 + uniform(-0.8, 0.8));
+    x[StateIndex::s(nx)] = testing::away_from_knots(*route_, s0 + uniform(-0.8, 0.8));
     return x;
   }
   /// MPCC input [delta, a, s_dot] for speed v: small steering, comfortable

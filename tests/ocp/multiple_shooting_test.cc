@@ -164,7 +164,7 @@ std::vector<double> perturbed_point(MultipleShootingNlp& nlp, const OcpProblem& 
     const double sigma = e.state ? (p.nx == 7 ? state_sigma_dyn : state_sigma_kin)[e.component]
                                  : input_sigma[e.component];
     x[v] += sigma * normal(rng);
-    if (e.state && e.component == p.nx - 1) x[v] = testing::away_from_knots(route, x[v]);
+    if (e.state && e.component == StateIndex::s(p.nx)) x[v] = testing::away_from_knots(route, x[v]);
   }
   for (int v = p.num_variables; v < nlp.num_variables(); ++v) x[v] = 1e-4 * (1.0 + unit(rng));
   return x;

@@ -112,7 +112,7 @@ inline Plan straight_guess(const OcpOptions& o, int branches, double v, int nx =
       double* x = b.state(i);
       x[0] = v * o.sample_time_s * i;
       x[3] = v;
-      x[nx - 1] = x[0];
+      x[StateIndex::s(nx)] = x[0];
     }
     for (int i = 0; i < o.num_steps; ++i) b.input(i)[2] = v;
     plan.branches.push_back(b);
@@ -135,7 +135,7 @@ inline std::vector<double> route_state(VehicleModelKind model, const Route& rout
   x[StateIndex::kPsi] = route.heading(s);
   x[StateIndex::kV] = v;
   if (model == VehicleModelKind::kDynamic) x[5] = v * route.curvature(s);
-  x[nx - 1] = s;
+  x[StateIndex::s(nx)] = s;
   return x;
 }
 

@@ -5,6 +5,7 @@
 #include <cmath>
 #include <limits>
 #include <string>
+#include <vector>
 
 #include <gtest/gtest.h>
 
@@ -40,6 +41,19 @@ ScenarioError config_error(const json& config) {
 TEST(ConfigJson, DefaultsFileEqualsTheCxxDefaults) {
   const RunConfig loaded = config_from_json(defaults_document().at("config"), "defaults.json");
   expect_config_eq(loaded, RunConfig{});
+}
+
+TEST(ConfigEquality, SeesNestedFieldsArraysOptionalsAndMaps) {
+  const RunConfig base;
+  EXPECT_TRUE(base == RunConfig{});
+  std::vector<RunConfig> changed(6);
+  changed[0].ocp.comfort.jerk_range_mps3[1] = 4.0;
+  changed[1].ocp.vehicle.dynamic_speed_floor_mps = 2.0;
+  changed[2].loop.sim_model = VehicleModelKind::kDynamic;
+  changed[3].ipopt.string_options["linear_solver"] = "mumps";
+  changed[4].object_stop.sigma_v_mps = 0.3;
+  changed[5].ocp.standstill_gap_m = std::nan("");  // NaN never compares equal
+  for (size_t i = 0; i < changed.size(); ++i) EXPECT_FALSE(changed[i] == base) << i;
 }
 
 TEST(ConfigJson, DefaultsFileSetsEveryKeyAndNoOther) {

@@ -130,6 +130,27 @@ TEST(ScenarioFromJson, FullScenario) {
   EXPECT_EQ(s.config.loop.sim_model, VehicleModelKind::kDynamic);
 }
 
+TEST(ScenarioEquality, ComparesRoutesByGeometryAndEveryOtherField) {
+  const Scenario s = load(full_scenario());
+  Scenario copy = s;
+  // Another Route object through the same vertices is the same route.
+  copy.routes[0].route = std::make_shared<const Route>(s.routes[0].route->vertices());
+  EXPECT_TRUE(copy == s);
+  std::vector<Eigen::Vector2d> moved = s.routes[0].route->vertices();
+  moved.back().y() += 0.5;
+  copy.routes[0].route = std::make_shared<const Route>(moved);
+  EXPECT_FALSE(copy == s);
+  copy = s;
+  copy.agents.back().behavior.resume_after_ego_s_m = 3.0;
+  EXPECT_FALSE(copy == s);
+  copy = s;
+  copy.occluders[0].polygon[1].x() += 1e-9;
+  EXPECT_FALSE(copy == s);
+  copy = s;
+  copy.config.decision.time_headway_s += 1.0;
+  EXPECT_FALSE(copy == s);
+}
+
 TEST(ScenarioFromJson, RoundTripThroughJsonIsExact) {
   const Scenario s = load(full_scenario());
   const json written = scenario_to_json(s);

@@ -1,7 +1,7 @@
 #pragma once
-// Shared helpers of the scenario loader tests: field-by-field comparison of
-// configurations and scenarios, a configuration with every field changed, a
-// per-test temporary directory, and small documents.
+// Shared helpers of the scenario loader tests: comparison of configurations
+// and scenarios, a configuration with every field changed, a per-test
+// temporary directory, and small documents.
 
 #include <cstdint>
 #include <filesystem>
@@ -41,204 +41,18 @@ ScenarioError expect_scenario_error(F f) {
   return ScenarioError("", "", "no error");
 }
 
-// Field by field: RunConfig has no operator==. A field added to a config
-// struct must be added here (schema_test.cc guards the sizes).
-inline void expect_stop_eq(const StopUncertainty& a, const StopUncertainty& b,
-                           const std::string& where) {
-  SCOPED_TRACE(where);
-  EXPECT_EQ(a.decel_mps2, b.decel_mps2);
-  EXPECT_EQ(a.sigma_decel_mps2, b.sigma_decel_mps2);
-  EXPECT_EQ(a.sigma_s_m, b.sigma_s_m);
-  EXPECT_EQ(a.sigma_v_mps, b.sigma_v_mps);
-}
-
+// Configurations and scenarios compare with their defaulted operator==
+// (every field, fields added later included); on a difference the message
+// lists the differing fields as a JSON patch from the first document to the
+// second (config_to_json / scenario_to_json).
 inline void expect_config_eq(const RunConfig& a, const RunConfig& b) {
-  const OcpOptions& x = a.ocp;
-  const OcpOptions& y = b.ocp;
-  EXPECT_EQ(x.sample_time_s, y.sample_time_s);
-  EXPECT_EQ(x.num_steps, y.num_steps);
-  EXPECT_EQ(x.pinned_steps, y.pinned_steps);
-  EXPECT_EQ(x.integrator, y.integrator);
-  EXPECT_EQ(x.substeps, y.substeps);
-  EXPECT_EQ(x.vehicle.length_m, y.vehicle.length_m);
-  EXPECT_EQ(x.vehicle.width_m, y.vehicle.width_m);
-  EXPECT_EQ(x.vehicle.lf_m, y.vehicle.lf_m);
-  EXPECT_EQ(x.vehicle.lr_m, y.vehicle.lr_m);
-  EXPECT_EQ(x.vehicle.mass_kg, y.vehicle.mass_kg);
-  EXPECT_EQ(x.vehicle.yaw_inertia_kgm2, y.vehicle.yaw_inertia_kgm2);
-  EXPECT_EQ(x.vehicle.cornering_stiffness_front_npr, y.vehicle.cornering_stiffness_front_npr);
-  EXPECT_EQ(x.vehicle.cornering_stiffness_rear_npr, y.vehicle.cornering_stiffness_rear_npr);
-  EXPECT_EQ(x.vehicle.max_steer_rad, y.vehicle.max_steer_rad);
-  EXPECT_EQ(x.vehicle.dynamic_speed_floor_mps, y.vehicle.dynamic_speed_floor_mps);
-  EXPECT_EQ(x.drive.speed_limit_mps, y.drive.speed_limit_mps);
-  EXPECT_EQ(x.drive.desired_speed_fraction, y.drive.desired_speed_fraction);
-  EXPECT_EQ(x.drive.weight, y.drive.weight);
-  EXPECT_EQ(x.comfort.weight_accel, y.comfort.weight_accel);
-  EXPECT_EQ(x.comfort.weight_lat_accel, y.comfort.weight_lat_accel);
-  EXPECT_EQ(x.comfort.weight_jerk, y.comfort.weight_jerk);
-  for (int i = 0; i < 2; ++i) {
-    EXPECT_EQ(x.comfort.accel_range_mps2[i], y.comfort.accel_range_mps2[i]);
-    EXPECT_EQ(x.comfort.lat_accel_range_mps2[i], y.comfort.lat_accel_range_mps2[i]);
-    EXPECT_EQ(x.comfort.jerk_range_mps3[i], y.comfort.jerk_range_mps3[i]);
-  }
-  EXPECT_EQ(x.comfort.weight_range, y.comfort.weight_range);
-  EXPECT_EQ(x.mpcc.weight_e_lon, y.mpcc.weight_e_lon);
-  EXPECT_EQ(x.mpcc.weight_e_lat, y.mpcc.weight_e_lat);
-  EXPECT_EQ(x.mpcc.weight_progress, y.mpcc.weight_progress);
-  EXPECT_EQ(x.mpcc.desired_progress_mps, y.mpcc.desired_progress_mps);
-  EXPECT_EQ(x.collision_weight, y.collision_weight);
-  EXPECT_EQ(x.collision_sigma_floor_m, y.collision_sigma_floor_m);
-  EXPECT_EQ(x.steering_rate_weight, y.steering_rate_weight);
-  EXPECT_EQ(x.accel_min_mps2, y.accel_min_mps2);
-  EXPECT_EQ(x.accel_max_mps2, y.accel_max_mps2);
-  EXPECT_EQ(x.lat_accel_max_mps2, y.lat_accel_max_mps2);
-  EXPECT_EQ(x.max_progress_mps, y.max_progress_mps);
-  EXPECT_EQ(x.corridor_half_width_m, y.corridor_half_width_m);
-  EXPECT_EQ(x.max_lag_m, y.max_lag_m);
-  EXPECT_EQ(x.risk_alpha, y.risk_alpha);
-  EXPECT_EQ(x.standstill_gap_m, y.standstill_gap_m);
-  expect_stop_eq(x.ego_stop, y.ego_stop, "ocp.ego_stop");
-  EXPECT_EQ(x.ellipse_epsilon_m, y.ellipse_epsilon_m);
-  EXPECT_EQ(x.safety_slack_weight, y.safety_slack_weight);
-
-  EXPECT_EQ(a.solver.time_budget_s, b.solver.time_budget_s);
-  EXPECT_EQ(a.solver.budget_mode, b.solver.budget_mode);
-  EXPECT_EQ(a.solver.iterations_per_s, b.solver.iterations_per_s);
-  EXPECT_EQ(a.solver.max_iterations, b.solver.max_iterations);
-  EXPECT_EQ(a.solver.tolerance, b.solver.tolerance);
-  EXPECT_EQ(a.solver.constraint_tolerance, b.solver.constraint_tolerance);
-  EXPECT_EQ(a.solver.exact_hessian, b.solver.exact_hessian);
-  EXPECT_EQ(a.solver.print_level, b.solver.print_level);
-
-  const IpoptOptions& p = a.ipopt;
-  const IpoptOptions& q = b.ipopt;
-  EXPECT_EQ(p.mu_strategy, q.mu_strategy);
-  EXPECT_EQ(p.cold_mu_init, q.cold_mu_init);
-  EXPECT_EQ(p.warm_mu_init, q.warm_mu_init);
-  EXPECT_EQ(p.warm_start, q.warm_start);
-  EXPECT_EQ(p.warm_bound_push, q.warm_bound_push);
-  EXPECT_EQ(p.constr_mult_init_max, q.constr_mult_init_max);
-  EXPECT_EQ(p.acceptable_tolerance, q.acceptable_tolerance);
-  EXPECT_EQ(p.acceptable_iterations, q.acceptable_iterations);
-  EXPECT_EQ(p.acceptable_constraint_tolerance, q.acceptable_constraint_tolerance);
-  EXPECT_EQ(p.complementarity_tolerance, q.complementarity_tolerance);
-  EXPECT_EQ(p.nlp_scaling_method, q.nlp_scaling_method);
-  EXPECT_EQ(p.mumps_mem_percent, q.mumps_mem_percent);
-  EXPECT_EQ(p.max_soc, q.max_soc);
-  EXPECT_EQ(p.min_refinement_steps, q.min_refinement_steps);
-  EXPECT_EQ(p.mumps_scaling, q.mumps_scaling);
-  EXPECT_EQ(p.mumps_pivot_order, q.mumps_pivot_order);
-  EXPECT_EQ(p.mumps_node_amalgamation, q.mumps_node_amalgamation);
-  EXPECT_EQ(p.mumps_trace, q.mumps_trace);
-  EXPECT_EQ(p.options_file, q.options_file);
-  EXPECT_EQ(p.string_options, q.string_options);
-  EXPECT_EQ(p.numeric_options, q.numeric_options);
-  EXPECT_EQ(p.integer_options, q.integer_options);
-
-  EXPECT_EQ(a.slsqp.ftol_rel, b.slsqp.ftol_rel);
-  EXPECT_EQ(a.slsqp.xtol_rel, b.slsqp.xtol_rel);
-  EXPECT_EQ(a.slsqp.slack_scale, b.slsqp.slack_scale);
-  EXPECT_EQ(a.slsqp.evaluations_per_iteration, b.slsqp.evaluations_per_iteration);
-
-  EXPECT_EQ(a.ceres.curvature_residuals, b.ceres.curvature_residuals);
-  EXPECT_EQ(a.ceres.initial_penalty, b.ceres.initial_penalty);
-  EXPECT_EQ(a.ceres.penalty_growth, b.ceres.penalty_growth);
-  EXPECT_EQ(a.ceres.max_penalty, b.ceres.max_penalty);
-  EXPECT_EQ(a.ceres.violation_decrease, b.ceres.violation_decrease);
-  EXPECT_EQ(a.ceres.max_outer_iterations, b.ceres.max_outer_iterations);
-  EXPECT_EQ(a.ceres.bounds_as_constraints, b.ceres.bounds_as_constraints);
-  EXPECT_EQ(a.ceres.linear_solver, b.ceres.linear_solver);
-  EXPECT_EQ(a.ceres.function_tolerance, b.ceres.function_tolerance);
-  EXPECT_EQ(a.ceres.gradient_tolerance, b.ceres.gradient_tolerance);
-  EXPECT_EQ(a.ceres.parameter_tolerance, b.ceres.parameter_tolerance);
-
-  EXPECT_EQ(a.sensor.range_m, b.sensor.range_m);
-  EXPECT_EQ(a.sensor.sigma_position_m, b.sensor.sigma_position_m);
-  EXPECT_EQ(a.sensor.sigma_speed_mps, b.sensor.sigma_speed_mps);
-  EXPECT_EQ(a.sensor.ego_sigma_position_m, b.sensor.ego_sigma_position_m);
-  EXPECT_EQ(a.sensor.ego_sigma_speed_mps, b.sensor.ego_sigma_speed_mps);
-  EXPECT_EQ(a.sensor.visibility_step_m, b.sensor.visibility_step_m);
-  EXPECT_EQ(a.sensor.seed, b.sensor.seed);
-
-  EXPECT_EQ(a.prediction.sigma_growth_mps, b.prediction.sigma_growth_mps);
-  EXPECT_EQ(a.prediction.near_route_m, b.prediction.near_route_m);
-
-  EXPECT_EQ(a.decision.existence_threshold, b.decision.existence_threshold);
-  EXPECT_EQ(a.decision.min_branch_weight, b.decision.min_branch_weight);
-  EXPECT_EQ(a.decision.comfort_decel_mps2, b.decision.comfort_decel_mps2);
-  EXPECT_EQ(a.decision.time_headway_s, b.decision.time_headway_s);
-  EXPECT_EQ(a.decision.crossing_stop_threshold, b.decision.crossing_stop_threshold);
-
-  EXPECT_EQ(a.loop.planner, b.loop.planner);
-  EXPECT_EQ(a.loop.planner_model, b.loop.planner_model);
-  EXPECT_EQ(a.loop.sim_model, b.loop.sim_model);
-  EXPECT_EQ(a.loop.solver, b.loop.solver);
-  EXPECT_EQ(a.loop.duration_s, b.loop.duration_s);
-  EXPECT_EQ(a.loop.initial_time_budget_s, b.loop.initial_time_budget_s);
-  EXPECT_EQ(a.loop.dynamic_substeps, b.loop.dynamic_substeps);
-
-  expect_stop_eq(a.object_stop, b.object_stop, "object_stop");
+  EXPECT_TRUE(a == b) << "configurations differ; JSON patch from the first to the second:\n"
+                      << json::diff(config_to_json(a), config_to_json(b)).dump(1);
 }
 
 inline void expect_scenario_eq(const Scenario& a, const Scenario& b) {
-  EXPECT_EQ(a.name, b.name);
-  EXPECT_EQ(a.description, b.description);
-  EXPECT_EQ(a.source, b.source);
-  ASSERT_EQ(a.routes.size(), b.routes.size());
-  for (std::size_t i = 0; i < a.routes.size(); ++i) {
-    SCOPED_TRACE("route " + a.routes[i].id);
-    EXPECT_EQ(a.routes[i].id, b.routes[i].id);
-    EXPECT_EQ(a.routes[i].speed_limit_mps, b.routes[i].speed_limit_mps);
-    EXPECT_EQ(a.routes[i].lane_half_width_m, b.routes[i].lane_half_width_m);
-    ASSERT_TRUE(a.routes[i].route && b.routes[i].route);
-    EXPECT_EQ(a.routes[i].route->vertices(), b.routes[i].route->vertices());
-  }
-  EXPECT_EQ(a.ego.route, b.ego.route);
-  EXPECT_EQ(a.ego.s_m, b.ego.s_m);
-  EXPECT_EQ(a.ego.d_m, b.ego.d_m);
-  EXPECT_EQ(a.ego.speed_mps, b.ego.speed_mps);
-  ASSERT_EQ(a.agents.size(), b.agents.size());
-  for (std::size_t i = 0; i < a.agents.size(); ++i) {
-    const AgentSpec& x = a.agents[i];
-    const AgentSpec& y = b.agents[i];
-    SCOPED_TRACE("agent " + x.id);
-    EXPECT_EQ(x.id, y.id);
-    EXPECT_EQ(x.route, y.route);
-    EXPECT_EQ(x.s_m, y.s_m);
-    EXPECT_EQ(x.d_m, y.d_m);
-    EXPECT_EQ(x.speed_mps, y.speed_mps);
-    EXPECT_EQ(x.length_m, y.length_m);
-    EXPECT_EQ(x.width_m, y.width_m);
-    EXPECT_EQ(x.behavior.kind, y.behavior.kind);
-    EXPECT_EQ(x.behavior.decel_mps2, y.behavior.decel_mps2);
-    EXPECT_EQ(x.behavior.time_s, y.behavior.time_s);
-    EXPECT_EQ(x.behavior.stop_s_m, y.behavior.stop_s_m);
-    EXPECT_EQ(x.behavior.resume_after_ego_s_m, y.behavior.resume_after_ego_s_m);
-    EXPECT_EQ(x.behavior.resume_accel_mps2, y.behavior.resume_accel_mps2);
-    EXPECT_EQ(x.real, y.real);
-    EXPECT_EQ(x.existence_probability, y.existence_probability);
-    EXPECT_EQ(x.resolved_at_s, y.resolved_at_s);
-    EXPECT_EQ(x.group, y.group);
-  }
-  ASSERT_EQ(a.occluders.size(), b.occluders.size());
-  for (std::size_t i = 0; i < a.occluders.size(); ++i) {
-    EXPECT_EQ(a.occluders[i].id, b.occluders[i].id);
-    EXPECT_EQ(a.occluders[i].polygon, b.occluders[i].polygon);
-  }
-  ASSERT_EQ(a.intersections.size(), b.intersections.size());
-  for (std::size_t i = 0; i < a.intersections.size(); ++i) {
-    const IntersectionSpec& x = a.intersections[i];
-    const IntersectionSpec& y = b.intersections[i];
-    SCOPED_TRACE("intersection " + x.id);
-    EXPECT_EQ(x.id, y.id);
-    EXPECT_EQ(x.kind, y.kind);
-    EXPECT_EQ(x.crossing_route, y.crossing_route);
-    EXPECT_EQ(x.ego_merge_s_m, y.ego_merge_s_m);
-    EXPECT_EQ(x.crossing_merge_s_m, y.crossing_merge_s_m);
-    EXPECT_EQ(x.crossing_stop_s_m, y.crossing_stop_s_m);
-    EXPECT_EQ(x.crossing_speed_mps, y.crossing_speed_mps);
-  }
-  expect_config_eq(a.config, b.config);
+  EXPECT_TRUE(a == b) << "scenarios differ; JSON patch from the first to the second:\n"
+                      << json::diff(scenario_to_json(a), scenario_to_json(b)).dump(1);
 }
 
 // Every configurable field changed from its default, to values that do not

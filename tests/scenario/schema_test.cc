@@ -219,8 +219,9 @@ TEST(DocsExample, Loads) {
 }
 
 // A field added to a configuration or scenario struct changes its size: then
-// config_json.cc / scene_json.cc, schema.json, defaults.json,
-// docs/scenarios.md and scenario_test_util.h need the field too.
+// config_json.cc / scene_json.cc, schema.json, defaults.json and
+// docs/scenarios.md need the field too (equality is defaulted, except
+// RouteSpec::operator== in scenario.h, which lists its fields).
 TEST(Structs, SizesAreThoseTheLoaderKnows) {
 #if defined(__x86_64__) && defined(__GLIBCXX__)
   EXPECT_EQ(sizeof(VehicleParams), 80u);

@@ -6,6 +6,7 @@
 #include <cmath>
 
 #include "dtmpc/costs/cost_templates.h"
+#include "dtmpc/safety/chance_constraints.h"
 
 namespace dtmpc {
 
@@ -16,6 +17,8 @@ struct DriveCost {
   double desired_speed_fraction = 0.9;
   double weight = 1.0;
   double desired_speed_mps() const { return desired_speed_fraction * speed_limit_mps; }
+
+  bool operator==(const DriveCost&) const = default;
 };
 template <typename T>
 T drive_cost(const T& v, const DriveCost& c) {
@@ -43,6 +46,8 @@ struct ComfortCost {
   double lat_accel_range_mps2[2] = {-3.0, 3.0};
   double jerk_range_mps3[2] = {-3.0, 3.0};
   double weight_range = 10.0;
+
+  bool operator==(const ComfortCost&) const = default;
 };
 template <typename T>
 T comfort_cost(const T& a, const T& a_lat, const T& j, const ComfortCost& c) {
@@ -89,7 +94,7 @@ struct CollisionCostObject {
   /// An object the ego follows in its lane (it cannot be passed): the
   /// longitudinal factor is the paper's one-sided CDF instead of the overlap.
   bool followed = false;
-  double standstill_gap_m = 1.0;  ///< s_min, for followed objects
+  double standstill_gap_m = kDefaultStandstillGapM;  ///< s_min, for followed objects
 };
 
 /// The longitudinal factor of J_coll for offset `delta` = s - s_o [m]:
@@ -129,6 +134,8 @@ struct MpccCost {
   double weight_e_lat = 10.0;
   double weight_progress = 0.1;
   double desired_progress_mps = 12.5;
+
+  bool operator==(const MpccCost&) const = default;
 };
 template <typename T>
 T mpcc_cost(const T& e_lon, const T& e_lat, const T& s_dot, const MpccCost& c) {

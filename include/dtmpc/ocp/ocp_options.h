@@ -49,10 +49,10 @@ struct OcpOptions {
   double max_lag_m = 2.0;
 
   // Safety constraints on 0..2k (Section IV-C, V-A).
-  double risk_alpha = 0.05;        ///< alpha; quantile phi^-1(1 - alpha)
-  double standstill_gap_m = 1.0;   ///< s_min
-  StopUncertainty ego_stop;        ///< Z-plan of the ego (Lemma 1-2)
-  double ellipse_epsilon_m = 0.2;  ///< epsilon of eq:collision_ellipse
+  double risk_alpha = 0.05;                          ///< alpha; quantile phi^-1(1 - alpha)
+  double standstill_gap_m = kDefaultStandstillGapM;  ///< s_min
+  StopUncertainty ego_stop;                          ///< Z-plan of the ego (Lemma 1-2)
+  double ellipse_epsilon_m = 0.2;                    ///< epsilon of eq:collision_ellipse
   /// Exact-penalty weight on the slack of each safety row (g_crc, g_chn):
   /// the problem stays feasible when a constraint cannot hold at the current
   /// state, and the slack is reported as a negative margin.
@@ -60,6 +60,8 @@ struct OcpOptions {
 
   /// Whether every field is usable; names the first offending field.
   bool IsValid(std::string* error) const;
+
+  bool operator==(const OcpOptions&) const = default;
 };
 
 }  // namespace dtmpc

@@ -26,6 +26,9 @@ inline constexpr int kMpccInputDim = 3;  ///< [delta, a, s_dot] for every model
 /// Index conventions of the MPCC state and input (every model).
 struct StateIndex {
   static constexpr int kX = 0, kY = 1, kPsi = 2, kV = 3;
+  /// s, the position along the route [m] (Mpcc<Base>::kS): the last entry of
+  /// the MPCC state of every model, whose dimension is `nx`.
+  static constexpr int s(int nx) { return nx - 1; }
 };
 struct InputIndex {
   static constexpr int kDelta = 0, kAccel = 1, kSDot = 2;

@@ -200,12 +200,12 @@ struct ChanceConstraint {
   Kind kind = Kind::kVisibility;
   const Route* route = nullptr;
   StopUncertainty ego;
-  double ego_half_length_m = 2.25;  ///< from the centre to the front bumper
-  double standstill_gap_m = 2.0;    ///< s_min
-  double quantile = 1.645;          ///< phi^-1(1 - alpha)
-  double threshold_s_m = 0.0;       ///< s_vis or s_MP; for kFollow the lead's rear
-  double lead_speed_mps = 0.0;      ///< kFollow only
-  StopUncertainty lead;             ///< kFollow only
+  double ego_half_length_m = 2.25;                   ///< from the centre to the front bumper
+  double standstill_gap_m = kDefaultStandstillGapM;  ///< s_min
+  double quantile = 1.645;                           ///< phi^-1(1 - alpha)
+  double threshold_s_m = 0.0;                        ///< s_vis or s_MP; for kFollow the lead's rear
+  double lead_speed_mps = 0.0;                       ///< kFollow only
+  StopUncertainty lead;                              ///< kFollow only
   template <typename T>
   void operator()(const T* z, T* out) const {
     T s, d;

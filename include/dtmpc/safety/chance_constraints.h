@@ -15,6 +15,11 @@
 
 namespace dtmpc {
 
+/// Default s_min [m], the standstill gap every stop constraint and the
+/// followed-object factor of J_coll keep (OcpOptions::standstill_gap_m sets
+/// it per run; scenarios/defaults.json mirrors it).
+inline constexpr double kDefaultStandstillGapM = 1.0;
+
 /// Gaussian model of one vehicle's stop position under full braking
 /// (Lemma 1 and Lemma 2): measurement noise on position, speed and on the
 /// achievable full-braking deceleration.
@@ -23,6 +28,8 @@ struct StopUncertainty {
   double sigma_decel_mps2 = 0.5;  ///< sigma_a [m/s^2]
   double sigma_s_m = 0.2;         ///< sigma_s of the position along the route [m]
   double sigma_v_mps = 0.1;       ///< sigma_v [m/s]
+
+  bool operator==(const StopUncertainty&) const = default;
 };
 
 /// Mean of the stop position F_stop(s, v, a) [m] under `u` (Lemma 2).

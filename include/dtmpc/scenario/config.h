@@ -2,7 +2,9 @@
 // Run configuration: everything a closed-loop run needs besides the scene
 // geometry. One defaults file (scenarios/defaults.json) sets every value,
 // with units; a scenario's "config" object and `--set path=value` on the
-// command line override individual fields.
+// command line override individual fields. Every struct compares field by
+// field with its defaulted operator== (exact, so a NaN field never compares
+// equal).
 //
 // Plain data: the option structs come from option headers that include
 // nothing of the OCP or the solver interface, so reading a scenario does not
@@ -38,6 +40,8 @@ struct SensorConfig {
   double ego_sigma_speed_mps = 0.05;   ///< std of the ego's measured speed
   double visibility_step_m = 0.5;      ///< sampling step of the visible-distance ray casts
   std::uint64_t seed = 1;              ///< measurement-noise seed (runs are reproducible)
+
+  bool operator==(const SensorConfig&) const = default;
 };
 
 /// Constant-velocity prediction of perceived objects along their routes.
@@ -47,6 +51,8 @@ struct PredictionConfig {
   /// Objects whose projection is farther than this from the ego route are
   /// not projected for J_coll [m].
   double near_route_m = 8.0;
+
+  bool operator==(const PredictionConfig&) const = default;
 };
 
 /// F_DT, the decision function producing maneuver weights (Section V-E, VII).
@@ -62,6 +68,8 @@ struct DecisionConfig {
   /// Crossing probability above which the ego keeps the stop constraint at a
   /// right-of-way intersection.
   double crossing_stop_threshold = 0.05;
+
+  bool operator==(const DecisionConfig&) const = default;
 };
 
 /// The closed loop around the planner.
@@ -82,6 +90,8 @@ struct LoopConfig {
   double initial_time_budget_s = 2.0;
   /// Substeps of the dynamic bicycle (stiff at low speed) in planner and sim.
   int dynamic_substeps = 4;
+
+  bool operator==(const LoopConfig&) const = default;
 };
 
 struct RunConfig {
@@ -95,6 +105,8 @@ struct RunConfig {
   DecisionConfig decision;
   LoopConfig loop;
   StopUncertainty object_stop;  ///< Z-plan model of other vehicles (follow drive)
+
+  bool operator==(const RunConfig&) const = default;
 };
 
 /// The backend sections of `config`, as make_solver() takes them.

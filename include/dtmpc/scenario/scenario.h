@@ -22,6 +22,15 @@ struct RouteSpec {
   std::shared_ptr<const Route> route;
   double speed_limit_mps = 13.89;
   double lane_half_width_m = 1.75;  ///< objects within it are "in the lane" (follow drive)
+
+  /// Equal ids, limits and route geometry (the vertices; the Route objects
+  /// may be different copies). Not defaulted: shared_ptr compares addresses.
+  bool operator==(const RouteSpec& o) const {
+    const bool same_route =
+        route == o.route || (route && o.route && route->vertices() == o.route->vertices());
+    return id == o.id && same_route && speed_limit_mps == o.speed_limit_mps &&
+           lane_half_width_m == o.lane_half_width_m;
+  }
 };
 
 struct EgoSpec {
@@ -29,6 +38,8 @@ struct EgoSpec {
   double s_m = 0.0;   ///< initial position along the route
   double d_m = 0.0;   ///< initial lateral offset
   double speed_mps = 10.0;
+
+  bool operator==(const EgoSpec&) const = default;
 };
 
 /// Scripted behaviour of an agent along its route.
@@ -48,6 +59,8 @@ struct AgentBehavior {
   /// position along the ego route [m]; unset = stay.
   std::optional<double> resume_after_ego_s_m;
   double resume_accel_mps2 = 2.0;
+
+  bool operator==(const AgentBehavior&) const = default;
 };
 
 struct AgentSpec {
@@ -69,11 +82,15 @@ struct AgentSpec {
   /// Hypothesis group for the existence decision: agents of one group are
   /// real or not together (e.g. "group_a" / "group_b"); empty = own group.
   std::string group;
+
+  bool operator==(const AgentSpec&) const = default;
 };
 
 struct OccluderSpec {
   std::string id;
   std::vector<Eigen::Vector2d> polygon;  ///< closed, counter-clockwise or clockwise
+
+  bool operator==(const OccluderSpec&) const = default;
 };
 
 struct IntersectionSpec {
@@ -90,6 +107,8 @@ struct IntersectionSpec {
   double crossing_stop_s_m = 0.0;
   /// v_max of the crossing route used in S_req [m/s]; unset = its speed limit.
   std::optional<double> crossing_speed_mps;
+
+  bool operator==(const IntersectionSpec&) const = default;
 };
 
 struct Scenario {
@@ -104,6 +123,8 @@ struct Scenario {
   RunConfig config;
 
   const RouteSpec& route(const std::string& id) const;  ///< throws std::out_of_range
+
+  bool operator==(const Scenario&) const = default;
 };
 
 }  // namespace dtmpc

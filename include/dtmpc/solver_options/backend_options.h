@@ -25,6 +25,8 @@ struct SlsqpOptions {
   /// NLopt counts evaluations, not SQP iterations: the evaluation limit is
   /// evaluations_per_iteration * SolverOptions::max_iterations.
   int evaluations_per_iteration = 3;
+
+  bool operator==(const SlsqpOptions&) const = default;
 };
 
 struct CeresOptions {
@@ -53,6 +55,8 @@ struct CeresOptions {
   double function_tolerance = 1e-10;
   double gradient_tolerance = 1e-10;
   double parameter_tolerance = 1e-10;
+
+  bool operator==(const CeresOptions&) const = default;
 };
 
 /// The settings of every backend, one section each (config keys "ipopt",
@@ -62,6 +66,8 @@ struct BackendOptions {
   IpoptOptions ipopt;
   SlsqpOptions slsqp;
   CeresOptions ceres;
+
+  bool operator==(const BackendOptions&) const = default;
 };
 
 }  // namespace dtmpc

@@ -66,6 +66,8 @@ struct IpoptOptions {
   std::map<std::string, std::string> string_options;
   std::map<std::string, double> numeric_options;
   std::map<std::string, int> integer_options;
+
+  bool operator==(const IpoptOptions&) const = default;
 };
 
 }  // namespace dtmpc

@@ -53,6 +53,8 @@ struct SolverOptions {
 
   /// Whether every field is usable; names the first offending field.
   bool IsValid(std::string* error) const;
+
+  bool operator==(const SolverOptions&) const = default;
 };
 
 }  // namespace dtmpc

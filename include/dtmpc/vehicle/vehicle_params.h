@@ -27,6 +27,8 @@ struct VehicleParams {
   /// Whether every field is finite and physically meaningful; on failure
   /// names the first offending field in *error.
   bool IsValid(std::string* error) const;
+
+  bool operator==(const VehicleParams&) const = default;
 };
 
 }  // namespace dtmpc
