@@ -11,8 +11,12 @@ add_library(dtmpc_lib
   ocp/scene.cc
   planner/braking_reference.cc
   planner/decision.cc
+  planner/object_tracking.cc
   planner/planner.cc
+  planner/planning_scene.cc
   planner/prediction.cc
+  planner/warm_start.cc
+  planner/z_plan.cc
   sim/closed_loop.cc
   sim/geometry.cc
   sim/sensor.cc

@@ -7,10 +7,13 @@
 // The planner never throws for solver failures: a failed or late solve is
 // reported in PlannerStep (solved = false) and the caller keeps executing its
 // previous plan, then that plan's Z-plan (sim/closed_loop.h).
+//
+// Sources, one step each: src/planner/planning_scene.cc (the scene),
+// warm_start.cc (the initial guess), z_plan.cc (the Z-plan), planner.cc
+// (replan, which runs them and the solve); object tracking is ObjectTracker
+// (planner/object_tracking.h).
 
 #include <algorithm>
-#include <deque>
-#include <map>
 #include <memory>
 #include <optional>
 #include <string>
@@ -22,6 +25,7 @@
 #include "dtmpc/ocp/scene.h"
 #include "dtmpc/ocp/transcription.h"
 #include "dtmpc/planner/decision.h"
+#include "dtmpc/planner/object_tracking.h"
 #include "dtmpc/scenario/scenario.h"
 #include "dtmpc/solvers/solver.h"
 
@@ -112,9 +116,6 @@ class Planner {
   Plan cold_guess(const std::vector<double>& x0, const std::vector<double>& pinned,
                   const OcpScene& scene) const;
   ZPlan make_z_plan(const Plan& plan) const;
-  /// Smoothed position of a tracked object (see the definition for the filter).
-  PerceivedObject smooth_position(const PerceivedObject& measured, double time_s);
-  double track_acceleration(const std::string& id, double time_s, double speed_mps);
   double committed_clearance(const Plan& plan, const OcpScene& scene) const;
 
   const Scenario& scenario_;
@@ -135,14 +136,7 @@ class Planner {
   std::optional<DualWarmStart> warm_duals_;
   int warm_age_ = 0;
   std::vector<bool> intersection_known_;  ///< merge point has come into sensor range
-  /// Speed history per object id for the acceleration estimate.
-  std::map<std::string, std::deque<std::pair<double, double>>> tracks_;
-  struct PositionTrack {
-    bool valid = false;
-    double time_s = 0.0;
-    double x_m = 0.0, y_m = 0.0, s_m = 0.0;
-  };
-  std::map<std::string, PositionTrack> position_tracks_;
+  ObjectTracker tracker_;                 ///< positions and accelerations of the perceived objects
 };
 
 }  // namespace dtmpc
