@@ -127,8 +127,8 @@ Counts count(const RunResult& run, const Scenario& scenario) {
     for (int m = 0; m < s.plan.num_branches(); ++m) {
       for (int i = first_hard; i <= s.plan.layout.num_steps; ++i) {
         const double* x = s.plan.state(m, i);
-        const ContouringErrors<double> e =
-            mpcc_errors(x[StateIndex::kX], x[StateIndex::kY], route.reference_point(x[nx - 1]));
+        const ContouringErrors<double> e = mpcc_errors(x[StateIndex::kX], x[StateIndex::kY],
+                                                       route.reference_point(x[StateIndex::s(nx)]));
         c.moving_excess_m =
             std::max({c.moving_excess_m, std::abs(e.e_lon) - o.corridor_half_width_m,
                       std::abs(e.e_lat) - o.max_lag_m});
