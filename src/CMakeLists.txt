@@ -18,13 +18,18 @@ add_library(dtmpc_lib
   io/atomic_file.cc
   io/run_log.cc
   ocp/evaluator.cc
+  ocp/weighted_cost.cc
   ocp/scene.cc
   planner/braking_reference.cc
   planner/command_queue.cc
   planner/decision.cc
+  planner/object_tracking.cc
   planner/planner.cc
+  planner/planning_scene.cc
   planner/prediction.cc
   planner/weight_override.cc
+  planner/warm_start.cc
+  planner/z_plan.cc
   sim/closed_loop.cc
   sim/faults.cc
   sim/commonroad_judge.cc
@@ -86,7 +91,7 @@ target_compile_definitions(dtmpc_lib PRIVATE DTMPC_IPOPT_VERSION="${IPOPT_VERSIO
 set_source_files_properties(scenario/scenario_loader.cc PROPERTIES COMPILE_DEFINITIONS DTMPC_SOURCE_SCENARIO_DIR="${PROJECT_SOURCE_DIR}/scenarios")
 target_link_libraries(dtmpc_lib
   PUBLIC Eigen3::Eigen Ceres::ceres nlohmann_json::nlohmann_json
-  PRIVATE dtmpc_warnings tinyxml2::tinyxml2 PkgConfig::IPOPT NLopt::nlopt_cxx CycloneDDS::ddsc Threads::Threads ${CMAKE_DL_LIBS})
+  PRIVATE dtmpc_warnings tinyxml2::tinyxml2 PkgConfig::IPOPT NLopt::nlopt_cxx Threads::Threads ${CMAKE_DL_LIBS})
 
 # The dashboard server (cpp-httplib); see include/dtmpc/server/dashboard_server.h.
 add_library(dtmpc_server
@@ -117,6 +122,7 @@ add_executable(dtmpc
   cli/args.cc
   cli/bench.cc
   cli/campaign.cc
+  cli/build_info.cc
   cli/compare.cc
   cli/compare_json.cc
   cli/compare_request.cc
@@ -132,7 +138,8 @@ add_executable(dtmpc
   cli/sim.cc
   cli/sweep.cc
 )
-target_link_libraries(dtmpc PRIVATE dtmpc_lib dtmpc_server dtmpc_dds dtmpc_warnings)
+# Cyclone DDS: the DDS node and simulator (src/dds) and the version report (cli/build_info.cc).
+target_link_libraries(dtmpc PRIVATE dtmpc_lib dtmpc_server dtmpc_dds dtmpc_warnings CycloneDDS::ddsc)
 # The built page that `dtmpc serve` offers unless --web-dir says otherwise.
 set(DTMPC_WEB_DIST_DIR "${PROJECT_SOURCE_DIR}/web/dist" CACHE PATH
     "Directory of the built dashboard page served by dtmpc serve")

@@ -251,7 +251,7 @@ class PhysicalPoints {
       x[4] = uniform(-0.4, 0.4);  // v_y
       x[5] = uniform(-0.3, 0.3);  // r
     }
-    x[nx - 1] = testing::away_from_knots(*route_, s0 + uniform(-0.8, 0.8));
+    x[StateIndex::s(nx)] = testing::away_from_knots(*route_, s0 + uniform(-0.8, 0.8));
     return x;
   }
   /// MPCC input [delta, a, s_dot] for speed v: small steering, comfortable
@@ -351,6 +351,25 @@ TEST(BlockTest, Drive) {
     ExpectBlockMatchesFunctor(terms::Drive{cost}, std::array{v + pts.uniform(-0.2, 0.2)},
                               pts.rng());
   }
+}
+
+TEST(BlockTest, DriveDeclaresItsCauchyBranchAndNoOtherCostDoes) {
+  const DriveCost cost{13.89, 0.9, 1.5};
+  const std::unique_ptr<Block> drive = make_block(terms::Drive{cost});
+  ASSERT_TRUE(drive->cauchy_branch().has_value());
+  const LocalCauchyBranch& b = *drive->cauchy_branch();
+  EXPECT_EQ(b.local, 0);
+  EXPECT_DOUBLE_EQ(b.branch.split, cost.desired_speed_mps());
+  // The declaration is the block's value below the split (what a
+  // least-squares transcription relies on), and not above it.
+  for (double v : {0.5, 6.0, 12.0}) {
+    double J = 0.0;
+    drive->value(&v, &J);
+    const double r = v - b.branch.split;
+    EXPECT_NEAR(0.5 * b.branch.loss_scale * std::log1p(r * r), J, 1e-12) << v;
+  }
+  EXPECT_FALSE(make_block(terms::SteeringRate{})->cauchy_branch().has_value());
+  EXPECT_FALSE(make_block(terms::Mpcc{})->cauchy_branch().has_value());
 }
 
 template <class Model>

@@ -23,6 +23,15 @@ struct RouteSpec {
   std::shared_ptr<const Route> route;
   double speed_limit_mps = 13.89;
   double lane_half_width_m = 1.75;  ///< objects within it are "in the lane" (follow drive)
+
+  /// Equal ids, limits and route geometry (the vertices; the Route objects
+  /// may be different copies). Not defaulted: shared_ptr compares addresses.
+  bool operator==(const RouteSpec& o) const {
+    const bool same_route =
+        route == o.route || (route && o.route && route->vertices() == o.route->vertices());
+    return id == o.id && same_route && speed_limit_mps == o.speed_limit_mps &&
+           lane_half_width_m == o.lane_half_width_m;
+  }
 };
 
 struct EgoSpec {
@@ -33,6 +42,8 @@ struct EgoSpec {
   /// Initial heading [rad], counter-clockwise from +x; unset = the route's
   /// heading at s_m (a benchmark's initial state gives it).
   std::optional<double> heading_rad;
+
+  bool operator==(const EgoSpec&) const = default;
 };
 
 /// One recorded state of an agent (e.g. a CommonRoad trajectory state).
@@ -42,6 +53,8 @@ struct RecordedState {
   double y_m = 0.0;          ///< [m]
   double heading_rad = 0.0;  ///< heading of the footprint's length axis [rad]
   double speed_mps = 0.0;    ///< speed along the heading [m/s], >= 0
+
+  bool operator==(const RecordedState&) const = default;
 };
 
 /// Scripted behaviour of an agent along its route.
@@ -72,6 +85,8 @@ struct AgentBehavior {
   std::optional<double> heading_rad;
   /// kRecordedTrajectory: at least one state, times strictly increasing.
   std::vector<RecordedState> trajectory;
+
+  bool operator==(const AgentBehavior&) const = default;
 };
 
 struct AgentSpec {
@@ -93,11 +108,15 @@ struct AgentSpec {
   /// Hypothesis group for the existence decision: agents of one group are
   /// real or not together (e.g. "group_a" / "group_b"); empty = own group.
   std::string group;
+
+  bool operator==(const AgentSpec&) const = default;
 };
 
 struct OccluderSpec {
   std::string id;
   std::vector<Eigen::Vector2d> polygon;  ///< closed, counter-clockwise or clockwise
+
+  bool operator==(const OccluderSpec&) const = default;
 };
 
 struct IntersectionSpec {
@@ -114,6 +133,8 @@ struct IntersectionSpec {
   double crossing_stop_s_m = 0.0;
   /// v_max of the crossing route used in S_req [m/s]; unset = its speed limit.
   std::optional<double> crossing_speed_mps;
+
+  bool operator==(const IntersectionSpec&) const = default;
 };
 
 /// One goal state: the conditions the ego state must meet at one time, all of
@@ -122,6 +143,8 @@ struct GoalState {
   struct Circle {
     Eigen::Vector2d centre = Eigen::Vector2d::Zero();
     double radius_m = 1.0;
+
+    bool operator==(const Circle&) const = default;
   };
   /// The ego's position (the centre of its footprint) lies in one of these
   /// polygons or circles (boundary included); none of either = anywhere.
@@ -132,12 +155,16 @@ struct GoalState {
   /// Closed angle interval [lo, hi] [rad], hi - lo <= 2 pi; a heading is in
   /// it when one of its 2 pi multiples is.
   std::optional<std::array<double, 2>> heading_rad;
+
+  bool operator==(const GoalState&) const = default;
 };
 
 /// The goal region: reached at the first time the ego state meets one of the
 /// goal states; reaching it ends the run.
 struct GoalSpec {
   std::vector<GoalState> states;  ///< at least one
+
+  bool operator==(const GoalSpec&) const = default;
 };
 
 /// Where a scenario imported from a CommonRoad file came from; with it the
@@ -154,6 +181,13 @@ struct CommonRoadOrigin {
   /// What the import read over or could not map exactly ("<file>:<line>:
   /// <message>"; commonroad/import.h). Not part of the scenario document.
   std::vector<std::string> import_warnings;
+
+  /// Compares what the scenario document holds (import_warnings is not part of it).
+  bool operator==(const CommonRoadOrigin& o) const {
+    return benchmark_id == o.benchmark_id && version == o.version &&
+           planning_problem_id == o.planning_problem_id && time_step_s == o.time_step_s &&
+           initial_time_step == o.initial_time_step;
+  }
 };
 
 struct Scenario {
@@ -170,6 +204,8 @@ struct Scenario {
   RunConfig config;
 
   const RouteSpec& route(const std::string& id) const;  ///< throws std::out_of_range
+
+  bool operator==(const Scenario&) const = default;
 };
 
 }  // namespace dtmpc
