@@ -1,5 +1,6 @@
 // dtmpc report — regenerates docs/results.md and its figures (dtmpc/results/generate_report.h).
 
+#include <filesystem>
 #include <iostream>
 #include <string>
 
@@ -50,8 +51,18 @@ int report_command(int argc, char** argv, int first) {
   if (o.skip_bench && !o.bench_json.empty()) {
     throw UsageError("--skip-bench and --bench-json exclude each other");
   }
+  // The command as the generated document states it: absolute paths relative to the working
+  // directory (the repository root when run as documented), so no machine's path is committed.
   o.command_line = "dtmpc report";
-  for (int i = first; i < argc; ++i) o.command_line += std::string(" ") + argv[i];
+  for (int i = first; i < argc; ++i) {
+    std::string arg = argv[i];
+    if (!arg.empty() && arg.front() == '/') {
+      std::error_code ec;
+      const std::filesystem::path rel = std::filesystem::proximate(arg, ec);
+      if (!ec) arg = rel.generic_string();
+    }
+    o.command_line += " " + arg;
+  }
   const bool quiet = p.has("quiet");
   try {
     const ReportSummary s = generate_report(o, [&](const std::string& line) {
