@@ -9,38 +9,18 @@
 #include <Eigen/Core>
 
 #include "dtmpc/dds/adapter.h"
+#include "dtmpc/environment/field_check.h"
 
 #include "idl_util.h"
 
 namespace dtmpc::dds::internal {
 
-inline std::string format(double v) {
-  std::ostringstream out;
-  out << v;
-  return out.str();
-}
+inline std::string format(double v) { return format_field_value(v); }
 
-/// Each check returns false and writes "<field> <reason>" when it fails.
-class Check {
+/// The environment's field checks (environment/field_check.h) plus the message-level ones.
+class Check : public FieldCheck {
  public:
-  explicit Check(std::string* error) : error_(error) {}
-  bool fail(const std::string& field, const std::string& reason) {
-    if (error_ != nullptr) *error_ = field + " " + reason;
-    return false;
-  }
-  bool finite(const std::string& field, double v) {
-    return std::isfinite(v) || fail(field, "must be finite, got " + format(v));
-  }
-  bool non_negative(const std::string& field, double v) {
-    return (std::isfinite(v) && v >= 0.0) ||
-           fail(field, "must be finite and >= 0, got " + format(v));
-  }
-  bool positive(const std::string& field, double v) {
-    return (std::isfinite(v) && v > 0.0) || fail(field, "must be finite and > 0, got " + format(v));
-  }
-  bool probability(const std::string& field, double v) {
-    return (v >= 0.0 && v <= 1.0) || fail(field, "must lie in [0, 1], got " + format(v));
-  }
+  using FieldCheck::FieldCheck;
   bool stamp(const std::string& field, const builtin_interfaces_msg_dds__Time_& t) {
     return t.nanosec < 1'000'000'000u ||
            fail(field + ".nanosec", "must be < 1000000000, got " + std::to_string(t.nanosec));
@@ -53,9 +33,6 @@ class Check {
     }
     return true;
   }
-
- private:
-  std::string* error_;
 };
 
 inline std_msgs_msg_dds__Header_ header(double t_s, const std::string& frame_id) {
