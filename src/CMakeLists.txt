@@ -79,7 +79,8 @@ add_library(dtmpc_lib
   scenario/config_layering.cc
   scenario/scenario_loader.cc
   scenario/benchmark_json.cc
-  scenario/scene_json.cc
+  scenario/scene_reader.cc
+  scenario/scene_writer.cc
   scenario/strict_json.cc
   vehicle/integrators.cc
   vehicle/model_kind.cc

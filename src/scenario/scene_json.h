@@ -3,12 +3,12 @@
 // agents (with their scripted behaviour), occluders and intersections; the
 // run configuration is config_json.cc's, its layering config_layering.h's.
 //
-// One visitor per scene object (scene_json.cc) lists every field once — its
-// JSON key, whether it is required, its range check and the references it
-// makes — and both directions run it: SceneReader checks and reads, the
-// writer writes. So a field cannot be read under one name and written under
-// another, or written and then not read (the pattern of visit_config in
-// config_json.cc).
+// One visitor per scene object (the field table, scene_fields.h) lists every
+// field once — its JSON key, whether it is required, its range check and the
+// references it makes — and both directions run it: SceneReader
+// (scene_reader.cc) checks and reads, SceneWriter (scene_writer.cc) writes. So a field cannot be
+// read under one name and written under another, or written and then not read (the pattern of
+// visit_config in config_json.cc).
 
 #include <string>
 

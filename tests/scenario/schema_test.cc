@@ -219,7 +219,7 @@ TEST(DocsExample, Loads) {
 }
 
 // A field added to a configuration or scenario struct changes its size: then
-// config_json.cc / scene_json.cc, schema.json, defaults.json and
+// config_json.cc / scene_fields.h, schema.json, defaults.json and
 // docs/scenarios.md need the field too (equality is defaulted, except
 // RouteSpec::operator== in scenario.h, which lists its fields).
 TEST(Structs, SizesAreThoseTheLoaderKnows) {
