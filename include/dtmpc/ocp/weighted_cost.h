@@ -40,9 +40,11 @@ inline double maneuver_weight(const std::vector<double>& weights, int branch) {
   return branch < 0 ? 1.0 : weights[branch];
 }
 
-/// The weighted sum sum_t w_t J_t(z_t) over a selection of the cost terms of
-/// an OcpProblem, with its first and second derivatives with respect to the
-/// locals z_t (each transcription maps those to its own variables).
+/// eq:parameters_homotopy_free_planning_cost — the weighted maneuver cost
+/// J* = sum_m w_m J_total(p*_m), as the sum sum_t w_t J_t(z_t) over a
+/// selection of the cost terms of an OcpProblem, with its first and second
+/// derivatives with respect to the locals z_t (each transcription maps those
+/// to its own variables).
 ///
 /// Evaluated at plan-storage values `store` (OcpProblem::storage_size()
 /// entries). Keeps pointers into the problem, which must outlive it and keep
