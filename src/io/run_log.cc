@@ -306,17 +306,26 @@ nlohmann::json step_to_json(const PlannerStep& p, int nx) {
   return j;
 }
 
+nlohmann::json plan_record_to_json(const PlannerStep& p, int index, const RunConfig& config) {
+  nlohmann::json j = step_to_json(p, mpcc_state_dim(config.loop.planner_model));
+  j["index"] = index;
+  j["t_pin_s"] = num(p.time_budget_s);
+  j["verdict"] = verdict_to_json(p, config.solver.constraint_tolerance);
+  j["predictions"] = predictions_to_json(p.scene, config.ocp);
+  return j;
+}
+
+nlohmann::json perception_record_to_json(const Perception& perception, const PlannerStep& step) {
+  // The measured ego's s is the last entry of the MPCC state it was projected to.
+  return perception_to_json(perception, step.x0.empty() ? 0.0 : step.x0.back());
+}
+
 nlohmann::json step_to_json(const RunResult& run, int index) {
   const PlannerStep& p = run.steps.at(index);
   const ReplanContext& c = run.contexts.at(index);
-  nlohmann::json j = step_to_json(p, mpcc_state_dim(run.config.loop.planner_model));
-  j["index"] = index;
-  j["t_pin_s"] = num(p.time_budget_s);
-  j["verdict"] = verdict_to_json(p, run.config.solver.constraint_tolerance);
-  // The measured ego's s is the last entry of the MPCC state it was projected to.
-  j["perception"] = perception_to_json(c.perception, p.x0.empty() ? 0.0 : p.x0.back());
+  nlohmann::json j = plan_record_to_json(p, index, run.config);
+  j["perception"] = perception_record_to_json(c.perception, p);
   j["truth"] = truth_to_json(c);
-  j["predictions"] = predictions_to_json(p.scene, run.config.ocp);
   nlohmann::json ticks = nlohmann::json::array();
   for (int i = c.first_tick; i < c.first_tick + c.num_ticks; ++i)
     ticks.push_back(tick_to_json(run.ticks.at(i)));

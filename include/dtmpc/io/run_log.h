@@ -57,8 +57,15 @@ nlohmann::json log_number(double value, int digits = kLogSignificantDigits);
 nlohmann::json summary_to_json(const RunSummary& summary);
 /// The planner's part of a replan record (the schema-1 fields).
 nlohmann::json step_to_json(const PlannerStep& step, int state_dim);
-/// The full record of replan `index` of `run` (planner part plus index,
-/// t_pin_s, verdict, perception, truth, predictions and ticks).
+/// What a planner alone knows of replan `index` (the part a `dtmpc node`
+/// publishes as dtmpc_msgs/Plan): the planner part plus index, t_pin_s,
+/// verdict (against config.solver.constraint_tolerance) and predictions.
+nlohmann::json plan_record_to_json(const PlannerStep& step, int index, const RunConfig& config);
+/// The record's "perception" block: what `step` was planned on (the ego's s
+/// is the last entry of step.x0).
+nlohmann::json perception_record_to_json(const Perception& perception, const PlannerStep& step);
+/// The full record of replan `index` of `run`: plan_record_to_json plus
+/// "perception", and the simulator's "truth" and "ticks".
 nlohmann::json step_to_json(const RunResult& run, int index);
 /// The run's static world: routes with their centerline polylines,
 /// occluders, intersections, agent specs, the ego's body and collision
