@@ -136,6 +136,7 @@ add_executable(dtmpc
   cli/run.cc
   cli/run_options.cc
   cli/serve.cc
+  cli/serve_dds.cc
   cli/sim.cc
   cli/sweep.cc
 )

@@ -15,6 +15,7 @@
 
 #include "args.h"
 #include "commands.h"
+#include "serve_dds.h"
 #include <pthread.h>
 
 #ifndef DTMPC_WEB_DIST_DIR
@@ -60,6 +61,8 @@ int serve_command(int argc, char** argv, int first) {
   p.option("max-runs", "N", "simultaneous runs; more get 429", "6");
   p.option("heartbeat-ms", "MS", "interval of SSE heartbeat comments (disconnect detection)",
            "1000");
+  p.option("run-for", "S", "stop after S seconds, as on SIGTERM (default: until a signal)");
+  add_serve_dds_options(p);
   if (!p.parse(argc, argv, first)) return 0;
 
   server::ServerOptions o;
@@ -82,6 +85,13 @@ int serve_command(int argc, char** argv, int first) {
   o.max_sse_clients = static_cast<std::size_t>(clients);
   o.runs.max_active_runs = static_cast<std::size_t>(runs);
   o.heartbeat = std::chrono::milliseconds(heartbeat);
+  // With --dds, SCENARIO is the scenario of the nodes watched (a name or a .json path, as for
+  // `dtmpc node`) and no local run starts.
+  const std::shared_ptr<const Scenario> wire_scenario = serve_dds_scenario(p, &o);
+  const double run_for_s = p.maybe("run-for") ? p.get_double("run-for") : 0.0;
+  if (p.maybe("run-for") && !(run_for_s > 0.0 && run_for_s < 1e9)) {
+    throw UsageError("--run-for must be a positive number of seconds");
+  }
   if (!server::ScenarioStore::valid_name(o.default_scenario)) {
     throw UsageError("SCENARIO must be a scenario name (see scenarios/), got '" +
                      o.default_scenario + "'");
@@ -99,6 +109,9 @@ int serve_command(int argc, char** argv, int first) {
 
   server::DashboardServer dashboard(o);
   const int port = dashboard.bind();
+  std::unique_ptr<WireRuns> wire;
+  if (wire_scenario)
+    wire = std::make_unique<WireRuns>(dashboard, wire_scenario, serve_dds_domain(p));
   if (!server::is_loopback_address(o.bind_address)) {
     std::cerr << "dtmpc serve: WARNING: listening on " << o.bind_address
               << ": anyone who can reach this address can start runs and save scenarios "
@@ -113,8 +126,19 @@ int serve_command(int argc, char** argv, int first) {
 
   std::thread waiter([&] {
     int sig = 0;
-    sigwait(&stop_signals, &sig);
-    std::cout << "dtmpc serve: " << (sig == SIGINT ? "SIGINT" : "SIGTERM") << ", stopping\n"
+    if (run_for_s > 0.0) {
+      timespec limit{};
+      limit.tv_sec = static_cast<time_t>(run_for_s);
+      limit.tv_nsec = static_cast<long>((run_for_s - static_cast<double>(limit.tv_sec)) * 1e9);
+      sig = sigtimedwait(&stop_signals, nullptr, &limit);
+    } else {
+      sigwait(&stop_signals, &sig);
+    }
+    std::cout << "dtmpc serve: "
+              << (sig == SIGINT    ? "SIGINT"
+                  : sig == SIGTERM ? "SIGTERM"
+                                   : "--run-for elapsed")
+              << ", stopping\n"
               << std::flush;
     dashboard.stop();
   });
@@ -124,6 +148,7 @@ int serve_command(int argc, char** argv, int first) {
     pthread_kill(waiter.native_handle(), SIGTERM);
   }
   waiter.join();
+  wire.reset();
   const int detached = dashboard.detached_runs();
   std::cout << "dtmpc serve: stopped\n" << std::flush;
   if (detached > 0) {

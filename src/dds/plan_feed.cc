@@ -1,35 +1,80 @@
 #include "dtmpc/dds/plan_feed.h"
 
+#include <cmath>
+#include <deque>
+#include <optional>
+
 #include "dtmpc/dds/adapter.h"
 #include "dtmpc/dds/qos.h"
 #include "dtmpc/dds/topics.h"
 #include "dtmpc/io/run_log.h"
-#include "dtmpc/ocp/ocp_problem.h"
 
 namespace dtmpc::dds {
+namespace {
+
+/// Stamps closer than this are the same stamp (builtin_interfaces/Time resolves 1 ns).
+constexpr double kSameStamp = 1e-6;
+
+template <class M>
+void remember(std::deque<M>* history, M m) {
+  history->push_back(std::move(m));
+  if (history->size() > PlanFeed::kInputHistory) history->pop_front();
+}
+
+/// The latest of `history` stamped at or before t.
+template <class M>
+const M* latest_until(const std::deque<M>& history, double t) {
+  const M* best = nullptr;
+  for (const M& m : history) {
+    if (m.time_s <= t + kSameStamp && (!best || m.time_s >= best->time_s)) best = &m;
+  }
+  return best;
+}
+
+}  // namespace
 
 struct PlanFeed::Impl {
   RunConfig config;
+  InputSchema schema;
   OnRecord on_record;
   OnReject on_reject;
   Entity participant;
   Reader<msg::Plan> plans;
+  Reader<msg::EgoState> ego;
+  Reader<msg::ObjectList> objects;
+  Reader<msg::Visibility> visibility;
   Entity waitset;
+  std::deque<EgoMeasurement> ego_seen;
+  std::deque<ObjectsMeasurement> objects_seen;
+  std::deque<VisibilityMeasurement> visibility_seen;
+
+  void take_inputs();
+  /// What the plan `step` was made from, when the inputs of its stamp are known.
+  std::optional<Perception> perception_of(const PlannerStep& step) const;
 };
 
-PlanFeed::PlanFeed(dds_domainid_t domain, const RunConfig& config, OnRecord on_record,
+PlanFeed::PlanFeed(dds_domainid_t domain, const Scenario& scenario, OnRecord on_record,
                    OnReject on_reject)
     : impl_(std::make_unique<Impl>()) {
-  impl_->config = config;
-  impl_->on_record = std::move(on_record);
-  impl_->on_reject = std::move(on_reject);
-  impl_->participant = make_participant(domain);
+  Impl& m = *impl_;
+  m.config = scenario.config;
+  m.schema = InputSchema::of(scenario);
+  m.on_record = std::move(on_record);
+  m.on_reject = std::move(on_reject);
+  m.participant = make_participant(domain);
   const QosPtr qos = ros_qos();
-  impl_->plans = Reader<msg::Plan>(impl_->participant.get(), ros_topic(topics::kPlan), qos.get());
-  impl_->waitset = Entity(dds_create_waitset(impl_->participant.get()), "dds_create_waitset");
-  const dds_entity_t cond = check(dds_create_readcondition(impl_->plans.entity(), DDS_ANY_STATE),
-                                  "dds_create_readcondition");
-  check(dds_waitset_attach(impl_->waitset.get(), cond, 0), "dds_waitset_attach");
+  m.plans = Reader<msg::Plan>(m.participant.get(), ros_topic(topics::kPlan), qos.get());
+  m.ego = Reader<msg::EgoState>(m.participant.get(), ros_topic(topics::kEgoState), qos.get());
+  m.objects = Reader<msg::ObjectList>(m.participant.get(), ros_topic(topics::kObjects), qos.get());
+  m.visibility =
+      Reader<msg::Visibility>(m.participant.get(), ros_topic(topics::kVisibility), qos.get());
+  m.waitset = Entity(dds_create_waitset(m.participant.get()), "dds_create_waitset");
+  for (dds_entity_t reader :
+       {m.plans.entity(), m.ego.entity(), m.objects.entity(), m.visibility.entity()}) {
+    const dds_entity_t cond =
+        check(dds_create_readcondition(reader, DDS_ANY_STATE), "dds_create_readcondition");
+    check(dds_waitset_attach(m.waitset.get(), cond, 0), "dds_waitset_attach");
+  }
   thread_ = std::thread([this] { loop(); });
 }
 
@@ -41,24 +86,65 @@ PlanFeed::~PlanFeed() {
 
 int PlanFeed::nodes() const { return static_cast<int>(impl_->plans.matched()); }
 
+void PlanFeed::Impl::take_inputs() {
+  // Samples the node would reject are left out (its diagnostics report them).
+  std::string error;
+  ego.take_all([&](const msg::EgoState& s, const dds_sample_info_t&) {
+    EgoMeasurement e;
+    if (decode(s, schema, &e, &error)) remember(&ego_seen, std::move(e));
+  });
+  objects.take_all([&](const msg::ObjectList& s, const dds_sample_info_t&) {
+    ObjectsMeasurement o;
+    if (decode(s, schema, &o, &error)) remember(&objects_seen, std::move(o));
+  });
+  visibility.take_all([&](const msg::Visibility& s, const dds_sample_info_t&) {
+    VisibilityMeasurement v;
+    if (decode(s, schema, &v, &error)) remember(&visibility_seen, std::move(v));
+  });
+}
+
+std::optional<Perception> PlanFeed::Impl::perception_of(const PlannerStep& step) const {
+  const EgoMeasurement* e = nullptr;
+  for (const EgoMeasurement& m : ego_seen) {
+    if (std::abs(m.time_s - step.time_s) < kSameStamp) e = &m;
+  }
+  if (!e) return std::nullopt;
+  Perception p;
+  p.time_s = e->time_s;
+  p.ego_state = e->state;
+  if (const ObjectsMeasurement* o = latest_until(objects_seen, step.time_s)) p.objects = o->objects;
+  if (const VisibilityMeasurement* v = latest_until(visibility_seen, step.time_s)) {
+    p.ego_visible_m = v->ego_visible_m;
+    p.crossing_visible_m = v->crossing_visible_m;
+  }
+  return p;
+}
+
 void PlanFeed::loop() {
-  const int nx = mpcc_state_dim(impl_->config.loop.planner_model);
-  const dds_duration_t poll = std::chrono::nanoseconds(kPoll).count();
+  Impl& m = *impl_;
   while (!stop_.load()) {
-    // A failing wait (the participant is going) ends the feed rather than spinning.
-    if (dds_waitset_wait(impl_->waitset.get(), nullptr, 0, poll) < 0) return;
+    // A failing wait (the participant is going) ends the feed rather than spinning. The
+    // destructor's trigger wakes the wait; the timeout only bounds a missed wake-up.
+    if (dds_waitset_wait(m.waitset.get(), nullptr, 0, DDS_SECS(1)) < 0) return;
     if (stop_.load()) return;
-    impl_->plans.take_all([&](const msg::Plan& m, const dds_sample_info_t&) {
+    // Inputs first: a node publishes a plan only after it received the inputs of its stamp.
+    m.take_inputs();
+    m.plans.take_all([&](const msg::Plan& s, const dds_sample_info_t& info) {
       PlannerStep step;
-      int index = -1;
+      PlanSource source;
+      source.publication = info.publication_handle;
       std::string error;
-      if (!decode(m, impl_->config, &step, &index, &error)) {
+      if (!decode(s, m.config, &step, &source.index, &error)) {
         ++rejected_;
-        if (impl_->on_reject) impl_->on_reject("/dtmpc/plan: " + error);
+        if (m.on_reject) m.on_reject("/dtmpc/plan: " + error);
         return;
       }
+      nlohmann::json record = plan_record_to_json(step, source.index, m.config);
+      if (const std::optional<Perception> p = m.perception_of(step)) {
+        record["perception"] = perception_record_to_json(*p, step);
+      }
       ++received_;
-      if (impl_->on_record) impl_->on_record(step_to_json(step, nx), index);
+      if (m.on_record) m.on_record(record, source);
     });
   }
 }

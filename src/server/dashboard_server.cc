@@ -211,5 +211,7 @@ void DashboardServer::stop() {
 int DashboardServer::port() const { return impl_->port; }
 const ServerOptions& DashboardServer::options() const { return impl_->options; }
 int DashboardServer::detached_runs() const { return impl_->detached; }
+std::shared_ptr<SseBroadcaster> DashboardServer::events() const { return impl_->events; }
+int DashboardServer::reserve_run_id() { return impl_->runs.reserve_id(); }
 
 }  // namespace dtmpc::server

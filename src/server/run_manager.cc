@@ -253,6 +253,11 @@ void RunManager::execute(std::shared_ptr<SseBroadcaster> events,
   run->ended = true;
 }
 
+int RunManager::reserve_id() {
+  std::lock_guard lock(mutex_);
+  return next_id_++;
+}
+
 RunManager::ControlResult RunManager::control(int id, Control what) {
   std::shared_ptr<Run> run;
   {

@@ -48,3 +48,8 @@ dtmpc_dds_process_test(dds_fault_test fault_test.cc)
 # 112: plan_feed_test (the dashboard's view of /dtmpc/plan).
 dtmpc_test(dds_plan_feed_test plan_feed_test.cc)
 target_link_libraries(dds_plan_feed_test PRIVATE dtmpc_dds)
+
+# 114-115: serve_dds_test (`dtmpc serve --dds` as a process, with a node and a sim).
+dtmpc_dds_process_test(dds_serve_test serve_dds_test.cc)
+target_link_libraries(dds_serve_test PRIVATE PkgConfig::HTTPLIB Threads::Threads)
+target_compile_definitions(dds_serve_test PRIVATE DTMPC_BINARY="$<TARGET_FILE:dtmpc>")

@@ -1,6 +1,8 @@
-// The dashboard's view of the wire: PlanFeed hands on the run-log record of every Plan a publisher
-// sends on /dtmpc/plan — the record step_to_json writes for the planner's own step — and reports a
-// plan of another layout naming the field instead of forwarding it.
+// The dashboard's view of the wire: PlanFeed hands on, for every Plan a publisher sends on
+// /dtmpc/plan, the record the dashboard's event stream carries for the same replan run in its
+// own process (step_to_json(run, i)) — every field but the simulator's "truth" and "ticks", with
+// "perception" read from the input topics — and reports a plan of another layout naming the
+// field instead of forwarding it.
 
 #include "dtmpc/dds/plan_feed.h"
 
@@ -21,44 +23,74 @@
 namespace dtmpc::dds {
 namespace {
 
-TEST(PlanFeed, ForwardsTheRunLogRecordOfEveryPlanAndReportsForeignLayouts) {
+TEST(PlanFeed, ForwardsTheInProcessRecordOfEveryPlanAndReportsForeignLayouts) {
   testing::use_loopback_config();
   const int domain = 112;
+  // Three replans; the phantom (perceived from t = 0) makes the perception and
+  // predictions blocks non-trivial.
   const Scenario s =
-      load_scenario("phantom_cleared", {"loop.duration_s=0.6", "solver.time_budget_s=5.0"});
+      load_scenario("phantom_cleared", {"loop.duration_s=1.2", "solver.time_budget_s=5.0"});
   const RunResult run = run_closed_loop(s);
-  ASSERT_GE(run.steps.size(), 2u);
+  ASSERT_GE(run.steps.size(), 3u);
   const int nx = mpcc_state_dim(run.config.loop.planner_model);
 
   std::mutex mutex;
-  std::vector<std::pair<nlohmann::json, int>> records;
+  std::vector<std::pair<nlohmann::json, PlanSource>> records;
   std::vector<std::string> errors;
   PlanFeed feed(
-      domain, run.config,
-      [&](const nlohmann::json& r, int index) {
+      domain, s,
+      [&](const nlohmann::json& r, const PlanSource& source) {
         std::lock_guard<std::mutex> lock(mutex);
-        records.emplace_back(r, index);
+        records.emplace_back(r, source);
       },
       [&](const std::string& e) {
         std::lock_guard<std::mutex> lock(mutex);
         errors.push_back(e);
       });
 
-  // A node stand-in on its own participant.
+  // A node stand-in and its vehicle on their own participant.
   Entity participant = make_participant(domain);
   const QosPtr qos = ros_qos();
   Writer<msg::Plan> writer(participant.get(), ros_topic(topics::kPlan), qos.get());
-  ASSERT_TRUE(testing::wait_for([&] { return writer.matched() == 1 && feed.nodes() == 1; }));
+  Writer<msg::EgoState> ego(participant.get(), ros_topic(topics::kEgoState), qos.get());
+  Writer<msg::ObjectList> objects(participant.get(), ros_topic(topics::kObjects), qos.get());
+  Writer<msg::Visibility> visibility(participant.get(), ros_topic(topics::kVisibility), qos.get());
+  ASSERT_TRUE(testing::wait_for([&] {
+    return writer.matched() == 1 && ego.matched() == 1 && objects.matched() == 1 &&
+           visibility.matched() == 1 && feed.nodes() == 1;
+  }));
   std::vector<nlohmann::json> expected;
+  const std::vector<std::string> intersections = InputSchema::of(s).intersection_ids;
   for (size_t i = 0; i < run.steps.size(); ++i) {
+    // The inputs of replan i as the simulator publishes them, then the plan.
+    const Perception& p = run.contexts[i].perception;
+    {
+      OwnedSample<msg::ObjectList> m;
+      encode(ObjectsMeasurement{p.time_s, p.objects}, kDefaultFrameId, m.get());
+      objects.write(*m);
+    }
+    {
+      OwnedSample<msg::Visibility> m;
+      encode(VisibilityMeasurement{p.time_s, p.ego_visible_m, p.crossing_visible_m}, intersections,
+             kDefaultFrameId, m.get());
+      visibility.write(*m);
+    }
+    {
+      EgoMeasurement e;
+      e.time_s = p.time_s;
+      e.state = p.ego_state;
+      OwnedSample<msg::EgoState> m;
+      encode(e, kDefaultFrameId, m.get());
+      ego.write(*m);
+    }
     OwnedSample<msg::Plan> m;
     encode(run.steps[i], static_cast<int>(i), nx, run.config, kDefaultFrameId, m.get());
     writer.write(*m);
-    // What the page gets is what the message carries, decoded as the sim decodes it.
-    PlannerStep back;
-    std::string error;
-    ASSERT_TRUE(decode(*m, run.config, &back, nullptr, &error)) << error;
-    expected.push_back(step_to_json(back, nx));
+    // The in-process event's record without what only the simulator knows.
+    nlohmann::json in_process = step_to_json(run, static_cast<int>(i));
+    in_process.erase("truth");
+    in_process.erase("ticks");
+    expected.push_back(in_process);
   }
   // A plan of another horizon layout (one more pinned step).
   const int k = run.config.ocp.pinned_steps;
@@ -73,11 +105,22 @@ TEST(PlanFeed, ForwardsTheRunLogRecordOfEveryPlanAndReportsForeignLayouts) {
     return records.size() == run.steps.size() && errors.size() == 1;
   }));
   std::lock_guard<std::mutex> lock(mutex);
+  bool some_objects = false;
   for (size_t i = 0; i < records.size(); ++i) {
-    EXPECT_EQ(records[i].second, static_cast<int>(i));
-    EXPECT_EQ(records[i].first, expected[i]) << "replan " << i;
-    EXPECT_EQ(records[i].first["t_s"].get<double>(), run.steps[i].time_s);
+    const nlohmann::json& r = records[i].first;
+    EXPECT_EQ(records[i].second.index, static_cast<int>(i));
+    EXPECT_EQ(records[i].second.publication, records[0].second.publication);
+    EXPECT_NE(records[i].second.publication, 0u);
+    for (const auto& [key, value] : expected[i].items()) {
+      ASSERT_TRUE(r.contains(key)) << "replan " << i << " lacks \"" << key << "\"";
+      EXPECT_EQ(r[key], value) << "replan " << i << ", \"" << key << "\"";
+    }
+    for (const auto& [key, value] : r.items()) {
+      EXPECT_TRUE(expected[i].contains(key)) << "replan " << i << " has extra \"" << key << "\"";
+    }
+    some_objects = some_objects || !r["perception"]["objects"].empty();
   }
+  EXPECT_TRUE(some_objects) << "no replan had a perceived object: the check is vacuous";
   EXPECT_EQ(errors[0].rfind("/dtmpc/plan: pinned_steps must be k = " + std::to_string(k), 0), 0u)
       << errors[0];
   EXPECT_EQ(feed.received(), static_cast<int>(run.steps.size()));

@@ -1,18 +1,27 @@
 #pragma once
 // The dashboard's view of the wire (issue 10, item 4): the run-log record of every Plan published
 // on /dtmpc/plan of a domain — by a `dtmpc node` or any participant speaking dtmpc_msgs — for
-// `dtmpc serve --dds` to forward as SSE events. A Plan maps 1:1 to the replan record
-// (step_to_json, src/io/run_log.cc), so the page shows a node on the wire under the same names as
-// a run in the server's own process.
+// `dtmpc serve --dds` to forward as SSE `replan` events. The record is the one the dashboard gets
+// for a run in its own process (io/run_log.h), built from what is on the wire:
+//   - the Plan gives plan_record_to_json(): the planner part, index, t_pin_s, verdict and
+//     predictions (the Plan maps 1:1 to these fields, src/dds/dtmpc_msgs/msg/Plan.msg);
+//   - "perception" is the node's input, read from /dtmpc/ego_state, /dtmpc/objects and
+//     /dtmpc/visibility: the ego state stamped with the plan's t_s and the latest object list
+//     and visibility stamped at or before it. Absent when no EgoState of that stamp was seen
+//     (e.g. the node is fed nav_msgs/Odometry, or the inputs were rejected).
+//   - "truth" and "ticks" belong to the simulator (ground truth, executed motion); no node
+//     publishes them, so the record has neither.
 //
-// A background thread takes the plans as they arrive and calls on_record(record, index) with the
-// record and the node's replan number; a plan that does not decode against `config` (other N, k
-// or planner model, non-finite values) goes to on_reject(error naming the field) instead. The
-// callbacks run on that thread and must not block for long; the destructor stops and joins it
-// (within about kPoll).
+// A background thread takes the samples as they arrive and calls on_record(record, source) for
+// every plan, source naming the publisher (a node; another node or a restarted one is another
+// publication handle) and the plan's replan number; a plan that does not decode against the
+// scenario's configuration (other N, k or planner model, non-finite values) goes to
+// on_reject(error naming the field) instead. The callbacks run on that thread and must not block
+// for long; the destructor stops and joins it (it wakes the thread at once).
 
 #include <atomic>
 #include <chrono>
+#include <cstdint>
 #include <functional>
 #include <memory>
 #include <string>
@@ -21,19 +30,28 @@
 #include <dds/dds.h>
 #include <nlohmann/json.hpp>
 
-#include "dtmpc/scenario/config.h"
+#include "dtmpc/scenario/scenario.h"
 
 namespace dtmpc::dds {
 
+/// Who published a plan.
+struct PlanSource {
+  dds_instance_handle_t publication = 0;  ///< the publishing writer (one per node process)
+  int index = -1;                         ///< the node's replan number
+};
+
 class PlanFeed {
  public:
-  using OnRecord = std::function<void(const nlohmann::json& record, int index)>;
+  using OnRecord = std::function<void(const nlohmann::json& record, const PlanSource& source)>;
   using OnReject = std::function<void(const std::string& error)>;
-  static constexpr std::chrono::milliseconds kPoll{100};
+  /// Input samples kept per topic to find a plan's perception (at 10 Hz: 6.4 s).
+  static constexpr std::size_t kInputHistory = 64;
 
-  /// Joins `domain` (ensure_dds_config() must have run) with a reader of /dtmpc/plan (QoS as the
-  /// node's writer) and starts the thread. Throws DdsError.
-  PlanFeed(dds_domainid_t domain, const RunConfig& config, OnRecord on_record,
+  /// Joins `domain` (ensure_dds_config() must have run) with readers of /dtmpc/plan and of the
+  /// node's inputs (QoS as their writers) and starts the thread. `scenario` gives the layout the
+  /// plans must have (N, k, planner model) and the routes and intersections the inputs refer to.
+  /// Throws DdsError.
+  PlanFeed(dds_domainid_t domain, const Scenario& scenario, OnRecord on_record,
            OnReject on_reject = {});
   ~PlanFeed();
   PlanFeed(const PlanFeed&) = delete;

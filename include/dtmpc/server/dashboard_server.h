@@ -69,6 +69,11 @@ class DashboardServer {
   /// Runs that were still solving after the shutdown grace (0 normally).
   int detached_runs() const;
 
+  /// For streams published from outside the run manager (`dtmpc serve --dds`): the event stream
+  /// and a run id of their own (RunManager::reserve_id).
+  std::shared_ptr<SseBroadcaster> events() const;
+  int reserve_run_id();
+
  private:
   struct Impl;
   std::unique_ptr<Impl> impl_;

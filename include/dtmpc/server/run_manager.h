@@ -96,6 +96,10 @@ class RunManager {
 
   std::size_t active_runs() const;
 
+  /// A run id no run of this manager will have, for a stream whose events are published from
+  /// elsewhere (`dtmpc serve --dds`: a node on the wire; ids stay one sequence on the page).
+  int reserve_id();
+
   /// Asks every run to stop and waits for their threads until `deadline`.
   /// Threads still inside a solve then are detached (they keep what they use
   /// alive and publish nothing more). Returns how many were detached.
