@@ -33,8 +33,10 @@ services:
 
   dashboard:
     <<: *dtmpc
-    # The browser dashboard showing what the node publishes (issue 9 with `serve --dds`).
-    command: ["./build/release/src/dtmpc", "serve", "--dds", "--bind", "0.0.0.0"]
+    # The browser dashboard showing what the node publishes (http://127.0.0.1:8080 on the host);
+    # SCENARIO must be the node's (it gives the plan layout and the world drawn).
+    command: ["./build/release/src/dtmpc", "serve", "--dds", "${DTMPC_SCENARIO:-phantom_cleared}",
+              "--bind", "0.0.0.0"]
     ports: ["127.0.0.1:8080:8080"]
 
   ros2:
