@@ -100,7 +100,9 @@ class SimTransport {
     std::optional<PlannerStep> found;
     for (;;) {
       plans_.take_all([&](const msg::Plan& m, const dds_sample_info_t&) {
-        if (std::abs(m.t_s - stamp_s) > 1e-6) return;
+        // The first answer for the stamp is the node's plan for it; anything after it for the
+        // same stamp (a stale-input command) is about a silence that followed.
+        if (found || std::abs(m.t_s - stamp_s) > 1e-6) return;
         PlannerStep step;
         std::string error;
         const auto t0 = Clock::now();

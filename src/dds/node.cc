@@ -123,6 +123,10 @@ struct PlannerNode::Impl {
   std::optional<EgoMeasurement> ego;
   StampOrder ego_order, objects_order, visibility_order;
   Clock::time_point ego_received;
+  /// When the last replan on an ego state ended: the silence the watchdog judges starts there, so
+  /// a solve that outlasts stale_after (a loaded machine) is not followed by a Z-plan for the very
+  /// stamp just planned on (the vehicle would take it for the answer).
+  Clock::time_point replan_ended;
   bool ego_pending = false;
   Clock::time_point ego_pending_since;
   std::optional<ObjectsMeasurement> objects;
@@ -218,7 +222,7 @@ void PlannerNode::Impl::run() {
     const auto t = Clock::now();
     if (t >= next_watchdog) {
       next_watchdog = t + period;
-      if (ego && seconds(t - ego_received) > opt.stale_after_s) {
+      if (ego && seconds(t - std::max(ego_received, replan_ended)) > opt.stale_after_s) {
         command_z_plan("no ego state for " + fixed(seconds(t - ego_received), 1) +
                        " s (threshold " + fixed(opt.stale_after_s, 1) + " s)");
       } else if (!ego) {
@@ -419,6 +423,7 @@ void PlannerNode::Impl::plan() {
   }
   ++stats.replans;
   if (step.solved) ++stats.accepted;
+  replan_ended = Clock::now();
   publish(step);
   last_step = std::move(step);
   publish_diagnostics();

@@ -144,6 +144,20 @@ class Monitor {
 
 constexpr uint8_t kWarn = 1, kStale = 3;
 
+/// Sends the perception of stamp t until the node answers it (its first plan) and returns that
+/// answer. A node whose readers have not yet matched the vehicle's writers misses the first
+/// samples (volatile QoS); a repeated stamp that did arrive is rejected as not after the previous
+/// one, which changes nothing.
+std::optional<PlanSeen> first_plan(Vehicle& vehicle, Monitor& monitor, double t,
+                                   const Perception& p) {
+  const auto end = std::chrono::steady_clock::now() + std::chrono::seconds(120);
+  while (std::chrono::steady_clock::now() < end) {
+    vehicle.perception(t, p);
+    if (auto plan = monitor.plan(t, std::chrono::seconds(10))) return plan;
+  }
+  return std::nullopt;
+}
+
 /// A node on `domain` for phantom_cleared with the given stale threshold [s].
 std::unique_ptr<testing::ChildProcess> start_node(int domain, const std::string& tag,
                                                   const std::string& stale_after) {
@@ -151,7 +165,8 @@ std::unique_ptr<testing::ChildProcess> start_node(int domain, const std::string&
   return std::make_unique<testing::ChildProcess>(
       std::vector<std::string>{DTMPC_EXE, "node", "phantom_cleared", "--domain",
                                std::to_string(domain), "--run-for", "300", "--stale-after",
-                               stale_after, "--set", "solver.time_budget_s=2.0"},
+                               stale_after, "--set", "solver.time_budget_s=2.0", "--set",
+                               "solver.budget_mode=iterations"},
       ::testing::TempDir() + "/fault_node_" + tag);
 }
 
@@ -168,8 +183,7 @@ TEST(NodeFaults, BadSamplesAreRejectedNamingTheFieldAndPlanningGoesOn) {
   ASSERT_TRUE(testing::wait_for([&] { return vehicle.matched() && monitor.matched(); },
                                 std::chrono::seconds(30)))
       << node.output();
-  vehicle.perception(0.0, p);
-  const auto first = monitor.plan(0.0);
+  const auto first = first_plan(vehicle, monitor, 0.0, p);
   ASSERT_TRUE(first) << node.output();
   EXPECT_TRUE(first->accepted) << first->note;
 
@@ -212,8 +226,7 @@ TEST(NodeFaults, StaleObjectsCommandTheZPlan) {
   Vehicle vehicle(domain);
   ASSERT_TRUE(testing::wait_for([&] { return vehicle.matched() && monitor.matched(); },
                                 std::chrono::seconds(30)));
-  vehicle.perception(0.0, p);
-  ASSERT_TRUE(monitor.plan(0.0)) << node.output();
+  ASSERT_TRUE(first_plan(vehicle, monitor, 0.0, p)) << node.output();
   // Ego states and visibility go on, the object list stops: after 1 s of stamps it is stale.
   vehicle.visibility(1.2, p);
   vehicle.ego(1.2, p);
@@ -241,8 +254,7 @@ TEST(NodeFaults, AVanishedPublisherIsReportedAndItsReturnResumesPlanning) {
     Vehicle vehicle(domain);
     ASSERT_TRUE(testing::wait_for([&] { return vehicle.matched() && monitor.matched(); },
                                   std::chrono::seconds(30)));
-    vehicle.perception(0.0, p);
-    ASSERT_TRUE(monitor.plan(0.0)) << node.output();
+    ASSERT_TRUE(first_plan(vehicle, monitor, 0.0, p)) << node.output();
     vehicle.perception(0.4, p);
     ASSERT_TRUE(monitor.plan(0.4)) << node.output();
   }  // the vehicle's participant is deleted mid-run
@@ -258,8 +270,7 @@ TEST(NodeFaults, AVanishedPublisherIsReportedAndItsReturnResumesPlanning) {
   // the pause, so the node starts over and plans again.
   Vehicle again(domain);
   ASSERT_TRUE(testing::wait_for([&] { return again.matched(); }, std::chrono::seconds(30)));
-  again.perception(0.0, p);
-  const auto resumed = monitor.plan(0.0);
+  const auto resumed = first_plan(again, monitor, 0.0, p);
   ASSERT_TRUE(resumed) << node.output();
   EXPECT_TRUE(resumed->accepted) << resumed->note;
   EXPECT_EQ(node.stop(), 0);
@@ -274,8 +285,11 @@ TEST(SimFaults, NodeRestartedMidRunTheSimFallsBackAndResumes) {
   const std::string dir = ::testing::TempDir();
   const std::string log_file = dir + "/fault_restart.json";
   std::remove(log_file.c_str());
-  const std::vector<std::string> config = {"--set", "solver.time_budget_s=2.0", "--set",
-                                           "loop.duration_s=8.0"};
+  // The iterations budget: no clock decides whether a plan is accepted, so every replan that is
+  // not accepted is one without a node (what the test is about), on any load.
+  const std::vector<std::string> config = {"--set", "solver.time_budget_s=2.0",
+                                           "--set", "solver.budget_mode=iterations",
+                                           "--set", "loop.duration_s=12.0"};
   std::vector<std::string> node_argv = {
       DTMPC_EXE, "node", "phantom_cleared", "--domain", std::to_string(domain), "--run-for", "300"};
   node_argv.insert(node_argv.end(), config.begin(), config.end());
@@ -283,12 +297,35 @@ TEST(SimFaults, NodeRestartedMidRunTheSimFallsBackAndResumes) {
       DTMPC_EXE,           "sim", "--dds", "phantom_cleared", "--domain", std::to_string(domain),
       "--realtime-factor", "1",   "--out", log_file};
   sim_argv.insert(sim_argv.end(), config.begin(), config.end());
+  // What the node answers, seen as the sim sees it.
+  Entity participant = make_participant(domain);
+  const QosPtr qos = ros_qos();
+  Reader<msg::Plan> plans(participant.get(), ros_topic(topics::kPlan), qos.get());
+  int accepted = 0;
+  const auto count_accepted = [&] {
+    plans.take_all([&](const msg::Plan& m, const dds_sample_info_t&) { accepted += m.accepted; });
+    return accepted;
+  };
   auto node = std::make_unique<testing::ChildProcess>(node_argv, dir + "/restart_node_1");
   testing::ChildProcess sim(sim_argv, dir + "/restart_sim");
-  // Let the sim run on the node's plans for a while (real time), then stop the node.
-  std::this_thread::sleep_for(std::chrono::milliseconds(2500));
+  // The sim runs on the node's plans for a while, then the node is stopped.
+  ASSERT_TRUE(testing::wait_for([&] { return count_accepted() >= 3; }, std::chrono::minutes(3)))
+      << sim.output() << node->output();
   EXPECT_EQ(node->stop(), 0) << node->output();
-  std::this_thread::sleep_for(std::chrono::milliseconds(1500));
+  // The sim falls back and goes on for at least a simulated second (>= 2 replans, k t_s = 0.4 s)
+  // without a node: two of its once-a-second progress lines after the fallback notice.
+  const auto progress_after_fallback = [&] {
+    const std::string out = sim.output();
+    const size_t at = out.find("falling back on the last plan's Z-plan");
+    if (at == std::string::npos) return 0;
+    int lines = 0;
+    for (size_t i = out.find("  t = ", at); i != std::string::npos; i = out.find("  t = ", i + 1))
+      ++lines;
+    return lines;
+  };
+  ASSERT_TRUE(
+      testing::wait_for([&] { return progress_after_fallback() >= 2; }, std::chrono::minutes(3)))
+      << sim.output();
   EXPECT_FALSE(sim.wait(std::chrono::milliseconds(0))) << "the sim died:\n" << sim.output();
   node = std::make_unique<testing::ChildProcess>(node_argv, dir + "/restart_node_2");
   const auto sim_exit = sim.wait(std::chrono::minutes(5));
