@@ -312,7 +312,7 @@ TEST(SimFaults, NodeRestartedMidRunTheSimFallsBackAndResumes) {
   ASSERT_TRUE(testing::wait_for([&] { return count_accepted() >= 3; }, std::chrono::minutes(3)))
       << sim.output() << node->output();
   EXPECT_EQ(node->stop(), 0) << node->output();
-  // The sim falls back and goes on for at least a simulated second (>= 2 replans, k t_s = 0.4 s)
+  // The sim falls back and goes on for at least a simulated second (>= 5 replans of k t_s = 0.2 s)
   // without a node: two of its once-a-second progress lines after the fallback notice.
   const auto progress_after_fallback = [&] {
     const std::string out = sim.output();
