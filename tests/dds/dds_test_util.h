@@ -1,13 +1,16 @@
 #pragma once
 // Shared set-up of the tests that open Cyclone DDS participants: the loopback configuration as
-// CYCLONEDDS_URI (the interop notes' settings, src/dds/cyclonedds-loopback.xml) and a domain id
-// of the test's own from 100-199 (tests/dds/CMakeLists.txt lists who has which), so tests
-// running in parallel never meet.
+// CYCLONEDDS_URI (the interop notes' settings, src/dds/cyclonedds-loopback.xml) with a discovery
+// tag of the test process, and a domain id of the test's own from 100-199 (tests/dds/CMakeLists.txt
+// lists who has which), so tests running in parallel never meet.
 
 #include <chrono>
 #include <cstdlib>
 #include <functional>
+#include <string>
 #include <thread>
+
+#include <unistd.h>
 
 #include <dds/dds.h>
 
@@ -15,7 +18,17 @@
 
 namespace dtmpc::dds::testing {
 
-inline void use_loopback_config() { setenv("CYCLONEDDS_URI", kLoopbackConfig, /*overwrite=*/1); }
+/// The loopback configuration plus a discovery tag of this test process (its pid), inherited by
+/// the processes it starts: participants with another tag ignore each other, so the same test
+/// run at the same time from another checkout on this shared machine (same domain id) never
+/// meets this one. Cyclone reads a comma-separated list of configurations, later ones adding to
+/// earlier ones.
+inline void use_loopback_config() {
+  const std::string uri = std::string(kLoopbackConfig) +
+                          ",<CycloneDDS><Domain id=\"any\"><Discovery><Tag>dtmpc-test-" +
+                          std::to_string(::getpid()) + "</Tag></Discovery></Domain></CycloneDDS>";
+  setenv("CYCLONEDDS_URI", uri.c_str(), /*overwrite=*/1);
+}
 
 /// Polls `done` every 10 ms until it holds or `timeout` passes; returns whether it held.
 inline bool wait_for(const std::function<bool()>& done,
