@@ -6,15 +6,16 @@
 
 #include <chrono>
 #include <cstdlib>
+#include <filesystem>
 #include <functional>
 #include <string>
 #include <thread>
 
-#include <unistd.h>
-
 #include <dds/dds.h>
 
 #include "dtmpc/dds/entities.h"
+
+#include <unistd.h>
 
 namespace dtmpc::dds::testing {
 
@@ -28,6 +29,15 @@ inline void use_loopback_config() {
                           ",<CycloneDDS><Domain id=\"any\"><Discovery><Tag>dtmpc-test-" +
                           std::to_string(::getpid()) + "</Tag></Discovery></Domain></CycloneDDS>";
   setenv("CYCLONEDDS_URI", uri.c_str(), /*overwrite=*/1);
+}
+
+/// A directory of this test process for the files it and its children write
+/// ("/tmp/dtmpc_dds_<pid>/", with the slash): the same test run from another checkout at the same
+/// time writes elsewhere.
+inline std::string scratch_dir() {
+  const std::string dir = "/tmp/dtmpc_dds_" + std::to_string(::getpid()) + "/";
+  std::filesystem::create_directories(dir);
+  return dir;
 }
 
 /// Polls `done` every 10 ms until it holds or `timeout` passes; returns whether it held.

@@ -62,7 +62,7 @@ std::map<std::string, Endpoint> endpoints(dds_entity_t reader) {
 TEST(Ros2Discovery, TopicAndTypeNamesAndQosAsRos2ToolsSeeThem) {
   testing::use_loopback_config();
   const int domain = 110;
-  const std::string dir = ::testing::TempDir();
+  const std::string dir = testing::scratch_dir();
   testing::ChildProcess node({DTMPC_EXE, "node", "phantom_cleared", "--domain",
                               std::to_string(domain), "--run-for", "120"},
                              dir + "/discovery_node.out");

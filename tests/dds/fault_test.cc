@@ -167,7 +167,7 @@ std::unique_ptr<testing::ChildProcess> start_node(int domain, const std::string&
                                std::to_string(domain), "--run-for", "300", "--stale-after",
                                stale_after, "--set", "solver.time_budget_s=2.0", "--set",
                                "solver.budget_mode=iterations"},
-      ::testing::TempDir() + "/fault_node_" + tag);
+      testing::scratch_dir() + "fault_node_" + tag);
 }
 
 TEST(NodeFaults, BadSamplesAreRejectedNamingTheFieldAndPlanningGoesOn) {
@@ -282,7 +282,7 @@ TEST(NodeFaults, AVanishedPublisherIsReportedAndItsReturnResumesPlanning) {
 TEST(SimFaults, NodeRestartedMidRunTheSimFallsBackAndResumes) {
   const int domain = 133;
   testing::use_loopback_config();
-  const std::string dir = ::testing::TempDir();
+  const std::string dir = testing::scratch_dir();
   const std::string log_file = dir + "/fault_restart.json";
   std::remove(log_file.c_str());
   // The iterations budget: no clock decides whether a plan is accepted, so every replan that is

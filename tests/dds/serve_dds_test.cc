@@ -23,7 +23,7 @@ TEST(ServeDds, TheDashboardShowsTheNodesPlansWithTheInProcessSchema) {
   const int domain = 114;
   dds::testing::use_loopback_config();
   const std::string d = std::to_string(domain);
-  const std::string dir = ::testing::TempDir();
+  const std::string dir = dds::testing::scratch_dir();
   dtmpc::testing::TempDir user_dir("serve_dds");
   const std::vector<std::string> config = {"--set", "solver.time_budget_s=2.0"};
 

@@ -40,7 +40,7 @@ std::vector<std::string> with_overrides(std::vector<std::string> argv) {
 /// Runs node and sim on `domain`, `node_first` deciding who starts first; returns the sim's log.
 nlohmann::json two_process_run(const std::string& scenario, int domain, bool node_first) {
   testing::use_loopback_config();
-  const std::string dir = ::testing::TempDir();
+  const std::string dir = testing::scratch_dir();
   const std::string tag = scenario + "_" + std::to_string(domain);
   const std::string log_file = dir + "/dds_loop_" + tag + ".json";
   std::remove(log_file.c_str());
