@@ -144,16 +144,23 @@ class Monitor {
 
 constexpr uint8_t kWarn = 1, kStale = 3;
 
-/// Sends the perception of stamp t until the node answers it (its first plan) and returns that
-/// answer. A node whose readers have not yet matched the vehicle's writers misses the first
-/// samples (volatile QoS); a repeated stamp that did arrive is rejected as not after the previous
-/// one, which changes nothing.
+/// Sends the perception of stamp t until the node answers it with an accepted plan, and returns
+/// that plan. A node whose readers have not yet matched the vehicle's writers misses the first
+/// samples (volatile QoS) and answers "no object list received yet", or nothing. A repeated
+/// sample of stamp t is rejected as not after the previous one while it comes within the stale
+/// threshold, and taken as a restarted publisher after the 10 s wait (longer than every
+/// threshold here), so the node then plans on it.
 std::optional<PlanSeen> first_plan(Vehicle& vehicle, Monitor& monitor, double t,
                                    const Perception& p) {
   const auto end = std::chrono::steady_clock::now() + std::chrono::seconds(120);
   while (std::chrono::steady_clock::now() < end) {
     vehicle.perception(t, p);
-    if (auto plan = monitor.plan(t, std::chrono::seconds(10))) return plan;
+    // Every answer for t within 10 s (the node's stale-input commands for t repeat each period).
+    const auto resend = std::chrono::steady_clock::now() + std::chrono::seconds(10);
+    while (std::chrono::steady_clock::now() < resend) {
+      const auto plan = monitor.plan(t, std::chrono::seconds(1));
+      if (plan && plan->accepted) return plan;
+    }
   }
   return std::nullopt;
 }
