@@ -25,6 +25,7 @@ struct Prepared {
   std::string name;   ///< scenario name (for the label)
   std::string label;  ///< from the request, may be empty
   std::string base;   ///< pointer prefix of the document in the body ("/document" or "")
+  std::string file;   ///< the named scenario's file ("NAME.json", "NAME.xml"), errors name it
   double realtime_factor = 1.0;
   /// Pointer into the document of each applied choice -> its pointer in the body.
   std::map<std::string, std::string> origin;
@@ -80,7 +81,8 @@ Prepared prepare(const ApiContext& ctx, const nlohmann::json& body) {
     if (!ScenarioStore::valid_name(p.name)) throw field_error("/scenario", "invalid name");
     const std::optional<ScenarioEntry> entry = ctx.store->find(p.name);
     if (!entry) throw field_error("/scenario", "no scenario named '" + p.name + "'");
-    p.document = ctx.store->document(*entry);
+    p.document = ctx.store->document(*entry);  // a CommonRoad file: its conversion
+    p.file = ScenarioStore::file_label(*entry);
   } else {
     p.document = body.at("document");
     if (!p.document.is_object()) throw field_error("/document", "expected a JSON object");
@@ -137,7 +139,7 @@ RunSpec build(const ApiContext& ctx, Prepared p, const std::string& kind,
   RunSpec spec;
   try {
     auto scenario = std::make_shared<Scenario>(
-        ctx.store->build(p.document, p.base.empty() ? p.name + ".json" : "request body"));
+        ctx.store->build(p.document, p.base.empty() ? p.file : "request body"));
     const RunConfig& c = scenario->config;
     if (c.loop.duration_s > kMaxDurationS) {
       throw ScenarioError("request body", "/config/loop/duration_s",

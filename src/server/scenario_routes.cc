@@ -61,20 +61,35 @@ void register_scenario_routes(httplib::Server& http, ApiContext& ctx) {
                           {"max", s.queued_max_us}}}});
            }));
 
-  http.Get("/api/scenarios", guarded([&ctx](const httplib::Request&, httplib::Response& res) {
+  // ?details=1: [{name, source, format}] instead of the names (the page's picker
+  // marks CommonRoad files).
+  http.Get("/api/scenarios", guarded([&ctx](const httplib::Request& req, httplib::Response& res) {
+             const bool details = req.get_param_value("details") == "1";
              nlohmann::json names = nlohmann::json::array();
-             for (const ScenarioEntry& e : ctx.store->list()) names.push_back(e.name);
+             for (const ScenarioEntry& e : ctx.store->list()) {
+               if (details) {
+                 names.push_back({{"name", e.name}, {"source", e.source}, {"format", e.format}});
+               } else {
+                 names.push_back(e.name);
+               }
+             }
              send_json(res, 200, names);
            }));
 
   http.Get(R"(/api/scenarios/([^/]+))",
            guarded([&ctx](const httplib::Request& req, httplib::Response& res) {
              const ScenarioEntry entry = find_or_404(ctx, req.matches[1]);
-             const nlohmann::json document = ctx.store->document(entry);
-             nlohmann::json body = {
-                 {"name", entry.name}, {"source", entry.source}, {"document", document}};
+             std::vector<std::string> warnings;
+             const nlohmann::json document = ctx.store->document(entry, &warnings);
+             nlohmann::json body = {{"name", entry.name},
+                                    {"source", entry.source},
+                                    {"format", entry.format},
+                                    {"file", ScenarioStore::file_label(entry)},
+                                    {"document", document}};
+             // a CommonRoad file's document is the importer's conversion
+             if (entry.format == "commonroad") body["import_warnings"] = warnings;
              try {
-               const Scenario s = ctx.store->build(document, entry.name + ".json");
+               const Scenario s = ctx.store->build(document, ScenarioStore::file_label(entry));
                body["effective"] = {{"config", config_to_json(s.config)},
                                     {"world", world_to_json(s, s.config)}};
              } catch (const ScenarioError& e) {

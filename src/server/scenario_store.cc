@@ -4,6 +4,7 @@
 #include <cstdlib>
 #include <filesystem>
 
+#include "dtmpc/commonroad/import.h"
 #include "dtmpc/io/atomic_file.h"
 #include "dtmpc/scenario/scenario_loader.h"
 
@@ -20,39 +21,95 @@ bool ScenarioStore::valid_name(const std::string& name) {
                      [](unsigned char c) { return std::isalnum(c) || c == '_' || c == '-'; });
 }
 
+namespace {
+
+/// Stems of the regular `.xml` files in `directory` with a valid name, sorted
+/// (none when it is not a directory).
+std::vector<std::string> xml_stems(const fs::path& directory) {
+  std::vector<std::string> names;
+  std::error_code ec;
+  if (!fs::is_directory(directory, ec)) return names;
+  for (const fs::directory_entry& entry : fs::directory_iterator(directory, ec)) {
+    const fs::path& p = entry.path();
+    if (p.extension() != ".xml" || !entry.is_regular_file(ec)) continue;
+    if (ScenarioStore::valid_name(p.stem().string())) names.push_back(p.stem().string());
+  }
+  std::sort(names.begin(), names.end());
+  return names;
+}
+
+/// Where a name may live, in the order list() and find() look.
+struct Place {
+  fs::path dir;
+  const char* source;
+  const char* format;
+};
+
+std::vector<Place> places(const std::string& builtin, const std::string& user) {
+  return {{builtin, "builtin", "json"},
+          {fs::path(builtin) / "commonroad", "builtin", "commonroad"},
+          {user, "user", "json"},
+          {user, "user", "commonroad"}};
+}
+
+}  // namespace
+
 std::vector<ScenarioEntry> ScenarioStore::list() const {
   std::vector<ScenarioEntry> out;
-  for (const std::string& n : list_scenarios(builtin_dir_)) {
-    out.push_back({n, "builtin", (fs::path(builtin_dir_) / (n + ".json")).string()});
-  }
   std::error_code ec;
-  if (fs::is_directory(user_dir_, ec)) {
-    for (const std::string& n : list_scenarios(user_dir_)) {
+  for (const Place& place : places(builtin_dir_, user_dir_)) {
+    const bool json = std::string(place.format) == "json";
+    const bool builtin = std::string(place.source) == "builtin";
+    if (!builtin && !fs::is_directory(place.dir, ec)) continue;
+    const std::vector<std::string> names =
+        json ? list_scenarios(place.dir.string()) : xml_stems(place.dir);
+    for (const std::string& n : names) {
       if (!valid_name(n)) continue;
-      const bool shadowed = std::any_of(out.begin(), out.end(), [&](const ScenarioEntry& e) {
-        return e.name == n && e.source == "builtin";
-      });
-      if (!shadowed) out.push_back({n, "user", (fs::path(user_dir_) / (n + ".json")).string()});
+      const bool shadowed =
+          std::any_of(out.begin(), out.end(), [&](const ScenarioEntry& e) { return e.name == n; });
+      if (shadowed) continue;
+      out.push_back(
+          {n, place.source, (place.dir / (n + (json ? ".json" : ".xml"))).string(), place.format});
     }
   }
   return out;
 }
 
 std::optional<ScenarioEntry> ScenarioStore::find(const std::string& name) const {
-  if (!valid_name(name)) return std::nullopt;
+  if (!valid_name(name) || name == "defaults" || name == "schema") return std::nullopt;
   std::error_code ec;
-  for (const auto& [dir, source] :
-       {std::pair{builtin_dir_, "builtin"}, std::pair{user_dir_, "user"}}) {
-    const fs::path p = fs::path(dir) / (name + ".json");
-    if (name != "defaults" && name != "schema" && fs::is_regular_file(p, ec)) {
-      return ScenarioEntry{name, source, p.string()};
-    }
+  for (const Place& place : places(builtin_dir_, user_dir_)) {
+    const bool json = std::string(place.format) == "json";
+    const fs::path p = place.dir / (name + (json ? ".json" : ".xml"));
+    if (fs::is_regular_file(p, ec))
+      return ScenarioEntry{name, place.source, p.string(), place.format};
   }
   return std::nullopt;
 }
 
-nlohmann::json ScenarioStore::document(const ScenarioEntry& entry) const {
-  return read_json_file(entry.path);
+std::string ScenarioStore::file_label(const ScenarioEntry& entry) {
+  return entry.name + (entry.format == "commonroad" ? ".xml" : ".json");
+}
+
+nlohmann::json ScenarioStore::document(const ScenarioEntry& entry,
+                                       std::vector<std::string>* warnings) const {
+  if (entry.format != "commonroad") return read_json_file(entry.path);
+  try {
+    commonroad::ImportResult imported = commonroad::import_commonroad(entry.path);
+    if (warnings) {
+      // "<path>:<line>: ..." with the file's name only (the page shows them)
+      const std::string file = fs::path(entry.path).filename().string();
+      warnings->clear();
+      for (std::string& w : imported.warnings) {
+        if (w.starts_with(entry.path)) w = file + w.substr(entry.path.size());
+        warnings->push_back(std::move(w));
+      }
+    }
+    return std::move(imported.scenario);
+  } catch (const commonroad::ImportError& e) {
+    throw ScenarioError(file_label(entry), "",
+                        "CommonRoad import: line " + std::to_string(e.line) + ": " + e.reason);
+  }
 }
 
 Scenario ScenarioStore::build(const nlohmann::json& document, const std::string& label) const {

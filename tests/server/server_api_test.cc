@@ -77,6 +77,48 @@ TEST_F(ServerApiTest, ScenarioComesWithItsEffectiveConfigAndWorld) {
   EXPECT_EQ(c.Get("/api/scenarios/a.b")->status, 400);
 }
 
+TEST_F(ServerApiTest, CommonRoadFilesAreScenariosAsTheirConversion) {
+  const std::string name = "ZAM_Tutorial-1_1_T-1";
+  const nlohmann::json names = get_json(*server_, "/api/scenarios");
+  EXPECT_NE(std::find(names.begin(), names.end(), name), names.end());
+  const nlohmann::json details = get_json(*server_, "/api/scenarios?details=1");
+  std::set<std::string> commonroad;
+  for (const nlohmann::json& e : details) {
+    if (e.at("format") == "commonroad") commonroad.insert(e.at("name").get<std::string>());
+  }
+  std::set<std::string> files;
+  for (const auto& f :
+       fs::directory_iterator(std::string(DTMPC_SOURCE_DIR) + "/scenarios/commonroad")) {
+    if (f.path().extension() == ".xml") files.insert(f.path().stem().string());
+  }
+  EXPECT_EQ(commonroad, files);
+
+  const nlohmann::json s = get_json(*server_, "/api/scenarios/" + name);
+  EXPECT_EQ(s.at("format"), "commonroad");
+  EXPECT_EQ(s.at("file"), name + ".xml");
+  ASSERT_TRUE(s.at("import_warnings").is_array());
+  // the importer's JSON document: it validates like any edit, its world is the file's
+  const nlohmann::json& doc = s.at("document");
+  EXPECT_TRUE(doc.contains("commonroad")) << doc.dump().substr(0, 300);
+  EXPECT_EQ(post_json(*server_, "/api/validate", doc)->status, 200);
+  EXPECT_EQ(s.at("effective").at("world").at("agents").size(), doc.at("agents").size());
+
+  // a run of the named file plans its conversion
+  httplib::Result r = post_json(*server_, "/api/runs", {{"scenario", name}});
+  ASSERT_EQ(r->status, 201) << r->body;
+  const int id = nlohmann::json::parse(r->body).at("run_id").get<int>();
+  EXPECT_EQ(wait_for_state(id, {"finished", "failed", "stopped"}).at("state"), "finished");
+
+  // a user .xml that does not import is named with its reason, not a 500
+  { std::ofstream(user_->path() / "broken_cr.xml") << "<commonRoad><oops/>"; }
+  httplib::Client c = server_->client();
+  httplib::Result bad = c.Get("/api/scenarios/broken_cr");
+  ASSERT_TRUE(bad);
+  EXPECT_EQ(bad->status, 422) << bad->body;
+  EXPECT_NE(bad->body.find("broken_cr.xml"), std::string::npos) << bad->body;
+  fs::remove(user_->path() / "broken_cr.xml");
+}
+
 TEST_F(ServerApiTest, ValidateAnswers200Or422WithPointer) {
   nlohmann::json doc = scenario_file("phantom_cleared");
   httplib::Result ok = post_json(*server_, "/api/validate", doc);

@@ -9,6 +9,13 @@
 // silently: without `overwrite` an existing name is a conflict, decided by
 // the file system (hard link), not by an earlier existence check. Built-in
 // names cannot be saved over.
+//
+// CommonRoad scenarios (.xml, format 2020a) are offered too: the built-in
+// samples in <builtin_dir>/commonroad/ and .xml files in the user directory,
+// named by their file stem. Their document is what the CommonRoad importer
+// converts them into (commonroad/import.h, default import options, as
+// `dtmpc run FILE.xml`), a JSON scenario like any other: the editor edits
+// that, and saving it writes JSON.
 
 #include <optional>
 #include <string>
@@ -22,8 +29,9 @@ namespace dtmpc::server {
 
 struct ScenarioEntry {
   std::string name;
-  std::string source;  ///< "builtin" | "user"
-  std::string path;    ///< the file
+  std::string source;           ///< "builtin" | "user"
+  std::string path;             ///< the file
+  std::string format = "json";  ///< "json" | "commonroad" (.xml, converted on reading)
 };
 
 enum class SaveOutcome { kCreated, kReplaced, kExists, kBuiltinName };
@@ -36,12 +44,20 @@ class ScenarioStore {
   const std::string& builtin_dir() const { return builtin_dir_; }
   const std::string& user_dir() const { return user_dir_; }
 
-  /// Built-in names first, then user names not shadowed by a built-in one.
+  /// Built-in names first (JSON, then CommonRoad), then user names (JSON, then
+  /// CommonRoad) not shadowed by an earlier one.
   std::vector<ScenarioEntry> list() const;
   std::optional<ScenarioEntry> find(const std::string& name) const;
 
-  /// The file's document as written (read_json_file: strict parse).
-  nlohmann::json document(const ScenarioEntry& entry) const;
+  /// The file's document as written (read_json_file: strict parse); for a
+  /// CommonRoad file the imported document, its import warnings ("<file>:<line>:
+  /// <message>") in *warnings when given. Throws ScenarioError (the file, the
+  /// reason) for a file that cannot be read or imported.
+  nlohmann::json document(const ScenarioEntry& entry,
+                          std::vector<std::string>* warnings = nullptr) const;
+
+  /// The label errors about `entry`'s document name ("NAME.json", "NAME.xml").
+  static std::string file_label(const ScenarioEntry& entry);
 
   /// Builds a scenario from a document with the built-in defaults; throws
   /// ScenarioError (file = `label`) for anything the CLI would refuse.

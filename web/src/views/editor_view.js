@@ -4,6 +4,9 @@
 // POST /api/validate) and an invalid one is refused with the loader's message
 // next to the field its JSON pointer names. A valid edit restarts the run from
 // t = 0 with the edited scenario (live replan).
+// CommonRoad scenarios (.xml) are in the picker too: the server converts them
+// with the CommonRoad importer (as `dtmpc run FILE.xml`), and the editor edits
+// that converted JSON scenario; saving writes JSON (the panel says so).
 import { View, el, download } from './view.js';
 import { getJson, postJson, errorList } from '../lib/api.js';
 import { getPointer, setPointer, nearestPointer } from '../lib/pointer.js';
@@ -44,9 +47,12 @@ export class EditorView extends View {
     this.validateTimer = null;
     this.validating = 0;
     this.info = null;
-    this.select = el('select', { 'data-testid': 'scenario-select', onchange: () => this.load(this.select.value) });
+    // picking a scenario plans it at once when replan live is on
+    this.select = el('select', { 'data-testid': 'scenario-select',
+      onchange: () => this.load(this.select.value, { start: this.liveBox.checked }) });
     this.liveBox = el('input', { type: 'checkbox', checked: true, 'data-testid': 'live-replan' });
     this.status = el('div', { class: 'muted', 'data-testid': 'editor-status' });
+    this.origin = el('div', { class: 'note', 'data-testid': 'scenario-origin', hidden: true });
     this.form = el('div');
     this.saveName = el('input', { type: 'text', 'data-testid': 'save-name', size: 18 });
     root.append(
@@ -58,7 +64,7 @@ export class EditorView extends View {
         el('button', { type: 'button', 'data-testid': 'run-edited', onclick: () => this.startRun() }, 'run from t = 0'),
         el('button', { type: 'button', onclick: () => this.addAgent() }, '+ agent'),
         el('button', { type: 'button', onclick: () => this.addOccluder() }, '+ occluder')),
-      this.status, this.form,
+      this.origin, this.status, this.form,
       el('fieldset', {}, el('legend', {}, 'save'),
         el('div', { class: 'row' },
           el('button', { type: 'button', 'data-testid': 'download-scenario', onclick: () => this.downloadDoc() }, 'download JSON'),
@@ -73,13 +79,15 @@ export class EditorView extends View {
       this.status.textContent = 'the editor needs `dtmpc serve` (this page was opened without the server)';
       return;
     }
-    const r = await getJson('/api/scenarios');
+    const r = await getJson('/api/scenarios?details=1');
     if (!r.ok) {
       this.error(`GET /api/scenarios: ${errorList(r.body).map((e) => e.message).join('; ')}`);
       return;
     }
-    const names = r.body.map((s) => (typeof s === 'string' ? s : s.name));
-    this.select.replaceChildren(...names.map((n) => el('option', { value: n }, n)));
+    const entries = r.body.map((s) => (typeof s === 'string' ? { name: s } : s));
+    const names = entries.map((e) => e.name);
+    this.select.replaceChildren(...entries.map((e) => el('option', { value: e.name, 'data-format': e.format || 'json' },
+      e.format === 'commonroad' ? `${e.name} (CommonRoad .xml)` : e.source === 'user' ? `${e.name} (saved)` : e.name)));
     const first = names.includes(info.default_scenario) ? info.default_scenario : names[0];
     this.select.value = first;
     await this.load(first, { start: false });
@@ -99,9 +107,30 @@ export class EditorView extends View {
     this.loadedDoc = clone(r.body.document);
     this.effective = r.body.effective || {};
     this.saveName.value = `${name}_edited`;
+    this.saveStatus.textContent = '';
+    delete this.saveStatus.dataset.state;
+    this.showOrigin(r.body);
     this.error('');
     this.rebuild();
     if (start) await this.startRun();
+  }
+
+  /** Where the document came from; a CommonRoad file is edited as its conversion. */
+  showOrigin(body) {
+    if (body.format !== 'commonroad') {
+      this.origin.hidden = true;
+      this.origin.replaceChildren();
+      return;
+    }
+    const warnings = body.import_warnings || [];
+    this.origin.hidden = false;
+    this.origin.dataset.format = 'commonroad';
+    this.origin.replaceChildren(
+      `CommonRoad scenario ${body.file || `${body.name}.xml`}, converted by the CommonRoad importer ` +
+      '(as `dtmpc run FILE.xml` and `dtmpc import-commonroad`): this editor edits the converted JSON scenario, ' +
+      'and saving writes JSON, never the .xml.',
+      warnings.length ? el('details', {}, el('summary', {}, `${warnings.length} import warning(s)`),
+        el('pre', {}, warnings.join('\n'))) : ' The import gave no warning.');
   }
 
   effectiveConfig() {

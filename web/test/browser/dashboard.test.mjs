@@ -339,6 +339,43 @@ test('a reconnect resumes the stream without gaps or duplicates', async () => {
   assert.equal(got.liveDup, 0, 'the server resent nothing the page had');
 });
 
+test('the scenario picker lists the CommonRoad .xml scenarios; picking one plans its conversion', async () => {
+  await page.locator('#tabs button[data-tab=editor]').click();
+  const name = 'ZAM_Tutorial-1_1_T-1';
+  const xml = path.join(REPO, 'scenarios/commonroad', `${name}.xml`);
+  const options = await app(() => [...document.querySelectorAll('[data-testid=scenario-select] option')]
+    .map((o) => ({ value: o.value, format: o.dataset.format, text: o.textContent })));
+  const files = fs.readdirSync(path.dirname(xml)).filter((f) => f.endsWith('.xml')).map((f) => f.slice(0, -4)).sort();
+  assert.deepEqual(options.filter((o) => o.format === 'commonroad').map((o) => o.value).sort(), files);
+  assert.match(options.find((o) => o.value === name).text, /CommonRoad \.xml/);
+  const before = await app(() => window.dtmpc.editor.runId);
+  await page.locator('[data-testid=scenario-select]').selectOption(name);
+  await waitFor(([name, before]) => {
+    const a = window.dtmpc;
+    const r = a.editor.name === name && a.editor.runId !== before && a.hub.get(a.editor.runId);
+    return r && r.count >= 1 && a.player.runId === r.id;
+  }, [name, before], `the first replan of ${name}`);
+  assert.match(await page.locator('[data-testid=scenario-origin]').textContent(),
+    new RegExp(`^CommonRoad scenario ${name}\\.xml, converted by the CommonRoad importer.*saving writes JSON`));
+  // the editor's document is the importer's conversion, as `dtmpc import-commonroad` writes it
+  const converted = JSON.parse(execFileSync(server.bin, ['import-commonroad', xml], { encoding: 'utf8', timeout: T, stdio: ['ignore', 'pipe', 'ignore'] }));
+  assert.deepEqual(await app(() => window.dtmpc.editor.doc), converted);
+  const id = await app(() => window.dtmpc.editor.runId);
+  await waitFinished(id);
+  const log = await runLog(id);
+  assert.equal(log.scenario, converted.name);
+  assert.deepEqual(log.world.agents.map((a) => a.id), converted.agents.map((a) => a.id));
+  assert.ok('goal_reached' in log.summary, `a CommonRoad run is judged at its goal: ${Object.keys(log.summary)}`);
+  // saving writes JSON (never the .xml), and that file runs in the CLI
+  const saveAs = `webtest_commonroad_${process.pid}`;
+  await page.locator('[data-testid=save-name]').fill(saveAs);
+  await page.locator('[data-testid=store-scenario]').click();
+  await waitFor(() => document.querySelector('[data-testid=save-status]').dataset.state === 'stored', null, 'the converted scenario to be stored');
+  const file = path.join(server.scenarioDir, `${saveAs}.json`);
+  assert.deepEqual(JSON.parse(fs.readFileSync(file, 'utf8')), converted);
+  assert.ok(!fs.existsSync(path.join(server.scenarioDir, `${saveAs}.xml`)));
+});
+
 test('no console error or uncaught exception during the session', () => {
   // chromium logs every 4xx answer of fetch(); the refused edit (422) and the
   // refused overwrite (409) are the page working as intended (stopping the
