@@ -103,13 +103,18 @@ RunManager::RunManager(std::shared_ptr<SseBroadcaster> events, RunManagerOptions
 
 RunManager::~RunManager() { shutdown(SteadyClock::now() + std::chrono::seconds(5)); }
 
-RunManager::Started RunManager::start(std::vector<RunSpec> specs) {
+RunManager::Started RunManager::start(std::vector<RunSpec> specs, std::optional<int> replaces) {
   std::lock_guard lock(mutex_);
   if (shut_down_) throw CapacityError("the server is shutting down");
+  std::shared_ptr<Run> replaced;
+  if (replaces) {
+    const auto it = runs_.find(*replaces);
+    if (it != runs_.end()) replaced = it->second;
+  }
   std::size_t active = 0;
   for (const auto& [id, run] : runs_) {
     std::lock_guard run_lock(run->mutex);
-    if (is_active(run->state)) ++active;
+    if (is_active(run->state) && run != replaced) ++active;
   }
   if (active + specs.size() > options_.max_active_runs) {
     throw CapacityError("too many active runs (" + std::to_string(active) + " of at most " +
@@ -133,6 +138,14 @@ RunManager::Started RunManager::start(std::vector<RunSpec> specs) {
     }
     runs_[run->id] = run;
     ids.push_back(run->id);
+  }
+  if (replaced) {
+    {
+      std::lock_guard run_lock(replaced->mutex);
+      replaced->stop = true;
+    }
+    replaced->cv.notify_all();
+    lanes_->wake_all();
   }
   // Start the threads only once every run is registered (a race's `run`
   // events then come before any of its replans, in id order).

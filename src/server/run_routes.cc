@@ -195,13 +195,23 @@ void register_run_routes(httplib::Server& http, ApiContext& ctx) {
   http.Post(
       "/api/runs", guarded([&ctx, keys](const httplib::Request& req, httplib::Response& res) {
         const nlohmann::json body = parse_body(req);
-        check_body_keys(body, keys({"planner", "backend"}));
+        check_body_keys(body, keys({"planner", "backend", "replaces"}));
         const std::string planner = body.contains("planner") ? get_string(body, "planner") : "";
         const std::string backend = body.contains("backend") ? get_string(body, "backend") : "";
+        // "replaces": a run to stop as this one starts (the editor's restart
+        // with an edit; run_manager.h): only once the new run is valid
+        std::optional<int> replaces;
+        if (body.contains("replaces")) {
+          const nlohmann::json& r = body["replaces"];
+          if (!r.is_number_integer() || r.get<long long>() < 1 || r.get<long long>() > 999999999) {
+            throw field_error("/replaces", "expected a run id (a positive integer)");
+          }
+          replaces = r.get<int>();
+        }
         std::vector<RunSpec> specs;
         specs.push_back(
             build(ctx, prepare(ctx, body), "run", planner, "/planner", backend, "/backend"));
-        send_json(res, 201, started_json(ctx.runs->start(std::move(specs))));
+        send_json(res, 201, started_json(ctx.runs->start(std::move(specs), replaces)));
       }));
 
   http.Post(

@@ -219,6 +219,43 @@ TEST_F(ServerApiTest, RunRequestsAreValidatedWithPointers) {
   EXPECT_EQ(status_and_pointer({{"document", doc}}).first, 422);
 }
 
+TEST_F(ServerApiTest, AnEditReplacesTheRunningRunOnlyWhenValid) {
+  // the editor's restart: the old run (real time, so still running) is
+  // stopped by the request that starts its replacement, not before
+  httplib::Result r =
+      post_json(*server_, "/api/runs", {{"scenario", "phantom_cleared"}, {"realtime_factor", 1}});
+  ASSERT_EQ(r->status, 201) << r->body;
+  const int old_id = nlohmann::json::parse(r->body).at("run_id");
+  nlohmann::json bad = scenario_file("phantom_cleared");
+  bad["agents"][0]["existence_probability"] = 1.5;
+  r = post_json(*server_, "/api/runs", {{"document", bad}, {"replaces", old_id}});
+  EXPECT_EQ(r->status, 422) << r->body;
+  EXPECT_EQ(get_json(*server_, "/api/runs/" + std::to_string(old_id)).at("state"), "running");
+  r = post_json(*server_, "/api/runs", {{"scenario", "phantom_cleared"}, {"replaces", "one"}});
+  EXPECT_EQ(r->status, 422);
+  EXPECT_NE(r->body.find("/replaces"), std::string::npos) << r->body;
+
+  r = post_json(*server_, "/api/runs",
+                {{"scenario", "phantom_cleared"}, {"replaces", old_id}, {"realtime_factor", 0}});
+  ASSERT_EQ(r->status, 201) << r->body;
+  const int new_id = nlohmann::json::parse(r->body).at("run_id");
+  EXPECT_EQ(wait_for_state(old_id, {"finished", "failed", "stopped"}).at("state"), "stopped");
+  const nlohmann::json run = wait_for_state(new_id, {"finished", "failed", "stopped"});
+  EXPECT_EQ(run.at("state"), "finished") << run;
+  EXPECT_EQ(run.at("replans"), 10);  // phantom_cleared: 4 s, k t_s = 0.4 s
+  // replacing a run that has ended changes nothing
+  r = post_json(*server_, "/api/runs",
+                {{"scenario", "phantom_cleared"},
+                 {"replaces", old_id},
+                 {"realtime_factor", 0},
+                 {"overrides", {{"loop.duration_s", 0.8}}}});
+  ASSERT_EQ(r->status, 201) << r->body;
+  EXPECT_EQ(
+      wait_for_state(nlohmann::json::parse(r->body).at("run_id"), {"finished", "failed", "stopped"})
+          .at("state"),
+      "finished");
+}
+
 TEST_F(ServerApiTest, RunEndsWithTheLogOfDtmpcRun) {
   const httplib::Result r = post_json(*server_, "/api/runs",
                                       {{"scenario", "phantom_cleared"},

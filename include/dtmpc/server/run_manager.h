@@ -75,7 +75,14 @@ class RunManager {
   /// returns their ids; the runs of a compare or race get one group name
   /// ("<kind>-<n>"). Throws CapacityError if they would exceed
   /// max_active_runs (then none is started).
-  Started start(std::vector<RunSpec> specs);
+  ///
+  /// `replaces` (the editor's restart with an edit): that run is stopped as
+  /// the new ones start (an unknown or ended run is left alone) and does not
+  /// count against max_active_runs. A replan it is computing still finishes
+  /// first (its record is published, then it stops): the new run's first
+  /// replan waits for that lane — one lane, because MUMPS (Ipopt's linear
+  /// solver) is not thread-safe and solves never overlap.
+  Started start(std::vector<RunSpec> specs, std::optional<int> replaces = std::nullopt);
 
   enum class Control { kPause, kResume, kStop };
   /// kEnded: pause/resume of a run that has ended (refused); kAlreadyEnded:
