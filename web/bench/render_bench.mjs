@@ -8,11 +8,15 @@
 // rAF interval (frame time as the browser paced it), p50 / p95 / max in ms; and
 // from a Chrome trace the CPU time per frame (main thread + raster; trace_frames.mjs),
 // which a loaded machine inflates far less than wall-clock times.
-//   node web/bench/render_bench.mjs [--seconds 8] [--height 1000] [--json out.json]
+// and the edit-to-first-plan stages (edit_stages.mjs).
+//   node web/bench/render_bench.mjs [--seconds 8] [--height 1000] [--edits 10]
+//        [--only play,scrub,live,edit] [--json out.json]
 import fs from 'node:fs';
+import os from 'node:os';
 import { launch, newPage } from '../test/support/browser.mjs';
 import { startServer, api } from '../test/support/server.mjs';
 import { traceFrames } from './trace_frames.mjs';
+import { editStages, summarize } from './edit_stages.mjs';
 
 const a = process.argv.slice(2);
 const opt = (n, d) => (a.includes(n) ? a[a.indexOf(n) + 1] : d);
@@ -20,10 +24,13 @@ const seconds = Number(opt('--seconds', '8'));
 const scenario = opt('--scenario', 's_shape_two_groups');
 // 1000 px shows the scene and the first row of plots; --height 2400 shows every plot
 const height = Number(opt('--height', '1000'));
+const edits = Number(opt('--edits', '10'));
+const phases = opt('--only', 'play,scrub,live,edit').split(',');
+const only = (name) => phases.includes(name);
 
 const server = await startServer({ scenario, args: ['--no-autostart', '--realtime-factor', '0'] });
 const browser = await launch({ width: 1400, height });
-const results = { scenario, seconds, viewport: [1400, height], chromium: null, phases: {} };
+const results = { scenario, seconds, viewport: [1400, height], chromium: null, loadavg_before: os.loadavg(), phases: {} };
 try {
   const page = await newPage(browser.context);
   results.chromium = browser.context.browser() ? browser.context.browser().version() : null;
@@ -40,112 +47,91 @@ try {
   };
   const waitState = (id, state) => page.waitForFunction(([id, s]) => { const r = window.dtmpc.hub.get(id); return r && r.state === s; }, [id, state], { timeout: 600000, polling: 200 });
 
-  // play: record the run first (as fast as the solver goes)
-  const rec = await start({ scenario, realtime_factor: 0, label: 'bench (recorded)' });
-  await waitState(rec, 'finished');
-  const info = await page.evaluate((id) => {
-    const r = window.dtmpc.hub.get(id);
-    const m = r.records.map((x) => x.branches.length);
-    return { count: r.count, k: r.world.k, ts: r.world.ts, minBranches: Math.min(...m), maxBranches: Math.max(...m) };
-  }, rec);
-  results.run = info;
-  const replanPeriod = info.k * info.ts; // s of simulation time between replans
-  const rate = Math.round(10 * replanPeriod * 100) / 100;
-  results.play_rate = rate;
-  const play = await traced(() => page.evaluate(async ([id, rate, seconds]) => {
-    const app = window.dtmpc;
-    app.selectRun(id);
-    app.player.setRate(rate);
-    app.player.seek(0);
-    await new Promise((r) => requestAnimationFrame(r));
-    app.resetPerf();
-    const t0 = performance.now();
-    app.player.play();
-    const i0 = app.player.index;
-    await new Promise((r) => setTimeout(r, seconds * 1000));
-    const i1 = app.player.index;
-    const dt = (performance.now() - t0) / 1000;
-    app.player.pause();
-    return { ...app.perfStats(), replans_per_s: (i1 - i0) / dt, replans_shown: i1 - i0 };
-  }, [rec, rate, Math.min(seconds, (info.count * replanPeriod) / rate - 0.5)]));
-  results.phases.play = play;
-
-  const scrub = await traced(() => page.evaluate(async ([seconds]) => {
-    const app = window.dtmpc;
-    const n = app.player.run.count;
-    app.resetPerf();
-    let i = 0;
-    let dir = 1;
-    let frames = 0;
-    const end = performance.now() + seconds * 1000;
-    await new Promise((resolve) => {
-      const f = () => {
-        i += dir * 3;
-        if (i >= n - 1 || i <= 0) { dir = -dir; i = Math.max(0, Math.min(n - 1, i)); }
-        app.player.seek(i);
-        frames += 1;
-        if (performance.now() < end) requestAnimationFrame(f); else resolve();
-      };
-      requestAnimationFrame(f);
-    });
-    return { ...app.perfStats(), seeks: frames };
-  }, [seconds]));
-  results.phases.scrub = scrub;
-
-  // live at 10 replans/s
-  const live = await start({ scenario, realtime_factor: rate, label: 'bench (live)' });
-  await page.waitForFunction((id) => window.dtmpc.hub.get(id) && window.dtmpc.hub.get(id).count >= 1, live, { timeout: 60000 });
-  await page.evaluate((id) => { window.dtmpc.selectRun(id); window.dtmpc.resetPerf(); }, live);
-  const t0 = Date.now();
-  const liveStats = await traced(async () => {
-    await waitState(live, 'finished');
-    return page.evaluate((id) => {
+  if (phases.some((p) => p !== 'edit')) {
+    // play: record the run first (as fast as the solver goes)
+    const rec = await start({ scenario, realtime_factor: 0, label: 'bench (recorded)' });
+    await waitState(rec, 'finished');
+    const info = await page.evaluate((id) => {
+      const r = window.dtmpc.hub.get(id);
+      const m = r.records.map((x) => x.branches.length);
+      return { count: r.count, k: r.world.k, ts: r.world.ts, minBranches: Math.min(...m), maxBranches: Math.max(...m) };
+    }, rec);
+    results.run = info;
+    const replanPeriod = info.k * info.ts; // s of simulation time between replans
+    const rate = Math.round(10 * replanPeriod * 100) / 100;
+    results.play_rate = rate;
+    if (only('play')) results.phases.play = await traced(() => page.evaluate(async ([id, rate, seconds]) => {
       const app = window.dtmpc;
-      const r = app.hub.get(id);
-      return { ...app.perfStats(), replans: r.count, latency_ms: app.latency() };
-    }, live);
-  });
-  liveStats.replans_per_s = liveStats.replans / ((Date.now() - t0) / 1000);
-  results.phases.live = liveStats;
-
-  // edit -> first new plan drawn: the phantom moved in the editor (phantom_cleared),
-  // timed from the change event to the scene's first drawing of the new run's replan 0
-  await page.evaluate(async () => {
-    const ed = window.dtmpc.editor;
-    if (ed.name !== 'phantom_cleared') await ed.load('phantom_cleared');
-  });
-  const edits = [];
-  for (let i = 0; i < 3; ++i) {
-    edits.push(await page.evaluate(async (i) => {
-      const app = window.dtmpc;
-      const ed = app.editor;
-      const before = ed.runId;
-      const input = document.querySelector('[data-field="/agents/0/s_m"]');
-      input.value = String(i % 2 === 0 ? 24.5 : 29.5);
+      app.selectRun(id);
+      app.player.setRate(rate);
+      app.player.seek(0);
+      await new Promise((r) => requestAnimationFrame(r));
+      app.resetPerf();
       const t0 = performance.now();
-      input.dispatchEvent(new Event('change'));
-      return new Promise((resolve) => {
+      app.player.play();
+      const i0 = app.player.index;
+      await new Promise((r) => setTimeout(r, seconds * 1000));
+      const i1 = app.player.index;
+      const dt = (performance.now() - t0) / 1000;
+      app.player.pause();
+      return { ...app.perfStats(), replans_per_s: (i1 - i0) / dt, replans_shown: i1 - i0 };
+    }, [rec, rate, Math.min(seconds, (info.count * replanPeriod) / rate - 0.5)]));
+
+    if (only('scrub')) results.phases.scrub = await traced(() => page.evaluate(async ([id, seconds]) => {
+      const app = window.dtmpc;
+      app.selectRun(id);
+      const n = app.player.run.count;
+      app.resetPerf();
+      let i = 0;
+      let dir = 1;
+      let frames = 0;
+      const end = performance.now() + seconds * 1000;
+      await new Promise((resolve) => {
         const f = () => {
-          const id = ed.runId;
-          const run = id && id !== before && app.hub.get(id);
-          if (run && run.count > 0 && app.scene.drawnKey && app.scene.drawnKey.startsWith(`${id}|`)) {
-            const r = run.records[0].raw;
-            resolve({ ms: performance.now() - t0, solve_ms: r.solver.solve_ms, setup_ms: r.solver.setup_ms });
-          } else requestAnimationFrame(f);
+          i += dir * 3;
+          if (i >= n - 1 || i <= 0) { dir = -dir; i = Math.max(0, Math.min(n - 1, i)); }
+          app.player.seek(i);
+          frames += 1;
+          if (performance.now() < end) requestAnimationFrame(f); else resolve();
         };
         requestAnimationFrame(f);
       });
-    }, i));
-    await page.waitForTimeout(500);
+      return { ...app.perfStats(), seeks: frames };
+    }, [rec, seconds]));
+
+    // live at 10 replans/s
+    if (only('live')) {
+      const live = await start({ scenario, realtime_factor: rate, label: 'bench (live)' });
+      await page.waitForFunction((id) => window.dtmpc.hub.get(id) && window.dtmpc.hub.get(id).count >= 1, live, { timeout: 60000 });
+      await page.evaluate((id) => { window.dtmpc.selectRun(id); window.dtmpc.resetPerf(); }, live);
+      const t0 = Date.now();
+      const liveStats = await traced(async () => {
+        await waitState(live, 'finished');
+        return page.evaluate((id) => {
+          const app = window.dtmpc;
+          const r = app.hub.get(id);
+          return { ...app.perfStats(), replans: r.count, latency_ms: app.latency() };
+        }, live);
+      });
+      liveStats.replans_per_s = liveStats.replans / ((Date.now() - t0) / 1000);
+      results.phases.live = liveStats;
+    }
   }
-  results.edit = edits.map((e) => ({ ...e, beyond_replan_ms: e.ms - e.solve_ms - e.setup_ms }));
+
+  // edit -> first new plan drawn: the phantom moved in the editor (phantom_cleared),
+  // timed from the change event to the end of the scene's first drawing of the new
+  // run's replan 0, with the stages in between (editStages)
+  if (only('edit')) results.edit = await editStages(page, edits);
   if (page.problems.length) results.page_problems = page.problems;
 } finally {
   await browser.close();
   await server.stop();
 }
 const f = (v) => (Number.isFinite(v) ? v.toFixed(2) : String(v));
-console.log(`render benchmark: ${scenario}, ${results.run.count} replans, ${results.run.minBranches}..${results.run.maxBranches} branches, viewport 1400x${height}, chromium ${results.chromium}`);
+const load = os.loadavg();
+console.log(`render benchmark: ${scenario}, viewport 1400x${height}, chromium ${results.chromium}, ` +
+  `load average before ${results.loadavg_before.map((v) => v.toFixed(2)).join(' ')}, after ${load.map((v) => v.toFixed(2)).join(' ')}`);
+if (results.run) console.log(`  run: ${results.run.count} replans, ${results.run.minBranches}..${results.run.maxBranches} branches`);
 for (const [name, p] of Object.entries(results.phases)) {
   console.log(`  ${name.padEnd(5)} frames ${p.frames}: work p50 ${f(p.work_p50)} p95 ${f(p.work_p95)} max ${f(p.work_max)} ms; ` +
     `frame interval p50 ${f(p.interval_p50)} p95 ${f(p.interval_p95)} max ${f(p.interval_max)} ms` +
@@ -155,8 +141,16 @@ for (const [name, p] of Object.entries(results.phases)) {
     `main-thread CPU p95 ${f(tr.main_cpu_p95)} ms (wall ${f(tr.main_wall_p95)}), raster CPU p95 ${f(tr.raster_cpu_p95)} ms`);
   console.log(`        mean ms per draw (sync part): ${Object.entries(p.views).map(([k, v]) => `${k} ${f(v.mean_ms)} (${v.draws})`).join(', ')}`);
 }
-const lat = results.phases.live.latency_ms;
-console.log(`  replan-to-browser latency (emitted_unix_ms to the page's parse), ${lat.n} replans: median ${f(lat.median)} p95 ${f(lat.p95)} max ${f(lat.max)} ms`);
-console.log(`  edit to first new plan drawn (phantom moved, ${results.edit.length} edits): ` +
-  results.edit.map((e) => `${f(e.ms)} ms = replan ${f(e.solve_ms + e.setup_ms)} ms + ${f(e.beyond_replan_ms)} ms`).join('; '));
+if (results.phases.live) {
+  const lat = results.phases.live.latency_ms;
+  console.log(`  replan-to-browser latency (emitted_unix_ms to the page's parse), ${lat.n} replans: median ${f(lat.median)} p95 ${f(lat.p95)} max ${f(lat.max)} ms`);
+}
+if (results.edit) {
+  const e = results.edit;
+  const st = (get) => { const s = summarize(e, get); return `median ${f(s.median)} p95 ${f(s.p95)} max ${f(s.max)}`; };
+  console.log(`  edit to first new plan drawn (phantom moved, ${e.length} edits): total ${st((r) => r.ms)} ms; ` +
+    `replan (setup + solve) ${st((r) => r.replan_ms)} ms; beyond the replan ${st((r) => r.beyond_replan_ms)} ms`);
+  for (const k of Object.keys(e[0].stages)) console.log(`        ${k.padEnd(12)} ${st((r) => r.stages[k])} ms`);
+  console.log(`        previous run still active at the edit: ${e.filter((r) => r.prev_active).length} of ${e.length}`);
+}
 if (opt('--json', null)) fs.writeFileSync(opt('--json'), JSON.stringify(results, null, 1) + '\n');

@@ -167,7 +167,9 @@ class App {
         st.draws += 1;
       }
     }
-    this.count.textContent = String(this.hub.replansReceived);
+    // only when it changed: rewriting the text every frame costs a layout and a paint per frame
+    const count = String(this.hub.replansReceived);
+    if (count !== this.count.textContent) this.count.textContent = count;
     const p = this.perf;
     const i = p.n % PERF_FRAMES;
     p.interval[i] = p.last === null ? NaN : now - p.last;

@@ -291,10 +291,12 @@ export class EditorView extends View {
     this.scheduleValidate();
   }
 
-  /** Validates after `delayMs` (0 for a committed field; drags are coalesced). */
+  /** Validates now (a committed field), or after `delayMs` (drags are coalesced). */
   scheduleValidate(delayMs = 0) {
     clearTimeout(this.validateTimer);
-    this.validateTimer = setTimeout(() => this.validate(), delayMs);
+    this.validateTimer = null;
+    if (delayMs > 0) this.validateTimer = setTimeout(() => this.validate(), delayMs);
+    else this.validate();
   }
 
   /**
@@ -367,17 +369,23 @@ export class EditorView extends View {
     }
   }
 
-  /** POST /api/runs of `doc` from t = 0 (the server validates it first). */
+  /**
+   * POST /api/runs of `doc` from t = 0 (the server validates it first). The
+   * editor's previous run is named in "replaces": the server stops it only once
+   * the new run is valid and started, and hands the new run its planner lane at
+   * once if it is inside a replan (no wait for that replan; run_manager.h).
+   */
   postRun(doc) {
     const label = `${this.name}${JSON.stringify(doc) === JSON.stringify(this.loadedDoc ?? null) ? '' : ' (edited)'}`;
-    return postJson('/api/runs', { document: doc, label });
+    const body = { document: doc, label };
+    const prev = this.runId && this.app.hub.get(this.runId);
+    if (prev && prev.active && /^\d+$/.test(prev.id)) body.replaces = Number(prev.id);
+    return postJson('/api/runs', body);
   }
 
-  /** A run of the editor's document was started (201): follow it and stop the
-   *  editor's previous run (stopping one that has just ended is harmless). */
+  /** A run of the editor's document was started (201, the previous one stopped
+   *  by the server): follow it. */
   started(r) {
-    const prev = this.runId && this.app.hub.get(this.runId);
-    if (prev && prev.active) postJson(`/api/runs/${encodeURIComponent(prev.id)}/stop`, {}).catch(() => {});
     this.runId = String(r.body.run_id);
     this.status.textContent = `valid: run ${this.runId} started from t = 0 with this scenario`;
     this.app.follow(this.runId);

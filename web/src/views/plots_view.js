@@ -30,7 +30,8 @@ class Chart {
     parent.append(this.box);
     this.yLabel = yLabel;
     this.u = null;
-    this.signature = null;
+    this.shape = []; // per series: what a change of needs addSeries/delSeries
+    this.bandShape = '[]';
     this.xRange = null;
   }
 
@@ -38,48 +39,83 @@ class Chart {
     return Math.max(300, this.box.clientWidth - 4);
   }
 
-  /** (Re)creates the chart when the series set changes, then sets the data.
-   *  A chart out of view keeps its old data (the view redraws it when it scrolls in). */
+  /** Sets the chart's series and data. A chart out of view keeps its old data
+   *  (the view redraws it when it scrolls in). */
   set(series, data, opts = {}) {
     if (!this.visible && !this.force && this.u) return;
     this.draw(series, data, opts);
   }
 
+  /**
+   * Creates the uPlot chart once; afterwards a changed series set is reconciled in
+   * place (delSeries/addSeries from the first series that differs, bands replaced)
+   * and colours are read through functions, so a new replan — whose branch
+   * opacities follow the weights — or a new run never rebuilds the chart's DOM
+   * (rebuilding ten charts cost ~80 ms of a frame).
+   */
   draw(series, data, { bands = [], xRange = null, yRange = null, axes2 = null } = {}) {
-    const sig = JSON.stringify([series.map((s) => [s.label, s.stroke, s.scale, s.dash]), bands, !!axes2]);
     this.xRange = xRange;
     this.yRange = yRange;
-    if (sig !== this.signature) {
-      if (this.u) this.u.destroy();
-      this.signature = sig;
-      const chart = this;
-      const axes = [{ label: 't [s]' }, { label: this.yLabel, size: 56 }];
-      if (axes2) axes.push({ scale: axes2.scale, label: axes2.label, side: 1, grid: { show: false }, size: 50 });
-      const scales = {
-        x: { time: false, range: (u, lo, hi) => (chart.xRange ? chart.xRange : [lo, hi]) },
-        y: { range: (u, lo, hi) => (chart.yRange ? chart.yRange : uPlot.rangeNum(lo, hi, 0.1, true)) },
-      };
-      if (axes2) scales[axes2.scale] = { range: (u, lo, hi) => uPlot.rangeNum(Math.min(0, lo), hi, 0.1, true) };
-      this.u = new uPlot({
-        width: this.width(),
-        height: 190,
-        scales,
-        axes,
-        series: [{ label: 't [s]' }, ...series.map((s) => ({ spanGaps: true, width: 1.5, points: { show: false }, ...s }))],
-        bands,
-        cursor: { sync: { key: SYNC_KEY }, drag: { x: false, y: false } },
-        legend: { live: true },
-        hooks: { draw: [() => chart.redrawMarker()] },
-      }, data, this.body);
-      // the player's instant: a DOM line over the plot, moved without redrawing the canvas
-      this.marker = el('div', { class: 'instant' });
-      this.markerStyle = null;
-      this.u.over.appendChild(this.marker);
+    this.strokes = series.map((s) => s.stroke);
+    this.bandFills = bands.map((b) => b.fill);
+    const shape = series.map((s) => JSON.stringify([s.label, s.scale, s.dash, s.width]));
+    const bandShape = JSON.stringify(bands.map((b) => b.series));
+    if (!this.u) {
+      this.create(series, data, bands, axes2);
     } else {
+      if (shape.length !== this.shape.length || shape.some((v, i) => v !== this.shape[i])) {
+        let first = 0;
+        while (first < shape.length && first < this.shape.length && shape[first] === this.shape[first]) first += 1;
+        for (let i = this.u.series.length - 1; i > first; --i) this.u.delSeries(i);
+        for (let i = first; i < series.length; ++i) this.u.addSeries(this.seriesOpts(series[i]), i + 1);
+      }
+      if (bandShape !== this.bandShape) {
+        this.u.delBand(null);
+        for (const b of bands) this.u.addBand(this.bandOpts(b));
+      }
       this.u.setData(data, true);
     }
+    this.shape = shape;
+    this.bandShape = bandShape;
     this.data = data;
     this.series = series;
+  }
+
+  /** uPlot options of one series: its stroke is the current one of its index. */
+  seriesOpts(s) {
+    const chart = this;
+    return { spanGaps: true, width: 1.5, points: { show: false }, ...s, stroke: (u, i) => chart.strokes[i - 1] };
+  }
+
+  bandOpts(b) {
+    const chart = this;
+    return { ...b, fill: (u, i) => chart.bandFills[i] };
+  }
+
+  create(series, data, bands, axes2) {
+    const chart = this;
+    const axes = [{ label: 't [s]' }, { label: this.yLabel, size: 56 }];
+    if (axes2) axes.push({ scale: axes2.scale, label: axes2.label, side: 1, grid: { show: false }, size: 50 });
+    const scales = {
+      x: { time: false, range: (u, lo, hi) => (chart.xRange ? chart.xRange : [lo, hi]) },
+      y: { range: (u, lo, hi) => (chart.yRange ? chart.yRange : uPlot.rangeNum(lo, hi, 0.1, true)) },
+    };
+    if (axes2) scales[axes2.scale] = { range: (u, lo, hi) => uPlot.rangeNum(Math.min(0, lo), hi, 0.1, true) };
+    this.u = new uPlot({
+      width: this.width(),
+      height: 190,
+      scales,
+      axes,
+      series: [{ label: 't [s]' }, ...series.map((s) => this.seriesOpts(s))],
+      bands: bands.map((b) => this.bandOpts(b)),
+      cursor: { sync: { key: SYNC_KEY }, drag: { x: false, y: false } },
+      legend: { live: true },
+      hooks: { draw: [() => chart.redrawMarker()] },
+    }, data, this.body);
+    // the player's instant: a DOM line over the plot, moved without redrawing the canvas
+    this.marker = el('div', { class: 'instant' });
+    this.markerStyle = null;
+    this.u.over.appendChild(this.marker);
   }
 
   /** Moves the player's-instant line to the current replan's time. */
@@ -97,8 +133,13 @@ class Chart {
     if (inside) this.marker.style.transform = style;
   }
 
+  /** Follows the container's width (the height is fixed): a change of height
+   *  only (a legend row more) redraws nothing. */
   resize() {
-    if (this.u) this.u.setSize({ width: this.width(), height: 190 });
+    if (!this.u) return;
+    const width = this.width();
+    if (width === this.u.width) return;
+    this.u.setSize({ width, height: 190 });
   }
 
   exportPng() {
