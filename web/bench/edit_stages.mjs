@@ -46,6 +46,7 @@ export async function editStages(page, count, { settleMs = 500, scenario = 'phan
       const id = frame.run.id;
       if ((marks.get(String(id)) || {}).drawn !== undefined) return;
       mark(id, 'drawn');
+      performance.mark('dtmpc-first-plan-drawn'); // the trace finds its frame (render_bench)
       const ch = new MessageChannel();
       ch.port1.onmessage = () => mark(id, 'painted');
       ch.port2.postMessage(0);

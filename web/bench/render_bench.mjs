@@ -10,12 +10,13 @@
 // which a loaded machine inflates far less than wall-clock times.
 // and the edit-to-first-plan stages (edit_stages.mjs).
 //   node web/bench/render_bench.mjs [--seconds 8] [--height 1000] [--edits 10]
-//        [--only play,scrub,live,edit] [--json out.json]
+//        [--only play,scrub,live,edit] [--web-dir DIR] [--json out.json]
 import fs from 'node:fs';
 import os from 'node:os';
+import path from 'node:path';
 import { launch, newPage } from '../test/support/browser.mjs';
 import { startServer, api } from '../test/support/server.mjs';
-import { traceFrames } from './trace_frames.mjs';
+import { traceFrames, markedFrames } from './trace_frames.mjs';
 import { editStages, summarize } from './edit_stages.mjs';
 
 const a = process.argv.slice(2);
@@ -28,7 +29,9 @@ const edits = Number(opt('--edits', '10'));
 const phases = opt('--only', 'play,scrub,live,edit').split(',');
 const only = (name) => phases.includes(name);
 
-const server = await startServer({ scenario, args: ['--no-autostart', '--realtime-factor', '0'] });
+// --web-dir DIR: another build of the page (e.g. an older commit's, for a comparison)
+const webDir = opt('--web-dir', null);
+const server = await startServer({ scenario, args: ['--no-autostart', '--realtime-factor', '0'], ...(webDir ? { webDir: path.resolve(webDir) } : {}) });
 const browser = await launch({ width: 1400, height });
 const results = { scenario, seconds, viewport: [1400, height], chromium: null, loadavg_before: os.loadavg(), phases: {} };
 try {
@@ -121,7 +124,11 @@ try {
   // edit -> first new plan drawn: the phantom moved in the editor (phantom_cleared),
   // timed from the change event to the end of the scene's first drawing of the new
   // run's replan 0, with the stages in between (editStages)
-  if (only('edit')) results.edit = await editStages(page, edits);
+  if (only('edit')) {
+    const { result, events } = await traceFrames(browser.context, page, () => editStages(page, edits));
+    const frames = markedFrames(events, 'dtmpc-first-plan-drawn');
+    results.edit = result.map((r, i) => ({ ...r, frame: frames[i] || null }));
+  }
   if (page.problems.length) results.page_problems = page.problems;
 } finally {
   await browser.close();
@@ -151,6 +158,8 @@ if (results.edit) {
   console.log(`  edit to first new plan drawn (phantom moved, ${e.length} edits): total ${st((r) => r.ms)} ms; ` +
     `replan (setup + solve) ${st((r) => r.replan_ms)} ms; beyond the replan ${st((r) => r.beyond_replan_ms)} ms`);
   for (const k of Object.keys(e[0].stages)) console.log(`        ${k.padEnd(12)} ${st((r) => r.stages[k])} ms`);
+  console.log(`        the frame that drew it (trace): CPU ${st((r) => (r.frame ? r.frame.cpu_ms : NaN))} ms, ` +
+    `wall ${st((r) => (r.frame ? r.frame.wall_ms : NaN))} ms`);
   console.log(`        previous run still active at the edit: ${e.filter((r) => r.prev_active).length} of ${e.length}`);
 }
 if (opt('--json', null)) fs.writeFileSync(opt('--json'), JSON.stringify(results, null, 1) + '\n');

@@ -10,13 +10,29 @@ export async function traceFrames(context, page, run) {
   const events = [];
   cdp.on('Tracing.dataCollected', (d) => { for (const e of d.value) events.push(e); });
   const complete = new Promise((r) => cdp.once('Tracing.tracingComplete', r));
-  await cdp.send('Tracing.start', { traceConfig: { includedCategories: ['devtools.timeline', 'toplevel',
+  await cdp.send('Tracing.start', { traceConfig: { includedCategories: ['devtools.timeline', 'toplevel', 'blink.user_timing',
     'disabled-by-default-devtools.timeline'], recordMode: 'recordAsMuchAsPossible' }, transferMode: 'ReportEvents' });
   const result = await run();
   await cdp.send('Tracing.end');
   await complete;
   await cdp.detach();
-  return { result, frames: frameStats(events) };
+  return { result, frames: frameStats(events), events };
+}
+
+/**
+ * CPU of the frames that drew a `performance.mark(name)`: for each mark, the
+ * main-thread task it ran in (the animation frame, with its style, layout,
+ * paint and commit) — CPU time (tdur) and wall time, ms.
+ */
+export function markedFrames(events, name) {
+  const names = new Map();
+  for (const e of events) if (e.ph === 'M' && e.name === 'thread_name') names.set(`${e.pid}:${e.tid}`, e.args.name);
+  const isMain = (e) => names.get(`${e.pid}:${e.tid}`) === 'CrRendererMain';
+  const tasks = events.filter((e) => e.ph === 'X' && e.name === 'ThreadControllerImpl::RunTask' && isMain(e));
+  return events.filter((e) => e.name === name && isMain(e)).map((m) => {
+    const t = tasks.find((x) => x.ts <= m.ts && m.ts <= x.ts + x.dur);
+    return t ? { cpu_ms: (t.tdur ?? t.dur) / 1000, wall_ms: t.dur / 1000 } : { cpu_ms: NaN, wall_ms: NaN };
+  });
 }
 
 export function frameStats(events) {

@@ -209,6 +209,15 @@ export class PlotsView extends View {
       this.error(run ? 'no replan yet' : '');
       return;
     }
+    if (run.id !== this.lastRunId && this.deferredRun !== run.id && !this.drawingAll) {
+      // another run (a restart after an edit, a new selection): the scene draws
+      // its plan in this frame, the plots follow in the next one, so the first
+      // new plan is painted without waiting for ten charts (one frame, 16 ms)
+      this.deferredRun = run.id;
+      requestAnimationFrame(() => this.invalidate());
+      return;
+    }
+    this.deferredRun = null;
     const runChanged = run.id !== this.lastRunId || run.version !== this.lastRunVersion;
     const indexChanged = frame.index !== this.lastIndex || run.id !== this.lastRunId;
     const errors = [];

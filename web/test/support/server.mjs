@@ -16,13 +16,13 @@ export function dtmpcBinary() {
   throw new Error('dtmpc binary not found: build it (cmake --build --preset ci) or set DTMPC_BIN');
 }
 
-export async function startServer({ scenario = 'phantom_cleared', args = [], timeoutMs = 60000 } = {}) {
+export async function startServer({ scenario = 'phantom_cleared', args = [], timeoutMs = 60000, webDir = path.join(REPO, 'web/dist') } = {}) {
   const bin = dtmpcBinary();
-  const dist = path.join(REPO, 'web/dist/index.html');
-  if (!fs.existsSync(dist)) throw new Error('web/dist/ is not built: run `node build.mjs` in web/ (or cmake --build)');
+  const dist = path.join(webDir, 'index.html');
+  if (!fs.existsSync(dist)) throw new Error(`${webDir} is not built: run \`node build.mjs\` in web/ (or cmake --build)`);
   const scenarioDir = fs.mkdtempSync(path.join(os.tmpdir(), 'dtmpc-user-scenarios-'));
   const child = spawn(bin, ['serve', scenario, '--port', '0', '--scenario-dir', scenarioDir,
-    '--web-dir', path.join(REPO, 'web/dist'), ...args], { cwd: REPO, stdio: ['ignore', 'pipe', 'pipe'] });
+    '--web-dir', webDir, ...args], { cwd: REPO, stdio: ['ignore', 'pipe', 'pipe'] });
   let out = '';
   let err = '';
   child.stderr.on('data', (d) => { err += d; });
