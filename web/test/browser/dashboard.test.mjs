@@ -235,11 +235,24 @@ test('moving the phantom 5 m closer changes the next plan', async () => {
   const s0 = await app(() => window.dtmpc.editor.doc.agents.find((a) => a.id === 'phantom').s_m);
   const input = page.locator('[data-field="/agents/0/s_m"]');
   await input.fill(String(s0 - 5));
+  // the charts are kept across runs (a rebuild of ten uPlot charts made the frame that
+  // draws the first new plan cost ~80 ms): tag each instance and look for the tags after
+  await app(() => { for (const [id, c] of Object.entries(window.dtmpc.plots.charts)) if (c.u) c.u.dtmpcTag = id; });
   const t0 = Date.now();
   await input.dispatchEvent('change');
   await waitFor((base) => { const e = window.dtmpc.editor; const r = e.runId && e.runId !== base && window.dtmpc.hub.get(e.runId); return r && r.count >= 1 && window.dtmpc.player.runId === r.id; }, base, 'the edited run\'s first replan');
   const ms = Date.now() - t0;
   const edited = await app(() => window.dtmpc.editor.runId);
+  // the plots follow the new run a frame after the scene, in the same chart instances
+  await waitFor((id) => window.dtmpc.plots.lastRunId === id, edited, 'the plots to draw the edited run');
+  const charts = await app(() => {
+    const a = window.dtmpc;
+    const rec = a.player.record;
+    return { tags: Object.entries(a.plots.charts).filter(([, c]) => c.u).map(([id, c]) => [id, c.u.dtmpcTag]),
+      speedSeries: a.plots.charts.speed.u.series.slice(1).map((x) => x.label), branches: rec.branches.map((b) => b.maneuver) };
+  });
+  for (const [id, tag] of charts.tags) assert.equal(tag, id, `chart ${id} was re-created for the new run`);
+  assert.deepEqual(charts.speedSeries, ['executed', ...charts.branches], 'the speed chart shows the new run\'s branches');
   const [a, b] = [await runLogFirst(base), await runLogFirst(edited)];
   assert.ok(Math.abs(a.phantomS - b.phantomS - 5) < 1e-3, `phantom at s = ${a.phantomS} m, then ${b.phantomS} m`);
   let maxDs = 0;
