@@ -25,6 +25,7 @@ struct Prepared {
   std::string name;   ///< scenario name (for the label)
   std::string label;  ///< from the request, may be empty
   std::string base;   ///< pointer prefix of the document in the body ("/document" or "")
+  std::string file;   ///< the named scenario's file ("NAME.json", "NAME.xml"), errors name it
   double realtime_factor = 1.0;
   /// Pointer into the document of each applied choice -> its pointer in the body.
   std::map<std::string, std::string> origin;
@@ -80,7 +81,8 @@ Prepared prepare(const ApiContext& ctx, const nlohmann::json& body) {
     if (!ScenarioStore::valid_name(p.name)) throw field_error("/scenario", "invalid name");
     const std::optional<ScenarioEntry> entry = ctx.store->find(p.name);
     if (!entry) throw field_error("/scenario", "no scenario named '" + p.name + "'");
-    p.document = ctx.store->document(*entry);
+    p.document = ctx.store->document(*entry);  // a CommonRoad file: its conversion
+    p.file = ScenarioStore::file_label(*entry);
   } else {
     p.document = body.at("document");
     if (!p.document.is_object()) throw field_error("/document", "expected a JSON object");
@@ -137,7 +139,7 @@ RunSpec build(const ApiContext& ctx, Prepared p, const std::string& kind,
   RunSpec spec;
   try {
     auto scenario = std::make_shared<Scenario>(
-        ctx.store->build(p.document, p.base.empty() ? p.name + ".json" : "request body"));
+        ctx.store->build(p.document, p.base.empty() ? p.file : "request body"));
     const RunConfig& c = scenario->config;
     if (c.loop.duration_s > kMaxDurationS) {
       throw ScenarioError("request body", "/config/loop/duration_s",
@@ -193,13 +195,23 @@ void register_run_routes(httplib::Server& http, ApiContext& ctx) {
   http.Post(
       "/api/runs", guarded([&ctx, keys](const httplib::Request& req, httplib::Response& res) {
         const nlohmann::json body = parse_body(req);
-        check_body_keys(body, keys({"planner", "backend"}));
+        check_body_keys(body, keys({"planner", "backend", "replaces"}));
         const std::string planner = body.contains("planner") ? get_string(body, "planner") : "";
         const std::string backend = body.contains("backend") ? get_string(body, "backend") : "";
+        // "replaces": a run to stop as this one starts (the editor's restart
+        // with an edit; run_manager.h): only once the new run is valid
+        std::optional<int> replaces;
+        if (body.contains("replaces")) {
+          const nlohmann::json& r = body["replaces"];
+          if (!r.is_number_integer() || r.get<long long>() < 1 || r.get<long long>() > 999999999) {
+            throw field_error("/replaces", "expected a run id (a positive integer)");
+          }
+          replaces = r.get<int>();
+        }
         std::vector<RunSpec> specs;
         specs.push_back(
             build(ctx, prepare(ctx, body), "run", planner, "/planner", backend, "/backend"));
-        send_json(res, 201, started_json(ctx.runs->start(std::move(specs))));
+        send_json(res, 201, started_json(ctx.runs->start(std::move(specs), replaces)));
       }));
 
   http.Post(

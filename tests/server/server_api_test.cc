@@ -77,6 +77,48 @@ TEST_F(ServerApiTest, ScenarioComesWithItsEffectiveConfigAndWorld) {
   EXPECT_EQ(c.Get("/api/scenarios/a.b")->status, 400);
 }
 
+TEST_F(ServerApiTest, CommonRoadFilesAreScenariosAsTheirConversion) {
+  const std::string name = "ZAM_Tutorial-1_1_T-1";
+  const nlohmann::json names = get_json(*server_, "/api/scenarios");
+  EXPECT_NE(std::find(names.begin(), names.end(), name), names.end());
+  const nlohmann::json details = get_json(*server_, "/api/scenarios?details=1");
+  std::set<std::string> commonroad;
+  for (const nlohmann::json& e : details) {
+    if (e.at("format") == "commonroad") commonroad.insert(e.at("name").get<std::string>());
+  }
+  std::set<std::string> files;
+  for (const auto& f :
+       fs::directory_iterator(std::string(DTMPC_SOURCE_DIR) + "/scenarios/commonroad")) {
+    if (f.path().extension() == ".xml") files.insert(f.path().stem().string());
+  }
+  EXPECT_EQ(commonroad, files);
+
+  const nlohmann::json s = get_json(*server_, "/api/scenarios/" + name);
+  EXPECT_EQ(s.at("format"), "commonroad");
+  EXPECT_EQ(s.at("file"), name + ".xml");
+  ASSERT_TRUE(s.at("import_warnings").is_array());
+  // the importer's JSON document: it validates like any edit, its world is the file's
+  const nlohmann::json& doc = s.at("document");
+  EXPECT_TRUE(doc.contains("commonroad")) << doc.dump().substr(0, 300);
+  EXPECT_EQ(post_json(*server_, "/api/validate", doc)->status, 200);
+  EXPECT_EQ(s.at("effective").at("world").at("agents").size(), doc.at("agents").size());
+
+  // a run of the named file plans its conversion
+  httplib::Result r = post_json(*server_, "/api/runs", {{"scenario", name}});
+  ASSERT_EQ(r->status, 201) << r->body;
+  const int id = nlohmann::json::parse(r->body).at("run_id").get<int>();
+  EXPECT_EQ(wait_for_state(id, {"finished", "failed", "stopped"}).at("state"), "finished");
+
+  // a user .xml that does not import is named with its reason, not a 500
+  { std::ofstream(user_->path() / "broken_cr.xml") << "<commonRoad><oops/>"; }
+  httplib::Client c = server_->client();
+  httplib::Result bad = c.Get("/api/scenarios/broken_cr");
+  ASSERT_TRUE(bad);
+  EXPECT_EQ(bad->status, 422) << bad->body;
+  EXPECT_NE(bad->body.find("broken_cr.xml"), std::string::npos) << bad->body;
+  fs::remove(user_->path() / "broken_cr.xml");
+}
+
 TEST_F(ServerApiTest, ValidateAnswers200Or422WithPointer) {
   nlohmann::json doc = scenario_file("phantom_cleared");
   httplib::Result ok = post_json(*server_, "/api/validate", doc);
@@ -175,6 +217,43 @@ TEST_F(ServerApiTest, RunRequestsAreValidatedWithPointers) {
   doc = scenario_file("phantom_cleared");
   doc["duration_s"] = 1e6;
   EXPECT_EQ(status_and_pointer({{"document", doc}}).first, 422);
+}
+
+TEST_F(ServerApiTest, AnEditReplacesTheRunningRunOnlyWhenValid) {
+  // the editor's restart: the old run (real time, so still running) is
+  // stopped by the request that starts its replacement, not before
+  httplib::Result r =
+      post_json(*server_, "/api/runs", {{"scenario", "phantom_cleared"}, {"realtime_factor", 1}});
+  ASSERT_EQ(r->status, 201) << r->body;
+  const int old_id = nlohmann::json::parse(r->body).at("run_id");
+  nlohmann::json bad = scenario_file("phantom_cleared");
+  bad["agents"][0]["existence_probability"] = 1.5;
+  r = post_json(*server_, "/api/runs", {{"document", bad}, {"replaces", old_id}});
+  EXPECT_EQ(r->status, 422) << r->body;
+  EXPECT_EQ(get_json(*server_, "/api/runs/" + std::to_string(old_id)).at("state"), "running");
+  r = post_json(*server_, "/api/runs", {{"scenario", "phantom_cleared"}, {"replaces", "one"}});
+  EXPECT_EQ(r->status, 422);
+  EXPECT_NE(r->body.find("/replaces"), std::string::npos) << r->body;
+
+  r = post_json(*server_, "/api/runs",
+                {{"scenario", "phantom_cleared"}, {"replaces", old_id}, {"realtime_factor", 0}});
+  ASSERT_EQ(r->status, 201) << r->body;
+  const int new_id = nlohmann::json::parse(r->body).at("run_id");
+  EXPECT_EQ(wait_for_state(old_id, {"finished", "failed", "stopped"}).at("state"), "stopped");
+  const nlohmann::json run = wait_for_state(new_id, {"finished", "failed", "stopped"});
+  EXPECT_EQ(run.at("state"), "finished") << run;
+  EXPECT_EQ(run.at("replans"), 10);  // phantom_cleared: 4 s, k t_s = 0.4 s
+  // replacing a run that has ended changes nothing
+  r = post_json(*server_, "/api/runs",
+                {{"scenario", "phantom_cleared"},
+                 {"replaces", old_id},
+                 {"realtime_factor", 0},
+                 {"overrides", {{"loop.duration_s", 0.8}}}});
+  ASSERT_EQ(r->status, 201) << r->body;
+  EXPECT_EQ(
+      wait_for_state(nlohmann::json::parse(r->body).at("run_id"), {"finished", "failed", "stopped"})
+          .at("state"),
+      "finished");
 }
 
 TEST_F(ServerApiTest, RunEndsWithTheLogOfDtmpcRun) {
