@@ -102,6 +102,7 @@ add_library(dtmpc_server
   server/event_stream.cc
   server/http_security.cc
   server/planner_lanes.cc
+  server/replan_event.cc
   server/run_manager.cc
   server/run_routes.cc
   server/scenario_routes.cc

@@ -1,10 +1,10 @@
 #include "serve_dds.h"
 
-#include <cstdio>
 #include <iostream>
 
 #include "dtmpc/io/run_log.h"
 #include "dtmpc/scenario/scenario_loader.h"
+#include "dtmpc/server/replan_event.h"
 #include "dtmpc/server/scenario_store.h"
 
 #include "dds_options.h"
@@ -34,21 +34,6 @@ std::shared_ptr<const Scenario> serve_dds_scenario(const ArgParser& p, server::S
 }
 
 dds_domainid_t serve_dds_domain(const ArgParser& p) { return configure_dds(p, "serve", false); }
-namespace {
-
-/// Wall clock [ms since the Unix epoch] with 3 decimals, as the in-process `replan` events'
-/// emitted_unix_ms (the page's replan-to-browser latency).
-std::string unix_ms_now_text() {
-  const long long us = std::chrono::duration_cast<std::chrono::microseconds>(
-                           std::chrono::system_clock::now().time_since_epoch())
-                           .count();
-  char text[32];
-  std::snprintf(text, sizeof text, "%lld.%03lld", us / 1000, us % 1000);
-  return text;
-}
-
-}  // namespace
-
 WireRuns::WireRuns(server::DashboardServer& dashboard, std::shared_ptr<const Scenario> scenario,
                    dds_domainid_t domain)
     : dashboard_(dashboard),
@@ -132,11 +117,7 @@ void WireRuns::on_record(const nlohmann::json& record, const dds::PlanSource& so
   ++s.replans;
   s.t_s = record.value("t_s", s.t_s);
   s.last_plan = made;
-  const std::string body = record.dump();
-  std::string data = "{\"emitted_unix_ms\":" + unix_ms_now_text() +
-                     ",\"run_id\":" + std::to_string(s.run_id) + ",";
-  data.append(body, 1, std::string::npos);
-  events_->publish("replan", s.run_id, data, made);
+  events_->publish("replan", s.run_id, replan_event_data(s.run_id, record), made);
 }
 
 void WireRuns::on_reject(const std::string& error) {

@@ -1,11 +1,11 @@
 #include "dtmpc/server/run_manager.h"
 
 #include <chrono>
-#include <cstdio>
 #include <ctime>
 
 #include "dtmpc/io/run_log.h"
 #include "dtmpc/scenario/scenario_loader.h"
+#include "dtmpc/server/replan_event.h"
 #include "dtmpc/sim/closed_loop.h"
 
 namespace dtmpc::server {
@@ -78,20 +78,6 @@ double thread_cpu_ms() {
   timespec ts{};
   ::clock_gettime(CLOCK_THREAD_CPUTIME_ID, &ts);
   return ts.tv_sec * 1e3 + ts.tv_nsec * 1e-6;
-}
-
-/// Wall clock [ms since the Unix epoch] with microsecond resolution, written
-/// with 3 decimals: the page subtracts it from its own arrival time to measure
-/// the replan-to-browser latency (target p95 <= 5 ms), which whole
-/// milliseconds would quantise by up to 1 ms.
-std::string unix_ms_text() {
-  const auto us = std::chrono::duration_cast<std::chrono::microseconds>(
-                      std::chrono::system_clock::now().time_since_epoch())
-                      .count();
-  char text[32];
-  std::snprintf(text, sizeof text, "%lld.%03lld", static_cast<long long>(us / 1000),
-                static_cast<long long>(us % 1000));
-  return text;
 }
 
 }  // namespace
@@ -216,11 +202,7 @@ void RunManager::execute(std::shared_ptr<SseBroadcaster> events,
       origin = SteadyClock::now();
       result = run_closed_loop(scenario, {}, [&](const RunResult& r, int i) {
         const SteadyClock::time_point made = SteadyClock::now();
-        const std::string body = step_to_json(r, i).dump();
-        std::string data = "{\"emitted_unix_ms\":" + unix_ms_text() +
-                           ",\"run_id\":" + std::to_string(run->id) + ",";
-        data.append(body, 1, std::string::npos);
-        events->publish("replan", run->id, data, made);
+        events->publish("replan", run->id, replan_event_data(run->id, step_to_json(r, i)), made);
         const ReplanContext& c = r.contexts[i];
         const double t =
             c.num_ticks > 0 ? r.ticks[c.first_tick + c.num_ticks - 1].time_s : r.steps[i].time_s;
