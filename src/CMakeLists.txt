@@ -64,6 +64,7 @@ add_library(dtmpc_lib
   plot/table.cc
   results/bench_section.cc
   results/bench_tables.cc
+  results/claims.cc
   results/cpp_declarations.cc
   results/equation_map.cc
   results/fov_section.cc
@@ -137,6 +138,7 @@ add_executable(dtmpc
   cli/run_options.cc
   cli/serve.cc
   cli/sim.cc
+  cli/sensitivity.cc
   cli/sweep.cc
 )
 # Cyclone DDS: the DDS node and simulator (src/dds) and the version report (cli/build_info.cc).

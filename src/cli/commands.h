@@ -12,6 +12,7 @@ int compare_command(int argc, char** argv, int first);
 int bench_command(int argc, char** argv, int first);
 int report_command(int argc, char** argv, int first);
 int sweep_command(int argc, char** argv, int first);
+int sensitivity_command(int argc, char** argv, int first);
 int serve_command(int argc, char** argv, int first);
 int node_command(int argc, char** argv, int first);
 int sim_command(int argc, char** argv, int first);

@@ -49,6 +49,8 @@ constexpr Command kCommands[] = {
     {"report", "regenerate docs/results.md and its figures", dtmpc::cli::report_command},
     {"sweep", "scenarios over many noise seeds: failed replans by cause",
      dtmpc::cli::sweep_command},
+    {"sensitivity", "DT-MPC vs conventional over configuration cells and seeds",
+     dtmpc::cli::sensitivity_command},
     {"serve", "browser dashboard (cpp-httplib)", dtmpc::cli::serve_command},
     {"node", "Cyclone DDS node speaking ROS 2 wire conventions", dtmpc::cli::node_command},
     {"sim", "closed-loop simulation with the plans of a node over DDS (--dds)",

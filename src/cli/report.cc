@@ -35,6 +35,9 @@ int report_command(int argc, char** argv, int first) {
            "replanning budget of the report's runs (solver.time_budget_s); 0 keeps the "
            "scenarios' real-time budget, which makes the figures depend on the machine's load",
            "5");
+  p.flag("wall-clock",
+         "measure the replanning budget in wall-clock time instead of solver iterations "
+         "(solver.budget_mode wall_clock: the figures then depend on the machine's load)");
   p.option("paper", "FILE.tex", "also list the paper's labels that no header cites");
   p.flag("quiet", "no progress output");
   if (!p.parse(argc, argv, first)) return 0;
@@ -47,6 +50,7 @@ int report_command(int argc, char** argv, int first) {
   o.quick = p.has("quick");
   o.paper_tex = p.maybe("paper").value_or("");
   o.time_budget_s = p.get_double("time-budget");
+  o.deterministic = !p.has("wall-clock");
   if (!(o.time_budget_s >= 0.0)) throw UsageError("--time-budget must be >= 0");
   if (o.skip_bench && !o.bench_json.empty()) {
     throw UsageError("--skip-bench and --bench-json exclude each other");

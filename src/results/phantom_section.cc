@@ -22,6 +22,11 @@
 
 namespace dtmpc::results {
 
+namespace {
+/// A chance margin below this counts as an active constraint [m].
+constexpr double kBindingMarginM = 0.05;
+}  // namespace
+
 void phantom_section(Document& doc, const RunRecord& dt_cleared, const RunRecord& cv_cleared,
                      const RunRecord& dt_persistent, const RunRecord& cv_persistent) {
   doc.section(
@@ -80,24 +85,79 @@ void phantom_section(Document& doc, const RunRecord& dt_cleared, const RunRecord
                fixed(s.final_speed_mps, 2), std::to_string(s.collisions)});
   }
   md += t.to_markdown() + "\n";
-  // The paper's claim (Fig. 7a and 7b): DT-MPC reacts more comfortably than
-  // the conventional planner, i.e. brakes less and keeps more speed.
-  auto check = [&doc](const RunRecord& dt, const RunRecord& cv, const char* figure) {
-    const RunSummary& d = dt.result.summary;
-    const RunSummary& c = cv.result.summary;
-    if (!(d.max_decel_mps2 < c.max_decel_mps2)) {
-      doc.claim(dt.scenario.name + ": DT-MPC's max deceleration (" + fixed(d.max_decel_mps2, 2) +
-                " m/s²) is not below the conventional planner's (" + fixed(c.max_decel_mps2, 2) +
-                " m/s²); the paper's " + figure + " shows DT-MPC braking less.");
+  // The paper's claim (Fig. 7a and 7b) is checked in the claim table
+  // (results/claims.h: phantom_comfort_claim, phantom_safety_claim). What
+  // binds: the executed acceleration and, per replan, the smallest chance
+  // margin of the accepted plan (the Z-plan's follow-drive constraint behind
+  // the detection, eq:chance_constraints_braking_delta, on the shared prefix
+  // 0..2k that both planners have), with the replans where it is active.
+  for (const auto& [dt, cv] :
+       {std::pair{&dt_cleared, &cv_cleared}, std::pair{&dt_persistent, &cv_persistent}}) {
+    const std::string name = dt->scenario.name;
+    Figure accel, margin;
+    const double D = std::max(duration_of(*dt), duration_of(*cv));
+    accel.set_title(name + ": executed acceleration")
+        .set_x_label("t", "s")
+        .set_y_label("a", "m/s²")
+        .set_x_range(0.0, D)
+        .set_legend(plot::LegendPosition::kBottomRight);
+    margin.set_title(name + ": smallest chance margin of each accepted plan")
+        .set_x_label("t", "s")
+        .set_y_label("margin", "m")
+        .set_x_range(0.0, D)
+        .set_legend(plot::LegendPosition::kTopLeft);
+    plot::Band binding{.label = "DT-MPC: a chance constraint active (margin < " +
+                                plot::format_number(kBindingMarginM, 3) + " m)",
+                       .color = std::string(plot::okabe_ito::kOrange),
+                       .opacity = 0.18};
+    int binding_replans = 0;
+    for (size_t i = 0; i < dt->result.steps.size(); ++i) {
+      const PlannerStep& p = dt->result.steps[i];
+      const double t0 = p.time_s;
+      const double t1 = i + 1 < dt->result.steps.size() ? dt->result.steps[i + 1].time_s : D;
+      if (p.solved && p.evaluation.min_chance_margin_m < kBindingMarginM) {
+        ++binding_replans;
+        binding.x.insert(binding.x.end(), {t0, t1, kNaN});
+        binding.lower.insert(binding.lower.end(), {-10.0, -10.0, kNaN});
+        binding.upper.insert(binding.upper.end(), {4.0, 4.0, kNaN});
+      }
     }
-    if (!(d.min_speed_mps > c.min_speed_mps)) {
-      doc.claim(dt.scenario.name + ": DT-MPC's minimum speed (" + fixed(d.min_speed_mps, 2) +
-                " m/s) is not above the conventional planner's (" + fixed(c.min_speed_mps, 2) +
-                " m/s); the paper's " + figure + " shows DT-MPC keeping more speed.");
+    accel.set_y_range(-10.0, 4.0).add_band(std::move(binding));
+    for (const RunRecord* r : {dt, cv}) {
+      Series a{.label = planner_label(*r),
+               .color = planner_color(*r),
+               .width = 2.0,
+               .dashed = is_conventional(*r)};
+      for (const Tick& t : r->result.ticks) {
+        a.x.push_back(t.time_s);
+        a.y.push_back(t.accel_mps2);
+      }
+      accel.add_line(std::move(a));
+      Series m{.label = planner_label(*r),
+               .color = planner_color(*r),
+               .width = 1.5,
+               .dashed = is_conventional(*r),
+               .markers = true};
+      for (const PlannerStep& p : r->result.steps) {
+        m.x.push_back(p.time_s);
+        m.y.push_back(p.solved ? p.evaluation.min_chance_margin_m : kNaN);
+      }
+      margin.add_line(std::move(m));
     }
-  };
-  check(dt_cleared, cv_cleared, "Fig. 7a");
-  check(dt_persistent, cv_persistent, "Fig. 7b");
+    const std::string runs = run_list({dt, cv});
+    doc.figure(name + "_accel.svg", accel, name + " executed acceleration",
+               "Executed acceleration of DT-MPC and the conventional planner; shaded: replans of "
+               "DT-MPC whose accepted plan has a chance constraint active (" +
+                   std::to_string(binding_replans) + " of " +
+                   std::to_string(dt->result.steps.size()) + " replans). Scenario `" + name +
+                   "`; produced by `dtmpc report` from " + runs + ".");
+    doc.figure(name + "_margin.svg", margin, name + " chance margins",
+               "Smallest chance margin of each accepted plan (the Z-plan's stop constraints on "
+               "the shared prefix 0..2k; here the follow-drive constraint behind the detection, "
+               "identical for both planners). DT-MPC's maneuver weights are the detection's "
+               "existence probability, 0.5 / 0.5 until the perception resolves it. Scenario `" +
+                   name + "`; produced by `dtmpc report` from " + runs + ".");
+  }
 }
 
 }  // namespace dtmpc::results

@@ -31,6 +31,9 @@ RunRecord Runner::prepare(const RunSpec& spec) const {
     r.spec.overrides.push_back("solver.time_budget_s=" +
                                plot::format_number(options_.time_budget_s, 6));
   }
+  if (options_.deterministic && !r.scenario.config.solver.deterministic()) {
+    r.spec.overrides.push_back("solver.budget_mode=iterations");
+  }
   if (r.spec.overrides.size() != spec.overrides.size()) {
     r.scenario = load_scenario(spec.scenario, r.spec.overrides);
   }

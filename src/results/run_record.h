@@ -39,7 +39,7 @@ class Runner {
   /// Loads the scenario of `spec` with the report's overrides (quick
 
   /// Loads the scenario of `spec` with the report's overrides (quick
-  /// duration, time budget).
+  /// duration, time budget, budget mode).
   RunRecord prepare(const RunSpec& spec) const;
 
   /// Runs a prepared record in closed loop.

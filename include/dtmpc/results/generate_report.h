@@ -3,10 +3,15 @@
 // runs of the shipped scenarios, so every number and curve in the document can
 // be reproduced with one command (and changes when the planner changes):
 //
+//   0. the claim table: one row per qualitative claim of the abstract and
+//      Section VII with the measured numbers, pass/fail and the commands
+//      (results/claims.h);
 //   1. phantom_cleared / phantom_persistent: executed speed of DT-MPC and the
 //      conventional planner over time, with max deceleration, min speed and
-//      max |jerk| (paper Sec. VII-C, Fig. 7a/7b);
-//   2. s_shape_two_groups / corner_180_two_groups: equal-aspect maps with the
+//      max |jerk|, the executed acceleration and each plan's smallest chance
+//      margin (paper Sec. VII-C, Fig. 7a/7b);
+//   2. s_shape_two_groups / corner_180_two_groups (and their conventional
+//      runs, for the claim table): equal-aspect maps with the
 //      corridor, the obstacles in their group colours (real: solid, not real:
 //      dashed), the executed path and, at three replan instants, the plan
 //      branches in their maneuver colours with the shared prefix 0..2k drawn
@@ -59,6 +64,11 @@ struct ReportOptions {
   /// counts the replans that exceeded the scenario's own budget. 0 keeps the
   /// scenarios' budget.
   double time_budget_s = 5.0;
+  /// Count that budget in solver iterations (solver.budget_mode =
+  /// "iterations", shown in every command) rather than wall-clock time, so
+  /// that the runs, the figures and the claim table are the same on any
+  /// machine and under any load. `dtmpc report --wall-clock` clears it.
+  bool deterministic = true;
   /// Optional LaTeX source of the paper: lists its labels that no header cites.
   std::string paper_tex;
   /// The command line shown in the document's header ("dtmpc report ...").
