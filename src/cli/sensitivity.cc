@@ -156,9 +156,10 @@ void write_scenario(const std::string& out_dir, const std::string& scenario, con
       .set_y_label("Δ max decel", "m/s²")
       .set_x_range(-0.5, static_cast<double>(results.size()) - 0.5)
       .set_legend(plot::LegendPosition::kTopRight);
+  // Separated by NaN, so only the markers are drawn.
   plot::Series dots{.label = "one seed",
                     .color = std::string(plot::okabe_ito::kBlue),
-                    .width = 0.0,
+                    .width = 1.0,
                     .markers = true};
   plot::Series medians{.label = "median",
                        .color = std::string(plot::okabe_ito::kVermillion),

@@ -336,7 +336,7 @@ TEST(Report, QuickReportWritesResultsAndWellFormedFigures) {
   int progress_lines = 0;
   const ReportSummary s = generate_report(o, [&](const std::string&) { ++progress_lines; });
   EXPECT_GT(progress_lines, 10);
-  EXPECT_EQ(s.runs.size(), 12u);
+  EXPECT_EQ(s.runs.size(), 14u);  // with the conventional runs of the two-group scenarios
   const fs::path results = fs::path(o.out_dir) / "results.md";
   ASSERT_TRUE(fs::exists(results));
   ASSERT_FALSE(s.files.empty());
@@ -349,7 +349,7 @@ TEST(Report, QuickReportWritesResultsAndWellFormedFigures) {
        ++it) {
     referenced.insert((*it)[1].str());
   }
-  EXPECT_GE(referenced.size(), 14u);
+  EXPECT_GE(referenced.size(), 18u);
   for (const std::string& f : referenced) {
     const fs::path p = fs::path(o.out_dir) / f;
     ASSERT_TRUE(fs::exists(p)) << f;
@@ -363,10 +363,11 @@ TEST(Report, QuickReportWritesResultsAndWellFormedFigures) {
   }
   // Sections, captions naming their commands, the equation map, the bench hint.
   for (const char* needle :
-       {"Quick report", "## 1.", "## 2.", "## 3.", "## 4.", "## 5.", "## 6.",
-        "`dtmpc run phantom_cleared --set loop.planner=conventional", "sensor.range_m=30",
-        "t_intersection_rule_violation", "dtmpc bench --json", "`eq:braking_dist`",
-        "`braking_distance`", "`eq:collision_ellipse`", "`eq:mpcc_error`", "## All runs"}) {
+       {"Quick report", "## Claims of the paper", "not checked (quick)", "## 1.", "## 2.", "## 3.",
+        "## 4.", "## 5.", "## 6.", "`dtmpc run phantom_cleared --set loop.planner=conventional",
+        "sensor.range_m=30", "t_intersection_rule_violation", "dtmpc bench --json",
+        "`eq:braking_dist`", "`braking_distance`", "`eq:collision_ellipse`", "`eq:mpcc_error`",
+        "## All runs"}) {
     EXPECT_NE(md.find(needle), std::string::npos) << needle;
   }
   // Every figure is followed by a caption that names the producing command.
