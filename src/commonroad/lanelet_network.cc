@@ -119,7 +119,9 @@ std::optional<LaneletPath> LaneletNetwork::shortest_path(
   came[from] = {from, PathStep::Via::kStart, 0.0};
   open.push({0.0, from});
   while (!open.empty()) {
-    const auto [c, id] = open.top();
+    // Not a structured binding: clang 14 cannot capture one in the lambda below.
+    const double c = open.top().first;
+    const std::string id = open.top().second;
     open.pop();
     if (c > cost[id]) continue;
     if (goal.count(id)) {
