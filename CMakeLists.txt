@@ -16,15 +16,19 @@ option(DTMPC_BUILD_TESTS "Build the GoogleTest suite" ON)
 add_library(dtmpc_warnings INTERFACE)
 # -Wno-restrict: GCC 12 reports false positives inside libstdc++'s
 # std::string concatenation at -O3 (GCC bug 105329).
-target_compile_options(dtmpc_warnings INTERFACE -Wall -Wextra -Wpedantic -Wno-restrict
+target_compile_options(dtmpc_warnings INTERFACE -Wall -Wextra -Wpedantic $<$<CXX_COMPILER_ID:GNU>:-Wno-restrict>
                        $<$<BOOL:${DTMPC_WARNINGS_AS_ERRORS}>:-Werror>)
 
 list(APPEND CMAKE_MODULE_PATH ${CMAKE_CURRENT_SOURCE_DIR}/cmake)
 include(Dependencies)
+include(Sanitizers)
 
 add_subdirectory(src)
 if(DTMPC_BUILD_TESTS)
   enable_testing()
   add_subdirectory(tests)
+endif()
+if(DTMPC_FUZZ)
+  add_subdirectory(tests/fuzz)
 endif()
 add_subdirectory(web)

@@ -129,6 +129,11 @@ bool decode(const msg::Odometry& in, EgoMeasurement* out, std::string* error) {
   }
   const double norm2 = q.x * q.x + q.y * q.y + q.z * q.z + q.w * q.w;
   if (!(norm2 > 1e-12)) return c.fail("pose.pose.orientation", "must be a non-zero quaternion");
+  // Finite components can still overflow the norm (1e200^2 = inf), and the yaw below would be NaN.
+  if (!std::isfinite(norm2)) {
+    return c.fail("pose.pose.orientation",
+                  "must be a quaternion of finite norm, got squared norm " + format(norm2));
+  }
   // Yaw of the (normalised) quaternion: rotation about z of the Z-Y-X Euler angles.
   const double yaw =
       std::atan2(2.0 * (q.w * q.z + q.x * q.y), norm2 - 2.0 * (q.y * q.y + q.z * q.z));

@@ -47,6 +47,11 @@ struct AppliedOverride {
 
 AppliedOverride apply_override(json& config, const std::string& text, const std::string& file) {
   const std::string label = "override " + json_quoted(text) + ": ";
+  try {
+    (void)json(text).dump();  // a value kept as a string must be writable to the run log
+  } catch (const json::type_error&) {
+    fail(file, "/config", label + "not valid UTF-8 text");
+  }
   const std::size_t eq = text.find('=');
   if (eq == std::string::npos || eq == 0) {
     fail(file, "/config", label + "expected dotted.path=value");

@@ -44,7 +44,11 @@ std::size_t edit_distance(std::string_view a, std::string_view b) {
 
 }  // namespace
 
-std::string json_quoted(std::string_view s) { return json(std::string(s)).dump(); }
+// Invalid UTF-8 (an override or a file name from the command line) is shown as U+FFFD instead of
+// making dump() throw while an error message is being built.
+std::string json_quoted(std::string_view s) {
+  return json(std::string(s)).dump(-1, ' ', false, json::error_handler_t::replace);
+}
 
 std::string pointer_child(const std::string& path, std::string_view key) {
   std::string out = path;

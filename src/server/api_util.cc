@@ -7,7 +7,10 @@ namespace dtmpc::server::internal {
 void send_json(httplib::Response& res, int status, const nlohmann::json& body) {
   res.status = status;
   res.set_header("Cache-Control", "no-store");
-  res.set_content(body.dump(), "application/json");
+  // An error message may quote bytes of the request that are not UTF-8 (a JSON syntax error
+  // shows the token it stopped at): they go out as U+FFFD rather than make dump() throw.
+  res.set_content(body.dump(-1, ' ', false, nlohmann::json::error_handler_t::replace),
+                  "application/json");
 }
 
 void send_error(httplib::Response& res, const ApiError& error) {

@@ -7,7 +7,7 @@ target_link_libraries(dds_msg_idl_test PRIVATE dtmpc_msg_idl)
 target_compile_definitions(dds_msg_idl_test
   PRIVATE DTMPC_MSGS_DIR="${PROJECT_SOURCE_DIR}/src/dds/dtmpc_msgs")
 
-dtmpc_test(dds_adapter_test adapter_test.cc)
+dtmpc_test(dds_adapter_test adapter_test.cc fuzz_findings_test.cc)
 target_link_libraries(dds_adapter_test PRIVATE dtmpc_dds)
 
 # DDS domain ids of the tests (each test its own): 100-104 serialization_test.
