@@ -23,6 +23,9 @@ packages=(
   libgtest-dev libgmock-dev  # GoogleTest
   libbenchmark-dev       # Google Benchmark
   slurm-wlm munge        # Slurm + munge: dtmpc campaign --slurm; the test starts a one-node cluster
+  # clang 14 with its sanitizer and libFuzzer runtimes (only a recommendation of clang, hence
+  # named): the sanitize preset, scripts/sanitize.sh and scripts/fuzz.sh (docs/robustness.md).
+  clang libclang-rt-14-dev
 )
 # Dashboard front end (web/): Node.js >= 18 with npm runs `npm ci` and the web
 # build. A node/npm already on PATH (e.g. NodeSource's nodejs, which bundles npm)
