@@ -192,5 +192,42 @@ TEST(CampaignSmokeSpec, ParsesAndCoversTwoScenarios) {
   EXPECT_LE(spec.total_episodes(), 60);
 }
 
+// The acceptance audits of docs/campaigns.md ("Measured"): 2,000 episodes each, deterministic
+// budget mode, and every randomized value lands in the scenario within its range.
+TEST(CampaignAuditSpecs, TwoThousandEpisodesPerScenarioInIterationsMode) {
+  const struct {
+    const char* spec;
+    const char* scenario;
+    double duration_s, ego_s_m, speed_lo, speed_hi, range_lo, range_hi;
+  } audits[] = {
+      {"audit_phantom_cleared", "phantom_cleared", 4.0, 10.0, 8.0, 11.5, 40.0, 100.0},
+      {"audit_phantom_persistent", "phantom_persistent", 6.0, 10.0, 8.0, 11.5, 40.0, 100.0},
+      {"audit_limited_fov", "limited_fov_intersection", 12.0, 20.0, 8.0, 13.89, 20.0, 70.0},
+  };
+  for (const auto& a : audits) {
+    SCOPED_TRACE(a.spec);
+    const CampaignSpec spec = read_campaign_spec(std::string(DTMPC_TEST_SOURCE_DIR) +
+                                                 "/scenarios/campaigns/" + a.spec + ".json");
+    ASSERT_EQ(spec.entries.size(), 1u);
+    EXPECT_EQ(spec.entries[0].label, a.scenario);
+    EXPECT_EQ(spec.total_episodes(), 2000);
+    const std::vector<EpisodeId> ids = all_episodes(spec);
+    for (const EpisodeId& id : {ids.front(), ids[1000], ids.back()}) {
+      const Scenario s = episode_scenario(spec, id);
+      EXPECT_EQ(s.config.solver.budget_mode, BudgetMode::kIterations);
+      EXPECT_EQ(s.config.loop.duration_s, a.duration_s);
+      EXPECT_EQ(s.ego.s_m, a.ego_s_m);
+      EXPECT_GE(s.ego.speed_mps, a.speed_lo);
+      EXPECT_LE(s.ego.speed_mps, a.speed_hi);
+      EXPECT_GE(s.config.sensor.range_m, a.range_lo);
+      EXPECT_LE(s.config.sensor.range_m, a.range_hi);
+      if (!s.agents.empty()) {
+        EXPECT_GE(s.agents[0].existence_probability, 0.2);
+        EXPECT_LE(s.agents[0].existence_probability, 0.8);
+      }
+    }
+  }
+}
+
 }  // namespace
 }  // namespace dtmpc
