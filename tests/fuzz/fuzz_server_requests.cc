@@ -21,6 +21,10 @@
 #include <httplib.h>
 #include <nlohmann/json.hpp>
 
+// glibc's <resolv.h>, included by httplib.h, defines `_res` as a macro; Eigen (through the dtmpc
+// headers below) uses `_res` as a parameter name (as in src/server/api.h).
+#undef _res
+
 #include "dtmpc/server/dashboard_server.h"
 
 namespace {
