@@ -19,3 +19,10 @@ dtmpc_fuzz_target(fuzz_dds_samples dtmpc_dds dtmpc_fuzz_cdr)
 # The seed corpora from scenarios/ (an ordinary program).
 add_executable(make_seeds make_seeds.cc)
 target_link_libraries(make_seeds PRIVATE dtmpc_dds dtmpc_fuzz_cdr dtmpc_warnings)
+
+# A brief run of every target (10 s each from the seed corpora) as part of the sanitize suite.
+# Not in scripts/test.sh: the ci preset builds with g++ and no instrumentation.
+add_test(NAME fuzz.smoke
+         COMMAND bash ${PROJECT_SOURCE_DIR}/scripts/fuzz.sh --build ${CMAKE_BINARY_DIR}
+                 --seconds 10 --out ${CMAKE_BINARY_DIR}/fuzz-smoke)
+set_tests_properties(fuzz.smoke PROPERTIES LABELS fuzz TIMEOUT 300)
