@@ -14,7 +14,7 @@
 # (machines that refuse setrlimit).
 #
 # With Docker instead: docker build -f docker/Dockerfile -t dtmpc . &&
-#   docker run --rm dtmpc && docker run --rm dtmpc bash scripts/test.sh
+#   docker run --rm dtmpc dtmpc run && docker run --rm dtmpc bash scripts/test.sh
 set -euo pipefail
 cd "$(dirname "$0")/.."
 
@@ -51,12 +51,15 @@ fi
 t1=$(seconds)
 podman build --isolation chroot -f docker/Dockerfile -t "$image" .
 report "podman build docker/Dockerfile" "ok" $(($(seconds) - t1))
+size=$(podman image inspect --format '{{.Size}}' "$image")
+report "image $image" "$((size / 1000000)) MB" 0
 
 container=$(buildah from "$image")
 trap 'buildah rm "$container" >/dev/null' EXIT
 t2=$(seconds)
-# The image's default command, headless: the closed-loop run of the default scenario.
-buildah run --isolation chroot "$container" -- ./build/release/src/dtmpc run
+# The main job, headless: the closed-loop run of the default scenario. (The image's
+# default command serves the dashboard instead and runs until stopped.)
+buildah run --isolation chroot "$container" -- dtmpc run
 report "main job (dtmpc run)" "ok" $(($(seconds) - t2))
 
 t3=$(seconds)
