@@ -21,20 +21,20 @@ services:
     build:
       context: ..
       dockerfile: docker/Dockerfile
-    command: ["./build/release/src/dtmpc", "node", "${DTMPC_SCENARIO:-phantom_cleared}"]
+    command: ["dtmpc", "node", "${DTMPC_SCENARIO:-phantom_cleared}"]
     restart: unless-stopped
 
   sim:
     <<: *dtmpc
     # Either process may start first: the sim waits up to --wait-for-node for a node.
-    command: ["./build/release/src/dtmpc", "sim", "--dds", "${DTMPC_SCENARIO:-phantom_cleared}",
+    command: ["dtmpc", "sim", "--dds", "${DTMPC_SCENARIO:-phantom_cleared}",
               "--realtime-factor", "1", "--wait-for-node", "300", "--out", "/out/sim.json"]
     volumes: ["./out:/out"]
 
   dashboard:
     <<: *dtmpc
     # The browser dashboard showing what the node publishes (issue 9 with `serve --dds`).
-    command: ["./build/release/src/dtmpc", "serve", "--dds", "--bind", "0.0.0.0"]
+    command: ["dtmpc", "serve", "--dds", "--bind", "0.0.0.0"]
     ports: ["127.0.0.1:8080:8080"]
 
   ros2:
