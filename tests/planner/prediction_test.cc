@@ -1,0 +1,59 @@
+// predict_object (planner/prediction.h): which samples carry the follow-drive
+// constraint (eq:chance_constraints_braking_delta). Closed forms on the
+// straight road of scenarios/follow_drive.json (route "road" along +x).
+
+#include "dtmpc/planner/prediction.h"
+
+#include <gtest/gtest.h>
+
+#include "dtmpc/scenario/scenario_loader.h"
+
+namespace dtmpc {
+namespace {
+
+PerceivedObject on_road(double s_m, double speed_mps) {
+  PerceivedObject o;
+  o.id = "car";
+  o.route = "road";
+  o.group = "car";
+  o.x_m = s_m;
+  o.s_on_route_m = s_m;
+  o.speed_mps = speed_mps;
+  o.covariance = Eigen::Matrix2d::Identity() * 0.04;
+  return o;
+}
+
+constexpr double kEgoS = 10.0;  // the ego of follow_drive.json
+constexpr int kSteps = 60;
+constexpr double kDt = 0.1;
+
+TEST(PredictObject, AVehicleAheadInTheEgoLaneIsFollowedOnEverySample) {
+  const Scenario sc = load_scenario("follow_drive");
+  const ObjectPrediction p = predict_object(on_road(45.0, 9.0), sc, kEgoS, kSteps, kDt);
+  ASSERT_EQ(p.samples.size(), kSteps + 1u);
+  for (int i = 0; i <= kSteps; ++i) {
+    EXPECT_NEAR(p.samples[i].s_m, 45.0 + 9.0 * i * kDt, 1e-6) << i;
+    EXPECT_TRUE(p.samples[i].follow) << i;
+  }
+}
+
+// A faster vehicle 10 m behind the ego is predicted (constant speed) to pass
+// the ego's current position at t = 10 / 5 = 2 s. It is not a lead: the
+// follow constraint would make the ego stop behind where the follower will
+// be, i.e. brake hard in front of it (what made dtmpc stop on the CommonRoad
+// samples FRA_Anglet and USA_US101 and be rear-ended). It stays near the
+// route (collision cost and g_crc still see it).
+TEST(PredictObject, AFasterVehicleBehindTheEgoIsNeverALead) {
+  const Scenario sc = load_scenario("follow_drive");
+  const ObjectPrediction p = predict_object(on_road(0.0, 5.0), sc, kEgoS, kSteps, kDt);
+  int ahead_of_ego_now = 0;
+  for (int i = 0; i <= kSteps; ++i) {
+    EXPECT_FALSE(p.samples[i].follow) << i;
+    EXPECT_TRUE(p.samples[i].near_route) << i;
+    if (p.samples[i].s_m > kEgoS) ++ahead_of_ego_now;
+  }
+  EXPECT_EQ(ahead_of_ego_now, 40);  // samples 21..60 lie past s = 10 m
+}
+
+}  // namespace
+}  // namespace dtmpc
