@@ -4,3 +4,10 @@
 dtmpc_test(commonroad_test document_test.cc import_test.cc judge_test.cc solution_test.cc)
 target_compile_definitions(commonroad_test
                            PRIVATE DTMPC_COMMONROAD_DIR="${PROJECT_SOURCE_DIR}/scenarios/commonroad")
+
+# dtmpc run FILE.xml --commonroad-solution: the file validates with xmllint
+# against commonroad_solution_st.xsd (the part of CommonRoad's solution format
+# dtmpc writes), and that schema refuses broken solutions.
+add_test(NAME commonroad_solution_schema_test
+         COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/solution_schema_test.sh $<TARGET_FILE:dtmpc>)
+set_tests_properties(commonroad_solution_schema_test PROPERTIES TIMEOUT 300)
