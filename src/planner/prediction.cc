@@ -26,11 +26,12 @@ ObjectPrediction predict_object(const PerceivedObject& object, const Scenario& s
   const FrenetPoint own_f =
       own.route->cartesian_to_frenet(object.x_m, object.y_m, object.s_on_route_m, 10.0);
   std::optional<double> hint;
-  // A lead is ahead of the ego now (sample 0). A vehicle behind the ego whose
-  // prediction passes the ego's current position is closing in from behind,
-  // not a vehicle to follow: behind its predicted positions the ego would
-  // have to stop in front of it.
-  bool ahead_now = false;
+  // A vehicle behind the ego in its lane now (sample 0) is a follower, never
+  // a lead: where its prediction passes the ego's current position it is
+  // closing in from behind, and behind those positions the ego would have to
+  // stop in front of it. (A vehicle outside the ego lane now, e.g. merging,
+  // is a lead wherever it is predicted in the lane ahead of the ego.)
+  bool follower = false;
   for (int i = 0; i <= num_steps; ++i) {
     const double t = i * sample_time_s;
     const double v0 = object.speed_mps;
@@ -63,9 +64,10 @@ ObjectPrediction predict_object(const PerceivedObject& object, const Scenario& s
     smp.speed_along_mps = speed * alignment;
     const bool within_route = f.s >= -5.0 && f.s <= ego.route->length() + 5.0;
     smp.near_route = within_route && std::abs(f.d) <= cfg.prediction.near_route_m;
-    if (i == 0) ahead_now = f.s > ego_s_m;
-    smp.follow = ahead_now && smp.near_route && std::abs(f.d) <= ego.lane_half_width_m &&
-                 alignment > 0.7 && f.s > ego_s_m;
+    const bool in_lane =
+        smp.near_route && std::abs(f.d) <= ego.lane_half_width_m && alignment > 0.7;
+    if (i == 0) follower = in_lane && f.s <= ego_s_m;
+    smp.follow = !follower && in_lane && f.s > ego_s_m;
     p.samples.push_back(smp);
   }
   return p;

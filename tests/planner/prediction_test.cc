@@ -4,7 +4,10 @@
 
 #include "dtmpc/planner/prediction.h"
 
+#include <cmath>
+
 #include <gtest/gtest.h>
+#include <nlohmann/json.hpp>
 
 #include "dtmpc/scenario/scenario_loader.h"
 
@@ -53,6 +56,44 @@ TEST(PredictObject, AFasterVehicleBehindTheEgoIsNeverALead) {
     if (p.samples[i].s_m > kEgoS) ++ahead_of_ego_now;
   }
   EXPECT_EQ(ahead_of_ego_now, 40);  // samples 21..60 lie past s = 10 m
+}
+
+// A ramp 6 m to the right of the road that joins it between x = 20 m and
+// x = 50 m (a cosine blend) and runs on it afterwards. A vehicle on the ramp
+// beside and behind the ego is outside the ego lane now; once its
+// prediction lies in the ego lane ahead of the ego it is a lead (a merge in
+// front of the ego), as before the follower rule.
+TEST(PredictObject, AVehicleMergingInFrontOfTheEgoBecomesALead) {
+  nlohmann::json road = nlohmann::json::array(), ramp = nlohmann::json::array();
+  for (double x = 0.0; x <= 300.0; x += 2.0) {
+    road.push_back({x, 0.0});
+    const double u = std::clamp((x - 20.0) / 30.0, 0.0, 1.0);
+    ramp.push_back({x, -6.0 * 0.5 * (1.0 + std::cos(M_PI * u))});
+  }
+  const nlohmann::json doc = {
+      {"name", "merge"},
+      {"duration_s", 6.0},
+      {"routes",
+       {{{"id", "road"}, {"speed_limit_mps", 13.89}, {"lane_half_width_m", 1.75}, {"points", road}},
+        {{"id", "ramp"},
+         {"speed_limit_mps", 13.89},
+         {"lane_half_width_m", 1.75},
+         {"points", ramp}}}},
+      {"ego", {{"route", "road"}, {"s_m", kEgoS}, {"speed_mps", 5.0}}},
+      {"agents", nlohmann::json::array()}};
+  const Scenario sc = scenario_from_json(doc, builtin_defaults(), "merge.json");
+  PerceivedObject o = on_road(5.0, 10.0);
+  o.route = "ramp";
+  o.y_m = -6.0;
+  const ObjectPrediction p = predict_object(o, sc, kEgoS, kSteps, kDt);
+  EXPECT_FALSE(p.samples[0].follow);
+  EXPECT_LT(p.samples[0].s_m, kEgoS);
+  EXPECT_NEAR(p.samples[0].d_m, -6.0, 1e-3);
+  // From x = 60 m on (t >= 5.5 s) it drives on the road, 50 m ahead of the ego's s.
+  for (int i = 55; i <= kSteps; ++i) {
+    EXPECT_NEAR(p.samples[i].d_m, 0.0, 0.05) << i;
+    EXPECT_TRUE(p.samples[i].follow) << i;
+  }
 }
 
 }  // namespace

@@ -17,9 +17,9 @@ namespace dtmpc {
 /// sigma_lon(t)^2 = sigma_0^2 + (g t)^2 with g = PredictionConfig::sigma_growth_mps;
 /// sigma_lat stays sigma_0. Each sample is projected on the ego route with
 /// the previous sample's s as the branch hint; `follow` marks samples in the
-/// ego lane ahead of the ego (`ego_s_m`) and roughly aligned with it, of an
-/// object ahead of the ego now (sample 0): a vehicle behind the ego is never
-/// its lead, also where its prediction passes the ego's current position.
+/// ego lane ahead of the ego (`ego_s_m`) and roughly aligned with it, except
+/// for a follower (in the ego lane behind the ego at sample 0): it is never
+/// a lead, also where its prediction passes the ego's current position.
 ObjectPrediction predict_object(const PerceivedObject& object, const Scenario& scenario,
                                 double ego_s_m, int num_steps, double sample_time_s,
                                 double accel_mps2 = 0.0);
