@@ -48,8 +48,17 @@ else
 fi
 ((base_only)) && exit 0
 
+# The host's CA bundle, bind-mounted over the image's for the RUN steps only
+# (not stored in the image): machines whose HTTPS egress is intercepted trust
+# an extra CA that a fresh debian:bookworm lacks, and `npm ci` (target
+# dtmpc_web) then fails with SELF_SIGNED_CERT_IN_CHAIN. Debian's nodejs uses
+# the system store; elsewhere the bundle equals the image's own.
+ca=/etc/ssl/certs/ca-certificates.crt
+mounts=()
+[[ -f $ca ]] && mounts=(--volume "$ca:$ca:ro")
+
 t1=$(seconds)
-podman build --isolation chroot -f docker/Dockerfile -t "$image" .
+podman build --isolation chroot "${mounts[@]}" -f docker/Dockerfile -t "$image" .
 report "podman build docker/Dockerfile" "ok" $(($(seconds) - t1))
 size=$(podman image inspect --format '{{.Size}}' "$image")
 report "image $image" "$((size / 1000000)) MB" 0
@@ -59,10 +68,10 @@ trap 'buildah rm "$container" >/dev/null' EXIT
 t2=$(seconds)
 # The main job, headless: the closed-loop run of the default scenario. (The image's
 # default command serves the dashboard instead and runs until stopped.)
-buildah run --isolation chroot "$container" -- dtmpc run
+buildah run --isolation chroot "${mounts[@]}" "$container" -- dtmpc run
 report "main job (dtmpc run)" "ok" $(($(seconds) - t2))
 
 t3=$(seconds)
-buildah run --isolation chroot "$container" -- bash scripts/test.sh
+buildah run --isolation chroot "${mounts[@]}" "$container" -- bash scripts/test.sh
 report "test command (scripts/test.sh)" "ok" $(($(seconds) - t3))
 report "total" "ok" $(($(seconds) - t0))
