@@ -21,13 +21,13 @@ services:
     build:
       context: ..
       dockerfile: docker/Dockerfile
-    command: ["./build/release/src/dtmpc", "node", "${DTMPC_SCENARIO:-phantom_cleared}"]
+    command: ["dtmpc", "node", "${DTMPC_SCENARIO:-phantom_cleared}"]
     restart: unless-stopped
 
   sim:
     <<: *dtmpc
     # Either process may start first: the sim waits up to --wait-for-node for a node.
-    command: ["./build/release/src/dtmpc", "sim", "--dds", "${DTMPC_SCENARIO:-phantom_cleared}",
+    command: ["dtmpc", "sim", "--dds", "${DTMPC_SCENARIO:-phantom_cleared}",
               "--realtime-factor", "1", "--wait-for-node", "300", "--out", "/out/sim.json"]
     volumes: ["./out:/out"]
 
@@ -35,8 +35,7 @@ services:
     <<: *dtmpc
     # The browser dashboard showing what the node publishes (http://127.0.0.1:8080 on the host);
     # SCENARIO must be the node's (it gives the plan layout and the world drawn).
-    command: ["./build/release/src/dtmpc", "serve", "--dds", "${DTMPC_SCENARIO:-phantom_cleared}",
-              "--bind", "0.0.0.0"]
+    command: ["dtmpc", "serve", "--dds", "${DTMPC_SCENARIO:-phantom_cleared}", "--bind", "0.0.0.0"]
     ports: ["127.0.0.1:8080:8080"]
 
   ros2:
