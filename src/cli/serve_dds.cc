@@ -117,7 +117,7 @@ void WireRuns::on_record(const nlohmann::json& record, const dds::PlanSource& so
   ++s.replans;
   s.t_s = record.value("t_s", s.t_s);
   s.last_plan = made;
-  events_->publish("replan", s.run_id, replan_event_data(s.run_id, record), made);
+  events_->publish("replan", s.run_id, server::replan_event_data(s.run_id, record), made);
 }
 
 void WireRuns::on_reject(const std::string& error) {
