@@ -48,14 +48,18 @@ else
 fi
 ((base_only)) && exit 0
 
-# The host's CA bundle, bind-mounted over the image's for the RUN steps only
-# (not stored in the image): machines whose HTTPS egress is intercepted trust
-# an extra CA that a fresh debian:bookworm lacks, and `npm ci` (target
-# dtmpc_web) then fails with SELF_SIGNED_CERT_IN_CHAIN. Debian's nodejs uses
-# the system store; elsewhere the bundle equals the image's own.
-ca=/etc/ssl/certs/ca-certificates.crt
+# The host's local CAs (/usr/local/share/ca-certificates), bind-mounted read-only
+# for the RUN steps: machines whose HTTPS egress is intercepted trust an extra CA
+# that a fresh debian:bookworm lacks, and `npm ci` (target dtmpc_web) then fails
+# with SELF_SIGNED_CERT_IN_CHAIN. The image's ca-certificates package adds them
+# to its bundle when install-deps.sh installs it (update-ca-certificates reads
+# that directory), so the image trusts what the host trusts; where the
+# directory is empty, as on a stock machine, nothing changes. (Mounting the
+# host's bundle over /etc/ssl/certs/ca-certificates.crt instead breaks the
+# package's configure step, which rewrites that file.)
+local_ca=/usr/local/share/ca-certificates
 mounts=()
-[[ -f $ca ]] && mounts=(--volume "$ca:$ca:ro")
+[[ -d $local_ca ]] && mounts=(--volume "$local_ca:$local_ca:ro")
 
 t1=$(seconds)
 podman build --isolation chroot "${mounts[@]}" -f docker/Dockerfile -t "$image" .
