@@ -2,10 +2,12 @@
 // loopback, and reproduce the in-process closed loop of `dtmpc run` on the paper's scenarios.
 //
 // Tolerance: the sim waits for each plan (lockstep), every number travels exactly and stamps to
-// the nanosecond, so the two loops see the same inputs; they may differ only where a solve runs
-// into the wall clock (the budget here is 2 s, as in the closed-loop behaviour tests, so a loaded
-// machine cannot turn slow solves into fallbacks). Asserted: the same collisions (none), the same
-// number of replans, max deceleration within 0.1 m/s^2 and distance within 0.5 m.
+// the nanosecond, so the two loops see the same inputs. Both count the replan budget in solver
+// iterations (solver.budget_mode=iterations, the cap floor(2 s x iterations_per_s)), so no clock
+// decides whether a replan is accepted and the sim waits for each plan as long as for a node: a
+// loaded machine (a wall-clock budget failed here under ctest -j2 in the Docker image: the first
+// two replans fell back) cannot turn slow solves into fallbacks. Asserted: the same collisions
+// (none), the same number of replans, max deceleration within 0.1 m/s^2 and distance within 0.5 m.
 
 #include <chrono>
 #include <cstdio>
@@ -27,7 +29,8 @@
 namespace dtmpc::dds {
 namespace {
 
-const std::vector<std::string> kOverrides = {"solver.time_budget_s=2.0"};
+const std::vector<std::string> kOverrides = {"solver.time_budget_s=2.0",
+                                             "solver.budget_mode=iterations"};
 
 std::vector<std::string> with_overrides(std::vector<std::string> argv) {
   for (const std::string& o : kOverrides) {
