@@ -1,5 +1,7 @@
 #include "dtmpc/dds/plan_feed.h"
 
+#include <algorithm>
+#include <chrono>
 #include <cmath>
 #include <deque>
 #include <optional>
@@ -19,6 +21,13 @@ template <class M>
 void remember(std::deque<M>* history, M m) {
   history->push_back(std::move(m));
   if (history->size() > PlanFeed::kInputHistory) history->pop_front();
+}
+
+/// Whether a sample stamped at or after t has been seen: the topic's input for stamp t is then
+/// known (samples of one writer arrive in order).
+template <class M>
+bool settled(const std::deque<M>& history, double t) {
+  return !history.empty() && history.back().time_s >= t - kSameStamp;
 }
 
 /// The latest of `history` stamped at or before t.
@@ -47,8 +56,19 @@ struct PlanFeed::Impl {
   std::deque<EgoMeasurement> ego_seen;
   std::deque<ObjectsMeasurement> objects_seen;
   std::deque<VisibilityMeasurement> visibility_seen;
+  /// Plans taken but not yet forwarded, oldest first, with when they were taken.
+  struct Pending {
+    PlannerStep step;
+    PlanSource source;
+    std::chrono::steady_clock::time_point taken;
+  };
+  std::deque<Pending> pending;
 
   void take_inputs();
+  /// Whether every input topic with a matched writer has delivered its sample for the plan's
+  /// stamp. Samples of different writers are not ordered: a plan may overtake the inputs it
+  /// was made from (a lost input packet is resent after the plan arrives).
+  bool inputs_settled(const PlannerStep& step) const;
   /// What the plan `step` was made from, when the inputs of its stamp are known.
   std::optional<Perception> perception_of(const PlannerStep& step) const;
 };
@@ -103,6 +123,13 @@ void PlanFeed::Impl::take_inputs() {
   });
 }
 
+bool PlanFeed::Impl::inputs_settled(const PlannerStep& step) const {
+  const double t = step.time_s;
+  return (ego.matched() == 0 || settled(ego_seen, t)) &&
+         (objects.matched() == 0 || settled(objects_seen, t)) &&
+         (visibility.matched() == 0 || settled(visibility_seen, t));
+}
+
 std::optional<Perception> PlanFeed::Impl::perception_of(const PlannerStep& step) const {
   const EgoMeasurement* e = nullptr;
   for (const EgoMeasurement& m : ego_seen) {
@@ -122,30 +149,50 @@ std::optional<Perception> PlanFeed::Impl::perception_of(const PlannerStep& step)
 
 void PlanFeed::loop() {
   Impl& m = *impl_;
+  using Clock = std::chrono::steady_clock;
+  const auto wait =
+      std::chrono::duration_cast<Clock::duration>(std::chrono::duration<double>(kInputWaitS));
+  // Forwards the pending plans in order while the oldest one's inputs are known or its wait
+  // is over (then with what is known: no "perception" if its EgoState never came).
+  const auto forward = [&](Clock::time_point now) {
+    while (!m.pending.empty()) {
+      Impl::Pending& p = m.pending.front();
+      if (!m.inputs_settled(p.step) && now - p.taken < wait) return;
+      nlohmann::json record = plan_record_to_json(p.step, p.source.index, m.config);
+      if (const std::optional<Perception> perception = m.perception_of(p.step)) {
+        record["perception"] = perception_record_to_json(*perception, p.step);
+      }
+      ++received_;
+      if (m.on_record) m.on_record(record, p.source);
+      m.pending.pop_front();
+    }
+  };
   while (!stop_.load()) {
     // A failing wait (the participant is going) ends the feed rather than spinning. The
-    // destructor's trigger wakes the wait; the timeout only bounds a missed wake-up.
-    if (dds_waitset_wait(m.waitset.get(), nullptr, 0, DDS_SECS(1)) < 0) return;
+    // destructor's trigger wakes the wait; the timeout bounds a missed wake-up and, while a
+    // plan waits for its inputs, the wait.
+    dds_duration_t timeout = DDS_SECS(1);
+    if (!m.pending.empty()) {
+      const auto left = m.pending.front().taken + wait - Clock::now();
+      timeout = std::max<dds_duration_t>(
+          DDS_MSECS(1), std::chrono::duration_cast<std::chrono::nanoseconds>(left).count());
+    }
+    if (dds_waitset_wait(m.waitset.get(), nullptr, 0, timeout) < 0) return;
     if (stop_.load()) return;
-    // Inputs first: a node publishes a plan only after it received the inputs of its stamp.
     m.take_inputs();
     m.plans.take_all([&](const msg::Plan& s, const dds_sample_info_t& info) {
-      PlannerStep step;
-      PlanSource source;
-      source.publication = info.publication_handle;
+      Impl::Pending p;
+      p.source.publication = info.publication_handle;
+      p.taken = Clock::now();
       std::string error;
-      if (!decode(s, m.config, &step, &source.index, &error)) {
+      if (!decode(s, m.config, &p.step, &p.source.index, &error)) {
         ++rejected_;
         if (m.on_reject) m.on_reject("/dtmpc/plan: " + error);
         return;
       }
-      nlohmann::json record = plan_record_to_json(step, source.index, m.config);
-      if (const std::optional<Perception> p = m.perception_of(step)) {
-        record["perception"] = perception_record_to_json(*p, step);
-      }
-      ++received_;
-      if (m.on_record) m.on_record(record, source);
+      m.pending.push_back(std::move(p));
     });
+    forward(Clock::now());
   }
 }
 

@@ -1,12 +1,14 @@
 // The dashboard's view of the wire: PlanFeed hands on, for every Plan a publisher sends on
 // /dtmpc/plan, the record the dashboard's event stream carries for the same replan run in its
 // own process (step_to_json(run, i)) — every field but the simulator's "truth" and "ticks", with
-// "perception" read from the input topics — and reports a plan of another layout naming the
-// field instead of forwarding it.
+// "perception" read from the input topics, also for a plan that arrives before its inputs — and
+// reports a plan of another layout naming the field instead of forwarding it.
 
 #include "dtmpc/dds/plan_feed.h"
 
+#include <chrono>
 #include <mutex>
+#include <thread>
 #include <vector>
 
 #include <gtest/gtest.h>
@@ -62,8 +64,19 @@ TEST(PlanFeed, ForwardsTheInProcessRecordOfEveryPlanAndReportsForeignLayouts) {
   std::vector<nlohmann::json> expected;
   const std::vector<std::string> intersections = InputSchema::of(s).intersection_ids;
   for (size_t i = 0; i < run.steps.size(); ++i) {
-    // The inputs of replan i as the simulator publishes them, then the plan.
+    // The inputs of replan i as the simulator publishes them, then the plan — except replan 1,
+    // whose plan overtakes its inputs (as when an input packet is lost and resent): the feed
+    // must wait for them rather than forward the plan without its perception.
     const Perception& p = run.contexts[i].perception;
+    const auto write_plan = [&] {
+      OwnedSample<msg::Plan> m;
+      encode(run.steps[i], static_cast<int>(i), nx, run.config, kDefaultFrameId, m.get());
+      writer.write(*m);
+    };
+    if (i == 1) {
+      write_plan();
+      std::this_thread::sleep_for(std::chrono::milliseconds(30));
+    }
     {
       OwnedSample<msg::ObjectList> m;
       encode(ObjectsMeasurement{p.time_s, p.objects}, kDefaultFrameId, m.get());
@@ -83,9 +96,7 @@ TEST(PlanFeed, ForwardsTheInProcessRecordOfEveryPlanAndReportsForeignLayouts) {
       encode(e, kDefaultFrameId, m.get());
       ego.write(*m);
     }
-    OwnedSample<msg::Plan> m;
-    encode(run.steps[i], static_cast<int>(i), nx, run.config, kDefaultFrameId, m.get());
-    writer.write(*m);
+    if (i != 1) write_plan();
     // The in-process event's record without what only the simulator knows.
     nlohmann::json in_process = step_to_json(run, static_cast<int>(i));
     in_process.erase("truth");

@@ -9,6 +9,10 @@
 //     /dtmpc/visibility: the ego state stamped with the plan's t_s and the latest object list
 //     and visibility stamped at or before it. Absent when no EgoState of that stamp was seen
 //     (e.g. the node is fed nav_msgs/Odometry, or the inputs were rejected).
+//     Samples of different writers are not ordered on the wire, so a plan can arrive before the
+//     inputs it was made from (an input packet lost and resent). A plan is therefore held until
+//     every input topic with a matched writer has delivered a sample stamped at or after the
+//     plan's t_s, at most kInputWaitS; plans are forwarded in the order they arrived.
 //   - "truth" and "ticks" belong to the simulator (ground truth, executed motion); no node
 //     publishes them, so the record has neither.
 //
@@ -46,6 +50,9 @@ class PlanFeed {
   using OnReject = std::function<void(const std::string& error)>;
   /// Input samples kept per topic to find a plan's perception (at 10 Hz: 6.4 s).
   static constexpr std::size_t kInputHistory = 64;
+  /// Longest a plan waits for the inputs of its stamp [s] (a reliable resend on loopback
+  /// takes milliseconds; a topic published at a lower rate than the plans costs up to this).
+  static constexpr double kInputWaitS = 0.25;
 
   /// Joins `domain` (ensure_dds_config() must have run) with readers of /dtmpc/plan and of the
   /// node's inputs (QoS as their writers) and starts the thread. `scenario` gives the layout the
