@@ -37,6 +37,9 @@ int sim_command(int argc, char** argv, int first) {
   add_run_options(p);
   add_dds_options(p);
   p.option("out", "FILE.json", "write the JSON log (as dtmpc run --out) atomically to FILE");
+  p.option("latency-out", "FILE.csv",
+           "write the transport latency of every answered replan (t_s, round_trip_ms,\n"
+           "replan_ms, added_ms = round trip - the node's Planner::replan) atomically to FILE");
   p.option("wait-for-node", "S", "give up when no node answers within S seconds", "60");
   p.option("plan-margin", "S", "wall time a plan may take beyond the node's budget", "1.0");
   p.option("realtime-factor", "F", "0: as fast as the node answers; 1: real time", "0");
@@ -85,12 +88,23 @@ int sim_command(int argc, char** argv, int first) {
   print_summary(std::cout, run.summary);
   if (!latency.added_ms.empty()) {
     std::printf(
-        "transport latency per replan (plan round trip - node's setup + solve): median %.3f ms, "
+        "transport latency per replan (plan round trip - the node's Planner::replan): median %.3f "
+        "ms, "
         "p99 %.3f ms, max %.3f ms over %zu plans\n",
         latency.added_ms.quantile(0.5), latency.added_ms.quantile(0.99),
         latency.added_ms.quantile(1.0), latency.added_ms.size());
     std::printf("  of which decoding the Plan here: median %.3f ms, p99 %.3f ms\n",
                 latency.decode_ms.quantile(0.5), latency.decode_ms.quantile(0.99));
+  }
+  if (const auto out = p.maybe("latency-out")) {
+    std::string csv = "t_s,round_trip_ms,replan_ms,added_ms\n";
+    char line[128];
+    for (const dds::TransportLatency::Sample& s : latency.samples) {
+      std::snprintf(line, sizeof line, "%.3f,%.4f,%.4f,%.4f\n", s.time_s, s.round_trip_ms,
+                    s.replan_ms, s.round_trip_ms - s.replan_ms);
+      csv += line;
+    }
+    write_file_atomically(*out, csv);
   }
   if (const auto out = p.maybe("out")) {
     write_file_atomically(*out, run_to_json(scenario, run).dump(1) + "\n");

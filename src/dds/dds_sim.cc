@@ -222,7 +222,8 @@ RunResult run_dds_simulation(const Scenario& scenario, dds_domainid_t domain,
       if (step && latency != nullptr && step->summary.status != SolveStatus::kNotRun) {
         const double round_trip_ms =
             std::chrono::duration<double, std::milli>(Clock::now() - sent).count();
-        latency->added_ms.add(round_trip_ms - step->setup_ms - step->summary.wall_time_s * 1e3);
+        latency->added_ms.add(round_trip_ms - step->replan_ms);
+        latency->samples.push_back({r.time_s, round_trip_ms, step->replan_ms});
       }
       if (!step && why.empty()) {
         why = "no plan from the node within " + fixed(wait_s, 2) + " s";

@@ -403,11 +403,9 @@ void PlannerNode::Impl::plan() {
     if (!reported && mirror->empty()) mirror->hold(x0);
     const std::vector<double> pinned = reported ? ego->pinned : mirror->pinned(x0);
     const double cpu0 = thread_cpu_s();
-    const Clock::time_point wall0 = Clock::now();
     step = planner->replan(t, x0, pinned, perception);
     stats.planning_cpu_s += thread_cpu_s() - cpu0;
-    stats.evaluation_ms.add(seconds(Clock::now() - wall0) * 1e3 - step.setup_ms -
-                            step.summary.wall_time_s * 1e3);
+    stats.evaluation_ms.add(step.replan_ms - step.setup_ms - step.summary.wall_time_s * 1e3);
     enforce_replan_deadline(scenario->config, &step);
     if (!reported) {
       mirror->commit(step);
@@ -438,6 +436,7 @@ void PlannerNode::Impl::command_z_plan(const std::string& reason) {
   step.note = "stale inputs: " + reason;
   step.summary = SolveSummary();
   step.setup_ms = 0.0;
+  step.replan_ms = 0.0;
   step.summary.solver = scenario->config.loop.solver;
   step.summary.message = step.note;
   ++stats.stale_commands;

@@ -143,6 +143,7 @@ void encode(const PlannerStep& p, int index, int nx, const RunConfig& config,
   os.iteration_budget = p.iteration_budget;
   os.solve_ms = s.wall_time_s * 1e3;
   os.setup_ms = p.setup_ms;
+  os.replan_ms = p.replan_ms;
   os.derivative_ms = s.derivative_time_s * 1e3;
   os.function_ms = s.function_time_s * 1e3;
   os.kkt_factorizations = s.kkt_factorizations;
@@ -311,6 +312,7 @@ bool decode(const msg::Plan& in, const RunConfig& config, PlannerStep* out, int*
   p.iteration_budget = s.iteration_budget;
   ps.wall_time_s = s.solve_ms * 1e-3;
   p.setup_ms = s.setup_ms;
+  p.replan_ms = s.replan_ms;
   ps.derivative_time_s = s.derivative_ms * 1e-3;
   ps.function_time_s = s.function_ms * 1e-3;
   ps.kkt_factorizations = s.kkt_factorizations;

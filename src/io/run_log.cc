@@ -291,6 +291,7 @@ nlohmann::json step_to_json(const PlannerStep& p, int nx) {
       {"iterations", s.iterations},
       {"solve_ms", num(s.wall_time_s * 1e3)},
       {"setup_ms", num(p.setup_ms)},
+      {"replan_ms", num(p.replan_ms)},
       {"time_budget_s", num(p.time_budget_s)},
       {"iteration_budget", p.iteration_budget},
       {"derivative_ms", num(s.derivative_time_s * 1e3)},

@@ -126,6 +126,15 @@ double Planner::committed_clearance(const Plan& plan, const OcpScene& scene) con
 PlannerStep Planner::replan(double time_s, const std::vector<double>& x0,
                             const std::vector<double>& pinned, const Perception& perception) {
   const auto t0 = Clock::now();
+  PlannerStep step = replan_unclocked(time_s, x0, pinned, perception);
+  step.replan_ms = ms_since(t0);
+  return step;
+}
+
+PlannerStep Planner::replan_unclocked(double time_s, const std::vector<double>& x0,
+                                      const std::vector<double>& pinned,
+                                      const Perception& perception) {
+  const auto t0 = Clock::now();
   PlannerStep step;
   step.time_s = time_s;
   step.x0 = x0;

@@ -39,14 +39,21 @@ struct SimOptions {
 };
 
 /// Wall-clock cost of the transport, per replan the node answered: from publishing the perception
-/// to holding the decoded plan, minus the node's own setup and solve times as its plan reports
-/// them (SolverSummary setup_ms + solve_ms). What remains is what the second process adds to the
-/// in-process loop: encoding, DDS over loopback both ways, the node's input handling, its safety
-/// evaluation after the solve and its publishing of the ROS views (an upper bound, as the
-/// evaluation also runs in process). [ms]
+/// to holding the decoded plan, minus the node's Planner::replan as its plan reports it
+/// (SolverSummary replan_ms: setup, solve and evaluation, which the in-process loop waits for
+/// too). What remains is what the second process adds to the in-process loop: encoding and
+/// decoding both ways, DDS over loopback, the node's input handling and waking, and its
+/// publishing of the ROS views. [ms]
 struct TransportLatency {
   RecentTimes added_ms;
   RecentTimes decode_ms;  ///< of which decoding the Plan in this process
+  /// One answered replan, for pooling the figure over runs (dtmpc sim --latency-out).
+  struct Sample {
+    double time_s = 0.0;         ///< the replan's simulated time [s]
+    double round_trip_ms = 0.0;  ///< perception published to plan decoded [ms]
+    double replan_ms = 0.0;      ///< the node's Planner::replan, as its plan reports it [ms]
+  };
+  std::vector<Sample> samples;  ///< every answered replan, in order
 };
 
 /// No node appeared within SimOptions::wait_for_node_s.

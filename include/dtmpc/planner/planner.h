@@ -56,7 +56,10 @@ struct PlannerStep {
   std::vector<double> pinned;    ///< the k inputs executed during the solve
   double min_clearance_m = 0.0;  ///< circle-ellipse clearance of the committed states
   double setup_ms = 0.0;         ///< scene, OCP and NLP construction
-  double time_budget_s = 0.0;    ///< budget this solve was given [s]
+  /// Planner::replan as a whole [ms]: setup, solve, evaluation and decision — what a loop
+  /// that calls the planner waits for (the DDS loop's added latency is measured beyond it).
+  double replan_ms = 0.0;
+  double time_budget_s = 0.0;  ///< budget this solve was given [s]
   /// The iterations time_budget_s stood for (solver.budget_mode iterations),
   /// 0 in wall-clock mode.
   int iteration_budget = 0;
@@ -109,6 +112,9 @@ class Planner {
                                     const std::vector<std::vector<double>>& inputs) const;
 
  private:
+  /// replan() without its wall clock (replan_ms).
+  PlannerStep replan_unclocked(double time_s, const std::vector<double>& x0,
+                               const std::vector<double>& pinned, const Perception& perception);
   OcpScene build_scene(const std::vector<double>& x0, const Perception& perception,
                        DecisionResult* decision);
   Plan initial_guess(const std::vector<double>& x0, const std::vector<double>& pinned,

@@ -7,6 +7,7 @@ int32 iterations
 int32 iteration_budget  # iterations the budget stood for (solver.budget_mode iterations); 0: wall clock
 float64 solve_ms
 float64 setup_ms       # scene, OCP and NLP construction
+float64 replan_ms      # the planner's replan as a whole: setup, solve, evaluation, decision
 float64 derivative_ms
 float64 function_ms
 int32 kkt_factorizations  # -1: unknown
