@@ -130,7 +130,7 @@ EpisodeAudit audit_run(const Scenario& scenario, const RunResult& run) {
   for (int j = 0; j < static_cast<int>(run.steps.size()); ++j) {
     const PlannerStep& step = run.steps[j];
     ++a.replans;
-    a.solve_ms.push_back(step.summary.wall_time_s * 1e3);
+    if (step.summary.ran()) a.solve_ms.push_back(step.summary.wall_time_s * 1e3);
     if (!step.solved) {
       ++a.solver_failures;
       continue;

@@ -93,8 +93,10 @@ RunSummary summarize(const RunResult& run) {
   std::vector<double> ms, iters;
   for (const PlannerStep& p : run.steps) {
     ++s.replans;
-    ms.push_back(p.summary.wall_time_s * 1e3);
-    iters.push_back(p.summary.iterations);
+    if (p.summary.ran()) {
+      ms.push_back(p.summary.wall_time_s * 1e3);
+      iters.push_back(p.summary.iterations);
+    }
     if (p.summary.status == SolveStatus::kInfeasible) ++s.infeasible_replans;
     if (p.summary.status == SolveStatus::kTimeLimit) ++s.time_limit_replans;
     if (p.deadline_missed) {

@@ -5,8 +5,10 @@
 // accepted plan with a feasible Z-plan or be a fallback whose failed replan
 // says why (the property the loop promises, sim/closed_loop.h).
 
+#include <algorithm>
 #include <cmath>
 #include <string>
+#include <vector>
 
 #include <gtest/gtest.h>
 
@@ -77,6 +79,24 @@ TEST_P(EachFault, EndsInALoggedFallbackAndTheRunGoesOn) {
   EXPECT_TRUE(run.steps[3].solved) << run.steps[3].note;
   EXPECT_TRUE(run.steps[6].solved) << run.steps[6].note;
   expect_every_tick_accounted_for(run);
+  // Solve-time statistics are over the solves that ran: a fault that skips the solver is no
+  // 0 ms solve (the interpolated median of the solves that ran, as the summary defines it).
+  std::vector<double> ms;
+  int skipped = 0;
+  for (const PlannerStep& s : run.steps) {
+    if (s.summary.ran()) {
+      ms.push_back(s.summary.wall_time_s * 1e3);
+    } else {
+      ++skipped;
+    }
+  }
+  ASSERT_GE(ms.size(), 2u);
+  std::sort(ms.begin(), ms.end());
+  const double pos = 0.5 * (ms.size() - 1);
+  const size_t lo = static_cast<size_t>(pos);
+  const double median = ms[lo] + (pos - lo) * (ms[std::min(lo + 1, ms.size() - 1)] - ms[lo]);
+  EXPECT_DOUBLE_EQ(run.summary.solve_ms_median, median) << skipped << " solves skipped";
+  EXPECT_DOUBLE_EQ(run.summary.solve_ms_max, ms.back());
 }
 
 INSTANTIATE_TEST_SUITE_P(Faults, EachFault, ::testing::ValuesIn(all_faults()),

@@ -57,6 +57,8 @@ struct RunSummary {
   double min_speed_mps = 0.0;
   double final_speed_mps = 0.0;
   double distance_travelled_m = 0.0;
+  /// Over the replans whose solver ran (SolveSummary::ran(); a fault that skips the solver is
+  /// no 0 ms solve); 0 when none did.
   double solve_ms_median = 0.0, solve_ms_p95 = 0.0, solve_ms_max = 0.0;
   double iterations_median = 0.0;
   int replans = 0;

@@ -76,6 +76,9 @@ struct SolveSummary {
   std::string options_file;  ///< backend options file that was read ("" none)
 
   bool usable() const { return is_usable(status); }
+  /// Whether a backend was run (not_run: a fault skipped it); only such solves have times and
+  /// iterations, so solve-time statistics count these alone.
+  bool ran() const { return status != SolveStatus::kNotRun; }
   std::string BriefReport() const;
 };
 
