@@ -138,5 +138,42 @@ TEST(PlanFeed, ForwardsTheInProcessRecordOfEveryPlanAndReportsForeignLayouts) {
   EXPECT_EQ(feed.rejected(), 1);
 }
 
+TEST(PlanFeed, APlanWhoseInputsNeverComeIsForwardedWithoutPerceptionAfterTheWait) {
+  testing::use_loopback_config();
+  const int domain = 113;
+  const Scenario s =
+      load_scenario("phantom_cleared", {"loop.duration_s=0.2", "solver.time_budget_s=5.0"});
+  const RunResult run = run_closed_loop(s);
+  ASSERT_GE(run.steps.size(), 1u);
+  const int nx = mpcc_state_dim(run.config.loop.planner_model);
+  using Clock = std::chrono::steady_clock;
+  std::mutex mutex;
+  std::vector<std::pair<nlohmann::json, Clock::time_point>> records;
+  PlanFeed feed(domain, s, [&](const nlohmann::json& r, const PlanSource&) {
+    std::lock_guard<std::mutex> lock(mutex);
+    records.emplace_back(r, Clock::now());
+  });
+  // An EgoState writer is matched (so the feed waits for it) but never sends the plan's stamp.
+  Entity participant = make_participant(domain);
+  const QosPtr qos = ros_qos();
+  Writer<msg::Plan> writer(participant.get(), ros_topic(topics::kPlan), qos.get());
+  Writer<msg::EgoState> ego(participant.get(), ros_topic(topics::kEgoState), qos.get());
+  ASSERT_TRUE(testing::wait_for([&] { return ego.matched() == 1 && feed.nodes() == 1; }));
+  OwnedSample<msg::Plan> m;
+  encode(run.steps[0], 0, nx, run.config, kDefaultFrameId, m.get());
+  const Clock::time_point sent = Clock::now();
+  writer.write(*m);
+  ASSERT_TRUE(testing::wait_for([&] {
+    std::lock_guard<std::mutex> lock(mutex);
+    return records.size() == 1;
+  }));
+  std::lock_guard<std::mutex> lock(mutex);
+  EXPECT_FALSE(records[0].first.contains("perception"));
+  EXPECT_EQ(records[0].first["index"], 0);
+  const double waited_s = std::chrono::duration<double>(records[0].second - sent).count();
+  EXPECT_GE(waited_s, PlanFeed::kInputWaitS - 0.01) << "forwarded before its inputs could come";
+  EXPECT_EQ(feed.received(), 1);
+}
+
 }  // namespace
 }  // namespace dtmpc::dds
