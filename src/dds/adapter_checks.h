@@ -25,11 +25,13 @@ class Check : public FieldCheck {
     return t.nanosec < 1'000'000'000u ||
            fail(field + ".nanosec", "must be < 1000000000, got " + std::to_string(t.nanosec));
   }
+  /// Every element finite; the first that is not is named field[i]. The name is only built
+  /// then: a Plan holds about a thousand numbers, checked on the DDS loop's path.
   template <class Seq>
   bool all_finite(const std::string& field, const Seq& seq) {
     const auto v = view(seq);
     for (size_t i = 0; i < v.size(); ++i) {
-      if (!finite(field + "[" + std::to_string(i) + "]", v[i])) return false;
+      if (!std::isfinite(v[i])) return finite(field + "[" + std::to_string(i) + "]", v[i]);
     }
     return true;
   }
