@@ -156,14 +156,21 @@ TEST(EpisodeAudit, StopChecksAreTheZPlanAtTheTruthInClosedForm) {
 }
 
 TEST(EpisodeAudit, ReplayReproducesTheClosedLoopWorld) {
-  const Scenario sc =
-      load_scenario("phantom_cleared", {"loop.duration_s=2.0", "solver.time_budget_s=2.0"});
+  // The iterations budget (the campaign default): no clock changes the run, also not an
+  // instrumented build's slower solves (under ASan the first wall-clock solve hit its 2 s).
+  const Scenario sc = load_scenario(
+      "phantom_cleared",
+      {"loop.duration_s=2.0", "solver.time_budget_s=2.0", "solver.budget_mode=iterations"});
   const RunResult run = run_closed_loop(sc);
   const EpisodeAudit a = audit_run(sc, run);
   EXPECT_EQ(a.replay_gap_mismatch_m, 0.0);
   EXPECT_EQ(a.ticks, static_cast<int>(run.ticks.size()));
   EXPECT_EQ(a.fallback_ticks, run.summary.fallback_steps);
-  EXPECT_EQ(a.solver_failures, run.summary.solver_failures);
+  // The audit's solver failures are the replans not accepted for any reason, late ones included
+  // (the run summary counts deadline misses apart).
+  int not_accepted = 0;
+  for (const PlannerStep& s : run.steps) not_accepted += s.solved ? 0 : 1;
+  EXPECT_EQ(a.solver_failures, not_accepted);
   int real = 0;
   for (const ContactEvent& c : a.contacts) real += c.real ? 1 : 0;
   EXPECT_EQ(real, run.summary.collisions);
