@@ -59,7 +59,10 @@ test('the page loads without console errors and counts the replans that arrive',
 });
 
 test('the canvas shows the ego and both branches where the event puts them', async () => {
-  const r = await api(server.url, 'POST', '/api/runs', { scenario: 's_shape_two_groups', label: 'pixels' });
+  // the iterations budget: the plans do not depend on how fast this machine (or an instrumented
+  // build's planner) solves — under ASan the wall-clock budget left no two accepted branches
+  const r = await api(server.url, 'POST', '/api/runs', { scenario: 's_shape_two_groups', label: 'pixels',
+    overrides: { 'solver.budget_mode': 'iterations' } });
   assert.equal(r.status, 201, r.text);
   const id = String(r.json.run_id);
   await app((id) => window.dtmpc.follow(id), id);
