@@ -4,7 +4,9 @@
 # (src/dds/cyclonedds-loopback.xml), once with minimal samples and once with 32 KiB samples (a
 # plan's size: fragmented over UDP). Fails unless both processes match and at least 50
 # round trips complete each time. Both processes stop by themselves (-D); the pong is killed by
-# its pid should the ping fail.
+# its pid should the ping fail. A discovery tag of this script's pid (as the C++ tests'
+# use_loopback_config()) keeps it apart from the same test run at the same time from another
+# checkout on the same domain id.
 #
 #   tests/dds/ddsperf_pingpong.sh CONFIG.xml DOMAIN OUT_DIR
 set -uo pipefail
@@ -12,7 +14,7 @@ config="$1"
 domain="$2"
 out="$3"
 mkdir -p "$out"
-export CYCLONEDDS_URI="file://$config"
+export CYCLONEDDS_URI="file://$config,<CycloneDDS><Domain id=\"any\"><Discovery><Tag>dtmpc-test-$$</Tag></Discovery></Domain></CycloneDDS>"
 
 round() {
   local name="$1"; shift
