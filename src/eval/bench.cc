@@ -5,21 +5,13 @@
 #include <numeric>
 #include <sstream>
 
+#include "dtmpc/core/percentile.h"
 #include "dtmpc/plot/table.h"
 #include "dtmpc/scenario/scenario_loader.h"
 #include "dtmpc/sim/closed_loop.h"
 
 namespace dtmpc {
 namespace {
-
-double percentile(std::vector<double> v, double p) {
-  if (v.empty()) return 0.0;
-  std::sort(v.begin(), v.end());
-  const double pos = p * (v.size() - 1);
-  const size_t lo = static_cast<size_t>(std::floor(pos));
-  const size_t hi = std::min(lo + 1, v.size() - 1);
-  return v[lo] + (pos - lo) * (v[hi] - v[lo]);
-}
 
 /// Parked cars along both road edges (outside the corridor), real and
 /// certain: they enter J_coll and g_crc of every replan.

@@ -5,6 +5,7 @@
 #include <limits>
 #include <numeric>
 
+#include "dtmpc/core/percentile.h"
 #include "dtmpc/planner/replan_deadline.h"
 #include "dtmpc/sim/commonroad_judge.h"
 #include "dtmpc/sim/goal.h"
@@ -45,15 +46,6 @@ double step_ego(VehicleModelKind model, const RunConfig& cfg, std::vector<double
   }
   (*x)[3] = std::max(0.0, (*x)[3]);
   return accel;
-}
-
-double percentile(std::vector<double> v, double p) {
-  if (v.empty()) return 0.0;
-  std::sort(v.begin(), v.end());
-  const double pos = p * (v.size() - 1);
-  const size_t lo = static_cast<size_t>(std::floor(pos));
-  const size_t hi = std::min(lo + 1, v.size() - 1);
-  return v[lo] + (pos - lo) * (v[hi] - v[lo]);
 }
 
 }  // namespace

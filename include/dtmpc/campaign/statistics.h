@@ -4,6 +4,8 @@
 #include <array>
 #include <vector>
 
+#include "dtmpc/core/percentile.h"  // percentile(), used with the intervals
+
 namespace dtmpc {
 
 /// Regularized incomplete beta function I_x(a, b) for a, b > 0 and x in
@@ -21,8 +23,5 @@ double inverse_regularized_incomplete_beta(double p, double a, double b);
 /// Without trials the interval is [0, 1]. Throws std::invalid_argument for
 /// k < 0, k > n or alpha outside (0, 1).
 std::array<double, 2> clopper_pearson(int successes, int trials, double alpha = 0.05);
-
-/// Linear-interpolation percentile (p in [0, 1]) of `values`; 0 when empty.
-double percentile(std::vector<double> values, double p);
 
 }  // namespace dtmpc
