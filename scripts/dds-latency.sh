@@ -58,7 +58,7 @@ echo "pooled, every replan: $n replans, added latency median $med ms, p99 $p99 m
 read -r n med p99 max < <(SKIP=1 stats "$out"/run_*.csv)
 echo "pooled, steady state (each run's first exchange left out): $n replans, median $med ms," \
   "p99 $p99 ms, max $max ms (target p99 <= 2 ms)"
-read -r n med p99 max < <(for f in "$out"/run_*.csv; do sed -n 2p "$f"; done | cut -d, -f4 |
-  sort -g | awk '{ v[NR] = $1 } END { printf "%d %.3f %.3f %.3f\n", NR, v[int(0.5 * NR + 0.999999)], v[NR], v[NR] }')
+read -r n med max < <(for f in "$out"/run_*.csv; do sed -n 2p "$f"; done | cut -d, -f4 |
+  sort -g | awk '{ v[NR] = $1 } END { printf "%d %.3f %.3f\n", NR, v[int(0.5 * NR + 0.999999)], v[NR] }')
 echo "first exchanges (warm-up): $n, median $med ms, max $max ms;" \
   "load average $(cut -d' ' -f1-3 /proc/loadavg)"

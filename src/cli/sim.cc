@@ -88,9 +88,8 @@ int sim_command(int argc, char** argv, int first) {
   print_summary(std::cout, run.summary);
   if (!latency.added_ms.empty()) {
     std::printf(
-        "transport latency per replan (plan round trip - the node's Planner::replan): median %.3f "
-        "ms, "
-        "p99 %.3f ms, max %.3f ms over %zu plans\n",
+        "transport latency per replan (plan round trip - the node's Planner::replan):\n"
+        "  median %.3f ms, p99 %.3f ms, max %.3f ms over %zu plans\n",
         latency.added_ms.quantile(0.5), latency.added_ms.quantile(0.99),
         latency.added_ms.quantile(1.0), latency.added_ms.size());
     std::printf("  of which decoding the Plan here: median %.3f ms, p99 %.3f ms\n",

@@ -42,8 +42,8 @@ struct SimOptions {
 /// to holding the decoded plan, minus the node's Planner::replan as its plan reports it
 /// (SolverSummary replan_ms: setup, solve and evaluation, which the in-process loop waits for
 /// too). What remains is what the second process adds to the in-process loop: encoding and
-/// decoding both ways, DDS over loopback, the node's input handling and waking, and its
-/// publishing of the ROS views. [ms]
+/// decoding both ways, DDS over loopback, the node's input handling and waking and its deadline
+/// check (the ROS views are published after the Plan, outside the round trip). [ms]
 struct TransportLatency {
   RecentTimes added_ms;
   RecentTimes decode_ms;  ///< of which decoding the Plan in this process
