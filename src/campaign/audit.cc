@@ -6,8 +6,8 @@
 #include <map>
 #include <stdexcept>
 
+#include "dtmpc/core/geometry.h"
 #include "dtmpc/safety/chance_constraints.h"
-#include "dtmpc/sim/geometry.h"
 #include "dtmpc/sim/world.h"
 
 namespace dtmpc {

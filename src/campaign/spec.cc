@@ -7,9 +7,8 @@
 #include <system_error>
 #include <tuple>
 
+#include "dtmpc/io/strict_json.h"
 #include "dtmpc/scenario/scenario_loader.h"
-
-#include "../scenario/strict_json.h"
 
 namespace dtmpc {
 

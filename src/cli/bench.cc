@@ -7,7 +7,6 @@
 #include <iostream>
 
 #include "dtmpc/io/atomic_file.h"
-#include "dtmpc/version.h"
 
 #include "args.h"
 #include "build_info.h"

@@ -2,7 +2,7 @@
 
 #include <dds/version.h>
 
-#include "dtmpc/version.h"
+#include "dtmpc/solvers/library_versions.h"
 
 namespace dtmpc::cli {
 

@@ -5,8 +5,8 @@
 #include <iostream>
 #include <string>
 
+#include "dtmpc/core/version.h"
 #include "dtmpc/solvers/backend_registry.h"
-#include "dtmpc/version.h"
 
 #include "allocator.h"
 #include "args.h"

@@ -5,9 +5,10 @@
 #include <cstdio>
 #include <iostream>
 
+#include "dtmpc/commonroad/judge.h"
 #include "dtmpc/commonroad/solution.h"
 #include "dtmpc/io/atomic_file.h"
-#include "dtmpc/io/run_log.h"
+#include "dtmpc/runlog/run_log.h"
 #include "dtmpc/scenario/scenario_loader.h"
 #include "dtmpc/sim/closed_loop.h"
 
@@ -68,11 +69,12 @@ int run_command(int argc, char** argv, int first) {
             << (scenario.goal ? ", ends at the goal region" : "") << ")\n"
             << "  budget per replan: " << budget_description(scenario.config.solver) << "\n";
   double next_report = 1.0;
-  const RunResult run = run_closed_loop(scenario, [&](double t, double duration) {
+  RunResult run = run_closed_loop(scenario, [&](double t, double duration) {
     if (quiet || t + 1e-9 < next_report) return;
     std::fprintf(stderr, "  t = %4.1f / %.1f s\n", t, duration);
     next_report = std::floor(t) + 1.0;
   });
+  commonroad::judge_commonroad(scenario, &run);
   print_summary(std::cout, run.summary);
   if (solution_file) {
     const commonroad::Solution solution =

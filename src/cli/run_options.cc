@@ -5,6 +5,7 @@
 #include <iostream>
 #include <sstream>
 
+#include "dtmpc/commonroad/import.h"
 #include "dtmpc/scenario/scenario_loader.h"
 #include "dtmpc/solvers/backend_registry.h"
 
@@ -34,8 +35,9 @@ Scenario load_configured_scenario(const ArgParser& p, const std::string& fallbac
   if (auto v = p.maybe("sim-model")) overrides.push_back("loop.sim_model=\"" + *v + "\"");
   if (auto v = p.maybe("solver")) overrides.push_back("loop.solver=\"" + *v + "\"");
   const std::string name = p.maybe("SCENARIO").value_or(fallback);
-  if (!name.ends_with(".xml")) return load_scenario(name, overrides);
-  Scenario s = commonroad::load_commonroad_scenario(name, commonroad_import_options(p), overrides);
+  // The CommonRoad options are read (and checked) only for a CommonRoad file.
+  if (!commonroad::is_commonroad_file(name)) return commonroad::load_any_scenario(name, overrides);
+  Scenario s = commonroad::load_any_scenario(name, overrides, commonroad_import_options(p));
   for (const std::string& w : s.commonroad->import_warnings) std::cerr << "warning: " << w << "\n";
   return s;
 }

@@ -25,6 +25,7 @@
 
 #include <nlohmann/json.hpp>
 
+#include "dtmpc/commonroad/import.h"
 #include "dtmpc/io/atomic_file.h"
 #include "dtmpc/plot/figure.h"
 #include "dtmpc/plot/format.h"
@@ -288,7 +289,7 @@ int sensitivity_command(int argc, char** argv, int first) {
   };
   try {
     for (const std::string& sc : spec.scenarios) {
-      for (const Cell& c : spec.cells) load_scenario(sc, overrides(c, "dt", 1));
+      for (const Cell& c : spec.cells) commonroad::load_any_scenario(sc, overrides(c, "dt", 1));
     }
   } catch (const std::exception& e) {
     std::cerr << "dtmpc sensitivity: " << spec_file << ": " << e.what() << "\n";
@@ -302,8 +303,8 @@ int sensitivity_command(int argc, char** argv, int first) {
     for (size_t c = 0; c < spec.cells.size(); ++c) {
       for (int seed = 1; seed <= spec.seeds; ++seed) {
         for (const char* planner : {"dt", "conventional"}) {
-          const RunResult r =
-              run_closed_loop(load_scenario(sc, overrides(spec.cells[c], planner, seed)));
+          const RunResult r = run_closed_loop(
+              commonroad::load_any_scenario(sc, overrides(spec.cells[c], planner, seed)));
           const RunSummary& s = r.summary;
           Outcome o{s.max_decel_mps2, s.min_speed_mps,  s.min_chance_margin_m,
                     s.collisions,     s.fallback_steps, s.solver_failures};

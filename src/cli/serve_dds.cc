@@ -2,7 +2,8 @@
 
 #include <iostream>
 
-#include "dtmpc/io/run_log.h"
+#include "dtmpc/commonroad/import.h"
+#include "dtmpc/runlog/run_log.h"
 #include "dtmpc/scenario/scenario_loader.h"
 #include "dtmpc/server/replan_event.h"
 #include "dtmpc/server/scenario_store.h"
@@ -27,7 +28,8 @@ std::shared_ptr<const Scenario> serve_dds_scenario(const ArgParser& p, server::S
     return nullptr;
   }
   const std::string name = p.maybe("SCENARIO").value_or("phantom_cleared");
-  auto scenario = std::make_shared<const Scenario>(load_scenario(name, p.all("set")));
+  auto scenario =
+      std::make_shared<const Scenario>(commonroad::load_any_scenario(name, p.all("set")));
   o->autostart = false;
   if (!server::ScenarioStore::valid_name(name)) o->default_scenario = "phantom_cleared";
   return scenario;

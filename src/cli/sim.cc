@@ -6,9 +6,10 @@
 #include <cstdio>
 #include <iostream>
 
+#include "dtmpc/commonroad/judge.h"
 #include "dtmpc/dds/dds_sim.h"
 #include "dtmpc/io/atomic_file.h"
-#include "dtmpc/io/run_log.h"
+#include "dtmpc/runlog/run_log.h"
 #include "dtmpc/scenario/scenario_loader.h"
 
 #include "args.h"
@@ -85,6 +86,7 @@ int sim_command(int argc, char** argv, int first) {
   }
   std::signal(SIGINT, SIG_DFL);
   std::signal(SIGTERM, SIG_DFL);
+  commonroad::judge_commonroad(scenario, &run);
   print_summary(std::cout, run.summary);
   if (!latency.added_ms.empty()) {
     std::printf(

@@ -14,6 +14,7 @@
 
 #include <nlohmann/json.hpp>
 
+#include "dtmpc/commonroad/import.h"
 #include "dtmpc/io/atomic_file.h"
 #include "dtmpc/ocp/ocp_problem.h"
 #include "dtmpc/ocp/scene.h"
@@ -198,7 +199,7 @@ int sweep_command(int argc, char** argv, int first) {
   if (auto v = p.maybe("solver")) overrides.push_back("loop.solver=\"" + *v + "\"");
   if (!p.has("wall-clock")) overrides.insert(overrides.begin(), "solver.budget_mode=iterations");
   // Every scenario loads before the first run starts: a typo fails at once.
-  for (const std::string& name : scenarios) load_scenario(name, overrides);
+  for (const std::string& name : scenarios) commonroad::load_any_scenario(name, overrides);
 
   const bool quiet = p.has("quiet");
   nlohmann::json doc = {
@@ -211,7 +212,7 @@ int sweep_command(int argc, char** argv, int first) {
     for (const int seed : seeds) {
       std::vector<std::string> o = overrides;
       o.push_back("sensor.seed=" + std::to_string(seed));
-      const Scenario scenario = load_scenario(scenarios[k], o);
+      const Scenario scenario = commonroad::load_any_scenario(scenarios[k], o);
       const RunResult run = run_closed_loop(scenario);
       const Counts c = count(run, scenario);
       per_scenario[k].add(c);
@@ -229,7 +230,7 @@ int sweep_command(int argc, char** argv, int first) {
     total.add(per_scenario[k]);
   }
 
-  const Scenario reference = load_scenario(scenarios.front(), overrides);
+  const Scenario reference = commonroad::load_any_scenario(scenarios.front(), overrides);
   std::cout << "dtmpc sweep: " << scenarios.size() << " scenarios x " << seeds.size() << " seeds ("
             << p.get("seeds") << "), budget per replan "
             << budget_description(reference.config.solver) << "\n\n"

@@ -506,4 +506,15 @@ Scenario load_commonroad_scenario(const std::string& path, const ImportOptions& 
   return s;
 }
 
+bool is_commonroad_file(const std::string& name_or_path) { return name_or_path.ends_with(".xml"); }
+
+Scenario load_any_scenario(const std::string& name_or_path,
+                           const std::vector<std::string>& overrides,
+                           const ImportOptions& options) {
+  if (is_commonroad_file(name_or_path)) {
+    return load_commonroad_scenario(name_or_path, options, overrides);
+  }
+  return load_scenario(name_or_path, overrides);
+}
+
 }  // namespace dtmpc::commonroad

@@ -8,7 +8,7 @@
 #include <queue>
 #include <set>
 
-#include "dtmpc/sim/geometry.h"
+#include "dtmpc/core/geometry.h"
 
 namespace dtmpc::commonroad {
 namespace {

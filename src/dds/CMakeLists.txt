@@ -4,7 +4,8 @@
 #    types in ros_interfaces/ into DDS IDL (pkg::msg::dds_::Name_, include/dtmpc/dds/msg_idl.h);
 # 2. idlc compiles that IDL to C types and descriptors, every struct @final (XCDR1), as
 #    rmw_cyclonedds_cpp registers them;
-# 3. dtmpc_dds holds the adapter, the QoS and the entities, the node and the simulator.
+# 3. dtmpc_dds, the area library, holds the adapter, the QoS and the entities, the node and the
+#    simulator.
 
 add_library(dtmpc_msg_idl STATIC msg_idl.cc)
 target_include_directories(dtmpc_msg_idl PUBLIC ${PROJECT_SOURCE_DIR}/include)
@@ -45,7 +46,7 @@ file(READ ${CMAKE_CURRENT_SOURCE_DIR}/cyclonedds-loopback.xml DTMPC_LOOPBACK_XML
 set_property(DIRECTORY APPEND PROPERTY CMAKE_CONFIGURE_DEPENDS cyclonedds-loopback.xml)
 configure_file(loopback_config.cc.in ${CMAKE_CURRENT_BINARY_DIR}/loopback_config.cc @ONLY)
 
-add_library(dtmpc_dds STATIC
+dtmpc_area_library(dds
   adapter.cc
   plan_adapter.cc
   dds_sim.cc
@@ -54,6 +55,9 @@ add_library(dtmpc_dds STATIC
   entities.cc
   qos.cc
   ros_views.cc
+  stamp.cc
   ${CMAKE_CURRENT_BINARY_DIR}/loopback_config.cc
 )
-target_link_libraries(dtmpc_dds PUBLIC dtmpc_lib dtmpc_msgs_c CycloneDDS::ddsc PRIVATE dtmpc_warnings)
+target_link_libraries(dtmpc_dds
+  PUBLIC dtmpc_environment dtmpc_planner dtmpc_scenario dtmpc_sim dtmpc_msgs_c CycloneDDS::ddsc
+  PRIVATE dtmpc_runlog dtmpc_safety dtmpc_solvers dtmpc_uncertainty)

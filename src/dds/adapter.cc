@@ -16,21 +16,6 @@ using internal::format;
 using internal::header;
 using internal::point;
 
-builtin_interfaces_msg_dds__Time_ to_stamp(double t_s) {
-  const double sec = std::floor(t_s);
-  auto ns = static_cast<int64_t>(std::llround((t_s - sec) * 1e9));
-  auto s = static_cast<int64_t>(sec);
-  if (ns >= 1'000'000'000) {
-    ns -= 1'000'000'000;
-    ++s;
-  }
-  return {static_cast<int32_t>(s), static_cast<uint32_t>(ns)};
-}
-
-double from_stamp(const builtin_interfaces_msg_dds__Time_& stamp) {
-  return static_cast<double>(stamp.sec) + static_cast<double>(stamp.nanosec) / 1e9;
-}
-
 InputSchema InputSchema::of(const Scenario& scenario) {
   InputSchema s;
   for (const RouteSpec& r : scenario.routes) s.route_ids.insert(r.id);

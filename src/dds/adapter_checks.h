@@ -8,7 +8,8 @@
 
 #include <Eigen/Core>
 
-#include "dtmpc/dds/adapter.h"
+#include "dtmpc/dds/stamp.h"
+#include "dtmpc/dds/types.h"
 #include "dtmpc/environment/field_check.h"
 
 #include "idl_util.h"

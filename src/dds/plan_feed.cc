@@ -9,7 +9,7 @@
 #include "dtmpc/dds/adapter.h"
 #include "dtmpc/dds/qos.h"
 #include "dtmpc/dds/topics.h"
-#include "dtmpc/io/run_log.h"
+#include "dtmpc/runlog/run_log.h"
 
 namespace dtmpc::dds {
 namespace {

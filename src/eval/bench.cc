@@ -5,6 +5,7 @@
 #include <numeric>
 #include <sstream>
 
+#include "dtmpc/commonroad/import.h"
 #include "dtmpc/core/percentile.h"
 #include "dtmpc/plot/table.h"
 #include "dtmpc/scenario/scenario_loader.h"
@@ -54,7 +55,7 @@ BenchRow run_bench_case(const BenchCase& c) {
                                         // Measure slow solves instead of cutting them off.
                                         "solver.time_budget_s=5.0"};
   if (c.duration_s > 0.0) overrides.push_back("loop.duration_s=" + std::to_string(c.duration_s));
-  Scenario sc = load_scenario(c.scenario, overrides);
+  Scenario sc = commonroad::load_any_scenario(c.scenario, overrides);
   if (c.objects >= 0) {
     sc.agents.clear();
     add_parked_cars(&sc, c.objects);

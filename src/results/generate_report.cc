@@ -13,6 +13,7 @@
 #include <string>
 #include <vector>
 
+#include "dtmpc/core/version.h"
 #include "dtmpc/eval/bench.h"
 #include "dtmpc/io/atomic_file.h"
 #include "dtmpc/plot/figure.h"
@@ -22,7 +23,7 @@
 #include "dtmpc/results/claims.h"
 #include "dtmpc/results/equation_map.h"
 #include "dtmpc/scenario/scenario_loader.h"
-#include "dtmpc/version.h"
+#include "dtmpc/solvers/library_versions.h"
 
 #include "document.h"
 #include "markdown_cells.h"

@@ -10,9 +10,9 @@
 #include <string>
 #include <vector>
 
+#include "dtmpc/core/geometry.h"
 #include "dtmpc/plot/figure.h"
 #include "dtmpc/scenario/scenario.h"
-#include "dtmpc/sim/geometry.h"
 
 #include "run_record.h"
 

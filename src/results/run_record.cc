@@ -8,6 +8,7 @@
 #include <string>
 #include <vector>
 
+#include "dtmpc/commonroad/import.h"
 #include "dtmpc/plot/format.h"
 #include "dtmpc/plot/palette.h"
 #include "dtmpc/scenario/scenario_loader.h"
@@ -21,7 +22,7 @@ using plot::format_fixed;
 RunRecord Runner::prepare(const RunSpec& spec) const {
   RunRecord r;
   r.spec = spec;
-  r.scenario = load_scenario(spec.scenario, spec.overrides);
+  r.scenario = commonroad::load_any_scenario(spec.scenario, spec.overrides);
   r.realtime_budget_s = r.scenario.config.solver.time_budget_s;
   if (options_.quick && r.scenario.config.loop.duration_s > ReportOptions::kQuickDuration) {
     r.spec.overrides.push_back("loop.duration_s=" +
@@ -35,7 +36,7 @@ RunRecord Runner::prepare(const RunSpec& spec) const {
     r.spec.overrides.push_back("solver.budget_mode=iterations");
   }
   if (r.spec.overrides.size() != spec.overrides.size()) {
-    r.scenario = load_scenario(spec.scenario, r.spec.overrides);
+    r.scenario = commonroad::load_any_scenario(spec.scenario, r.spec.overrides);
   }
   r.command = "dtmpc run " + spec.scenario;
   for (const std::string& o : r.spec.overrides) r.command += " --set " + o;

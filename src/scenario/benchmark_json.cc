@@ -6,7 +6,7 @@
 #include <cmath>
 #include <numbers>
 
-#include "strict_json.h"
+#include "dtmpc/io/strict_json.h"
 
 namespace dtmpc::internal {
 namespace {

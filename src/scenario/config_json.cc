@@ -9,12 +9,11 @@
 #include <utility>
 #include <vector>
 
+#include "dtmpc/io/strict_json.h"
 #include "dtmpc/scenario/config.h"
 #include "dtmpc/scenario/limits.h"
 #include "dtmpc/scenario/scenario_loader.h"
-#include "dtmpc/solvers/backend_registry.h"
-
-#include "strict_json.h"
+#include "dtmpc/solver_options/backend_options.h"
 
 namespace dtmpc {
 

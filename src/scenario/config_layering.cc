@@ -8,10 +8,9 @@
 #include <string>
 #include <vector>
 
+#include "dtmpc/io/strict_json.h"
 #include "dtmpc/scenario/limits.h"
 #include "dtmpc/scenario/scenario_loader.h"
-
-#include "strict_json.h"
 
 namespace dtmpc::internal {
 namespace {

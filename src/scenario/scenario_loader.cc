@@ -10,11 +10,10 @@
 #include <filesystem>
 #include <stdexcept>
 
-#include "dtmpc/commonroad/import.h"
+#include "dtmpc/io/strict_json.h"
 
 #include "config_layering.h"
 #include "scene_json.h"
-#include "strict_json.h"
 
 #ifndef DTMPC_SOURCE_SCENARIO_DIR
 #error "DTMPC_SOURCE_SCENARIO_DIR must be defined (src/CMakeLists.txt)"
@@ -86,9 +85,6 @@ std::vector<std::string> list_scenarios(const std::string& directory) {
 }
 
 Scenario load_scenario(const std::string& name_or_path, const std::vector<std::string>& overrides) {
-  if (name_or_path.ends_with(".xml")) {
-    return commonroad::load_commonroad_scenario(name_or_path, {}, overrides);
-  }
   const bool is_name = name_or_path.find('/') == std::string::npos &&
                        !name_or_path.ends_with(".json") && !name_or_path.empty();
   std::string file = name_or_path;

@@ -24,11 +24,11 @@
 
 #include <Eigen/Core>
 
+#include "dtmpc/io/strict_json.h"
 #include "dtmpc/route/route.h"
 #include "dtmpc/scenario/scenario.h"
 
 #include "benchmark_json.h"
-#include "strict_json.h"
 
 namespace dtmpc::internal::scene_fields {
 

@@ -17,12 +17,12 @@
 
 #include <Eigen/Core>
 
+#include "dtmpc/io/strict_json.h"
 #include "dtmpc/route/route.h"
 #include "dtmpc/scenario/limits.h"
 
 #include "scene_fields.h"
 #include "scene_json.h"
-#include "strict_json.h"
 
 namespace dtmpc::internal {
 namespace {

@@ -12,9 +12,10 @@
 
 #include <Eigen/Core>
 
+#include "dtmpc/io/strict_json.h"
+
 #include "scene_fields.h"
 #include "scene_json.h"
-#include "strict_json.h"
 
 namespace dtmpc::internal {
 namespace {

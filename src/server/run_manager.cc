@@ -3,7 +3,8 @@
 #include <chrono>
 #include <ctime>
 
-#include "dtmpc/io/run_log.h"
+#include "dtmpc/commonroad/judge.h"
+#include "dtmpc/runlog/run_log.h"
 #include "dtmpc/scenario/scenario_loader.h"
 #include "dtmpc/server/replan_event.h"
 #include "dtmpc/sim/closed_loop.h"
@@ -218,6 +219,7 @@ void RunManager::execute(std::shared_ptr<SseBroadcaster> events,
         holding = lanes->acquire(cancelled);
         return holding;
       });
+      commonroad::judge_commonroad(scenario, &result);
       have_result = true;
     }
   } catch (const std::exception& e) {

@@ -1,8 +1,8 @@
 // GET /api/info, GET /api/stats, GET /api/scenarios[/{name}], POST
 // /api/validate, POST /api/scenarios/{name} (docs/dashboard.md, "REST API").
 
-#include "dtmpc/io/run_log.h"
-#include "dtmpc/version.h"
+#include "dtmpc/core/version.h"
+#include "dtmpc/runlog/run_log.h"
 
 #include "api.h"
 

@@ -7,7 +7,6 @@
 
 #include "dtmpc/core/percentile.h"
 #include "dtmpc/planner/replan_deadline.h"
-#include "dtmpc/sim/commonroad_judge.h"
 #include "dtmpc/sim/goal.h"
 #include "dtmpc/sim/sensor.h"
 #include "dtmpc/sim/world.h"
@@ -109,6 +108,20 @@ RunSummary summarize(const RunResult& run) {
   s.iterations_median = percentile(iters, 0.5);
   if (s.min_speed_mps == inf) s.min_speed_mps = 0.0;
   return s;
+}
+
+std::vector<EgoSample> ego_samples(const RunResult& run) {
+  std::vector<EgoSample> out;
+  if (!run.initial_ego.empty()) out.push_back(ego_sample(0.0, run.initial_ego));
+  for (const Tick& t : run.ticks) out.push_back(ego_sample(t.time_s, t.ego));
+  return out;
+}
+
+void judge_goal_of(const Scenario& scenario, RunResult* run) {
+  if (!scenario.goal) return;
+  const GoalVerdict g = judge_goal(*scenario.goal, ego_samples(*run));
+  run->summary.goal_reached = g.reached;
+  run->summary.goal_note = g.note;
 }
 
 namespace {
@@ -295,7 +308,7 @@ void LoopSimulation::finish_replan(PlannerStep step) {
 
 RunResult LoopSimulation::result() {
   run_.summary = summarize(run_);
-  judge_benchmark(scenario_, &run_);
+  judge_goal_of(scenario_, &run_);
   return run_;
 }
 

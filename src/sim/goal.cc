@@ -6,7 +6,7 @@
 #include <limits>
 #include <numbers>
 
-#include "dtmpc/sim/geometry.h"
+#include "dtmpc/core/geometry.h"
 
 namespace dtmpc {
 namespace {

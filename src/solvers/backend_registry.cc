@@ -59,12 +59,6 @@ const std::vector<BackendInfo>& solver_backends() {
   return kInfos;
 }
 
-std::vector<std::string> solver_backend_names() {
-  std::vector<std::string> names;
-  for (const Entry& e : entries()) names.push_back(e.info.name);
-  return names;
-}
-
 const BackendInfo* find_solver_backend(std::string_view name) {
   for (const BackendInfo& info : solver_backends()) {
     if (info.name == name) return &info;

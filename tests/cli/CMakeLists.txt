@@ -1,5 +1,5 @@
-# The CLI's own formatting (src/cli is not part of dtmpc_lib): its sources are
-# compiled into the test.
-dtmpc_test(cli_summary_test summary_test.cc ${PROJECT_SOURCE_DIR}/src/cli/run_options.cc
-           ${PROJECT_SOURCE_DIR}/src/cli/args.cc)
+# The CLI's own formatting (the library dtmpc_cli of src/cli/; its headers include commonroad/
+# and sim/).
+dtmpc_test(cli_summary_test summary_test.cc)
 target_include_directories(cli_summary_test PRIVATE ${PROJECT_SOURCE_DIR}/src/cli)
+target_link_libraries(cli_summary_test PRIVATE dtmpc_commonroad dtmpc_sim)

@@ -207,11 +207,17 @@ TEST(ImportCommonRoad, SeveralPlanningProblemsNeedAChoice) {
   EXPECT_THROW(import_document(d, o), ImportError);
 }
 
-TEST(ImportCommonRoad, LoadScenarioTakesTheXmlDirectly) {
-  const Scenario s = load_scenario(sample("ZAM_Tutorial-1_1_T-1"), {"loop.planner=conventional"});
+TEST(ImportCommonRoad, LoadAnyScenarioTakesTheXmlDirectly) {
+  const Scenario s =
+      load_any_scenario(sample("ZAM_Tutorial-1_1_T-1"), {"loop.planner=conventional"});
   EXPECT_TRUE(s.commonroad);
   EXPECT_EQ(s.source, sample("ZAM_Tutorial-1_1_T-1"));
   EXPECT_EQ(to_string(s.config.loop.planner), "conventional");
+  // Any other name goes to the JSON loader.
+  const Scenario json = load_any_scenario("phantom_cleared", {"loop.planner=conventional"});
+  EXPECT_FALSE(json.commonroad);
+  EXPECT_EQ(json.name, "phantom_cleared");
+  EXPECT_EQ(to_string(json.config.loop.planner), "conventional");
 }
 
 }  // namespace

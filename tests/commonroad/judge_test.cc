@@ -1,5 +1,7 @@
 // Goal region, recorded trajectories and the CommonRoad collision verdict
-// (sim/goal.h, sim/world.h, sim/commonroad_judge.h).
+// (sim/goal.h, sim/world.h, commonroad/judge.h).
+
+#include "dtmpc/commonroad/judge.h"
 
 #include <cmath>
 #include <numbers>
@@ -8,7 +10,6 @@
 
 #include "dtmpc/commonroad/import.h"
 #include "dtmpc/scenario/scenario_loader.h"
-#include "dtmpc/sim/commonroad_judge.h"
 #include "dtmpc/sim/goal.h"
 #include "dtmpc/sim/world.h"
 
@@ -95,12 +96,12 @@ TEST(CommonRoadJudge, OverlapCountsOnlyWhileTheObstacleIsRecorded) {
   const Scenario s = scenario_with_late_obstacle();
   std::vector<EgoSample> samples;
   for (int k = 0; k <= 9; ++k) samples.push_back({0.1 * k, 30, -1.75, 0, 0});
-  CollisionVerdict v = judge_collisions(s, samples, 0.1, 4.5, 1.8);
+  commonroad::CollisionVerdict v = commonroad::judge_collisions(s, samples, 0.1, 4.5, 1.8);
   ASSERT_TRUE(v.collision_free);
   EXPECT_TRUE(*v.collision_free) << v.note;
   EXPECT_EQ(v.note, "no overlap in 10 time steps with 1 obstacle");
   samples.push_back({1.0, 30, -1.75, 0, 0});
-  v = judge_collisions(s, samples, 0.1, 4.5, 1.8);
+  v = commonroad::judge_collisions(s, samples, 0.1, 4.5, 1.8);
   ASSERT_TRUE(v.collision_free);
   EXPECT_FALSE(*v.collision_free);
   EXPECT_EQ(v.note, "overlaps obstacle 5 at time step 10 (t = 1.00 s)");
@@ -111,13 +112,14 @@ TEST(CommonRoadJudge, TheEgoRectangleIsTheVehiclesSize) {
   // Ego centre 4.4 m behind the obstacle's centre at t = 1.1 s: the boxes'
   // half lengths 2 + 2.25 = 4.25 m do not reach; 2.4 + 2 = 4.4 m touch.
   const std::vector<EgoSample> samples = {{1.1, 25.6, -1.75, 0, 0}};
-  EXPECT_TRUE(*judge_collisions(s, samples, 0.1, 4.5, 1.8).collision_free);
-  EXPECT_FALSE(*judge_collisions(s, samples, 0.1, 4.9, 1.8).collision_free);
+  EXPECT_TRUE(*commonroad::judge_collisions(s, samples, 0.1, 4.5, 1.8).collision_free);
+  EXPECT_FALSE(*commonroad::judge_collisions(s, samples, 0.1, 4.9, 1.8).collision_free);
 }
 
 TEST(CommonRoadJudge, SamplesOffTheTimeGridCannotBeJudged) {
   const Scenario s = scenario_with_late_obstacle();
-  const CollisionVerdict v = judge_collisions(s, {{0.05, 0, -1.75, 0, 0}}, 0.1, 4.5, 1.8);
+  const commonroad::CollisionVerdict v =
+      commonroad::judge_collisions(s, {{0.05, 0, -1.75, 0, 0}}, 0.1, 4.5, 1.8);
   EXPECT_FALSE(v.collision_free);
   EXPECT_NE(v.note.find("off the CommonRoad time grid"), std::string::npos) << v.note;
 }

@@ -8,6 +8,7 @@
 #include <gtest/gtest.h>
 
 #include "dtmpc/commonroad/import.h"
+#include "dtmpc/commonroad/judge.h"
 #include "dtmpc/sim/closed_loop.h"
 
 #include "commonroad_test_util.h"
@@ -29,6 +30,7 @@ const TutorialRun& tutorial() {
     t.scenario = load_commonroad_scenario(testing::sample("ZAM_Tutorial-1_1_T-1"), {},
                                           {"solver.budget_mode=iterations"});
     t.run = run_closed_loop(t.scenario);
+    judge_commonroad(t.scenario, &t.run);
     return t;
   }();
   return r;

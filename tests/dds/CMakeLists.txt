@@ -8,19 +8,18 @@ target_compile_definitions(dds_msg_idl_test
   PRIVATE DTMPC_MSGS_DIR="${PROJECT_SOURCE_DIR}/src/dds/dtmpc_msgs")
 
 dtmpc_test(dds_adapter_test adapter_test.cc fuzz_findings_test.cc)
-target_link_libraries(dds_adapter_test PRIVATE dtmpc_dds)
+target_link_libraries(dds_adapter_test PRIVATE dtmpc_runlog)
 
 # DDS domain ids of the tests (each test its own): 100-104 serialization_test.
 dtmpc_test(dds_serialization_test serialization_test.cc)
-target_link_libraries(dds_serialization_test PRIVATE dtmpc_dds)
+target_link_libraries(dds_serialization_test PRIVATE dtmpc_runlog)
 
 # Tests that run the dtmpc executable as node and sim processes. They stop their processes by pid
 # (tests/dds/child_process.h) and bound every wait; the children bound their own life as well
 # (--run-for, --wait-for-node), so nothing outlives a test killed at the CTest timeout.
 function(dtmpc_dds_process_test name)
   add_executable(${name} ${ARGN})
-  target_link_libraries(${name} PRIVATE dtmpc_lib dtmpc_dds dtmpc_warnings GTest::gtest
-                                        GTest::gtest_main)
+  target_link_libraries(${name} PRIVATE dtmpc_dds dtmpc_warnings GTest::gtest GTest::gtest_main)
   target_include_directories(${name} PRIVATE ${PROJECT_SOURCE_DIR}/tests)
   target_compile_definitions(${name} PRIVATE DTMPC_EXE="$<TARGET_FILE:dtmpc>")
   add_dependencies(${name} dtmpc)
@@ -47,7 +46,7 @@ dtmpc_dds_process_test(dds_fault_test fault_test.cc)
 
 # 112: plan_feed_test (the dashboard's view of /dtmpc/plan).
 dtmpc_test(dds_plan_feed_test plan_feed_test.cc)
-target_link_libraries(dds_plan_feed_test PRIVATE dtmpc_dds)
+target_link_libraries(dds_plan_feed_test PRIVATE dtmpc_runlog)
 
 # 114-115: serve_dds_test (`dtmpc serve --dds` as a process, with a node and a sim).
 dtmpc_dds_process_test(dds_serve_test serve_dds_test.cc)

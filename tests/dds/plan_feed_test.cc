@@ -16,7 +16,7 @@
 #include "dtmpc/dds/adapter.h"
 #include "dtmpc/dds/qos.h"
 #include "dtmpc/dds/topics.h"
-#include "dtmpc/io/run_log.h"
+#include "dtmpc/runlog/run_log.h"
 #include "dtmpc/scenario/scenario_loader.h"
 #include "dtmpc/sim/closed_loop.h"
 

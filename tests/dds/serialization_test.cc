@@ -17,7 +17,7 @@
 #include "dtmpc/dds/qos.h"
 #include "dtmpc/dds/ros_views.h"
 #include "dtmpc/dds/types.h"
-#include "dtmpc/io/run_log.h"
+#include "dtmpc/runlog/run_log.h"
 #include "dtmpc/scenario/scenario_loader.h"
 #include "dtmpc/sim/closed_loop.h"
 

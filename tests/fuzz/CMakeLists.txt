@@ -11,7 +11,7 @@ function(dtmpc_fuzz_target name)
   target_link_libraries(${name} PRIVATE dtmpc_warnings ${ARGN})
 endfunction()
 
-dtmpc_fuzz_target(fuzz_scenario_loader dtmpc_lib)
+dtmpc_fuzz_target(fuzz_scenario_loader dtmpc_scenario)
 dtmpc_fuzz_target(fuzz_server_requests dtmpc_server PkgConfig::HTTPLIB Threads::Threads)
 target_compile_definitions(fuzz_server_requests PRIVATE DTMPC_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
 dtmpc_fuzz_target(fuzz_dds_samples dtmpc_dds dtmpc_fuzz_cdr)

@@ -1,1 +1,1 @@
-dtmpc_test(io_run_log_test run_log_test.cc atomic_file_test.cc)
+dtmpc_test(io_atomic_file_test atomic_file_test.cc)

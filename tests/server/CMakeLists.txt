@@ -15,13 +15,12 @@ dtmpc_server_test(server_shutdown_test server_shutdown_test.cc)
 dtmpc_server_test(server_fuzz_findings_test fuzz_findings_test.cc)
 # Unit tests of the server's parts (no process).
 dtmpc_test(server_parts_test http_security_test.cc sse_broadcaster_test.cc static_files_test.cc)
-target_link_libraries(server_parts_test PRIVATE dtmpc_server)
 
 # The server benchmark (not a test; see the header of server_bench.cc):
 #   build/ci/tests/server/server_bench [--trials N] [--json FILE] [--only PART]
 add_executable(server_bench server_bench.cc)
-target_link_libraries(server_bench PRIVATE dtmpc_lib dtmpc_warnings PkgConfig::HTTPLIB
-                                           Threads::Threads)
+target_link_libraries(server_bench PRIVATE dtmpc_server dtmpc_runlog dtmpc_warnings
+                                           PkgConfig::HTTPLIB Threads::Threads)
 target_include_directories(server_bench PRIVATE ${PROJECT_SOURCE_DIR}/tests)
 target_compile_definitions(server_bench PRIVATE DTMPC_BINARY="$<TARGET_FILE:dtmpc>"
                                                 DTMPC_SOURCE_DIR="${PROJECT_SOURCE_DIR}")

@@ -29,7 +29,7 @@
 #include <sstream>
 #include <thread>
 
-#include "dtmpc/io/run_log.h"
+#include "dtmpc/runlog/run_log.h"
 #include "dtmpc/scenario/scenario_loader.h"
 
 #include "server_test_util.h"

@@ -7,5 +7,6 @@ dtmpc_test(sim_fallback_test fallback_test.cc)
 dtmpc_test(sim_sensor_test sensor_test.cc)
 dtmpc_test(sim_visibility_test visibility_test.cc)
 dtmpc_test(sim_budget_test budget_test.cc)
+target_link_libraries(sim_budget_test PRIVATE dtmpc_runlog)  # the run log of a budget run
 dtmpc_test(sim_standstill_test standstill_test.cc)
 dtmpc_test(sim_fault_injection_test fault_injection_test.cc)

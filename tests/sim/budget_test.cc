@@ -8,7 +8,7 @@
 
 #include <gtest/gtest.h>
 
-#include "dtmpc/io/run_log.h"
+#include "dtmpc/runlog/run_log.h"
 #include "dtmpc/scenario/scenario_loader.h"
 #include "dtmpc/sim/closed_loop.h"
 

@@ -23,6 +23,9 @@ namespace {
 TEST(BackendRegistry, ListsTheShippedBackendsInOrder) {
   EXPECT_EQ(solver_backend_names(), (std::vector<std::string>{"ipopt", "slsqp", "ceres"}));
   ASSERT_EQ(solver_backends().size(), 3u);
+  std::vector<std::string> registered;
+  for (const BackendInfo& b : solver_backends()) registered.push_back(b.name);
+  EXPECT_EQ(registered, solver_backend_names()) << "the registry registers the named backends";
   EXPECT_EQ(solver_backends().front().name, RunConfig{}.loop.solver) << "the default comes first";
 }
 

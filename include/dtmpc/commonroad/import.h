@@ -78,4 +78,16 @@ Scenario load_commonroad_scenario(const std::string& path, const ImportOptions& 
                                   const std::vector<std::string>& overrides,
                                   std::vector<std::string>* warnings = nullptr);
 
+/// Whether `name_or_path` names a CommonRoad file (it ends in ".xml").
+bool is_commonroad_file(const std::string& name_or_path);
+
+/// A scenario by name or path in either format, the one place that chooses
+/// by format: a CommonRoad file (is_commonroad_file()) is loaded with
+/// load_commonroad_scenario() and `options` (its warnings stay in
+/// Scenario::commonroad), anything else with load_scenario()
+/// (scenario/scenario_loader.h), which ignores `options`.
+Scenario load_any_scenario(const std::string& name_or_path,
+                           const std::vector<std::string>& overrides = {},
+                           const ImportOptions& options = {});
+
 }  // namespace dtmpc::commonroad

@@ -5,7 +5,7 @@
 // the field and the reason, e.g. "objects[2].existence_probability must lie in [0, 1], got 1.5".
 // Decoders never throw on bad data and never keep pointers into the sample.
 //
-// The mapping is one to one with the run log (src/io/run_log.cc, docs/ros2.md): a Plan carries
+// The mapping is one to one with the run log (src/runlog/run_log.cc, docs/ros2.md): a Plan carries
 // every quantity of the replan record under the record's names, so that
 // step_to_json(decode(encode(step))) == step_to_json(step), and the perception inputs carry the
 // record's "perception" block. Units are SI, times are the simulation or measurement clock of the
@@ -20,6 +20,7 @@
 #include <string>
 #include <vector>
 
+#include "dtmpc/dds/stamp.h"
 #include "dtmpc/dds/types.h"
 #include "dtmpc/environment/perception.h"
 #include "dtmpc/planner/planner.h"
@@ -29,10 +30,6 @@ namespace dtmpc::dds {
 
 /// The frame of every stamped message: the scenario's Cartesian frame.
 inline constexpr const char* kDefaultFrameId = "map";
-
-/// builtin_interfaces/Time of t [s] (rounded to the nanosecond) and back.
-builtin_interfaces_msg_dds__Time_ to_stamp(double t_s);
-double from_stamp(const builtin_interfaces_msg_dds__Time_& stamp);
 
 /// What the receiver of inputs knows, for checking them: the routes objects may follow, the
 /// scenario's intersections (the order of Visibility::crossing_visible_m) and k.

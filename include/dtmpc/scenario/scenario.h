@@ -168,7 +168,7 @@ struct GoalSpec {
 };
 
 /// Where a scenario imported from a CommonRoad file came from; with it the
-/// run is also judged as CommonRoad would (sim/commonroad_judge.h) and its
+/// run is also judged as CommonRoad would (commonroad/judge.h) and its
 /// trajectory can be written as a CommonRoad solution.
 struct CommonRoadOrigin {
   std::string benchmark_id;         ///< e.g. "ZAM_Tutorial-1_1_T-1"

@@ -25,42 +25,21 @@
 //   4. "dotted.path=value" overrides (the CLI's --set), which may only
 //      change keys that exist.
 
-#include <cstdint>
-#include <stdexcept>
 #include <string>
 #include <vector>
 
 #include <nlohmann/json.hpp>
 
+#include "dtmpc/io/strict_json.h"
 #include "dtmpc/scenario/config.h"
 #include "dtmpc/scenario/scenario.h"
 
 namespace dtmpc {
 
-/// A scenario or configuration file that cannot be used. what() is
-/// "<file>: <path>: <reason>".
-struct ScenarioError : std::runtime_error {
-  ScenarioError(std::string file, std::string path, std::string reason);
-
-  std::string file;    ///< the file (or label) the document came from
-  std::string path;    ///< JSON pointer of the offending value, "" for the whole document
-  std::string reason;  ///< what is wrong, e.g. "expected a number, got string"
-};
-
-/// Largest file read_json_file() accepts [bytes] (4 MiB).
-inline constexpr std::uintmax_t kMaxJsonFileBytes = 4u << 20;
-
-/// Reads and parses a JSON file. Throws ScenarioError for a missing or
-/// unreadable file, one larger than kMaxJsonFileBytes ("oversized"), a syntax
-/// error (with line and column), a number that overflows a double (1e400,
-/// with line and column), a key that appears twice in one object, and nesting
-/// deeper than 64 levels.
-nlohmann::json read_json_file(const std::string& path);
-
-/// Parses JSON text with the checks of read_json_file() (size limit, syntax
-/// error with line and column, overflowing numbers, duplicate keys, nesting
-/// depth); `label` names the text in errors (e.g. "request body").
-nlohmann::json parse_json_text(const std::string& text, const std::string& label);
+/// A scenario or configuration file that cannot be used (io/strict_json.h):
+/// what() is "<file>: <path>: <reason>". read_json_file() and
+/// parse_json_text() (io/strict_json.h) are the loader's parsers.
+using ScenarioError = JsonError;
 
 /// Parses a run configuration (the "config" object). Keys that are absent
 /// keep the C++ in-class default; every present key is type and range
@@ -104,11 +83,10 @@ std::string scenario_directory();
 inline constexpr const char* kBuiltInDefaults = "built-in defaults";
 
 /// Loads a scenario by name ("phantom" -> <scenario_directory()>/phantom.json;
-/// a name is anything without '/' that does not end in ".json" or ".xml") or
-/// by path. A path ending in ".xml" is a CommonRoad file, imported with the
-/// default options over the built-in defaults (commonroad/import.h
-/// load_commonroad_scenario(); its warnings in Scenario::commonroad). For a
-/// JSON file the defaults are the defaults.json next to the scenario file
+/// a name is anything without '/' that does not end in ".json") or by path,
+/// of a scenario file (JSON; a CommonRoad file is loaded by
+/// commonroad/import.h load_any_scenario(), which calls this for every other
+/// file). The defaults are the defaults.json next to the scenario file
 /// when there is one (it must set every key), else the built-in defaults.
 /// `overrides` are "dotted.path=value" strings into the merged config, e.g.
 /// "costs.drive.weight=2.5", "loop.planner=conventional",

@@ -1,7 +1,7 @@
 #pragma once
 // The dashboard's closed-loop runs. Each run has its own worker thread (never
 // an HTTP request thread) that runs run_closed_loop() and, from its
-// per-replan callback, publishes the replan record (io/run_log.h) as an SSE
+// per-replan callback, publishes the replan record (runlog/run_log.h) as an SSE
 // `replan` event: serialized once, with "run_id" and "emitted_unix_ms" (wall
 // clock at serialization) spliced in front. Runs share the planner lanes
 // (planner_lanes.h) replan by replan.

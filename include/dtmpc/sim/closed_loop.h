@@ -26,6 +26,7 @@
 #include "dtmpc/planner/command_queue.h"
 #include "dtmpc/planner/planner.h"
 #include "dtmpc/scenario/scenario.h"
+#include "dtmpc/sim/goal.h"
 #include "dtmpc/sim/loop_hooks.h"
 
 namespace dtmpc {
@@ -81,8 +82,10 @@ struct RunSummary {
   std::string goal_note;
   /// CommonRoad scenarios (Scenario::commonroad): no overlap of the ego's
   /// rectangle with a recorded obstacle at any time step, judged as
-  /// CommonRoad would (sim/commonroad_judge.h). Unset when not a CommonRoad
-  /// scenario (note empty) or when it cannot be judged (the note says why).
+  /// CommonRoad would (commonroad/judge.h judge_commonroad(), which the
+  /// reporters of a run call: the closed loop leaves these unset). Unset when
+  /// not a CommonRoad scenario (note empty) or when it cannot be judged (the
+  /// note says why).
   std::optional<bool> commonroad_collision_free;
   std::string commonroad_collision_note;
 };
@@ -206,7 +209,15 @@ RunResult run_closed_loop(const Scenario& scenario, const ProgressCallback& prog
 
 /// Summary metrics of a run (RunResult::summary), from its ticks and steps
 /// (without the goal and CommonRoad verdicts, which need the scenario:
-/// judge_benchmark() in sim/commonroad_judge.h).
+/// judge_goal_of() and commonroad/judge.h judge_commonroad()).
 RunSummary summarize(const RunResult& run);
+
+/// The executed ego motion of `run`: its initial state and every tick.
+std::vector<EgoSample> ego_samples(const RunResult& run);
+
+/// Fills the goal verdict of run->summary (goal_reached, goal_note) when the
+/// scenario has a goal region (sim/goal.h judge_goal() over ego_samples());
+/// run_closed_loop() and LoopSimulation::result() call it.
+void judge_goal_of(const Scenario& scenario, RunResult* run);
 
 }  // namespace dtmpc

@@ -7,8 +7,8 @@
 
 #include <Eigen/Core>
 
+#include "dtmpc/core/geometry.h"
 #include "dtmpc/scenario/scenario.h"
-#include "dtmpc/sim/geometry.h"
 
 namespace dtmpc {
 

@@ -7,10 +7,17 @@
 // docs/solvers.md explains the formulations and the measured comparison.
 
 #include <string>
+#include <vector>
 
 #include "dtmpc/solver_options/ipopt_options.h"
 
 namespace dtmpc {
+
+/// The solver backends by name, in a fixed order (the first, "ipopt", is the
+/// default of loop.solver): the values loop.solver accepts, each with its
+/// section of BackendOptions. The registry (solvers/backend_registry.h)
+/// registers exactly these, in this order, and says which can run here.
+inline std::vector<std::string> solver_backend_names() { return {"ipopt", "slsqp", "ceres"}; }
 
 struct SlsqpOptions {
   /// Relative objective and step tolerances (NLopt ftol_rel, xtol_rel),

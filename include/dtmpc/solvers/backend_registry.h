@@ -33,8 +33,8 @@ struct BackendInfo {
 /// Every registered backend, available or not, in a fixed order: ipopt,
 /// slsqp, ceres (the first is the default of loop.solver).
 const std::vector<BackendInfo>& solver_backends();
-/// Their names, in the same order.
-std::vector<std::string> solver_backend_names();
+/// Their names, in the same order: solver_backend_names()
+/// (solver_options/backend_options.h).
 /// The entry named `name`, or nullptr when there is none.
 const BackendInfo* find_solver_backend(std::string_view name);
 

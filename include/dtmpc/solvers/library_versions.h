@@ -11,4 +11,9 @@ std::string ipopt_library_version();  ///< e.g. "3.14.10 (linear solver MUMPS)"
 std::string nlopt_library_version();  ///< e.g. "2.7.1"
 std::string ceres_library_version();  ///< e.g. "2.1.0"
 
+/// Compiler, Eigen and solver-library versions the planner library was built
+/// with, one "name: version" per line. Transport libraries (Cyclone DDS) are
+/// reported by the programs that use them (`dtmpc version`).
+std::string build_info();
+
 }  // namespace dtmpc

@@ -1,6 +1,6 @@
 // Readers of the run-log schema (`dtmpc run --out`, `GET /api/runs/{id}/log`) and
 // of the SSE events (`run`, `replan`, `run_state`). One replan record is the
-// output of step_to_json (src/io/run_log.cc); docs/dashboard.md "Event schema"
+// output of step_to_json (src/runlog/run_log.cc); docs/dashboard.md "Event schema"
 // names every field. The readers never invent data: a field the record lacks
 // reads as undefined/null and the view that needs it says so on its error line.
 

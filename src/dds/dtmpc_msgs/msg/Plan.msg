@@ -1,5 +1,5 @@
 # One replan of `dtmpc node` (topic /dtmpc/plan): field for field the run-log record of the replan
-# (step_to_json in src/io/run_log.cc, docs/ros2.md), so `dtmpc sim --dds` writes the same log as
+# (step_to_json in src/runlog/run_log.cc, docs/ros2.md), so `dtmpc sim --dds` writes the same log as
 # `dtmpc run`. Numbers are SI; NaN where the log writes null.
 #
 # For the vehicle: accepted = true commands branch 0's inputs pinned_steps .. 2 pinned_steps - 1

@@ -1,4 +1,4 @@
-#include "dtmpc/sim/geometry.h"
+#include "dtmpc/core/geometry.h"
 
 #include <algorithm>
 #include <cmath>

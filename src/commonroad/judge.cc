@@ -1,13 +1,13 @@
-#include "dtmpc/sim/commonroad_judge.h"
+#include "dtmpc/commonroad/judge.h"
 
 #include <cmath>
 #include <cstdio>
 #include <stdexcept>
 
-#include "dtmpc/sim/geometry.h"
+#include "dtmpc/core/geometry.h"
 #include "dtmpc/sim/world.h"
 
-namespace dtmpc {
+namespace dtmpc::commonroad {
 
 CollisionVerdict judge_collisions(const Scenario& scenario, const std::vector<EgoSample>& samples,
                                   double time_step_s, double length_m, double width_m) {
@@ -60,27 +60,13 @@ CollisionVerdict judge_collisions(const Scenario& scenario, const std::vector<Eg
   return v;
 }
 
-std::vector<EgoSample> ego_samples(const RunResult& run) {
-  std::vector<EgoSample> out;
-  if (!run.initial_ego.empty()) out.push_back(ego_sample(0.0, run.initial_ego));
-  for (const Tick& t : run.ticks) out.push_back(ego_sample(t.time_s, t.ego));
-  return out;
+void judge_commonroad(const Scenario& scenario, RunResult* run) {
+  if (!scenario.commonroad) return;
+  const VehicleParams& v = scenario.config.ocp.vehicle;
+  const CollisionVerdict c = judge_collisions(
+      scenario, ego_samples(*run), scenario.commonroad->time_step_s, v.length_m, v.width_m);
+  run->summary.commonroad_collision_free = c.collision_free;
+  run->summary.commonroad_collision_note = c.note;
 }
 
-void judge_benchmark(const Scenario& scenario, RunResult* run) {
-  const std::vector<EgoSample> samples = ego_samples(*run);
-  if (scenario.goal) {
-    const GoalVerdict g = judge_goal(*scenario.goal, samples);
-    run->summary.goal_reached = g.reached;
-    run->summary.goal_note = g.note;
-  }
-  if (scenario.commonroad) {
-    const VehicleParams& v = scenario.config.ocp.vehicle;
-    const CollisionVerdict c = judge_collisions(scenario, samples, scenario.commonroad->time_step_s,
-                                                v.length_m, v.width_m);
-    run->summary.commonroad_collision_free = c.collision_free;
-    run->summary.commonroad_collision_note = c.note;
-  }
-}
-
-}  // namespace dtmpc
+}  // namespace dtmpc::commonroad

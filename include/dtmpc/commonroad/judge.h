@@ -16,7 +16,7 @@
 #include "dtmpc/sim/closed_loop.h"
 #include "dtmpc/sim/goal.h"
 
-namespace dtmpc {
+namespace dtmpc::commonroad {
 
 struct CollisionVerdict {
   /// Unset when the run cannot be judged (see note).
@@ -35,11 +35,13 @@ struct CollisionVerdict {
 CollisionVerdict judge_collisions(const Scenario& scenario, const std::vector<EgoSample>& samples,
                                   double time_step_s, double length_m, double width_m);
 
-/// The executed ego motion of `run`: its initial state and every tick.
-std::vector<EgoSample> ego_samples(const RunResult& run);
+/// Fills the CommonRoad verdict of run->summary (commonroad_collision_free
+/// and _note) when `scenario` is a CommonRoad scenario (Scenario::commonroad),
+/// from the executed ego motion (ego_samples()) and the vehicle's length and
+/// width; leaves them unset otherwise. The closed loop (sim/closed_loop.h)
+/// does not judge CommonRoad rules: whoever reports a run of a CommonRoad
+/// scenario (dtmpc run, dtmpc sim, the dashboard server) calls this once the
+/// run has ended.
+void judge_commonroad(const Scenario& scenario, RunResult* run);
 
-/// Fills the goal and CommonRoad verdicts of run->summary from the scenario
-/// the run was made of (run_closed_loop() calls it).
-void judge_benchmark(const Scenario& scenario, RunResult* run);
-
-}  // namespace dtmpc
+}  // namespace dtmpc::commonroad

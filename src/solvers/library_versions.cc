@@ -1,10 +1,8 @@
-#include "dtmpc/version.h"
+#include "dtmpc/solvers/library_versions.h"
 
 #include <sstream>
 
 #include <Eigen/Core>
-
-#include "dtmpc/solvers/library_versions.h"
 
 namespace dtmpc {
 

@@ -1,19 +1,54 @@
 #pragma once
-// Internal building blocks of the strict loader: JSON pointers, typed and
-// range-checked reads, and objects with a fixed key set. Every failure throws
-// ScenarioError naming the file and the JSON pointer of the value.
-// strict_json.cc also holds the strict file reader read_json_file()
-// (scenario_loader.h): size limit, duplicate keys, number overflow, depth.
+// Strict JSON input, shared by every reader of dtmpc's JSON files (scenarios,
+// run configurations, campaign specs, bench results):
+//   - read_json_file() / parse_json_text(): parsing with a size limit,
+//     duplicate-key, number-overflow and nesting-depth checks;
+//   - the building blocks of the strict readers (namespace internal): JSON
+//     pointers, typed and range-checked reads, and objects with a fixed key
+//     set.
+// Every failure throws JsonError naming the file (or label), the JSON pointer
+// of the offending value and the reason.
 
 #include <cstdint>
 #include <functional>
 #include <initializer_list>
+#include <stdexcept>
 #include <string>
 #include <string_view>
 #include <vector>
 
 #include <Eigen/Core>
 #include <nlohmann/json.hpp>
+
+namespace dtmpc {
+
+/// A JSON document (a scenario, configuration, campaign spec, ...) that
+/// cannot be used. what() is "<file>: <path>: <reason>" ("<file>: <reason>"
+/// when the path is empty).
+struct JsonError : std::runtime_error {
+  JsonError(std::string file, std::string path, std::string reason);
+
+  std::string file;    ///< the file (or label) the document came from
+  std::string path;    ///< JSON pointer of the offending value, "" for the whole document
+  std::string reason;  ///< what is wrong, e.g. "expected a number, got string"
+};
+
+/// Largest file read_json_file() accepts [bytes] (4 MiB).
+inline constexpr std::uintmax_t kMaxJsonFileBytes = 4u << 20;
+
+/// Reads and parses a JSON file. Throws JsonError for a missing or
+/// unreadable file, one larger than kMaxJsonFileBytes ("oversized"), a syntax
+/// error (with line and column), a number that overflows a double (1e400,
+/// with line and column), a key that appears twice in one object, and nesting
+/// deeper than 64 levels.
+nlohmann::json read_json_file(const std::string& path);
+
+/// Parses JSON text with the checks of read_json_file() (size limit, syntax
+/// error with line and column, overflowing numbers, duplicate keys, nesting
+/// depth); `label` names the text in errors (e.g. "request body").
+nlohmann::json parse_json_text(const std::string& text, const std::string& label);
+
+}  // namespace dtmpc
 
 namespace dtmpc::internal {
 

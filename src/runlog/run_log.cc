@@ -1,4 +1,4 @@
-#include "dtmpc/io/run_log.h"
+#include "dtmpc/runlog/run_log.h"
 
 #include <charconv>
 #include <cmath>

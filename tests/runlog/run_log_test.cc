@@ -3,7 +3,7 @@
 // index, ticks and the new blocks, the per-replan callback (and stopping a run
 // from it), and the size of an M = 2, N = 60 record.
 
-#include "dtmpc/io/run_log.h"
+#include "dtmpc/runlog/run_log.h"
 
 #include <cmath>
 #include <limits>

@@ -1,7 +1,7 @@
-// The strict JSON reader (read_json_file and parse_json_text, declared in scenario_loader.h) and
-// the typed, range-checked reads of the loader (strict_json.h).
+// The strict JSON reader (read_json_file and parse_json_text) and the typed, range-checked reads
+// of the strict readers (io/strict_json.h).
 
-#include "strict_json.h"
+#include "dtmpc/io/strict_json.h"
 
 #include <algorithm>
 #include <cerrno>
@@ -13,11 +13,9 @@
 #include <optional>
 #include <utility>
 
-#include "dtmpc/scenario/scenario_loader.h"
-
 namespace dtmpc {
 
-ScenarioError::ScenarioError(std::string file_in, std::string path_in, std::string reason_in)
+JsonError::JsonError(std::string file_in, std::string path_in, std::string reason_in)
     : std::runtime_error(file_in + ": " + (path_in.empty() ? "" : path_in + ": ") + reason_in),
       file(std::move(file_in)),
       path(std::move(path_in)),
@@ -88,7 +86,7 @@ std::string join(const std::vector<std::string>& items) {
 }
 
 void fail(const std::string& file, const std::string& path, const std::string& reason) {
-  throw ScenarioError(file, path, reason);
+  throw JsonError(file, path, reason);
 }
 
 Check any_finite() {
@@ -374,7 +372,7 @@ class StrictDomBuilder final : public nlohmann::json_sax<json> {
   bool key(string_t& k) override {
     Frame& top = stack_.back();
     if (top.value->contains(k)) {
-      error_ = ScenarioError(file_, pointer_child(top.path, k), "duplicate key " + json_quoted(k));
+      error_ = JsonError(file_, pointer_child(top.path, k), "duplicate key " + json_quoted(k));
       return false;
     }
     top.key = std::move(k);
@@ -385,20 +383,20 @@ class StrictDomBuilder final : public nlohmann::json_sax<json> {
                    const json::exception& ex) override {
     if (ex.id == 406) {  // number overflow: the lexer read the whole token
       const std::size_t start = position >= last_token.size() ? position - last_token.size() : 0;
-      error_ = ScenarioError(file_, next_path(),
-                             "number " + last_token + " at " + line_column(start) +
-                                 " overflows a double (numbers must be finite)");
+      error_ = JsonError(file_, next_path(),
+                         "number " + last_token + " at " + line_column(start) +
+                             " overflows a double (numbers must be finite)");
     } else {
       std::string message = ex.what();
       const std::size_t prefix = message.find("] ");
       if (prefix != std::string::npos) message.erase(0, prefix + 2);
-      error_ = ScenarioError(file_, "", message);
+      error_ = JsonError(file_, "", message);
     }
     return false;
   }
 
   json& result() { return root_; }
-  const std::optional<ScenarioError>& error() const { return error_; }
+  const std::optional<JsonError>& error() const { return error_; }
 
  private:
   struct Frame {
@@ -434,8 +432,8 @@ class StrictDomBuilder final : public nlohmann::json_sax<json> {
   bool open(json container) {
     std::string path = next_path();
     if (static_cast<int>(stack_.size()) >= kMaxDepth) {
-      error_ = ScenarioError(file_, path,
-                             "nesting deeper than " + std::to_string(kMaxDepth) + " levels");
+      error_ =
+          JsonError(file_, path, "nesting deeper than " + std::to_string(kMaxDepth) + " levels");
       return false;
     }
     json* value = insert(std::move(container));
@@ -461,7 +459,7 @@ class StrictDomBuilder final : public nlohmann::json_sax<json> {
   const std::string& text_;
   json root_;
   std::vector<Frame> stack_;
-  std::optional<ScenarioError> error_;
+  std::optional<JsonError> error_;
 };
 
 }  // namespace

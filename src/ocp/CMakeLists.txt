@@ -1,0 +1,18 @@
+# ocp: the optimal control problem, its cost and constraint blocks and its transcriptions.
+dtmpc_area_library(ocp
+  evaluator.cc
+  least_squares_form.cc
+  least_squares_ocp.cc
+  multiple_shooting.cc
+  ocp_builder_dynamic.cc
+  ocp_builder_kinematic.cc
+  ocp_builder_linear_kinematic.cc
+  ocp_builder_point_mass.cc
+  ocp_problem.cc
+  scene.cc
+  single_shooting.cc
+  weighted_cost.cc
+)
+target_link_libraries(dtmpc_ocp
+  PUBLIC dtmpc_core dtmpc_costs dtmpc_route dtmpc_safety dtmpc_vehicle
+  PRIVATE dtmpc_uncertainty)

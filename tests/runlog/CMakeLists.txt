@@ -1,0 +1,1 @@
+dtmpc_test(runlog_run_log_test run_log_test.cc)
