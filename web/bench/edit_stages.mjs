@@ -23,8 +23,8 @@ import { quantile } from '../src/lib/format.js';
 export async function editStages(page, count, { settleMs = 500, scenario = 'phantom_cleared' } = {}) {
   await page.evaluate(async (name) => {
     const app = window.dtmpc;
-    const ed = app.editor;
-    if (ed.name !== name) await ed.load(name);
+    const ed = app.views.editor;
+    if (app.hub.draft.name !== name) await ed.load(name);
     if (app.benchHooks) return;
     // stamps of the stages, keyed by run id; the hooks only record times
     const marks = new Map();
@@ -39,8 +39,9 @@ export async function editStages(page, count, { settleMs = 500, scenario = 'phan
     });
     const started = ed.started.bind(ed);
     ed.started = (r) => { mark(r.body.run_id, 'handler'); return started(r); };
-    const render = app.scene.render.bind(app.scene);
-    app.scene.render = (frame) => {
+    const scene = app.views.scene;
+    const render = scene.render.bind(scene);
+    scene.render = (frame) => {
       render(frame);
       if (!frame.run || !frame.record || frame.index !== 0) return;
       const id = frame.run.id;
@@ -57,7 +58,7 @@ export async function editStages(page, count, { settleMs = 500, scenario = 'phan
   for (let i = 0; i < count; ++i) {
     const row = await page.evaluate(async (i) => {
       const app = window.dtmpc;
-      const ed = app.editor;
+      const ed = app.views.editor;
       const before = ed.runId;
       const prev = before && app.hub.get(before);
       const prevActive = Boolean(prev && prev.active);

@@ -18,6 +18,7 @@ import { launch, newPage } from '../test/support/browser.mjs';
 import { startServer, api } from '../test/support/server.mjs';
 import { traceFrames, markedFrames } from './trace_frames.mjs';
 import { editStages, summarize } from './edit_stages.mjs';
+import { installPerfHarness } from './perf_harness.mjs';
 
 const a = process.argv.slice(2);
 const opt = (n, d) => (a.includes(n) ? a[a.indexOf(n) + 1] : d);
@@ -39,6 +40,7 @@ try {
   results.chromium = browser.context.browser() ? browser.context.browser().version() : null;
   await page.goto(server.url);
   await page.waitForFunction(() => document.querySelector('#conn').textContent.startsWith('live'), null, { timeout: 60000 });
+  await page.evaluate(installPerfHarness, 1200);
   const traced = async (fn) => {
     const { result, frames } = await traceFrames(browser.context, page, fn);
     return { ...result, trace: frames };
@@ -69,7 +71,7 @@ try {
       app.player.setRate(rate);
       app.player.seek(0);
       await new Promise((r) => requestAnimationFrame(r));
-      app.resetPerf();
+      window.dtmpcPerf.reset();
       const t0 = performance.now();
       app.player.play();
       const i0 = app.player.index;
@@ -77,14 +79,14 @@ try {
       const i1 = app.player.index;
       const dt = (performance.now() - t0) / 1000;
       app.player.pause();
-      return { ...app.perfStats(), replans_per_s: (i1 - i0) / dt, replans_shown: i1 - i0 };
+      return { ...window.dtmpcPerf.stats(), replans_per_s: (i1 - i0) / dt, replans_shown: i1 - i0 };
     }, [rec, rate, Math.min(seconds, (info.count * replanPeriod) / rate - 0.5)]));
 
     if (only('scrub')) results.phases.scrub = await traced(() => page.evaluate(async ([id, seconds]) => {
       const app = window.dtmpc;
       app.selectRun(id);
       const n = app.player.run.count;
-      app.resetPerf();
+      window.dtmpcPerf.reset();
       let i = 0;
       let dir = 1;
       let frames = 0;
@@ -99,21 +101,21 @@ try {
         };
         requestAnimationFrame(f);
       });
-      return { ...app.perfStats(), seeks: frames };
+      return { ...window.dtmpcPerf.stats(), seeks: frames };
     }, [rec, seconds]));
 
     // live at 10 replans/s
     if (only('live')) {
       const live = await start({ scenario, realtime_factor: rate, label: 'bench (live)' });
       await page.waitForFunction((id) => window.dtmpc.hub.get(id) && window.dtmpc.hub.get(id).count >= 1, live, { timeout: 60000 });
-      await page.evaluate((id) => { window.dtmpc.selectRun(id); window.dtmpc.resetPerf(); }, live);
+      await page.evaluate((id) => { window.dtmpc.selectRun(id); window.dtmpcPerf.reset(); }, live);
       const t0 = Date.now();
       const liveStats = await traced(async () => {
         await waitState(live, 'finished');
         return page.evaluate((id) => {
           const app = window.dtmpc;
           const r = app.hub.get(id);
-          return { ...app.perfStats(), replans: r.count, latency_ms: app.latency() };
+          return { ...window.dtmpcPerf.stats(), replans: r.count, latency_ms: window.dtmpcPerf.latency() };
         }, live);
       });
       liveStats.replans_per_s = liveStats.replans / ((Date.now() - t0) / 1000);

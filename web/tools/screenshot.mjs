@@ -18,7 +18,7 @@ try {
   const page = await newPage(browser.context);
   await page.goto(server.url);
   await page.waitForFunction(() => { const r = window.dtmpc.player.run; return r && r.state === 'finished'; }, null, { timeout: 120000 });
-  await page.evaluate((k) => { window.dtmpc.player.seek(k); window.dtmpc.scene.tf.scale = 16; }, replan);
+  await page.evaluate((k) => { window.dtmpc.player.seek(k); window.dtmpc.views.scene.tf.scale = 16; }, replan);
   await page.locator('#tabs button[data-tab=teach]').click();
   await page.locator('#teach-mode').check();
   await page.waitForTimeout(500);

@@ -1,6 +1,7 @@
 // Columnar storage of one run's replans, appended as they arrive (live) or all
 // at once (recorded file). Views read columns; nothing here draws.
 import { readRecord, readWorld, constraintFamily } from './schema.js';
+import { ScenarioDraft } from './draft.js';
 
 /** A growable Float64 column (amortised doubling; NaN for missing values). */
 export class Column {
@@ -151,12 +152,20 @@ export class Run {
   }
 }
 
-/** All runs the page knows, by id, with change listeners (run list, race, compare). */
+/**
+ * The page's shared state: all runs it knows, by id, with change listeners (run
+ * list, race, compare); the scenario draft every panel edits or starts runs from
+ * (draft.js); and named selections of runs (the runs a compare or race started),
+ * so that panels share them through the hub, never through each other's fields.
+ */
 export class RunHub {
   constructor() {
     this.runs = new Map();
     this.listeners = new Set();
     this.replansReceived = 0;
+    this.draft = new ScenarioDraft();
+    this.selections = new Map(); // name -> [run id]
+    this.selectionVersion = 0;
   }
   on(fn) {
     this.listeners.add(fn);
@@ -192,6 +201,16 @@ export class RunHub {
     if (!run) return;
     run.setState(state, summary);
     this._emit('state', run);
+  }
+  /** Names the runs of a selection (e.g. 'compare': the runs a compare started). */
+  select(name, ids) {
+    this.selections.set(name, ids.map(String));
+    this.selectionVersion += 1;
+    this._emit('selection', null);
+  }
+  /** Run ids of a selection ([] if none). */
+  selection(name) {
+    return this.selections.get(name) || [];
   }
   /** Runs started by one compare/race request, in arrival order. */
   group(group) {

@@ -9,8 +9,10 @@ import { fmt } from '../lib/format.js';
 const COLORS = { dt: '#1565c0', conventional: '#c62828' };
 
 export class CompareView extends GroupView {
+  static panel = { name: 'compare', tab: 'DT vs conventional' };
+
   constructor(app, root) {
-    super(app, root, 'compare', '/api/compare');
+    super(app, root, '/api/compare');
     this.startBtn = el('button', { type: 'button', 'data-testid': 'compare-start', onclick: () => this.start() },
       'run DT and conventional');
     this.table = el('table', { class: 'grid', 'data-testid': 'compare-table' });

@@ -1,20 +1,16 @@
 // Scenario editor: pick a scenario, edit agents, occluders and configuration in
-// this panel or by dragging in the scene (edit mode); every edit is validated by
-// the server's strict loader (POST /api/runs with replan live on, else
-// POST /api/validate) and an invalid one is refused with the loader's message
-// next to the field its JSON pointer names. A valid edit restarts the run from
+// this panel or by dragging in the scene (edit mode); both edit the RunHub's
+// scenario draft (lib/draft.js), and this panel reacts to its changes. Every edit
+// is validated by the server's strict loader (POST /api/runs with replan live on,
+// else POST /api/validate) and an invalid one is refused with the loader's
+// message next to the field its JSON pointer names. A valid edit restarts the run from
 // t = 0 with the edited scenario (live replan).
 // CommonRoad scenarios (.xml) are in the picker too: the server converts them
 // with the CommonRoad importer (as `dtmpc run FILE.xml`), and the editor edits
 // that converted JSON scenario; saving writes JSON (the panel says so).
 import { View, el, download } from './view.js';
 import { getJson, postJson, errorList } from '../lib/api.js';
-import { getPointer, setPointer, nearestPointer } from '../lib/pointer.js';
-import { readWorld } from '../lib/schema.js';
-import { Polyline } from '../lib/route.js';
-import { boxCorners } from '../lib/geometry.js';
-
-const clone = (o) => JSON.parse(JSON.stringify(o));
+import { nearestPointer } from '../lib/pointer.js';
 
 /** Config fields of the side panel: [pointer below /config, label, unit, kind]. */
 const CONFIG_FIELDS = [
@@ -34,14 +30,11 @@ const CONFIG_FIELDS = [
 ];
 
 export class EditorView extends View {
+  static panel = { name: 'editor', tab: 'Scenario editor' };
+
   constructor(app, root) {
-    super(app, root, 'editor');
-    this.version = 0;
-    this.name = null;
-    this.doc = null; // last valid document
-    this.draft = null; // what the fields show
-    this.effective = null;
-    this.world = null;
+    super(app, root);
+    this.draft = app.hub.draft; // the shared scenario draft (draft.js): this panel is its form
     this.fields = new Map(); // pointer -> {box, errorEl}
     this.runId = null; // the run this editor started last
     this.validateTimer = null;
@@ -57,13 +50,13 @@ export class EditorView extends View {
     this.saveName = el('input', { type: 'text', 'data-testid': 'save-name', size: 18 });
     root.append(
       el('div', { class: 'row' }, 'scenario', this.select,
-        el('button', { type: 'button', onclick: () => this.load(this.name) }, 'reload')),
+        el('button', { type: 'button', onclick: () => this.load(this.draft.name) }, 'reload')),
       el('div', { class: 'note' }, el('label', {}, this.liveBox, ' replan live: '),
         'every valid edit restarts the run from t = 0 with the edited scenario (the running run is stopped).'),
       el('div', { class: 'row' },
         el('button', { type: 'button', 'data-testid': 'run-edited', onclick: () => this.startRun() }, 'run from t = 0'),
-        el('button', { type: 'button', onclick: () => this.addAgent() }, '+ agent'),
-        el('button', { type: 'button', onclick: () => this.addOccluder() }, '+ occluder')),
+        el('button', { type: 'button', onclick: () => this.draft.addAgent() }, '+ agent'),
+        el('button', { type: 'button', onclick: () => this.draft.addOccluder() }, '+ occluder')),
       this.origin, this.status, this.form,
       el('fieldset', {}, el('legend', {}, 'save'),
         el('div', { class: 'row' },
@@ -71,6 +64,18 @@ export class EditorView extends View {
           'as', this.saveName,
           el('button', { type: 'button', 'data-testid': 'store-scenario', onclick: () => this.store(false) }, 'store on server')),
         (this.saveStatus = el('div', { class: 'muted', 'data-testid': 'save-status' }))));
+    // what this panel does on each change of the draft (by this form or the scene's handles)
+    this.draft.on((c) => {
+      if (c.kind === 'loaded') this.rebuild();
+      else if (c.kind === 'field') this.scheduleValidate();
+      else if (c.kind === 'list') { this.rebuild(); this.scheduleValidate(); }
+      else if (c.kind === 'drop') { this.rebuild(); this.scheduleValidate(100); } // drags are coalesced
+    });
+  }
+
+  /** The last valid document (what runs start from). */
+  get doc() {
+    return this.draft.doc;
   }
 
   async init(info) {
@@ -100,18 +105,13 @@ export class EditorView extends View {
       this.error(`load ${name}: ${errorList(r.body).map((e) => e.message).join('; ')}`);
       return;
     }
-    this.name = name;
     this.select.value = name;
-    this.doc = clone(r.body.document);
-    this.draft = clone(r.body.document);
-    this.loadedDoc = clone(r.body.document);
-    this.effective = r.body.effective || {};
     this.saveName.value = `${name}_edited`;
     this.saveStatus.textContent = '';
     delete this.saveStatus.dataset.state;
     this.showOrigin(r.body);
     this.error('');
-    this.rebuild();
+    this.draft.load(name, r.body); // rebuilds the form (listener above)
     if (start) await this.startRun();
   }
 
@@ -133,28 +133,14 @@ export class EditorView extends View {
         el('pre', {}, warnings.join('\n'))) : ' The import gave no warning.');
   }
 
-  effectiveConfig() {
-    return this.effective.config || {};
-  }
-
-  /** World of the draft: routes from the effective scenario, occluders from the draft. */
-  rebuildWorld() {
-    const ew = this.effective.world || {};
-    const w = { ...ew, occluders: (this.draft.occluders || []).map((o) => ({ id: o.id, polygon: o.polygon })) };
-    this.world = readWorld(w, this.effectiveConfig());
-    this.lines = new Map();
-    for (const r of this.world.routes) if (r.centerline.length >= 2) this.lines.set(r.id, new Polyline(r.centerline));
-  }
-
   rebuild() {
-    this.rebuildWorld();
     this.fields.clear();
-    const d = this.draft;
+    const d = this.draft.working;
     const parts = [];
     parts.push(el('fieldset', {}, el('legend', {}, 'scenario'),
       this.errorSlot(''),
-      this.numberField('/duration_s', 'duration', 's', this.effective.duration_s)));
-    const routes = this.world.routes.map((r) => r.id);
+      this.numberField('/duration_s', 'duration', 's', this.draft.effective.duration_s)));
+    const routes = this.draft.world.routes.map((r) => r.id);
     (d.agents || []).forEach((a, i) => {
       const base = `/agents/${i}`;
       parts.push(el('fieldset', { 'data-agent': a.id }, el('legend', {}, `agent ${a.id}`),
@@ -167,7 +153,7 @@ export class EditorView extends View {
         this.checkField(`${base}/real`, 'real (not a phantom)', true),
         this.numberField(`${base}/existence_probability`, 'existence probability', '', 1),
         this.numberField(`${base}/resolved_at_s`, 'phantom resolved at', 's'),
-        el('button', { type: 'button', onclick: () => this.removeAt('agents', i) }, 'remove agent')));
+        el('button', { type: 'button', onclick: () => this.draft.removeAt('agents', i) }, 'remove agent')));
     });
     (d.occluders || []).forEach((o, i) => {
       parts.push(el('fieldset', {}, el('legend', {}, `occluder ${o.id}`),
@@ -175,7 +161,7 @@ export class EditorView extends View {
         this.textField(`/occluders/${i}/id`, 'id'),
         el('div', { class: 'muted' }, `${(o.polygon || []).length} vertices — drag them in the scene (edit scene)`),
         this.errorSlot(`/occluders/${i}/polygon`),
-        el('button', { type: 'button', onclick: () => this.removeAt('occluders', i) }, 'remove occluder')));
+        el('button', { type: 'button', onclick: () => this.draft.removeAt('occluders', i) }, 'remove occluder')));
     });
     const cfg = [];
     const info = this.info || {};
@@ -186,16 +172,10 @@ export class EditorView extends View {
     for (const [group, key, label, unit] of CONFIG_FIELDS) cfg.push(this.numberField(`/config/${group}/${key}`, label, unit));
     parts.push(el('fieldset', {}, el('legend', {}, 'configuration'), this.errorSlot('/config'), ...cfg));
     this.form.replaceChildren(...parts);
-    this.version += 1;
-    this.app.invalidateAll();
   }
 
-  /** Value shown for a pointer: the draft's, else the effective scenario's. */
   shown(pointer, fallback) {
-    const v = getPointer(this.draft, pointer);
-    if (v !== undefined) return v;
-    const e = getPointer(this.effective, pointer);
-    return e !== undefined ? e : fallback;
+    return this.draft.shown(pointer, fallback);
   }
 
   errorSlot(pointer) {
@@ -219,20 +199,20 @@ export class EditorView extends View {
       'data-field': pointer });
     input.addEventListener('change', () => {
       const raw = input.value.trim();
-      this.edit(pointer, raw === '' ? undefined : Number(raw));
+      this.draft.edit(pointer, raw === '' ? undefined : Number(raw));
     });
     return this.field(pointer, label, input, unit);
   }
 
   textField(pointer, label) {
     const input = el('input', { type: 'text', value: String(this.shown(pointer, '') ?? ''), 'data-field': pointer });
-    input.addEventListener('change', () => this.edit(pointer, input.value));
+    input.addEventListener('change', () => this.draft.edit(pointer, input.value));
     return this.field(pointer, label, input);
   }
 
   checkField(pointer, label, fallback) {
     const input = el('input', { type: 'checkbox', checked: this.shown(pointer, fallback) !== false, 'data-field': pointer });
-    input.addEventListener('change', () => this.edit(pointer, input.checked));
+    input.addEventListener('change', () => this.draft.edit(pointer, input.checked));
     return this.field(pointer, label, input);
   }
 
@@ -240,55 +220,8 @@ export class EditorView extends View {
     const v = this.shown(pointer, fallback);
     const opts = options.includes(v) || v === undefined ? options : [...options, v];
     const input = el('select', { 'data-field': pointer }, opts.map((o) => el('option', { value: o, selected: o === v }, o)));
-    input.addEventListener('change', () => this.edit(pointer, input.value));
+    input.addEventListener('change', () => this.draft.edit(pointer, input.value));
     return this.field(pointer, label, input);
-  }
-
-  /** One edit of the draft; validated before anything else changes. */
-  edit(pointer, value) {
-    if (value === undefined) {
-      // clearing a field removes the key (back to the default)
-      const parts = pointer.split('/');
-      const key = parts.pop();
-      const parent = getPointer(this.draft, parts.join('/'));
-      if (parent && typeof parent === 'object') delete parent[key];
-    } else {
-      setPointer(this.draft, pointer, value);
-    }
-    this.rebuildWorld();
-    this.version += 1;
-    this.scheduleValidate();
-  }
-
-  removeAt(list, i) {
-    this.draft[list].splice(i, 1);
-    this.rebuild();
-    this.scheduleValidate();
-  }
-
-  addAgent() {
-    const route = this.world.routes[0];
-    if (!route) return;
-    const ego = this.draft.ego || {};
-    const n = (this.draft.agents || []).length + 1;
-    this.draft.agents = this.draft.agents || [];
-    this.draft.agents.push({ id: `agent${n}`, route: ego.route || route.id, s_m: (ego.s_m || 0) + 30, speed_mps: 0 });
-    this.rebuild();
-    this.scheduleValidate();
-  }
-
-  addOccluder() {
-    const ego = this.draft.ego || {};
-    const line = this.lines.get(ego.route) || this.lines.values().next().value;
-    if (!line) return;
-    const p = line.toCartesian((ego.s_m || 0) + 25, 8);
-    const n = (this.draft.occluders || []).length + 1;
-    const r = (v) => Math.round(v * 10) / 10;
-    this.draft.occluders = this.draft.occluders || [];
-    this.draft.occluders.push({ id: `occluder${n}`,
-      polygon: [[r(p.x - 4), r(p.y - 3)], [r(p.x + 4), r(p.y - 3)], [r(p.x + 4), r(p.y + 3)], [r(p.x - 4), r(p.y + 3)]] });
-    this.rebuild();
-    this.scheduleValidate();
   }
 
   /** Validates now (a committed field), or after `delayMs` (drags are coalesced). */
@@ -308,7 +241,7 @@ export class EditorView extends View {
    * at the field its JSON pointer names.
    */
   async validate() {
-    const draft = clone(this.draft);
+    const draft = this.draft.snapshot();
     this.validating += 1;
     this.status.textContent = 'validating…';
     let r;
@@ -322,7 +255,7 @@ export class EditorView extends View {
     this.validating -= 1;
     this.clearErrors();
     if (r.ok) {
-      this.doc = draft;
+      this.draft.accept(draft);
       this.status.dataset.state = 'valid';
       this.error('');
       if (this.liveBox.checked) this.started(r);
@@ -376,7 +309,7 @@ export class EditorView extends View {
    * once if it is inside a replan (no wait for that replan; run_manager.h).
    */
   postRun(doc) {
-    const label = `${this.name}${JSON.stringify(doc) === JSON.stringify(this.loadedDoc ?? null) ? '' : ' (edited)'}`;
+    const label = `${this.draft.name}${JSON.stringify(doc) === JSON.stringify(this.draft.loaded ?? null) ? '' : ' (edited)'}`;
     const body = { document: doc, label };
     const prev = this.runId && this.app.hub.get(this.runId);
     if (prev && prev.active && /^\d+$/.test(prev.id)) body.replaces = Number(prev.id);
@@ -405,7 +338,7 @@ export class EditorView extends View {
 
   downloadDoc() {
     if (!this.doc) return;
-    download(`${this.saveName.value || this.name}.json`, JSON.stringify(this.doc, null, 2) + '\n');
+    download(`${this.saveName.value || this.draft.name}.json`, JSON.stringify(this.doc, null, 2) + '\n');
   }
 
   /** Stores the document under the user scenario directory; never overwrites silently. */
@@ -425,50 +358,6 @@ export class EditorView extends View {
     } else {
       this.saveStatus.dataset.state = 'error';
       this.saveStatus.textContent = `not stored: ${errorList(r.body).map((e) => `${e.pointer || ''} ${e.message}`).join('; ')}`;
-    }
-  }
-
-  /** Draggable handles for the scene's edit mode (world coordinates). */
-  sceneHandles() {
-    if (!this.draft || !this.lines) return [];
-    const out = [];
-    const egoSpec = this.draft.ego || {};
-    const egoLine = this.lines.get(egoSpec.route);
-    if (egoLine && Number.isFinite(egoSpec.s_m)) {
-      const p = egoLine.toCartesian(egoSpec.s_m, egoSpec.d_m || 0);
-      out.push({ kind: 'ego', x: p.x, y: p.y, box: boxCorners(p.x, p.y, p.psi, this.world.ego.length, this.world.ego.width) });
-    }
-    (this.draft.agents || []).forEach((a, i) => {
-      const line = this.lines.get(a.route);
-      if (!line || !Number.isFinite(a.s_m)) return;
-      const p = line.toCartesian(a.s_m, a.d_m || 0);
-      out.push({ kind: 'agent', index: i, x: p.x, y: p.y, label: a.id, real: a.real !== false,
-        box: boxCorners(p.x, p.y, p.psi, a.length_m || 4.5, a.width_m || 1.8) });
-    });
-    (this.draft.occluders || []).forEach((o, i) => {
-      (o.polygon || []).forEach((v, j) => out.push({ kind: 'vertex', occluder: i, vertex: j, x: v[0], y: v[1] }));
-    });
-    return out;
-  }
-
-  /** A drag in the scene: agents move along (s) and across (d) their route. */
-  dragHandle(h, wx, wy, phase) {
-    const r1 = (v) => Math.round(v * 10) / 10;
-    if (h.kind === 'agent') {
-      const a = this.draft.agents[h.index];
-      const line = this.lines.get(a.route);
-      const f = line.toFrenet(wx, wy);
-      a.s_m = r1(Math.max(0, f.s));
-      if (Math.abs(f.d) > 0.05 || a.d_m !== undefined) a.d_m = r1(f.d);
-    } else if (h.kind === 'vertex') {
-      this.draft.occluders[h.occluder].polygon[h.vertex] = [r1(wx), r1(wy)];
-    }
-    this.version += 1;
-    if (phase === 'end') {
-      this.rebuild();
-      this.scheduleValidate(100);
-    } else {
-      this.rebuildWorld();
     }
   }
 }

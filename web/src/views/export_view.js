@@ -1,17 +1,19 @@
 // Export: the run (JSON, byte-identical to `dtmpc run --out`: the server's
-// GET /api/runs/{id}/log, or the opened file as read), the scene (PNG), and each
-// plot (PNG, CSV; also from the buttons in every plot's title).
+// GET /api/runs/{id}/log, or the opened file as read), and whatever every other
+// panel offers in exports() — the scene as PNG, each plot as PNG and CSV (also
+// from the buttons in every plot's title).
 import { View, el, download } from './view.js';
 
 export class ExportView extends View {
+  static panel = { name: 'export', tab: 'Export' };
+
   constructor(app, root) {
-    super(app, root, 'export');
+    super(app, root);
     this.list = el('div');
     root.append(
       el('div', { class: 'row' },
-        el('button', { type: 'button', 'data-testid': 'export-run', onclick: () => this.exportRun() }, 'run log (JSON)'),
-        el('button', { type: 'button', 'data-testid': 'export-scene', onclick: () => this.exportScene() }, 'scene (PNG)')),
-      el('h4', {}, 'plots'), this.list);
+        el('button', { type: 'button', 'data-testid': 'export-run', onclick: () => this.exportRun() }, 'run log (JSON)')),
+      el('h4', {}, 'pictures and tables'), this.list);
   }
 
   key() {
@@ -19,10 +21,20 @@ export class ExportView extends View {
   }
 
   render() {
-    const charts = this.app.plots.charts;
-    this.list.replaceChildren(...Object.values(charts).map((c) => el('div', { class: 'row' }, c.title,
-      el('button', { type: 'button', onclick: () => c.exportPng() }, 'PNG'),
-      el('button', { type: 'button', 'data-export-csv': c.id, onclick: () => c.exportCsv() }, 'CSV'))));
+    this.list.replaceChildren(...this.app.exports().map((x) => el('div', { class: 'row' }, x.title,
+      x.png ? el('button', { type: 'button', 'data-export-png': x.id, onclick: () => this.save(`${x.id}.png`, x.png) }, 'PNG') : null,
+      x.csv ? el('button', { type: 'button', 'data-export-csv': x.id, onclick: () => this.save(`${x.id}.csv`, x.csv, 'text/csv') }, 'CSV') : null)));
+  }
+
+  async save(name, make, type) {
+    try {
+      const content = await make();
+      if (content === null || content === undefined) throw new Error(`${name}: nothing drawn yet`);
+      download(name, content, type);
+      this.error('');
+    } catch (e) {
+      this.error(e.message);
+    }
   }
 
   /** The run log text, exactly as the server or the file gave it. */
@@ -43,9 +55,5 @@ export class ExportView extends View {
     } catch (e) {
       this.error(e.message);
     }
-  }
-
-  exportScene() {
-    this.app.scene.canvas.toBlob((b) => download('scene.png', b, 'image/png'));
   }
 }

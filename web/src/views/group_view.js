@@ -1,13 +1,19 @@
-// Base of the views that start a group of runs on the editor's current scenario
-// (DT vs conventional, backend race) and show them side by side.
+// Base of the views that start a group of runs on the scenario draft's last
+// valid document (DT vs conventional, backend race) and show them side by side.
+// The group's run ids are a named selection of the RunHub (the view's name), so
+// other panels (the scene's overlay of the compared runs) read them from there.
 import { View } from './view.js';
 import { postJson, errorList, runIds } from '../lib/api.js';
 
 export class GroupView extends View {
-  constructor(app, root, name, endpoint) {
-    super(app, root, name);
+  constructor(app, root, endpoint) {
+    super(app, root);
     this.endpoint = endpoint;
-    this.ids = [];
+  }
+
+  /** The run ids of the group this view started last (the server's order). */
+  get ids() {
+    return this.app.hub.selection(this.name);
   }
 
   key(frame) {
@@ -20,17 +26,17 @@ export class GroupView extends View {
     return this.ids.map((id) => this.app.hub.get(id)).filter(Boolean);
   }
 
-  /** POSTs the editor's (last valid) document, or the default scenario, plus `extra`. */
+  /** POSTs the draft's last valid document, or the default scenario, plus `extra`. */
   async start(extra = {}) {
-    const ed = this.app.editor;
-    const body = ed && ed.doc ? { document: ed.doc, label: ed.name, ...extra }
+    const d = this.app.hub.draft;
+    const body = d.doc ? { document: d.doc, label: d.name, ...extra }
       : { scenario: this.app.info && this.app.info.default_scenario, ...extra };
     const r = await postJson(this.endpoint, body);
     if (!r.ok) {
       this.error(`${this.name}: ${errorList(r.body).map((e) => `${e.pointer || ''} ${e.message}`.trim()).join('; ')}`);
       return;
     }
-    this.ids = runIds(r.body);
+    this.app.hub.select(this.name, runIds(r.body));
     this.error('');
     if (this.ids[0]) this.app.follow(this.ids[0]);
     this.invalidate();

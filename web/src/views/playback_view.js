@@ -7,8 +7,10 @@ import { fmt } from '../lib/format.js';
 import { postJson, errorList } from '../lib/api.js';
 
 export class PlaybackView extends View {
+  static panel = { name: 'playback', area: 'playback' };
+
   constructor(app, root) {
-    super(app, root, 'playback');
+    super(app, root);
     const p = app.player;
     this.playBtn = el('button', { type: 'button', 'data-testid': 'play', onclick: () => p.toggle() }, '▶ play');
     this.slider = el('input', { type: 'range', min: 0, max: 0, value: 0, step: 1, 'data-testid': 'scrub',

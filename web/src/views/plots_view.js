@@ -16,10 +16,10 @@ const HISTORY_MS = 250; // throttle of the per-replan history charts during a li
 
 /** One uPlot chart with a title, equation label, PNG/CSV export and a marker. */
 class Chart {
-  constructor(parent, { id, title, eq, yLabel, app }) {
+  constructor(parent, { id, title, eq, yLabel, view }) {
     this.id = id;
     this.title = title;
-    this.app = app;
+    this.view = view; // the PlotsView that owns the chart
     this.box = el('div', { class: 'plot', 'data-plot': id });
     const tools = el('span', { class: 'tools' },
       el('button', { type: 'button', onclick: () => this.exportPng(), title: 'download PNG' }, 'PNG'),
@@ -120,7 +120,7 @@ class Chart {
 
   /** Moves the player's-instant line to the current replan's time. */
   redrawMarker() {
-    const rec = this.app.player.record;
+    const rec = this.view.app.player.record;
     if (!this.u || !this.marker) return;
     const x = rec ? this.u.valToPos(rec.t, 'x') : -10;
     // plot width from uPlot's own box (canvas px): reading the DOM's would force a layout
@@ -142,14 +142,20 @@ class Chart {
     this.u.setSize({ width, height: 190 });
   }
 
-  exportPng() {
-    this.app.plots.drawAll();
-    if (!this.u) return;
-    this.u.ctx.canvas.toBlob((b) => download(`${this.id}.png`, b, 'image/png'));
+  /** The chart as PNG, brought up to the player's instant first (null if never drawn). */
+  pngBlob() {
+    this.view.drawAll();
+    if (!this.u) return Promise.resolve(null);
+    return new Promise((resolve) => this.u.ctx.canvas.toBlob(resolve, 'image/png'));
+  }
+
+  async exportPng() {
+    const b = await this.pngBlob();
+    if (b) download(`${this.id}.png`, b, 'image/png');
   }
 
   csv() {
-    this.app.plots.drawAll();
+    this.view.drawAll();
     if (!this.data) return '';
     return toCsv(['t_s', ...this.series.map((s) => s.label)], this.data);
   }
@@ -160,8 +166,10 @@ class Chart {
 }
 
 export class PlotsView extends View {
+  static panel = { name: 'plots', area: 'plots' };
+
   constructor(app, root) {
-    super(app, root, 'plots');
+    super(app, root);
     this.charts = {};
     const defs = [
       ['st', 'path–time s–t: branches and occupancy', EQUATIONS.st, 's [m]'],
@@ -175,7 +183,7 @@ export class PlotsView extends View {
       ['clearance', 'circle–ellipse distance D (> 1 clear)', EQUATIONS.clearance, 'D'],
       ['solver', 'solver time per replan vs t_pin budget', EQUATIONS.solver, 'ms'],
     ];
-    for (const [id, title, eq, y] of defs) this.charts[id] = new Chart(root, { id, title, eq, yLabel: y, app });
+    for (const [id, title, eq, y] of defs) this.charts[id] = new Chart(root, { id, title, eq, yLabel: y, view: this });
     // charts scrolled out of view are not drawn; they catch up when they scroll in
     const io = new IntersectionObserver((entries) => {
       let appeared = false;
@@ -352,5 +360,9 @@ export class PlotsView extends View {
   /** CSV of every chart (for the export view). */
   csvOf(id) {
     return this.charts[id] ? this.charts[id].csv() : '';
+  }
+
+  exports() {
+    return Object.values(this.charts).map((c) => ({ id: c.id, title: c.title, png: () => c.pngBlob(), csv: () => c.csv() }));
   }
 }

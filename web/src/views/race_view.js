@@ -23,8 +23,10 @@ export function verdictText(rec) {
 }
 
 export class RaceView extends GroupView {
+  static panel = { name: 'race', tab: 'Backend race' };
+
   constructor(app, root) {
-    super(app, root, 'race', '/api/race');
+    super(app, root, '/api/race');
     root.append(el('div', { class: 'muted' }, 'Ipopt, SLSQP and Ceres on the editor\'s current scenario; the table shows the player\'s replan index in every run.'),
       el('div', { class: 'row' }, el('button', { type: 'button', 'data-testid': 'race-start', onclick: () => this.start() }, 'start race')),
       (this.table = el('table', { class: 'grid', 'data-testid': 'race-table' })), (this.plotBox = el('div')));

@@ -18,8 +18,8 @@ export function bindSceneInput(view) {
     const [x, y] = pos(ev);
     const [wx, wy] = view.tf.toWorld(x, y);
     let handle = null;
-    if (view.editMode.checked && view.app.editor) {
-      handle = view.app.editor.sceneHandles().find((h) => {
+    if (view.editMode.checked) {
+      handle = view.app.hub.draft.handles().find((h) => {
         const [hx, hy] = view.tf.toScreen(h.x, h.y);
         return h.kind !== 'ego' && Math.hypot(hx - x, hy - y) < 10;
       });
@@ -32,7 +32,7 @@ export function bindSceneInput(view) {
     if (view.drag) {
       if (view.drag.handle) {
         const [wx, wy] = view.tf.toWorld(x, y);
-        view.app.editor.dragHandle(view.drag.handle, wx, wy, 'move');
+        view.app.hub.draft.drag(view.drag.handle, wx, wy, 'move');
       } else {
         view.follow.checked = false;
         view.tf.pan(x - view.drag.x, y - view.drag.y);
@@ -48,7 +48,7 @@ export function bindSceneInput(view) {
     if (view.drag && view.drag.handle) {
       const [x, y] = pos(ev);
       const [wx, wy] = view.tf.toWorld(x, y);
-      view.app.editor.dragHandle(view.drag.handle, wx, wy, 'end');
+      view.app.hub.draft.drag(view.drag.handle, wx, wy, 'end');
     }
     view.drag = null;
   };

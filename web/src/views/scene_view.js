@@ -4,7 +4,7 @@
 // probabilities, ground truth (phantoms!), the pinned path, the shared prefix C,
 // every branch (colour per maneuver, opacity by weight) and the Z-plan with its
 // stop-position mean and quantile band. Pan (drag), zoom (wheel), follow-ego.
-import { View } from './view.js';
+import { View, el } from './view.js';
 import { ViewTransform } from '../lib/transform.js';
 import { Polyline } from '../lib/route.js';
 import { boxCorners, covarianceEllipse, readCovariance, normalQuantile, visibilityPolygon,
@@ -15,8 +15,19 @@ import { fmt } from '../lib/format.js';
 import { bindSceneInput } from './scene_input.js';
 
 export class SceneView extends View {
+  static panel = { name: 'scene', area: 'scene' };
+
   constructor(app, root) {
-    super(app, root, 'scene');
+    super(app, root);
+    const check = (id, label, checked = false) => el('label', {}, el('input', { type: 'checkbox', id, checked }), ` ${label}`);
+    root.prepend(
+      el('div', { class: 'toolbar' }, check('follow-ego', 'follow ego', true),
+        el('button', { id: 'fit-scene', type: 'button' }, 'fit'),
+        check('edit-mode', 'edit scene'), check('teach-mode', 'teaching mode'),
+        el('span', { class: 'legend', id: 'scene-legend' })),
+      el('div', { class: 'canvas-wrap' }, el('canvas', { id: 'scene-canvas', 'data-testid': 'scene' }),
+        el('div', { id: 'tooltip', class: 'tooltip', hidden: true, 'data-testid': 'tooltip' }),
+        el('div', { id: 'scene-status', class: 'scene-status', hidden: true, 'data-testid': 'scene-status' })));
     this.canvas = root.querySelector('canvas');
     this.ctx = this.canvas.getContext('2d');
     this.tooltip = root.querySelector('#tooltip');
@@ -48,7 +59,8 @@ export class SceneView extends View {
   }
 
   key(frame) {
-    return `${super.key(frame)}|${this.tf.scale}|${this.tf.cx}|${this.tf.cy}|${this.size.w}x${this.size.h}|${this.follow.checked}|${this.editMode.checked}|${this.app.editor ? this.app.editor.version : 0}`;
+    const hub = this.app.hub;
+    return `${super.key(frame)}|${this.tf.scale}|${this.tf.cx}|${this.tf.cy}|${this.size.w}x${this.size.h}|${this.follow.checked}|${this.editMode.checked}|${hub.draft.version}|${hub.selectionVersion}`;
   }
 
   routes(world) {
@@ -94,8 +106,9 @@ export class SceneView extends View {
     g.fillRect(0, 0, w, h);
     this.hits = [];
     const errors = [];
-    const editing = this.editMode.checked && this.app.editor;
-    const world = editing && this.app.editor.world ? this.app.editor.world : run ? run.world : null;
+    const draft = this.app.hub.draft;
+    const editing = this.editMode.checked;
+    const world = editing && draft.world ? draft.world : run ? run.world : null;
     if (!world) {
       g.fillStyle = '#68717d';
       g.fillText('no run yet: start one in the scenario editor, or open a run log', 12, 20);
@@ -126,6 +139,10 @@ export class SceneView extends View {
     if (editing) this.drawEditHandles(g);
     this.drawScaleBar(g, w, h);
     this.error(errors.join('; '));
+  }
+
+  exports() {
+    return [{ id: 'scene', title: 'scene', png: () => new Promise((resolve) => this.canvas.toBlob(resolve, 'image/png')) }];
   }
 
   path(g, xs, ys, from = 0, to = xs.length) {
@@ -478,7 +495,7 @@ export class SceneView extends View {
   /** DT vs conventional: the other runs of the comparison at the same instant
    *  (their executed path and ego pose), as outlines over this run's scene. */
   drawOverlayRuns(g, world, run, record) {
-    const ids = this.app.compare ? this.app.compare.ids : [];
+    const ids = this.app.hub.selection('compare');
     if (!ids.includes(run.id)) return;
     for (const id of ids) {
       const other = this.app.hub.get(id);
@@ -506,7 +523,7 @@ export class SceneView extends View {
   }
 
   drawEditHandles(g) {
-    for (const h of this.app.editor.sceneHandles()) {
+    for (const h of this.app.hub.draft.handles()) {
       const [px, py] = this.tf.toScreen(h.x, h.y);
       g.beginPath();
       if (h.kind === 'agent') {

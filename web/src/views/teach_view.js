@@ -9,8 +9,10 @@ import { EQUATIONS } from '../lib/equations.js';
 import { fmt } from '../lib/format.js';
 
 export class TeachView extends View {
+  static panel = { name: 'teach', tab: 'Teaching' };
+
   constructor(app, root) {
-    super(app, root, 'teach');
+    super(app, root);
     this.body = el('div', { 'data-testid': 'teach-panel' });
     root.append(el('div', { class: 'muted' }, 'Turn on "teaching mode" above the scene and hover any drawn element: the tooltip names the paper\'s equation and shows its value.'), this.body);
   }

@@ -2,8 +2,19 @@
 // and render(frame) called from the app's animation-frame loop only when the
 // player or the run changed. An exception inside one view shows on that view's
 // error line and never stops the others.
+//
+// A view is a panel of the page when its class declares where it goes:
+//   static panel = { name: 'race', tab: 'Backend race' }   a tab of the side panel
+//   static panel = { name: 'plots', area: 'plots' }        a grid area of the layout
+// and it is listed in panels.js; main.js creates its root element (id = name for
+// an area, `tab-<name>` for a tab) and calls, for every panel alike:
+//   init(info)       once, with GET /api/info's answer (null without a server)
+//   update(frame)    every animation frame while the root is shown
+//   exports()        what the export panel offers of it ([{id, title, png?, csv?}])
+// A view talks to the others only through what the app hands every view: the
+// RunHub (runs, the scenario draft, named run selections) and the Player.
 export class View {
-  constructor(app, root, name) {
+  constructor(app, root, name = new.target.panel && new.target.panel.name) {
     this.app = app;
     this.root = root;
     this.name = name;
@@ -48,7 +59,15 @@ export class View {
     this.drawnKey = null;
   }
 
+  /** Called once when the page starts (info: GET /api/info, or null). */
+  async init() {}
+
   render() {}
+
+  /** Exportable pictures and tables: [{id, title, png?: () => Promise<Blob>, csv?: () => string}]. */
+  exports() {
+    return [];
+  }
 }
 
 export function el(tag, attrs = {}, ...children) {

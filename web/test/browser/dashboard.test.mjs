@@ -76,20 +76,20 @@ test('the canvas shows the ego and both branches where the event puts them', asy
     const a = window.dtmpc;
     a.selectRun(id);
     a.player.seek(k);
-    a.scene.follow.checked = false;
+    a.views.scene.follow.checked = false;
     const r = a.player.record;
     const xs = r.branches.flatMap((b) => Array.from(b.cols.x));
     const ys = r.branches.flatMap((b) => Array.from(b.cols.y));
-    a.scene.tf.fit(Math.min(...xs), Math.min(...ys), Math.max(...xs), Math.max(...ys), 40);
-    a.scene.invalidate();
+    a.views.scene.tf.fit(Math.min(...xs), Math.min(...ys), Math.max(...xs), Math.max(...ys), 40);
+    a.views.scene.invalidate();
   }, [id, k]);
   // the scene has drawn this instant with this transform (a loaded machine may skip frames)
-  await waitFor(() => { const a = window.dtmpc; return a.scene.drawnKey !== null && a.scene.drawnKey === a.scene.key(a.player.frame()); }, null, 'the scene to draw the fitted replan');
+  await waitFor(() => { const a = window.dtmpc; return a.views.scene.drawnKey !== null && a.views.scene.drawnKey === a.views.scene.key(a.player.frame()); }, null, 'the scene to draw the fitted replan');
   const check = await app(() => {
     const a = window.dtmpc;
     const rec = a.player.record;
-    const tf = a.scene.tf;
-    const g = a.scene.canvas.getContext('2d');
+    const tf = a.views.scene.tf;
+    const g = a.views.scene.canvas.getContext('2d');
     const dpr = window.devicePixelRatio || 1;
     const px = (x, y) => Array.from(g.getImageData(Math.floor(x * dpr), Math.floor(y * dpr), 1, 1).data); // the pixel whose area holds (x, y)
     const [ex, ey] = tf.toScreen(rec.ego.x, rec.ego.y); // from ego_measured of the event
@@ -109,7 +109,7 @@ test('the canvas shows the ego and both branches where the event puts them', asy
       }
       out.push({ maneuver: b.maneuver, weight: b.weight, at: chosen, rgba: chosen ? px(chosen[0], chosen[1]) : null });
     });
-    return { ego: px(ex, ey), egoAt: [ex, ey], branches: out, colors: rec.branches.map((b) => a.scene.lastBranches.find((d) => d.maneuver === b.maneuver).color) };
+    return { ego: px(ex, ey), egoAt: [ex, ey], branches: out, colors: rec.branches.map((b) => a.views.scene.lastBranches.find((d) => d.maneuver === b.maneuver).color) };
   });
   // the ego body is #1565c0
   const [r0, g0, b0] = check.ego;
@@ -203,20 +203,20 @@ test('export: the run log as the server has it, a plot as CSV, the scene as PNG'
   const csv = (await read('[data-export-csv=speed]')).toString('utf8').split('\n');
   assert.match(csv[0], /^t_s,executed,/);
   assert.ok(csv.length > 60, `${csv.length} CSV lines`);
-  const png = await read('[data-testid=export-scene]');
+  const png = await read('[data-export-png=scene]');
   assert.equal(png.subarray(1, 4).toString('latin1'), 'PNG');
 });
 
 test('an invalid edit (negative sigma) shows the loader\'s message at that field and changes nothing', async () => {
   await page.locator('#tabs button[data-tab=editor]').click();
-  await waitFor(() => window.dtmpc.editor.doc && window.dtmpc.editor.name === 'phantom_cleared', null, 'the editor to load phantom_cleared');
-  const before = await app(() => ({ runs: window.dtmpc.hub.runs.size, runId: window.dtmpc.editor.runId, doc: JSON.stringify(window.dtmpc.editor.doc) }));
+  await waitFor(() => window.dtmpc.views.editor.doc && window.dtmpc.hub.draft.name === 'phantom_cleared', null, 'the editor to load phantom_cleared');
+  const before = await app(() => ({ runs: window.dtmpc.hub.runs.size, runId: window.dtmpc.views.editor.runId, doc: JSON.stringify(window.dtmpc.views.editor.doc) }));
   const pointer = '/config/sensor/sigma_position_m';
   const input = page.locator(`[data-field="${pointer}"]`);
   await input.fill('-0.5');
   await input.dispatchEvent('change');
   await waitFor(() => document.querySelector('[data-testid=editor-status]').dataset.state === 'invalid', null, 'the edit to be refused');
-  const draft = await app(() => window.dtmpc.editor.draft);
+  const draft = await app(() => window.dtmpc.hub.draft.working);
   const expected = await api(server.url, 'POST', '/api/validate', draft);
   assert.equal(expected.status, 422);
   const err = expected.json.errors.find((e) => e.pointer === pointer);
@@ -224,7 +224,7 @@ test('an invalid edit (negative sigma) shows the loader\'s message at that field
   const shown = await page.locator(`[data-error-for="${pointer}"]`).textContent();
   assert.equal(shown, err.message);
   await page.waitForTimeout(1000);
-  const after = await app(() => ({ runs: window.dtmpc.hub.runs.size, runId: window.dtmpc.editor.runId, doc: JSON.stringify(window.dtmpc.editor.doc) }));
+  const after = await app(() => ({ runs: window.dtmpc.hub.runs.size, runId: window.dtmpc.views.editor.runId, doc: JSON.stringify(window.dtmpc.views.editor.doc) }));
   assert.deepEqual(after, before, 'no run started, the document unchanged');
   await input.fill('0.2');
   await input.dispatchEvent('change');
@@ -233,26 +233,26 @@ test('an invalid edit (negative sigma) shows the loader\'s message at that field
 
 test('moving the phantom 5 m closer changes the next plan', async () => {
   // the restored (valid) edit above restarted the run: that is the baseline
-  await waitFor(() => { const e = window.dtmpc.editor; const r = e.runId && window.dtmpc.hub.get(e.runId); return r && r.count >= 1; }, null, 'the baseline run');
-  const base = await app(() => window.dtmpc.editor.runId);
-  const s0 = await app(() => window.dtmpc.editor.doc.agents.find((a) => a.id === 'phantom').s_m);
+  await waitFor(() => { const e = window.dtmpc.views.editor; const r = e.runId && window.dtmpc.hub.get(e.runId); return r && r.count >= 1; }, null, 'the baseline run');
+  const base = await app(() => window.dtmpc.views.editor.runId);
+  const s0 = await app(() => window.dtmpc.views.editor.doc.agents.find((a) => a.id === 'phantom').s_m);
   const input = page.locator('[data-field="/agents/0/s_m"]');
   await input.fill(String(s0 - 5));
   // the charts are kept across runs (a rebuild of ten uPlot charts made the frame that
   // draws the first new plan cost ~80 ms): tag each instance and look for the tags after
-  await app(() => { for (const [id, c] of Object.entries(window.dtmpc.plots.charts)) if (c.u) c.u.dtmpcTag = id; });
+  await app(() => { for (const [id, c] of Object.entries(window.dtmpc.views.plots.charts)) if (c.u) c.u.dtmpcTag = id; });
   const t0 = Date.now();
   await input.dispatchEvent('change');
-  await waitFor((base) => { const e = window.dtmpc.editor; const r = e.runId && e.runId !== base && window.dtmpc.hub.get(e.runId); return r && r.count >= 1 && window.dtmpc.player.runId === r.id; }, base, 'the edited run\'s first replan');
+  await waitFor((base) => { const e = window.dtmpc.views.editor; const r = e.runId && e.runId !== base && window.dtmpc.hub.get(e.runId); return r && r.count >= 1 && window.dtmpc.player.runId === r.id; }, base, 'the edited run\'s first replan');
   const ms = Date.now() - t0;
-  const edited = await app(() => window.dtmpc.editor.runId);
+  const edited = await app(() => window.dtmpc.views.editor.runId);
   // the plots follow the new run a frame after the scene, in the same chart instances
-  await waitFor((id) => window.dtmpc.plots.lastRunId === id, edited, 'the plots to draw the edited run');
+  await waitFor((id) => window.dtmpc.views.plots.lastRunId === id, edited, 'the plots to draw the edited run');
   const charts = await app(() => {
     const a = window.dtmpc;
     const rec = a.player.record;
-    return { tags: Object.entries(a.plots.charts).filter(([, c]) => c.u).map(([id, c]) => [id, c.u.dtmpcTag]),
-      speedSeries: a.plots.charts.speed.u.series.slice(1).map((x) => x.label), branches: rec.branches.map((b) => b.maneuver) };
+    return { tags: Object.entries(a.views.plots.charts).filter(([, c]) => c.u).map(([id, c]) => [id, c.u.dtmpcTag]),
+      speedSeries: a.views.plots.charts.speed.u.series.slice(1).map((x) => x.label), branches: rec.branches.map((b) => b.maneuver) };
   });
   for (const [id, tag] of charts.tags) assert.equal(tag, id, `chart ${id} was re-created for the new run`);
   assert.deepEqual(charts.speedSeries, ['executed', ...charts.branches], 'the speed chart shows the new run\'s branches');
@@ -285,7 +285,7 @@ test('a saved scenario loads in dtmpc run, and saving again never overwrites sil
   const file = path.join(server.scenarioDir, `${name}.json`);
   assert.ok(fs.existsSync(file), `${file} written`);
   const saved = fs.readFileSync(file, 'utf8');
-  assert.deepEqual(JSON.parse(saved), await app(() => window.dtmpc.editor.doc));
+  assert.deepEqual(JSON.parse(saved), await app(() => window.dtmpc.views.editor.doc));
   const out = execFileSync(server.bin, ['run', file, '--quiet'], { encoding: 'utf8', timeout: T });
   assert.match(out, /replans\s+\d+/);
   page.once('dialog', (d) => d.dismiss());
@@ -298,7 +298,7 @@ test('the race view shows three backends side by side', async () => {
   await page.locator('#tabs button[data-tab=race]').click();
   await page.locator('[data-testid=race-start]').click();
   await waitFor(() => {
-    const ids = window.dtmpc.race.ids;
+    const ids = window.dtmpc.views.race.ids;
     return ids.length === 3 && ids.every((id) => { const r = window.dtmpc.hub.get(id); return r && r.count >= 2; }) &&
       document.querySelectorAll('[data-testid=race-table] th[data-backend]').length === 3;
   }, null, 'three racing runs with replans');
@@ -314,15 +314,15 @@ test('DT vs conventional: both planners on the same scenario, overlaid', async (
   await page.locator('#tabs button[data-tab=compare]').click();
   await page.locator('[data-testid=compare-start]').click();
   await waitFor(() => {
-    const ids = window.dtmpc.compare.ids;
+    const ids = window.dtmpc.views.compare.ids;
     return ids.length === 2 && ids.every((id) => { const r = window.dtmpc.hub.get(id); return r && r.state === 'finished'; });
   }, null, 'the two compared runs to finish');
   const got = await app(() => {
     const a = window.dtmpc;
-    const runs = a.compare.ids.map((id) => a.hub.get(id));
+    const runs = a.views.compare.ids.map((id) => a.hub.get(id));
     return { planners: runs.map((r) => r.planner).sort(), scenarios: runs.map((r) => r.scenario),
       rows: [...document.querySelectorAll('[data-testid=compare-table] tr[data-planner]')].map((tr) => tr.dataset.planner).sort(),
-      series: a.compare.u ? a.compare.u.series.slice(1).map((s) => s.label) : [] };
+      series: a.views.compare.u ? a.views.compare.u.series.slice(1).map((s) => s.label) : [] };
   });
   assert.deepEqual(got.planners, ['conventional', 'dt']);
   assert.equal(got.scenarios[0], got.scenarios[1]);
@@ -364,19 +364,19 @@ test('the scenario picker lists the CommonRoad .xml scenarios; picking one plans
   const files = fs.readdirSync(path.dirname(xml)).filter((f) => f.endsWith('.xml')).map((f) => f.slice(0, -4)).sort();
   assert.deepEqual(options.filter((o) => o.format === 'commonroad').map((o) => o.value).sort(), files);
   assert.match(options.find((o) => o.value === name).text, /CommonRoad \.xml/);
-  const before = await app(() => window.dtmpc.editor.runId);
+  const before = await app(() => window.dtmpc.views.editor.runId);
   await page.locator('[data-testid=scenario-select]').selectOption(name);
   await waitFor(([name, before]) => {
     const a = window.dtmpc;
-    const r = a.editor.name === name && a.editor.runId !== before && a.hub.get(a.editor.runId);
+    const r = a.hub.draft.name === name && a.views.editor.runId !== before && a.hub.get(a.views.editor.runId);
     return r && r.count >= 1 && a.player.runId === r.id;
   }, [name, before], `the first replan of ${name}`);
   assert.match(await page.locator('[data-testid=scenario-origin]').textContent(),
     new RegExp(`^CommonRoad scenario ${name}\\.xml, converted by the CommonRoad importer.*saving writes JSON`));
   // the editor's document is the importer's conversion, as `dtmpc import-commonroad` writes it
   const converted = JSON.parse(execFileSync(server.bin, ['import-commonroad', xml], { encoding: 'utf8', timeout: T, stdio: ['ignore', 'pipe', 'ignore'] }));
-  assert.deepEqual(await app(() => window.dtmpc.editor.doc), converted);
-  const id = await app(() => window.dtmpc.editor.runId);
+  assert.deepEqual(await app(() => window.dtmpc.views.editor.doc), converted);
+  const id = await app(() => window.dtmpc.views.editor.runId);
   await waitFinished(id);
   const log = await runLog(id);
   assert.equal(log.scenario, converted.name);
