@@ -195,7 +195,7 @@ PlannerStep Planner::replan_unclocked(double time_s, const std::vector<double>& 
     step.solved = false;
     step.note = "rejected: dynamics violated by the returned plan";
   }
-  step.z_plan = make_z_plan(step.plan);
+  step.z_plan = make_z_plan(step.plan, nx_, config_.ocp, *route_);
   step.min_clearance_m = committed_clearance(step.plan, step.scene);
   if (step.solved) last_plan_ = step.plan;
   // The next warm start: this solution, or the last iterate of a solve that

@@ -3,6 +3,8 @@
 // the measured state, or a route-following rollout when there is none
 // (Planner::cold_guess).
 
+#include "dtmpc/planner/warm_start.h"
+
 #include <algorithm>
 #include <cmath>
 #include <string>
@@ -16,6 +18,21 @@ namespace {
 /// solution before the shifted states are used instead.
 constexpr double kRolloutDriftM = 1.0;
 }  // namespace
+
+void shift_inputs(const BranchTrajectory& old, int shift, const std::vector<double>& pinned, int k,
+                  BranchTrajectory* out) {
+  const int N = out->num_steps();
+  for (int i = 0; i < N; ++i) {
+    if (i < k) {
+      std::copy_n(pinned.begin() + i * kMpccInputDim, kMpccInputDim, out->input(i));
+    } else if (i + shift < N) {
+      std::copy_n(old.input(i + shift), kMpccInputDim, out->input(i));
+    } else {
+      std::copy_n(old.input(N - 1), kMpccInputDim, out->input(i));
+      out->input(i)[InputIndex::kAccel] = 0.0;
+    }
+  }
+}
 
 Plan Planner::cold_guess(const std::vector<double>& x0, const std::vector<double>& pinned,
                          const OcpScene& scene) const {
@@ -72,16 +89,7 @@ Plan Planner::initial_guess(const std::vector<double>& x0, const std::vector<dou
     const BranchTrajectory& ob = old.branches[src];
     BranchTrajectory b(N, nx_, kMpccInputDim);
     std::copy(x0.begin(), x0.end(), b.state(0));
-    for (int i = 0; i < N; ++i) {
-      if (i < k) {
-        std::copy_n(pinned.begin() + i * kMpccInputDim, kMpccInputDim, b.input(i));
-      } else if (i + shift < N) {
-        std::copy_n(ob.input(i + shift), kMpccInputDim, b.input(i));
-      } else {
-        std::copy_n(ob.input(N - 1), kMpccInputDim, b.input(i));
-        b.input(i)[InputIndex::kAccel] = 0.0;
-      }
-    }
+    shift_inputs(ob, shift, pinned, k, &b);
     plan.branches.push_back(std::move(b));
     plan.maneuver_names.push_back(scene.maneuvers[m].name);
     plan.weights.push_back(scene.maneuvers[m].weight);

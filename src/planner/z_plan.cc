@@ -1,6 +1,8 @@
 // The Z-plan of a plan (Section IV-B): full braking along the route from the
 // end of the committed segment, and the inputs that execute it.
 
+#include "dtmpc/planner/z_plan.h"
+
 #include <algorithm>
 #include <cmath>
 #include <vector>
@@ -23,12 +25,11 @@ std::vector<double> Planner::z_plan_inputs(std::vector<double> x, int count) con
   return out;
 }
 
-ZPlan Planner::make_z_plan(const Plan& plan) const {
-  const OcpOptions& o = config_.ocp;
+ZPlan make_z_plan(const Plan& plan, int nx, const OcpOptions& o, const Route& route) {
   ZPlan z;
   z.start_index = plan.layout.safety_end();
   const double* x = plan.state(0, z.start_index);
-  z.start_s_m = x[StateIndex::s(nx_)];
+  z.start_s_m = x[StateIndex::s(nx)];
   z.start_speed_mps = std::max(0.0, x[StateIndex::kV]);
   const double front = z.start_s_m + 0.5 * o.vehicle.length_m;
   z.stop_s_m = stop_position(front, z.start_speed_mps, o.ego_stop);
@@ -42,7 +43,7 @@ ZPlan Planner::make_z_plan(const Plan& plan) const {
   for (double t = 0.0;; t += dt) {
     const double tt = std::min(t, t_stop);
     const double s = z.start_s_m + z.start_speed_mps * tt - 0.5 * a * tt * tt;
-    z.path.push_back(route_->frenet_to_cartesian(s, 0.0));
+    z.path.push_back(route.frenet_to_cartesian(s, 0.0));
     if (t >= t_stop) break;
   }
   return z;

@@ -26,21 +26,11 @@
 #include "dtmpc/ocp/transcription.h"
 #include "dtmpc/planner/decision.h"
 #include "dtmpc/planner/object_tracking.h"
+#include "dtmpc/planner/z_plan.h"
 #include "dtmpc/scenario/scenario.h"
 #include "dtmpc/solvers/solver.h"
 
 namespace dtmpc {
-
-/// The Z-plan: full braking from the end of the committed segment (support
-/// point 2k) along the route, with its Gaussian stop position (Lemma 1-2).
-struct ZPlan {
-  int start_index = 0;
-  double start_s_m = 0.0;
-  double start_speed_mps = 0.0;
-  double stop_s_m = 0.0;
-  double stop_sigma_m = 0.0;
-  std::vector<Eigen::Vector2d> path;  ///< positions every t_s until standstill
-};
 
 struct PlannerStep {
   double time_s = 0.0;
@@ -121,7 +111,6 @@ class Planner {
                      const OcpScene& scene) const;
   Plan cold_guess(const std::vector<double>& x0, const std::vector<double>& pinned,
                   const OcpScene& scene) const;
-  ZPlan make_z_plan(const Plan& plan) const;
   double committed_clearance(const Plan& plan, const OcpScene& scene) const;
 
   const Scenario& scenario_;
