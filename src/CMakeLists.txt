@@ -8,12 +8,17 @@ add_library(dtmpc_lib
   campaign/statistics.cc
   campaign/store.cc
   campaign/summary.cc
+  campaign/worker_pool.cc
+  commonroad/covering.cc
   commonroad/document.cc
   commonroad/import.cc
+  commonroad/judge.cc
   commonroad/lanelet_network.cc
+  commonroad/occupancy.cc
   commonroad/solution.cc
   core/version.cc
   eval/bench.cc
+  eval/commonroad_benchmark.cc
   environment/perception.cc
   io/atomic_file.cc
   io/run_log.cc
@@ -125,6 +130,7 @@ add_executable(dtmpc
   cli/args.cc
   cli/bench.cc
   cli/campaign.cc
+  cli/commonroad_benchmark.cc
   cli/build_info.cc
   cli/compare.cc
   cli/compare_json.cc

@@ -27,6 +27,10 @@ ArgParser& ArgParser::positional(const std::string& name, const std::string& hel
   positionals_.push_back({name, help, required});
   return *this;
 }
+ArgParser& ArgParser::positionals(const std::string& name, const std::string& help, bool required) {
+  positionals_.push_back({name, help, required, true});
+  return *this;
+}
 
 const ArgParser::Spec* ArgParser::find(const std::string& name) const {
   for (const Spec& s : specs_) {
@@ -74,10 +78,12 @@ bool ArgParser::parse(int argc, char** argv, int first) {
     if (next_positional >= positionals_.size()) {
       throw UsageError("unexpected argument '" + arg + "' (see dtmpc " + command_ + " --help)");
     }
-    values_[positionals_[next_positional++].name].push_back(arg);
+    values_[positionals_[next_positional].name].push_back(arg);
+    if (!positionals_[next_positional].many) ++next_positional;
   }
   for (size_t p = next_positional; p < positionals_.size(); ++p) {
-    if (positionals_[p].required) throw UsageError("missing argument " + positionals_[p].name);
+    if (positionals_[p].required && !values_.count(positionals_[p].name))
+      throw UsageError("missing argument " + positionals_[p].name);
   }
   return true;
 }
@@ -129,7 +135,7 @@ std::string ArgParser::help() const {
   out << "usage: dtmpc " << command_;
   if (!specs_.empty()) out << " [options]";
   for (const Positional& p : positionals_)
-    out << (p.required ? " " : " [") << p.name << (p.required ? "" : "]");
+    out << (p.required ? " " : " [") << p.name << (p.many ? "..." : "") << (p.required ? "" : "]");
   out << "\n\n" << summary_ << "\n";
   if (!positionals_.empty()) {
     out << "\narguments:\n";

@@ -26,6 +26,9 @@ class ArgParser {
   /// An option that may be given several times (e.g. --set key=value).
   ArgParser& repeated(const std::string& name, const std::string& metavar, const std::string& help);
   ArgParser& positional(const std::string& name, const std::string& help, bool required);
+  /// The last positional, taking every remaining argument (at least one when
+  /// `required`); all(name) returns them.
+  ArgParser& positionals(const std::string& name, const std::string& help, bool required);
 
   /// Parses argv[first..argc). Returns false when --help was requested (the
   /// help text has been printed). Throws UsageError on bad input.
@@ -49,6 +52,7 @@ class ArgParser {
   struct Positional {
     std::string name, help;
     bool required;
+    bool many = false;
   };
   std::string command_, summary_;
   std::vector<Spec> specs_;

@@ -17,5 +17,6 @@ int serve_command(int argc, char** argv, int first);
 int node_command(int argc, char** argv, int first);
 int sim_command(int argc, char** argv, int first);
 int campaign_command(int argc, char** argv, int first);
+int commonroad_benchmark_command(int argc, char** argv, int first);
 
 }  // namespace dtmpc::cli

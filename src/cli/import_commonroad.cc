@@ -15,9 +15,10 @@ namespace dtmpc::cli {
 
 int import_commonroad_command(int argc, char** argv, int first) {
   ArgParser p("import-commonroad",
-              "Convert a CommonRoad scenario (XML, format 2020a) into a dtmpc scenario file:\n"
-              "the ego route along the lanelets from the planning problem's initial state to\n"
-              "its goal, obstacles as agents replaying their recorded trajectories, the goal\n"
+              "Convert a CommonRoad scenario (XML, format 2018b or 2020a) into a dtmpc scenario\n"
+              "file:"
+              " the ego route along the lanelets from the planning problem's initial state\n"
+              "to its goal, obstacles as agents replaying their recorded trajectories, the goal\n"
               "region, speed limits from traffic signs. What dtmpc does not use is named in a\n"
               "warning with its XML line; what would change the problem is an error.");
   p.positional("FILE", "CommonRoad scenario file (.xml)", true);

@@ -46,6 +46,8 @@ constexpr Command kCommands[] = {
      dtmpc::cli::bench_command},
     {"campaign", "risk audit: many randomized episodes, locally or on Slurm",
      dtmpc::cli::campaign_command},
+    {"commonroad-benchmark", "CommonRoad scenarios in closed loop, judged as CommonRoad judges",
+     dtmpc::cli::commonroad_benchmark_command},
     {"report", "regenerate docs/results.md and its figures", dtmpc::cli::report_command},
     {"sweep", "scenarios over many noise seeds: failed replans by cause",
      dtmpc::cli::sweep_command},

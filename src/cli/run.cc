@@ -32,7 +32,11 @@ int run_command(int argc, char** argv, int first) {
            "write the JSON log (steps, trajectory, summary) atomically to FILE");
   p.option("commonroad-solution", "OUT.xml",
            "CommonRoad scenario: write the executed trajectory atomically as a CommonRoad "
-           "solution file (vehicle model ST, vehicle type 2)");
+           "solution file (vehicle type 1, the model of --vehicle-model)");
+  p.option("vehicle-model", "KS|ST",
+           "vehicle model of the CommonRoad solution: KS (kinematic single track, what the "
+           "CommonRoad judge checks) or ST (single track)",
+           "KS");
   p.option("cost-function", "ID",
            "cost function id of the CommonRoad solution's benchmark id (JB1, SA1, WX1, SM1, "
            "SM2, SM3, MW1, TR1)",
@@ -56,6 +60,10 @@ int run_command(int argc, char** argv, int first) {
         commonroad::kCostFunctions.end()) {
       throw UsageError("--cost-function: unknown CommonRoad cost function '" + cost + "'");
     }
+    const std::string model = p.get("vehicle-model");
+    if (model != "KS" && model != "ST") {
+      throw UsageError("--vehicle-model must be KS or ST, got '" + model + "'");
+    }
     if (std::abs(scenario.config.ocp.sample_time_s - scenario.commonroad->time_step_s) > 1e-9) {
       throw UsageError("--commonroad-solution needs the CommonRoad time step as sample time (" +
                        std::to_string(scenario.commonroad->time_step_s) + " s)");
@@ -76,7 +84,7 @@ int run_command(int argc, char** argv, int first) {
   print_summary(std::cout, run.summary);
   if (solution_file) {
     const commonroad::Solution solution =
-        commonroad::make_solution(scenario, run, p.get("cost-function"));
+        commonroad::make_solution(scenario, run, p.get("cost-function"), p.get("vehicle-model"));
     write_file_atomically(*solution_file, commonroad::solution_xml(solution));
     std::cout << "CommonRoad solution " << solution.benchmark_id << " (" << solution.states.size()
               << " states) written to " << *solution_file << "\n";

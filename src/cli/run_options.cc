@@ -42,7 +42,7 @@ Scenario load_configured_scenario(const ArgParser& p, const std::string& fallbac
 
 void add_commonroad_options(ArgParser& p) {
   p.option("planning-problem", "ID",
-           "CommonRoad file: the planning problem to solve (default: the only one)");
+           "CommonRoad file: the planning problem to solve (default: the first in the file)");
   p.option("existence-probability", "P",
            "CommonRoad file: existence probability the perception reports for every obstacle, "
            "in [0, 1]",

@@ -49,6 +49,25 @@ using tinyxml2::XMLElement;
 // the CommonRoad scenario factory: 274; USA: R2-1); the value is in m/s.
 const std::set<std::string> kMaxSpeedSigns = {"274", "R2-1"};
 
+// Obstacle types of the format (commonroad-io's ObstacleType): another
+// value is an error there and here.
+const std::set<std::string> kObstacleTypes = {"unknown",
+                                              "car",
+                                              "truck",
+                                              "bus",
+                                              "bicycle",
+                                              "pedestrian",
+                                              "priorityVehicle",
+                                              "parkedVehicle",
+                                              "constructionZone",
+                                              "train",
+                                              "roadBoundary",
+                                              "motorcycle",
+                                              "taxi",
+                                              "building",
+                                              "pillar",
+                                              "median_strip"};
+
 class Reader {
  public:
   explicit Reader(std::string file) : file_(std::move(file)) {}
@@ -65,45 +84,58 @@ class Reader {
            "root element <" + std::string(root->Name()) + ">: expected <commonRoad>");
     }
     doc_.file = file_;
+    doc_.root_line = root->GetLineNum();
     doc_.benchmark_id = required_attribute(root, "benchmarkID");
+    // The version, read once: the branches below are where the formats differ.
     doc_.version = required_attribute(root, "commonRoadVersion");
-    if (doc_.version != "2020a") {
-      warn(root->GetLineNum(), "commonRoadVersion \"" + doc_.version +
-                                   "\": dtmpc reads format 2020a; elements that differ are "
-                                   "reported as unknown");
+    doc_.version_line = root->GetLineNum();
+    if (doc_.version != "2018b" && doc_.version != "2020a") {
+      fail(root->GetLineNum(), "commonRoadVersion \"" + doc_.version +
+                                   "\" is not supported: dtmpc reads the formats 2018b and "
+                                   "2020a (as commonroad-io's XML reader does)");
     }
+    v2018b_ = doc_.version == "2018b";
     doc_.time_step_s = attribute_number(root, "timeStepSize");
     if (!(doc_.time_step_s > 0.0)) fail(root->GetLineNum(), "timeStepSize must be > 0");
     for (const XMLElement* e = root->FirstChildElement(); e; e = e->NextSiblingElement()) {
       const std::string name = e->Name();
-      if (name == "location" || name == "scenarioTags") continue;  // metadata
       if (name == "lanelet") {
         lanelet(e);
-      } else if (name == "trafficSign") {
+      } else if (name == "planningProblem") {
+        planning_problem(e);
+      } else if (v2018b_ && name == "obstacle") {
+        obstacle_2018b(e);
+      } else if (!v2018b_ && (name == "location" || name == "scenarioTags")) {
+        continue;  // metadata
+      } else if (!v2018b_ && name == "trafficSign") {
         traffic_sign(e);
-      } else if (name == "trafficLight") {
+      } else if (!v2018b_ && name == "trafficLight") {
         const std::string id = required_attribute(e, "id");
         doc_.traffic_lights[id] = e->GetLineNum();
         warn(e->GetLineNum(), "traffic light " + id +
                                   " is not supported: dtmpc does not model signal phases "
                                   "(ignored)");
-      } else if (name == "intersection") {
+      } else if (!v2018b_ && name == "intersection") {
         intersection(e);
-      } else if (name == "staticObstacle" || name == "dynamicObstacle") {
+      } else if (!v2018b_ && (name == "staticObstacle" || name == "dynamicObstacle")) {
         obstacle(e, name == "dynamicObstacle");
-      } else if (name == "environmentObstacle") {
+      } else if (!v2018b_ && name == "environmentObstacle") {
         warn(e->GetLineNum(),
              "environment obstacle " + attribute_or(e, "id", "?") +
                  " is not supported (buildings are not occluders of an imported scenario; "
                  "ignored)");
-      } else if (name == "planningProblem") {
-        planning_problem(e);
       } else {
-        fail(e->GetLineNum(), "unknown element <" + name + "> in <commonRoad>");
+        fail(e->GetLineNum(), "unknown element <" + name + "> in <commonRoad> of format " +
+                                  doc_.version + " (known: " +
+                                  (v2018b_ ? "lanelet, obstacle, planningProblem"
+                                           : "lanelet, trafficSign, trafficLight, intersection, "
+                                             "staticObstacle, dynamicObstacle, "
+                                             "environmentObstacle, planningProblem, location, "
+                                             "scenarioTags") +
+                                  ")");
       }
     }
     check_references();
-    if (doc_.planning_problems.empty()) fail(root->GetLineNum(), "no <planningProblem>");
     return std::move(doc_);
   }
 
@@ -148,6 +180,12 @@ class Reader {
     }
     return c;
   }
+  std::string text_of(const XMLElement* e) const {
+    std::string s = e->GetText() ? e->GetText() : "";
+    s.erase(0, s.find_first_not_of(" \t\r\n"));
+    s.erase(s.find_last_not_of(" \t\r\n") + 1);
+    return s;
+  }
   double number(const XMLElement* e) const {
     return parse_number(e->GetText(), e->GetLineNum(), "<" + std::string(e->Name()) + ">");
   }
@@ -177,16 +215,8 @@ class Reader {
     }
     return out;
   }
-  // <exact> of a state value; an interval (an uncertain state) is refused.
-  double exact(const XMLElement* e, const std::string& what) const {
-    expect_children(e, {"exact", "intervalStart", "intervalEnd"});
-    const XMLElement* x = e->FirstChildElement("exact");
-    if (x == nullptr) {
-      fail(e->GetLineNum(), what + " given as an interval: uncertain states are not supported");
-    }
-    return number(x);
-  }
-  Interval interval(const XMLElement* e) const {
+  // An exact value or an interval ([lo, hi] with lo <= hi).
+  Interval exact_or_interval(const XMLElement* e) const {
     expect_children(e, {"exact", "intervalStart", "intervalEnd"});
     if (const XMLElement* x = e->FirstChildElement("exact")) {
       const double v = number(x);
@@ -196,27 +226,94 @@ class Reader {
     if (i.lo > i.hi) fail(e->GetLineNum(), "intervalStart exceeds intervalEnd");
     return i;
   }
+  Interval interval(const XMLElement* e) const { return exact_or_interval(e); }
+  // <exact> of a value; an interval is refused naming `what`.
+  double exact(const XMLElement* e, const std::string& what) const {
+    expect_children(e, {"exact", "intervalStart", "intervalEnd"});
+    const XMLElement* x = e->FirstChildElement("exact");
+    if (x == nullptr) {
+      fail(e->GetLineNum(), what + " given as an interval: only an exact value is supported here");
+    }
+    return number(x);
+  }
+  static bool whole_step(double t) { return t == std::floor(t) && t >= 0.0 && t <= 1e9; }
   int time_step(const XMLElement* e, const std::string& what) const {
+    expect_children(e, {"exact", "intervalStart", "intervalEnd"});
+    if (e->FirstChildElement("exact") == nullptr) {
+      fail(e->GetLineNum(), what +
+                                " given as an interval: a state at an uncertain time is not "
+                                "supported (only exact time steps)");
+    }
     const double t = exact(e, what);
-    if (t != std::floor(t) || t < 0.0 || t > 1e9) {
+    if (!whole_step(t)) {
       fail(e->GetLineNum(), what + ": a time step is an integer >= 0, got " + std::to_string(t));
     }
     return static_cast<int>(t);
   }
-  static std::vector<Eigen::Vector2d> rectangle_corners(double length, double width,
-                                                        const Eigen::Vector2d& center,
-                                                        double orientation) {
-    const Eigen::Vector2d u(std::cos(orientation), std::sin(orientation));
-    const Eigen::Vector2d v(-u.y(), u.x());
-    const double a = 0.5 * length, b = 0.5 * width;
-    return {center + a * u + b * v, center - a * u + b * v, center - a * u - b * v,
-            center + a * u - b * v};
+
+  // One primitive of a shape (rectangle, circle, polygon), as commonroad-io's
+  // RectangleFactory / CircleFactory / PolygonFactory read it.
+  ShapePart shape_part(const XMLElement* c) const {
+    const std::string name = c->Name();
+    ShapePart part;
+    part.line = c->GetLineNum();
+    if (name == "rectangle") {
+      expect_children(c, {"length", "width", "orientation", "center"});
+      part.kind = ShapePart::Kind::kRectangle;
+      part.length_m = child_number(c, "length");
+      part.width_m = child_number(c, "width");
+      if (!(part.length_m > 0.0) || !(part.width_m > 0.0)) {
+        fail(part.line, "a rectangle needs length and width > 0");
+      }
+      if (const XMLElement* o = c->FirstChildElement("orientation"))
+        part.orientation_rad = number(o);
+      if (const XMLElement* m = c->FirstChildElement("center")) part.center = point(m);
+    } else if (name == "circle") {
+      expect_children(c, {"radius", "center"});
+      part.kind = ShapePart::Kind::kCircle;
+      part.radius_m = child_number(c, "radius");
+      if (!(part.radius_m > 0.0)) fail(part.line, "a circle needs a radius > 0");
+      if (const XMLElement* m = c->FirstChildElement("center")) part.center = point(m);
+    } else if (name == "polygon") {
+      expect_children(c, {"point"});
+      part.kind = ShapePart::Kind::kPolygon;
+      part.vertices = points(c);
+      if (part.vertices.size() >= 2 && part.vertices.front() == part.vertices.back()) {
+        part.vertices.pop_back();  // the closing vertex
+      }
+      if (part.vertices.size() < 3) fail(part.line, "a polygon needs at least 3 distinct points");
+      double area2 = 0.0;
+      for (std::size_t i = 0; i < part.vertices.size(); ++i) {
+        const Eigen::Vector2d& a = part.vertices[i];
+        const Eigen::Vector2d& b = part.vertices[(i + 1) % part.vertices.size()];
+        area2 += a.x() * b.y() - a.y() * b.x();
+      }
+      if (!(std::abs(area2) > 1e-12)) fail(part.line, "a polygon needs a non-zero area");
+    } else {
+      fail(part.line, "unknown shape <" + name + "> (known: rectangle, circle, polygon)");
+    }
+    return part;
+  }
+  // A <shape>: one primitive or several (a shape group).
+  Shape shape(const XMLElement* e) const {
+    expect_children(e, {"rectangle", "circle", "polygon"});
+    Shape out;
+    for (const XMLElement* c = e->FirstChildElement(); c; c = c->NextSiblingElement()) {
+      out.push_back(shape_part(c));
+    }
+    if (out.empty()) fail(e->GetLineNum(), "a <shape> needs a rectangle, circle or polygon");
+    return out;
   }
 
   void lanelet(const XMLElement* e) {
-    expect_children(e, {"leftBound", "rightBound", "predecessor", "successor", "adjacentLeft",
-                        "adjacentRight", "laneletType", "userOneWay", "userBidirectional",
-                        "stopLine", "trafficSignRef", "trafficLightRef"});
+    if (v2018b_) {
+      expect_children(e, {"leftBound", "rightBound", "predecessor", "successor", "adjacentLeft",
+                          "adjacentRight", "speedLimit"});
+    } else {
+      expect_children(e, {"leftBound", "rightBound", "predecessor", "successor", "adjacentLeft",
+                          "adjacentRight", "laneletType", "userOneWay", "userBidirectional",
+                          "stopLine", "trafficSignRef", "trafficLightRef"});
+    }
     Lanelet l;
     l.id = required_attribute(e, "id");
     l.line = e->GetLineNum();
@@ -243,6 +340,23 @@ class Reader {
           fail(c->GetLineNum(), "drivingDir must be \"same\" or \"opposite\", got \"" + dir + "\"");
         }
       }
+      if (name == "speedLimit") {
+        // 2018b: the lanelet's maximum speed [m/s]; a maximum-speed sign of
+        // this lanelet, as commonroad-io turns it into one.
+        const double v = number(c);
+        if (!(v > 0.0)) fail(c->GetLineNum(), "a <speedLimit> must be > 0 m/s");
+        TrafficSign s;
+        s.id = "speedLimit:" + l.id;
+        s.line = c->GetLineNum();
+        s.max_speed_mps = v;
+        s.from_speed_limit = true;
+        if (std::find(l.traffic_signs.begin(), l.traffic_signs.end(), s.id) !=
+            l.traffic_signs.end()) {
+          fail(c->GetLineNum(), "lanelet " + l.id + " has more than one <speedLimit>");
+        }
+        l.traffic_signs.push_back(s.id);
+        doc_.signs.emplace(s.id, s);
+      }
       if (name == "trafficSignRef") l.traffic_signs.push_back(required_attribute(c, "ref"));
       if (name == "trafficLightRef") l.traffic_lights.push_back(required_attribute(c, "ref"));
       if (name == "stopLine") {
@@ -267,7 +381,7 @@ class Reader {
          el = el->NextSiblingElement("trafficSignElement")) {
       expect_children(el, {"trafficSignID", "additionalValue"});
       const XMLElement* id_e = child(el, "trafficSignID");
-      const std::string id = id_e->GetText() ? id_e->GetText() : "";
+      const std::string id = text_of(id_e);
       if (kMaxSpeedSigns.count(id)) {
         const double v = child_number(el, "additionalValue");
         if (!(v > 0.0)) fail(el->GetLineNum(), "a maximum speed must be > 0 m/s");
@@ -300,6 +414,9 @@ class Reader {
                               "there unless a recorded vehicle is in its way)");
   }
 
+  // An obstacle state, as commonroad-io's StateFactory reads it: position a
+  // point or (uncertain) a region, orientation and velocity exact or
+  // intervals, the time an exact step.
   ObstacleState state(const XMLElement* e, bool initial) {
     expect_children(
         e, {"position", "orientation", "time", "velocity", "acceleration", "yawRate", "slipAngle",
@@ -308,16 +425,35 @@ class Reader {
     s.line = e->GetLineNum();
     const XMLElement* pos = child(e, "position");
     expect_children(pos, {"point", "rectangle", "circle", "polygon", "lanelet"});
-    const XMLElement* p = pos->FirstChildElement("point");
-    if (p == nullptr) {
-      fail(pos->GetLineNum(),
-           "an obstacle position given as a region (uncertain state) is not supported");
+    if (const XMLElement* p = pos->FirstChildElement("point")) {
+      if (p->NextSiblingElement() || p->PreviousSiblingElement()) {
+        fail(pos->GetLineNum(), "a position is one <point> or one region");
+      }
+      s.position = point(p);
+    } else {
+      if (pos->FirstChildElement("lanelet")) {
+        fail(pos->GetLineNum(),
+             "an obstacle position given as lanelets is not supported (only "
+             "a point or a rectangle, circle or polygon region)");
+      }
+      Shape region = shape(pos);
+      if (region.size() != 1) {
+        fail(pos->GetLineNum(),
+             "an uncertain obstacle position given as a shape group is not supported (as in "
+             "commonroad-io, whose occupancy of an uncertain state needs one rectangle, circle "
+             "or polygon)");
+      }
+      s.position = region_center(region.front());
+      s.position_region = std::move(region);
     }
-    s.position = point(p);
-    s.orientation_rad = exact(child(e, "orientation"), "orientation");
+    const Interval o = exact_or_interval(child(e, "orientation"));
+    s.orientation_rad = o.mid();
+    if (o.hi > o.lo) s.orientation_interval = o;
     s.time_step = time_step(child(e, "time"), "time");
     if (const XMLElement* v = e->FirstChildElement("velocity")) {
-      s.velocity_mps = exact(v, "velocity");
+      const Interval vi = exact_or_interval(v);
+      s.velocity_mps = vi.mid();
+      if (vi.hi > vi.lo) s.velocity_interval = vi;
     } else if (initial) {
       s.velocity_mps = 0.0;  // a static obstacle stands
     } else {
@@ -325,10 +461,65 @@ class Reader {
     }
     return s;
   }
+  // The centre commonroad-io uses for a region (shape.center): a rectangle's
+  // or circle's centre, a polygon's area centroid.
+  static Eigen::Vector2d region_center(const ShapePart& p) {
+    if (p.kind != ShapePart::Kind::kPolygon) return p.center;
+    double a2 = 0.0;
+    Eigen::Vector2d c = Eigen::Vector2d::Zero();
+    for (std::size_t i = 0; i < p.vertices.size(); ++i) {
+      const Eigen::Vector2d& u = p.vertices[i];
+      const Eigen::Vector2d& w = p.vertices[(i + 1) % p.vertices.size()];
+      const double cross = u.x() * w.y() - w.x() * u.y();
+      a2 += cross;
+      c += cross * (u + w);
+    }
+    return c / (3.0 * a2);
+  }
 
-  void obstacle(const XMLElement* e, bool dynamic) {
-    expect_children(e, {"type", "shape", "initialState", "trajectory", "occupancySet",
-                        "initialSignalState", "signalSeries"});
+  void occupancy_set(const XMLElement* set, Obstacle* o) const {
+    expect_children(set, {"occupancy"});
+    for (const XMLElement* oc = set->FirstChildElement("occupancy"); oc;
+         oc = oc->NextSiblingElement("occupancy")) {
+      expect_children(oc, {"shape", "time"});
+      Occupancy occ;
+      occ.line = oc->GetLineNum();
+      occ.shape = shape(child(oc, "shape"));
+      const Interval t = interval(child(oc, "time"));
+      if (!whole_step(t.lo) || !whole_step(t.hi)) {
+        fail(occ.line, "an occupancy's time steps are integers >= 0");
+      }
+      occ.first_step = static_cast<int>(t.lo);
+      occ.last_step = static_cast<int>(t.hi);
+      const int last =
+          o->occupancies.empty() ? o->initial.time_step : o->occupancies.back().last_step;
+      if (occ.first_step <= last) {
+        fail(occ.line, "obstacle " + o->id + ": occupancy time steps must increase, got " +
+                           std::to_string(occ.first_step) + " after " + std::to_string(last));
+      }
+      o->occupancies.push_back(std::move(occ));
+    }
+    if (o->occupancies.empty()) fail(set->GetLineNum(), "an <occupancySet> needs an <occupancy>");
+  }
+
+  void trajectory(const XMLElement* traj, Obstacle* o) {
+    expect_children(traj, {"state"});
+    int last = o->initial.time_step;
+    for (const XMLElement* s = traj->FirstChildElement("state"); s;
+         s = s->NextSiblingElement("state")) {
+      ObstacleState st = state(s, false);
+      if (st.time_step <= last) {
+        fail(st.line, "obstacle " + o->id + ": time steps must increase, got " +
+                          std::to_string(st.time_step) + " after " + std::to_string(last));
+      }
+      last = st.time_step;
+      o->trajectory.push_back(st);
+    }
+  }
+
+  // What both formats' obstacles share: id, type, shape, initial state and
+  // (dynamic ones) a trajectory or an occupancy set.
+  Obstacle obstacle_common(const XMLElement* e, bool dynamic) {
     Obstacle o;
     o.id = required_attribute(e, "id");
     o.line = e->GetLineNum();
@@ -337,57 +528,67 @@ class Reader {
       if (other.id == o.id) fail(o.line, "duplicate obstacle id " + o.id);
     }
     const XMLElement* type = child(e, "type");
-    o.type = type->GetText() ? type->GetText() : "";
-    const XMLElement* shape = child(e, "shape");
-    expect_children(shape, {"rectangle", "circle", "polygon"});
-    const XMLElement* rect = shape->FirstChildElement("rectangle");
-    if (rect == nullptr || rect->NextSiblingElement() != nullptr ||
-        rect->PreviousSiblingElement() != nullptr) {
-      fail(shape->GetLineNum(), "obstacle " + o.id +
-                                    ": only a single <rectangle> shape is supported (circles, "
-                                    "polygons and shape groups are not)");
+    o.type = text_of(type);
+    if (!kObstacleTypes.count(o.type)) {
+      std::string list;
+      for (const std::string& k : kObstacleTypes) list += (list.empty() ? "" : ", ") + k;
+      fail(type->GetLineNum(),
+           "obstacle " + o.id + ": unknown type \"" + o.type + "\" (known: " + list + ")");
     }
-    expect_children(rect, {"length", "width", "orientation", "center"});
-    o.length_m = child_number(rect, "length");
-    o.width_m = child_number(rect, "width");
-    if (!(o.length_m > 0.0) || !(o.width_m > 0.0)) {
-      fail(rect->GetLineNum(), "a rectangle needs length and width > 0");
-    }
-    if (const XMLElement* c = rect->FirstChildElement("orientation")) {
-      o.shape_orientation_rad = number(c);
-    }
-    if (const XMLElement* c = rect->FirstChildElement("center")) o.shape_center = point(c);
+    o.shape = shape(child(e, "shape"));
     o.initial = state(child(e, "initialState"), true);
-    if (const XMLElement* occ = e->FirstChildElement("occupancySet")) {
-      fail(occ->GetLineNum(), "obstacle " + o.id +
-                                  ": occupancy-set predictions are not supported (only recorded "
-                                  "trajectories)");
+    const XMLElement* traj = e->FirstChildElement("trajectory");
+    const XMLElement* occ = e->FirstChildElement("occupancySet");
+    if (!dynamic && (traj || occ)) {
+      fail((traj ? traj : occ)->GetLineNum(),
+           "a static obstacle has no " + std::string(traj ? "trajectory" : "occupancy set"));
     }
+    if (traj && occ) {
+      fail(occ->GetLineNum(), "obstacle " + o.id + " has both a trajectory and an occupancy set");
+    }
+    if (traj) trajectory(traj, &o);
+    if (occ) occupancy_set(occ, &o);
+    if (o.shape.size() > 1) {
+      std::vector<const ObstacleState*> all = {&o.initial};
+      for (const ObstacleState& st : o.trajectory) all.push_back(&st);
+      for (const ObstacleState* st : all) {
+        if (st->uncertain()) {
+          fail(st->line, "obstacle " + o.id +
+                             ": an uncertain state of a shape group is not supported (as in "
+                             "commonroad-io, whose enclosing occupancy needs one primitive)");
+        }
+      }
+    }
+    if (dynamic && !traj && !occ) {
+      warn(e->GetLineNum(), "dynamic obstacle " + o.id +
+                                " has no trajectory: it exists at its initial time step only");
+    }
+    return o;
+  }
+
+  void obstacle(const XMLElement* e, bool dynamic) {
+    expect_children(e, {"type", "shape", "initialState", "trajectory", "occupancySet",
+                        "initialSignalState", "signalSeries"});
+    Obstacle o = obstacle_common(e, dynamic);
     for (const char* signal : {"initialSignalState", "signalSeries"}) {
       if (const XMLElement* s = e->FirstChildElement(signal)) {
         warn(s->GetLineNum(), "obstacle " + o.id + ": <" + signal +
                                   "> (indicators, lights) is not supported (ignored)");
       }
     }
-    if (const XMLElement* traj = e->FirstChildElement("trajectory")) {
-      if (!dynamic) fail(traj->GetLineNum(), "a static obstacle has no trajectory");
-      expect_children(traj, {"state"});
-      int last = o.initial.time_step;
-      for (const XMLElement* s = traj->FirstChildElement("state"); s;
-           s = s->NextSiblingElement("state")) {
-        ObstacleState st = state(s, false);
-        if (st.time_step <= last) {
-          fail(st.line, "obstacle " + o.id + ": time steps must increase, got " +
-                            std::to_string(st.time_step) + " after " + std::to_string(last));
-        }
-        last = st.time_step;
-        o.trajectory.push_back(st);
-      }
-    } else if (dynamic) {
-      warn(e->GetLineNum(), "dynamic obstacle " + o.id +
-                                " has no trajectory: it exists at its initial time step only");
-    }
     doc_.obstacles.push_back(std::move(o));
+  }
+
+  // 2018b: <obstacle> with <role>static|dynamic</role>.
+  void obstacle_2018b(const XMLElement* e) {
+    expect_children(e, {"role", "type", "shape", "initialState", "trajectory", "occupancySet"});
+    const XMLElement* role = child(e, "role");
+    const std::string r = text_of(role);
+    if (r != "static" && r != "dynamic") {
+      fail(role->GetLineNum(), "obstacle " + attribute_or(e, "id", "?") + ": role \"" + r +
+                                   "\" (expected static or dynamic)");
+    }
+    doc_.obstacles.push_back(obstacle_common(e, r == "dynamic"));
   }
 
   void goal_position(const XMLElement* pos, GoalState* g) {
@@ -395,30 +596,14 @@ class Reader {
     g->position_line = pos->GetLineNum();
     for (const XMLElement* c = pos->FirstChildElement(); c; c = c->NextSiblingElement()) {
       const std::string name = c->Name();
-      if (name == "rectangle") {
-        expect_children(c, {"length", "width", "orientation", "center"});
-        const XMLElement* center = c->FirstChildElement("center");
-        const XMLElement* orient = c->FirstChildElement("orientation");
-        g->polygons.push_back(rectangle_corners(child_number(c, "length"), child_number(c, "width"),
-                                                center ? point(center) : Eigen::Vector2d::Zero(),
-                                                orient ? number(orient) : 0.0));
-      } else if (name == "circle") {
-        expect_children(c, {"radius", "center"});
-        const XMLElement* center = c->FirstChildElement("center");
-        const double r = child_number(c, "radius");
-        if (!(r > 0.0)) fail(c->GetLineNum(), "a circle needs a radius > 0");
-        g->circles.push_back({center ? point(center) : Eigen::Vector2d::Zero(), r});
-      } else if (name == "polygon") {
-        expect_children(c, {"point"});
-        std::vector<Eigen::Vector2d> poly = points(c);
-        if (poly.size() < 3) fail(c->GetLineNum(), "a polygon needs at least 3 points");
-        g->polygons.push_back(std::move(poly));
-      } else if (name == "lanelet") {
+      if (name == "lanelet") {
         g->lanelets.push_back(required_attribute(c, "ref"));
-      } else {
+      } else if (name == "point") {
         fail(c->GetLineNum(),
              "a goal position given as a <point> is not supported (a point "
              "has no area the ego could reach)");
+      } else {
+        g->shape.push_back(shape_part(c));
       }
     }
   }
@@ -487,6 +672,7 @@ class Reader {
 
   std::string file_;
   Document doc_;
+  bool v2018b_ = false;
 };
 
 }  // namespace

@@ -7,8 +7,11 @@
 #include <cstdio>
 #include <limits>
 #include <map>
+#include <numbers>
 #include <set>
 
+#include "dtmpc/commonroad/covering.h"
+#include "dtmpc/commonroad/occupancy.h"
 #include "dtmpc/route/route.h"
 #include "dtmpc/scenario/scenario_loader.h"
 
@@ -33,18 +36,49 @@ std::string joined(const std::vector<std::string>& ids, const char* sep = ", ") 
 
 json point_json(const Eigen::Vector2d& p) { return json::array({p.x(), p.y()}); }
 
-// Pose of an obstacle's rectangle centre: the state's reference point moved
-// by the shape's centre offset (in the obstacle frame), turned by its
-// orientation offset.
+// Distance from p to the polyline [m].
+double polyline_distance(const Eigen::Vector2d& p, const std::vector<Eigen::Vector2d>& line) {
+  double best = std::numeric_limits<double>::infinity();
+  for (std::size_t i = 1; i < line.size(); ++i) {
+    const Eigen::Vector2d ab = line[i] - line[i - 1];
+    const double len2 = ab.squaredNorm();
+    const double t = len2 > 0.0 ? std::clamp((p - line[i - 1]).dot(ab) / len2, 0.0, 1.0) : 0.0;
+    best = std::min(best, (line[i - 1] + t * ab - p).norm());
+  }
+  if (line.size() == 1) best = (p - line.front()).norm();
+  return best;
+}
+
+// A box's pose at a state of its obstacle.
 struct Footprint {
   Eigen::Vector2d centre;
   double heading;
 };
-Footprint footprint(const Obstacle& o, const ObstacleState& s) {
-  const double c = std::cos(s.orientation_rad), sn = std::sin(s.orientation_rad);
-  const Eigen::Vector2d off(c * o.shape_center.x() - sn * o.shape_center.y(),
-                            sn * o.shape_center.x() + c * o.shape_center.y());
-  return {s.position + off, s.orientation_rad + o.shape_orientation_rad};
+
+// How a box of an obstacle's shape (given in the shape's frame) moves with
+// the obstacle: as the primitive it covers is placed (occupancy.h).
+Footprint place_box(const ShapePart& part, const Box& b, const ObstacleState& s) {
+  const double psi = s.orientation_rad;
+  switch (part.kind) {
+    case ShapePart::Kind::kRectangle:
+    case ShapePart::Kind::kCircle:
+      // Translated only; a rectangle's box turns about the rectangle's centre.
+      {
+        const Eigen::Vector2d off = b.center - part.center;
+        const double c = std::cos(psi), sn = std::sin(psi);
+        const Eigen::Vector2d r(c * off.x() - sn * off.y(), sn * off.x() + c * off.y());
+        return {part.center + s.position + r, b.heading_rad + psi};
+      }
+    case ShapePart::Kind::kPolygon: {
+      const Eigen::Vector2d g = polygon_centroid(part.vertices);
+      const Eigen::Vector2d off = b.center - g;
+      const double c = std::cos(psi), sn = std::sin(psi);
+      return {
+          g + s.position + Eigen::Vector2d(c * off.x() - sn * off.y(), sn * off.x() + c * off.y()),
+          b.heading_rad + psi};
+    }
+  }
+  return {s.position, psi};
 }
 
 class Importer {
@@ -52,6 +86,13 @@ class Importer {
   Importer(const Document& doc, const ImportOptions& options)
       : doc_(doc), options_(options), net_(doc) {
     for (const Warning& w : doc.warnings) warn(w.line, w.message);
+    for (const auto& [left, right] : net_.inferred()) {
+      warn(net_.lanelet(left).line,
+           "lanelets " + left + " and " + right + " share a bound (" + left + "'s right is " +
+               right +
+               "'s left) but the file names no neighbour there: dtmpc treats them as "
+               "same-direction neighbours, between which a route may change lanes");
+    }
   }
 
   ImportResult run() {
@@ -70,7 +111,7 @@ class Importer {
     doc["name"] = doc_.benchmark_id;
     const std::string ego_route = ego(pp, &doc);
     doc["goal"] = goal(pp);
-    agents(&doc);
+    agents(&doc, ego_vertices_);
     doc["routes"] = routes_;
     doc["ego"]["route"] = ego_route;
     doc["commonroad"] = {{"benchmark_id", doc_.benchmark_id},
@@ -87,10 +128,10 @@ class Importer {
     const int steps = std::max(1, static_cast<int>(std::lround(6.0 / doc_.time_step_s)));
     doc["config"] = {{"horizon", {{"sample_time_s", doc_.time_step_s}, {"num_steps", steps}}},
                      {"vehicle",
-                      {{"length_m", CommonRoadVehicle::kLength},
-                       {"width_m", CommonRoadVehicle::kWidth},
-                       {"lf_m", CommonRoadVehicle::kLf},
-                       {"lr_m", CommonRoadVehicle::kLr}}}};
+                      {{"length_m", kEgoVehicle.length_m},
+                       {"width_m", kEgoVehicle.width_m},
+                       {"lf_m", kEgoVehicle.a_m},
+                       {"lr_m", kEgoVehicle.b_m}}}};
     return {std::move(doc), std::move(warnings_)};
   }
 
@@ -102,22 +143,26 @@ class Importer {
     warnings_.push_back(doc_.file + (line > 0 ? ":" + std::to_string(line) : "") + ": " + message);
   }
 
-  const PlanningProblem& planning_problem() const {
+  const PlanningProblem& planning_problem() {
     const auto& pps = doc_.planning_problems;
+    if (pps.empty()) {
+      fail(doc_.root_line,
+           "the file has no <planningProblem>: it is a map without a task for the ego (no "
+           "initial state, no goal), so there is nothing to plan");
+    }
+    std::vector<std::string> ids;
+    for (const PlanningProblem& p : pps) ids.push_back(p.id);
     if (options_.planning_problem_id) {
       for (const PlanningProblem& p : pps) {
         if (p.id == *options_.planning_problem_id) return p;
       }
-      std::vector<std::string> ids;
-      for (const PlanningProblem& p : pps) ids.push_back(p.id);
       fail(0, "no planning problem " + *options_.planning_problem_id +
                   " (planning problems: " + joined(ids) + ")");
     }
     if (pps.size() > 1) {
-      std::vector<std::string> ids;
-      for (const PlanningProblem& p : pps) ids.push_back(p.id);
-      fail(pps[1].line, "the file has " + std::to_string(pps.size()) + " planning problems (" +
-                            joined(ids) + "); choose one with --planning-problem");
+      warn(pps.front().line, "the file has " + std::to_string(pps.size()) + " planning problems (" +
+                                 joined(ids) + "): solving the first, " + pps.front().id +
+                                 " (choose another with --planning-problem)");
     }
     return pps.front();
   }
@@ -175,13 +220,14 @@ class Importer {
     };
     for (const GoalState& g : pp.goals) {
       add(g.lanelets);
-      for (const auto& poly : g.polygons) {
-        Eigen::Vector2d c = Eigen::Vector2d::Zero();
-        for (const Eigen::Vector2d& p : poly) c += p / static_cast<double>(poly.size());
-        add(net_.containing(c));
-        for (const Eigen::Vector2d& p : poly) add(net_.containing(p));
+      for (const Region& r : regions_of(g.shape)) {
+        if (r.kind == Region::Kind::kCircle) {
+          add(net_.containing(r.center));
+          continue;
+        }
+        add(net_.containing(polygon_centroid(r.vertices)));
+        for (const Eigen::Vector2d& p : r.vertices) add(net_.containing(p));
       }
-      for (const auto& circle : g.circles) add(net_.containing(circle.center));
     }
     return out;
   }
@@ -201,17 +247,22 @@ class Importer {
         fail(pp.goals.front().position_line,
              "the goal position lies on no lanelet, so no route can lead there");
       }
-      double best = std::numeric_limits<double>::infinity();
+      // Fewest lane changes, then the shortest (shortest_path's cost).
+      std::pair<int, double> best{std::numeric_limits<int>::max(),
+                                  std::numeric_limits<double>::infinity()};
       for (const std::string& s : starts) {
         const auto p = net_.shortest_path(s, targets);
         if (!p) continue;
-        double len = 0.0;
+        std::pair<int, double> cost{0, 0.0};
         for (std::size_t i = 1; i < p->size(); ++i) {
-          len += (*p)[i].via == PathStep::Via::kLaneChange ? kLaneChangeCost
-                                                           : net_.lanelet((*p)[i].lanelet).length();
+          if ((*p)[i].via == PathStep::Via::kLaneChange) {
+            ++cost.first;
+          } else {
+            cost.second += net_.lanelet((*p)[i].lanelet).length();
+          }
         }
-        if (len < best) {
-          best = len;
+        if (cost < best) {
+          best = cost;
           path = *p;
         }
       }
@@ -257,6 +308,7 @@ class Importer {
       }
     }
     const std::vector<Eigen::Vector2d> vertices = net_.centerline(path);
+    ego_vertices_ = vertices;
     const std::string id = add_route(path, vertices, "", &ego_route_length_);
     const FrenetPoint f = Route(vertices).cartesian_to_frenet(pp.position.x(), pp.position.y());
     (*doc)["ego"] = {{"s_m", std::clamp(f.s, 0.0, ego_route_length_)},
@@ -288,17 +340,21 @@ class Importer {
       if (g.orientation_rad) {
         s["heading_rad"] = json::array({g.orientation_rad->lo, g.orientation_rad->hi});
       }
+      // A shape group is the union of its primitives: the ego is in the goal
+      // position when it is in one of them.
       json polygons = json::array();
-      for (const auto& poly : g.polygons) polygons.push_back(vertices_json(poly));
+      json circles = json::array();
+      for (const Region& r : regions_of(g.shape)) {
+        if (r.kind == Region::Kind::kCircle) {
+          circles.push_back({{"center", point_json(r.center)}, {"radius_m", r.radius_m}});
+        } else {
+          polygons.push_back(vertices_json(r.vertices));
+        }
+      }
       for (const std::string& id : g.lanelets)
         polygons.push_back(vertices_json(net_.lanelet(id).polygon()));
       if (!polygons.empty()) s["polygons"] = std::move(polygons);
-      if (!g.circles.empty()) {
-        json circles = json::array();
-        for (const auto& c : g.circles)
-          circles.push_back({{"center", point_json(c.center)}, {"radius_m", c.radius_m}});
-        s["circles"] = std::move(circles);
-      }
+      if (!circles.empty()) s["circles"] = std::move(circles);
       states.push_back(std::move(s));
     }
     return {{"states", std::move(states)}};
@@ -358,7 +414,7 @@ class Importer {
       for (const std::string& c : cands[k]) {
         if (std::find(l.successors.begin(), l.successors.end(), c) != l.successors.end())
           succ.push_back(c);
-        if (l.adjacent_left == c || l.adjacent_right == c) adj.push_back(c);
+        if (net_.adjacent_left(cur) == c || net_.adjacent_right(cur) == c) adj.push_back(c);
       }
       if (!succ.empty()) {
         path.push_back({pick(succ, k), PathStep::Via::kSuccessor, 0.0});
@@ -379,100 +435,354 @@ class Importer {
     return path;
   }
 
-  void agents(json* doc) {
+  // One piece of an obstacle in the planner's world: a box and its pose at
+  // each kept state.
+  struct Piece {
+    double length_m = 0.0, width_m = 0.0;
+    std::vector<Footprint> poses;
+  };
+
+  // A box turned by a quarter or half turn so that its length axis is the
+  // one closest to `psi` (an agent drives along its length axis).
+  static Box aligned(Box b, double psi) {
+    if (std::abs(std::sin(b.heading_rad - psi)) > std::abs(std::cos(b.heading_rad - psi))) {
+      b.heading_rad += 0.5 * std::numbers::pi;
+      std::swap(b.length_m, b.width_m);
+    }
+    if (std::cos(b.heading_rad - psi) < 0.0) b.heading_rad += std::numbers::pi;
+    b.heading_rad = std::remainder(b.heading_rad, 2.0 * std::numbers::pi);
+    return b;
+  }
+
+  static std::string describe(const Shape& shape) {
+    int rect = 0, circ = 0, poly = 0;
+    for (const ShapePart& p : shape) {
+      (p.kind == ShapePart::Kind::kRectangle ? rect
+       : p.kind == ShapePart::Kind::kCircle  ? circ
+                                             : poly)++;
+    }
+    std::vector<std::string> parts;
+    auto name = [&](int n, const char* one) {
+      if (n > 0) parts.push_back(std::to_string(n) + " " + one + (n > 1 ? "s" : ""));
+    };
+    name(rect, "rectangle");
+    name(circ, "circle");
+    name(poly, "polygon");
+    return (shape.size() > 1 ? "a shape group of " : "") + joined(parts);
+  }
+
+  static bool only_rectangles(const Shape& shape) {
+    return std::all_of(shape.begin(), shape.end(),
+                       [](const ShapePart& p) { return p.kind == ShapePart::Kind::kRectangle; });
+  }
+
+  // The boxes of a dynamic obstacle over its kept states (see import.h).
+  std::vector<Piece> dynamic_pieces(const Obstacle& o, const std::vector<ObstacleState>& states) {
+    std::vector<Piece> pieces;
+    const bool uncertain = std::any_of(states.begin(), states.end(),
+                                       [](const ObstacleState& s) { return s.uncertain(); });
+    if (!uncertain) {
+      // The shape's cover in its own frame, moved with every state.
+      double excess = 0.0;
+      bool boundary = false;
+      for (const ShapePart& part : o.shape) {
+        const Cover c = cover_moving(region_of(part));
+        excess = std::max(excess, c.max_excess_m);
+        boundary = boundary || c.boundary_only;
+        for (const Box& b : c.boxes) {
+          Piece piece{b.length_m, b.width_m, {}};
+          for (const ObstacleState& s : states) piece.poses.push_back(place_box(part, b, s));
+          pieces.push_back(std::move(piece));
+        }
+      }
+      if (!only_rectangles(o.shape) || o.shape.size() > 1) {
+        warn(o.shape.front().line,
+             "obstacle " + o.id + " (" + describe(o.shape) + ") is covered by " +
+                 std::to_string(pieces.size()) + " box" + (pieces.size() == 1 ? "" : "es") +
+                 " of the planner's object model; their ellipses reach up to " + fixed(excess) +
+                 " m beyond it" + (boundary ? " (along its boundary only)" : ""));
+      }
+      return pieces;
+    }
+    // Uncertain states: the rectangle enclosing each (commonroad-io's
+    // occupancy); the agent is the largest of them.
+    Piece piece;
+    std::vector<Box> boxes;
+    for (const ObstacleState& s : states) {
+      std::vector<Eigen::Vector2d> pts;
+      for (const Region& r : state_occupancy(o.shape, s)) {
+        if (r.kind == Region::Kind::kCircle) {
+          for (const Eigen::Vector2d& c :
+               rectangle_corners(2 * r.radius_m, 2 * r.radius_m, r.center, 0.0))
+            pts.push_back(c);
+        } else {
+          pts.insert(pts.end(), r.vertices.begin(), r.vertices.end());
+        }
+      }
+      boxes.push_back(aligned(bounding_box(pts), s.orientation_rad));
+      piece.length_m = std::max(piece.length_m, boxes.back().length_m);
+      piece.width_m = std::max(piece.width_m, boxes.back().width_m);
+      piece.poses.push_back({boxes.back().center, boxes.back().heading_rad});
+    }
+    const Box shape_box = [&] {
+      std::vector<Eigen::Vector2d> pts;
+      for (const Region& r : regions_of(o.shape)) {
+        if (r.kind == Region::Kind::kCircle) {
+          pts.push_back(r.center + Eigen::Vector2d(r.radius_m, r.radius_m));
+          pts.push_back(r.center - Eigen::Vector2d(r.radius_m, r.radius_m));
+        } else {
+          pts.insert(pts.end(), r.vertices.begin(), r.vertices.end());
+        }
+      }
+      return bounding_box(pts);
+    }();
+    warn(o.initial.line, "obstacle " + o.id +
+                             " has uncertain states (a position region or an orientation "
+                             "interval): each is the rectangle enclosing it, as commonroad-io "
+                             "computes its occupancy; the agent is the largest of them, " +
+                             fixed(piece.length_m) + " m x " + fixed(piece.width_m) +
+                             " m (its shape is " + fixed(shape_box.length_m) + " m x " +
+                             fixed(shape_box.width_m) + " m)");
+    pieces.push_back(std::move(piece));
+    return pieces;
+  }
+
+  // An occupancy set as recorded states: the box around each occupancy at
+  // its first and last time step, speed from the centres' displacement.
+  Piece occupancy_piece(const Obstacle& o, std::vector<ObstacleState>* states) {
+    Piece piece;
+    states->clear();
+    std::vector<Box> boxes;
+    std::vector<std::pair<int, int>> steps;
+    double heading = o.initial.orientation_rad;
+    auto add = [&](const Regions& regions, int first, int last) {
+      if (last < t0_) return;
+      std::vector<Eigen::Vector2d> pts;
+      for (const Region& r : regions) {
+        if (r.kind == Region::Kind::kCircle) {
+          for (const Eigen::Vector2d& c :
+               rectangle_corners(2 * r.radius_m, 2 * r.radius_m, r.center, 0.0))
+            pts.push_back(c);
+        } else {
+          pts.insert(pts.end(), r.vertices.begin(), r.vertices.end());
+        }
+      }
+      Box b = bounding_box(pts);
+      if (!boxes.empty() && (b.center - boxes.back().center).norm() > 1e-3) {
+        const Eigen::Vector2d d = b.center - boxes.back().center;
+        heading = std::atan2(d.y(), d.x());
+      }
+      boxes.push_back(aligned(b, heading));
+      steps.push_back({std::max(first, t0_), last});
+    };
+    add(state_occupancy(o.shape, o.initial), o.initial.time_step, o.initial.time_step);
+    for (const Occupancy& oc : o.occupancies)
+      add(regions_of(oc.shape), oc.first_step, oc.last_step);
+    for (std::size_t k = 0; k < boxes.size(); ++k) {
+      piece.length_m = std::max(piece.length_m, boxes[k].length_m);
+      piece.width_m = std::max(piece.width_m, boxes[k].width_m);
+      double v = 0.0;
+      if (k + 1 < boxes.size()) {
+        const double dt = (steps[k + 1].first - steps[k].second) * doc_.time_step_s;
+        if (dt > 0.0) v = (boxes[k + 1].center - boxes[k].center).norm() / dt;
+      }
+      std::vector<int> at = {steps[k].first};
+      if (steps[k].second != steps[k].first) at.push_back(steps[k].second);
+      for (int t : at) {
+        ObstacleState s;
+        s.time_step = t;
+        s.position = boxes[k].center;
+        s.orientation_rad = boxes[k].heading_rad;
+        s.velocity_mps = v;
+        if (!states->empty() && states->back().time_step >= t) continue;
+        states->push_back(s);
+        piece.poses.push_back({boxes[k].center, boxes[k].heading_rad});
+      }
+    }
+    warn(o.occupancies.front().line,
+         "obstacle " + o.id +
+             " is predicted as an occupancy set: the agent replays the box "
+             "around each occupancy, the largest " +
+             fixed(piece.length_m) + " m x " + fixed(piece.width_m) +
+             " m (the occupancies themselves for the judge)");
+    return piece;
+  }
+
+  void agents(json* doc, const std::vector<Eigen::Vector2d>& ego_route) {
     json agents = json::array();
     for (const Obstacle& o : doc_.obstacles) {
-      std::vector<ObstacleState> states = {o.initial};
-      states.insert(states.end(), o.trajectory.begin(), o.trajectory.end());
+      if (o.dynamic) {
+        dynamic_agents(o, &agents);
+      } else {
+        static_agents(o, ego_route, &agents);
+      }
+    }
+    (*doc)["agents"] = std::move(agents);
+  }
+
+  json agent_base(const Obstacle& o, const Piece& p, std::size_t k, std::size_t n) const {
+    json agent = {{"id", n == 1 ? o.id : o.id + ":" + std::to_string(k + 1)},
+                  {"length_m", p.length_m},
+                  {"width_m", p.width_m},
+                  {"existence_probability", options_.existence_probability}};
+    // The boxes of one obstacle exist or not together: one hypothesis.
+    if (n > 1) agent["group"] = "obstacle:" + o.id;
+    return agent;
+  }
+
+  void dynamic_agents(const Obstacle& o, json* agents) {
+    std::vector<ObstacleState> states = {o.initial};
+    states.insert(states.end(), o.trajectory.begin(), o.trajectory.end());
+    std::vector<Piece> pieces;
+    if (!o.occupancies.empty()) {
+      pieces.push_back(occupancy_piece(o, &states));
+    } else {
       states.erase(std::remove_if(states.begin(), states.end(),
                                   [&](const ObstacleState& s) { return s.time_step < t0_; }),
                    states.end());
-      if (states.empty()) {
-        warn(o.line, "obstacle " + o.id + " ends before the initial time step " +
-                         std::to_string(t0_) + " (left out)");
-        continue;
-      }
-      std::vector<Footprint> poses;
-      for (const ObstacleState& s : states) poses.push_back(footprint(o, s));
-      json agent = {{"id", o.id},
-                    {"length_m", o.length_m},
-                    {"width_m", o.width_m},
-                    {"existence_probability", options_.existence_probability}};
-      if (o.dynamic) {
-        LaneletPath path = obstacle_path(poses);
-        std::vector<Eigen::Vector2d> vertices;
-        std::string label;
-        if (path.empty()) {
-          warn(o.line,
-               "dynamic obstacle " + o.id +
-                   " drives on no lanelet in its direction; its route is its recorded path");
-          for (const Footprint& f : poses) {
-            if (vertices.empty() || (f.centre - vertices.back()).norm() >= 0.5)
-              vertices.push_back(f.centre);
-          }
-          if (vertices.size() < 2) {
-            const Eigen::Vector2d u(std::cos(poses[0].heading), std::sin(poses[0].heading));
-            vertices = {poses[0].centre - 5.0 * u, poses[0].centre + 5.0 * u};
-          }
-          label = "path_" + o.id;
-        } else {
-          vertices = net_.centerline(path);
-        }
-        agent["route"] = add_route(path, vertices, label);
-        json trajectory = json::array();
-        bool negative = false;
-        for (std::size_t k = 0; k < states.size(); ++k) {
-          negative = negative || states[k].velocity_mps < 0.0;
-          trajectory.push_back({{"t_s", t_of(states[k].time_step)},
-                                {"x_m", poses[k].centre.x()},
-                                {"y_m", poses[k].centre.y()},
-                                {"heading_rad", poses[k].heading},
-                                {"speed_mps", std::max(0.0, states[k].velocity_mps)}});
-        }
-        if (negative) {
-          warn(o.line, "obstacle " + o.id +
-                           " has states with a negative velocity (reversing); dtmpc's agents "
-                           "report speed 0 there (the recorded positions are kept)");
-        }
-        agent["behavior"] = {{"type", "recorded_trajectory"},
-                             {"trajectory", std::move(trajectory)}};
-      } else {
-        const Footprint& f = poses.front();
-        const std::vector<std::string> on = net_.containing(f.centre);
-        LaneletPath path;
-        std::vector<Eigen::Vector2d> vertices;
-        std::string label;
-        if (!on.empty()) {
-          path = {{on.front(), PathStep::Via::kStart, 0.0}};
-          vertices = net_.centerline(path);
-        }
-        const auto within = [&](const std::vector<Eigen::Vector2d>& v) {
-          const Route r(v);
-          const FrenetPoint p = r.cartesian_to_frenet(f.centre.x(), f.centre.y());
-          return p.s >= 0.0 && p.s <= r.length();
-        };
-        if (vertices.empty() || !within(vertices)) {
-          if (on.empty()) {
-            warn(o.line, "static obstacle " + o.id +
-                             " stands on no lanelet; its route is a 10 m "
-                             "line along it");
-          }
-          const Eigen::Vector2d u(std::cos(f.heading), std::sin(f.heading));
-          vertices = {f.centre - 5.0 * u, f.centre + 5.0 * u};
-          path.clear();
-          label = "static_" + o.id;
-        }
-        const std::string route = add_route(path, vertices, label);
-        const FrenetPoint p = Route(vertices).cartesian_to_frenet(f.centre.x(), f.centre.y());
-        agent["route"] = route;
-        agent["s_m"] = p.s;
-        agent["d_m"] = p.d;
-        agent["speed_mps"] = 0.0;
-        agent["behavior"] = {{"type", "static"}, {"heading_rad", f.heading}};
-      }
-      agents.push_back(std::move(agent));
+      if (!states.empty()) pieces = dynamic_pieces(o, states);
     }
-    (*doc)["agents"] = std::move(agents);
+    if (states.empty()) {
+      warn(o.line, "obstacle " + o.id + " ends before the initial time step " +
+                       std::to_string(t0_) + " (left out)");
+      return;
+    }
+    bool negative = false;
+    for (const ObstacleState& s : states) negative = negative || s.velocity_mps < 0.0;
+    if (negative) {
+      warn(o.line, "obstacle " + o.id +
+                       " has states with a negative velocity (reversing); dtmpc's agents "
+                       "report speed 0 there (the recorded positions are kept)");
+    }
+    for (std::size_t k = 0; k < pieces.size(); ++k) {
+      const Piece& p = pieces[k];
+      json agent = agent_base(o, p, k, pieces.size());
+      LaneletPath path = obstacle_path(p.poses);
+      std::vector<Eigen::Vector2d> vertices;
+      std::string label;
+      if (path.empty()) {
+        if (k == 0) {
+          warn(o.line, "dynamic obstacle " + o.id +
+                           " drives on no lanelet in its direction; its route is its recorded "
+                           "path");
+        }
+        for (const Footprint& f : p.poses) {
+          if (vertices.empty() || (f.centre - vertices.back()).norm() >= 0.5)
+            vertices.push_back(f.centre);
+        }
+        if (vertices.size() < 2) {
+          const Eigen::Vector2d u(std::cos(p.poses[0].heading), std::sin(p.poses[0].heading));
+          vertices = {p.poses[0].centre - 5.0 * u, p.poses[0].centre + 5.0 * u};
+        }
+        label = "path_" + agent["id"].get<std::string>();
+      } else {
+        vertices = net_.centerline(path);
+      }
+      agent["route"] = add_route(path, vertices, label);
+      json trajectory = json::array();
+      for (std::size_t i = 0; i < states.size(); ++i) {
+        trajectory.push_back({{"t_s", t_of(states[i].time_step)},
+                              {"x_m", p.poses[i].centre.x()},
+                              {"y_m", p.poses[i].centre.y()},
+                              {"heading_rad", p.poses[i].heading},
+                              {"speed_mps", std::max(0.0, states[i].velocity_mps)}});
+      }
+      agent["behavior"] = {{"type", "recorded_trajectory"}, {"trajectory", std::move(trajectory)}};
+      agents->push_back(std::move(agent));
+    }
+  }
+
+  void static_agents(const Obstacle& o, const std::vector<Eigen::Vector2d>& ego_route,
+                     json* agents) {
+    std::vector<Box> boxes;
+    double excess = 0.0;
+    bool boundary = false;
+    int far = 0;
+    std::vector<Eigen::Vector2d> all;
+    for (const Region& r : state_occupancy(o.shape, o.initial)) {
+      const Cover c = cover_region(r);
+      excess = std::max(excess, c.max_excess_m);
+      boundary = boundary || c.boundary_only;
+      for (const Box& b : c.boxes) {
+        const double reach = 0.5 * std::hypot(b.length_m, b.width_m);
+        if (polyline_distance(b.center, ego_route) - reach > kStaticRelevanceM) {
+          ++far;
+          continue;
+        }
+        // A box's heading is either of its length axis' two directions: the
+        // one facing the obstacle's orientation.
+        Box f = b;
+        if (std::cos(f.heading_rad - o.initial.orientation_rad) < 0.0) {
+          f.heading_rad = std::remainder(f.heading_rad + std::numbers::pi, 2 * std::numbers::pi);
+        }
+        boxes.push_back(f);
+        for (const Eigen::Vector2d& q :
+             rectangle_corners(b.length_m, b.width_m, b.center, b.heading_rad))
+          all.push_back(q);
+      }
+    }
+    const std::string what =
+        "static obstacle " + o.id + " (" + o.type + ", " + describe(o.shape) + ")";
+    if (boxes.empty()) {
+      warn(o.line, what + " lies farther than " + fixed(kStaticRelevanceM, 0) +
+                       " m from the ego route, beyond the planner's corridor: left out of the "
+                       "planner's world (the judge checks it)");
+      return;
+    }
+    if (!only_rectangles(o.shape) || o.shape.size() > 1 || far > 0 || boxes.size() > 1 ||
+        o.initial.uncertain()) {
+      warn(o.line, what + " is covered by " + std::to_string(boxes.size()) + " box" +
+                       (boxes.size() == 1 ? "" : "es") +
+                       " of the planner's object model; their ellipses reach up to " +
+                       fixed(excess) + " m beyond it" +
+                       (boundary ? "; its interior is left out (strips along its boundary)" : "") +
+                       (far > 0 ? "; " + std::to_string(far) + " part" + (far == 1 ? "" : "s") +
+                                      " farther than " + fixed(kStaticRelevanceM, 0) +
+                                      " m from the ego route left out"
+                                : ""));
+    }
+    // The route the obstacle's boxes stand on: the lanelet under a single
+    // box, else a line along the boxes' bounding rectangle.
+    const Box around = bounding_box(all);
+    std::vector<Eigen::Vector2d> vertices;
+    LaneletPath path;
+    std::string label;
+    if (boxes.size() == 1) {
+      const std::vector<std::string> on = net_.containing(boxes.front().center);
+      if (!on.empty()) {
+        path = {{on.front(), PathStep::Via::kStart, 0.0}};
+        vertices = net_.centerline(path);
+        const Route r(vertices);
+        const FrenetPoint f =
+            r.cartesian_to_frenet(boxes.front().center.x(), boxes.front().center.y());
+        if (!(f.s >= 0.0 && f.s <= r.length())) {
+          vertices.clear();
+          path.clear();
+        }
+      } else {
+        warn(o.line, what + " stands on no lanelet; its route is a line along it");
+      }
+    }
+    if (vertices.empty()) {
+      const Eigen::Vector2d u(std::cos(around.heading_rad), std::sin(around.heading_rad));
+      const double half = 0.5 * around.length_m + 5.0;
+      vertices = {around.center - half * u, around.center + half * u};
+      label = "static_" + o.id;
+    }
+    const std::string route = add_route(path, vertices, label);
+    const Route r(vertices);
+    for (std::size_t k = 0; k < boxes.size(); ++k) {
+      const Box& b = boxes[k];
+      const Piece p{b.length_m, b.width_m, {}};
+      json agent = agent_base(o, p, k, boxes.size());
+      const FrenetPoint f = r.cartesian_to_frenet(b.center.x(), b.center.y());
+      agent["route"] = route;
+      agent["s_m"] = std::clamp(f.s, 0.0, r.length());
+      agent["d_m"] = f.d;
+      agent["speed_mps"] = 0.0;
+      agent["behavior"] = {{"type", "static"}, {"heading_rad", b.heading_rad}};
+      agents->push_back(std::move(agent));
+    }
   }
 
   const Document& doc_;
@@ -483,6 +793,7 @@ class Importer {
   int t0_ = 0;
   double default_limit_ = 13.89;
   double ego_route_length_ = 0.0;
+  std::vector<Eigen::Vector2d> ego_vertices_;
 };
 
 }  // namespace

@@ -76,7 +76,73 @@ double smoothstep(double x) {
 
 }  // namespace
 
-LaneletNetwork::LaneletNetwork(const Document& doc) : doc_(doc) {}
+namespace {
+
+double polyline_distance(const Eigen::Vector2d& p, const std::vector<Eigen::Vector2d>& line) {
+  return Polyline(line).project(p).second;
+}
+
+// Whether bound `a` runs along bound `b`: every vertex of the shorter within
+// 5 cm of the other, both driven the same way.
+bool same_bound(const std::vector<Eigen::Vector2d>& a, const std::vector<Eigen::Vector2d>& b) {
+  const Eigen::Vector2d da = a.back() - a.front(), db = b.back() - b.front();
+  if (da.dot(db) <= 0.0) return false;
+  const bool a_shorter = Polyline(a).length() <= Polyline(b).length();
+  const auto& s = a_shorter ? a : b;
+  const auto& l = a_shorter ? b : a;
+  return std::all_of(s.begin(), s.end(),
+                     [&](const Eigen::Vector2d& p) { return polyline_distance(p, l) <= 0.05; });
+}
+
+std::pair<Eigen::Vector2d, Eigen::Vector2d> bbox(const Lanelet& l) {
+  Eigen::Vector2d lo = l.left.front(), hi = l.left.front();
+  for (const auto* bound : {&l.left, &l.right}) {
+    for (const Eigen::Vector2d& p : *bound) {
+      lo = lo.cwiseMin(p);
+      hi = hi.cwiseMax(p);
+    }
+  }
+  return {lo, hi};
+}
+
+}  // namespace
+
+LaneletNetwork::LaneletNetwork(const Document& doc) : doc_(doc) {
+  std::map<std::string, std::pair<Eigen::Vector2d, Eigen::Vector2d>> boxes;
+  for (const auto& [id, l] : doc.lanelets) boxes[id] = bbox(l);
+  for (const std::string& a : doc.lanelet_order) {
+    const Lanelet& la = lanelet(a);
+    if (la.adjacent_right) continue;
+    for (const std::string& b : doc.lanelet_order) {
+      if (a == b) continue;
+      const Lanelet& lb = lanelet(b);
+      if (lb.adjacent_left || left_.count(b)) continue;
+      const auto& ba = boxes[a];
+      const auto& bb = boxes[b];
+      if (ba.first.x() > bb.second.x() + 0.1 || bb.first.x() > ba.second.x() + 0.1 ||
+          ba.first.y() > bb.second.y() + 0.1 || bb.first.y() > ba.second.y() + 0.1) {
+        continue;
+      }
+      if (!same_bound(la.right, lb.left)) continue;
+      right_[a] = b;
+      left_[b] = a;
+      inferred_.push_back({a, b});
+      break;
+    }
+  }
+}
+
+std::optional<std::string> LaneletNetwork::adjacent_left(const std::string& id) const {
+  if (const auto& l = lanelet(id).adjacent_left) return l;
+  if (const auto it = left_.find(id); it != left_.end()) return it->second;
+  return std::nullopt;
+}
+
+std::optional<std::string> LaneletNetwork::adjacent_right(const std::string& id) const {
+  if (const auto& r = lanelet(id).adjacent_right) return r;
+  if (const auto it = right_.find(id); it != right_.end()) return it->second;
+  return std::nullopt;
+}
 
 std::vector<std::string> LaneletNetwork::containing(const Eigen::Vector2d& p,
                                                     std::optional<double> heading_rad) const {
@@ -110,17 +176,22 @@ double LaneletNetwork::fraction_along(const std::string& id, const Eigen::Vector
 std::optional<LaneletPath> LaneletNetwork::shortest_path(
     const std::string& from, const std::vector<std::string>& targets) const {
   const std::set<std::string> goal(targets.begin(), targets.end());
-  std::map<std::string, double> cost;
+  // Cost: (lane changes, driven length), compared in that order, as
+  // CommonRoad's route planner weighs a lane change far above any length. A
+  // lane change also costs kLaneChangeTieBreak of the length driven before
+  // it, so that of equally long paths the one changing earliest wins.
+  using Cost = std::pair<int, double>;
+  std::map<std::string, Cost> cost;
   std::map<std::string, PathStep> came;  // how each lanelet was reached
   std::map<std::string, std::string> parent;
-  using Item = std::pair<double, std::string>;
+  using Item = std::pair<Cost, std::string>;
   std::priority_queue<Item, std::vector<Item>, std::greater<>> open;
-  cost[from] = 0.0;
+  cost[from] = {0, 0.0};
   came[from] = {from, PathStep::Via::kStart, 0.0};
-  open.push({0.0, from});
+  open.push({{0, 0.0}, from});
   while (!open.empty()) {
     // Not a structured binding: clang 14 cannot capture one in the lambda below.
-    const double c = open.top().first;
+    const Cost c = open.top().first;
     const std::string id = open.top().second;
     open.pop();
     if (c > cost[id]) continue;
@@ -134,8 +205,7 @@ std::optional<LaneletPath> LaneletNetwork::shortest_path(
       return path;
     }
     const Lanelet& l = lanelet(id);
-    auto relax = [&](const std::string& next, double step, PathStep::Via via) {
-      const double nc = c + step;
+    auto relax = [&](const std::string& next, const Cost& nc, PathStep::Via via) {
       const auto it = cost.find(next);
       if (it != cost.end() && it->second <= nc) return;
       cost[next] = nc;
@@ -144,9 +214,12 @@ std::optional<LaneletPath> LaneletNetwork::shortest_path(
       open.push({nc, next});
     };
     for (const std::string& s : l.successors)
-      relax(s, lanelet(s).length(), PathStep::Via::kSuccessor);
-    for (const auto& adj : {l.adjacent_left, l.adjacent_right}) {
-      if (adj) relax(*adj, kLaneChangeCost, PathStep::Via::kLaneChange);
+      relax(s, {c.first, c.second + lanelet(s).length()}, PathStep::Via::kSuccessor);
+    for (const auto& adj : {adjacent_left(id), adjacent_right(id)}) {
+      if (adj) {
+        relax(*adj, {c.first + 1, c.second * (1.0 + kLaneChangeTieBreak)},
+              PathStep::Via::kLaneChange);
+      }
     }
   }
   return std::nullopt;

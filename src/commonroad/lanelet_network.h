@@ -4,6 +4,7 @@
 // direction neighbours) and the centerline of a path, from which the
 // importer builds dtmpc routes.
 
+#include <map>
 #include <optional>
 #include <string>
 #include <vector>
@@ -25,9 +26,10 @@ struct PathStep {
 };
 using LaneletPath = std::vector<PathStep>;
 
-/// Cost of a lane change in the shortest-path search [m of driving]: a path
-/// stays in its lane unless the goal needs another.
-inline constexpr double kLaneChangeCost = 50.0;
+/// The shortest-path search's tie break between paths with as many lane
+/// changes and as long: a lane change costs this fraction of the length
+/// driven before it, so the earliest change wins.
+inline constexpr double kLaneChangeTieBreak = 1e-6;
 /// Length over which a route blends from one lane's centerline to the
 /// neighbour's [m] (less where the lanelet is shorter).
 inline constexpr double kLaneChangeLength = 40.0;
@@ -36,10 +38,19 @@ inline constexpr double kMaxVertexSpacing = 2.0;
 
 class LaneletNetwork {
  public:
-  /// Keeps a reference to `doc`.
+  /// Keeps a reference to `doc`. Infers the same-direction neighbours the
+  /// file leaves out: lanelets A and B where A's right bound is B's left bound
+  /// (every vertex of the shorter within 5 cm of the other, driven the same
+  /// way) and neither names a neighbour on that side (inferred()).
   explicit LaneletNetwork(const Document& doc);
 
   const Lanelet& lanelet(const std::string& id) const { return doc_.lanelets.at(id); }
+
+  /// The same-direction neighbours of a lanelet: the file's, else inferred.
+  std::optional<std::string> adjacent_left(const std::string& id) const;
+  std::optional<std::string> adjacent_right(const std::string& id) const;
+  /// The inferred pairs (left lanelet, right lanelet), for the warnings.
+  const std::vector<std::pair<std::string, std::string>>& inferred() const { return inferred_; }
 
   /// Lanelets whose polygon contains `p` (boundary included) and, when
   /// `heading_rad` is given, whose direction there is within 90 degrees of
@@ -54,9 +65,10 @@ class LaneletNetwork {
   /// the perpendicular from `p`.
   double fraction_along(const std::string& lanelet, const Eigen::Vector2d& p) const;
 
-  /// The shortest path (driven length, lane changes at kLaneChangeCost) from
-  /// `from` to one of `targets`; nullopt when none is reachable. A path to
-  /// `from` itself is that one lanelet.
+  /// The path from `from` to one of `targets` with the fewest lane changes
+  /// (to same-direction neighbours), then the shortest driven length (as
+  /// CommonRoad's route planner chooses it); nullopt when none is reachable.
+  /// A path to `from` itself is that one lanelet.
   std::optional<LaneletPath> shortest_path(const std::string& from,
                                            const std::vector<std::string>& targets) const;
 
@@ -77,6 +89,8 @@ class LaneletNetwork {
 
  private:
   const Document& doc_;
+  std::map<std::string, std::string> left_, right_;  // inferred
+  std::vector<std::pair<std::string, std::string>> inferred_;
 };
 
 }  // namespace dtmpc::commonroad

@@ -7,6 +7,7 @@
 #include <stdexcept>
 
 #include "dtmpc/commonroad/document.h"
+#include "dtmpc/commonroad/vehicle_parameters.h"
 
 #include <tinyxml2.h>
 
@@ -41,7 +42,11 @@ std::string text_of(double v) {
 }  // namespace
 
 Solution make_solution(const Scenario& scenario, const RunResult& run,
-                       const std::string& cost_function) {
+                       const std::string& cost_function, const std::string& vehicle_model) {
+  if (vehicle_model != "KS" && vehicle_model != "ST") {
+    throw std::invalid_argument("unknown CommonRoad vehicle model '" + vehicle_model +
+                                "' (KS or ST)");
+  }
   if (!scenario.commonroad) {
     throw std::invalid_argument("scenario '" + scenario.name +
                                 "' was not imported from CommonRoad: no solution can be written");
@@ -58,6 +63,8 @@ Solution make_solution(const Scenario& scenario, const RunResult& run,
                                 text_of(o.time_step_s) + " s");
   }
   Solution s;
+  s.vehicle_model = vehicle_model;
+  s.vehicle_type = kEgoVehicle.type;
   s.cost_function = cost_function;
   s.scenario_id = o.benchmark_id;
   s.version = o.version;
@@ -66,14 +73,24 @@ Solution make_solution(const Scenario& scenario, const RunResult& run,
                    o.benchmark_id + ":" + o.version;
   for (const PlannerStep& p : run.steps) s.computation_time_s += p.summary.wall_time_s;
   const VehicleParams& v = run.config.ocp.vehicle;
-  if (!run.initial_ego.empty()) {
-    s.states.push_back(st_state(run.initial_ego, 0.0, v));
-    s.states.back().time_step = o.initial_time_step;
-  }
-  for (const Tick& t : run.ticks) {
-    s.states.push_back(st_state(t.ego, t.delta_rad, v));
-    s.states.back().time_step =
-        o.initial_time_step + static_cast<int>(std::lround(t.time_s / o.time_step_s));
+  const bool ks = vehicle_model == "KS";
+  // KS: the steering of the step starting at a state; ST: of the step ending there.
+  auto steering = [&](std::size_t k) {  // k: state index (0 = the initial state)
+    if (ks) {
+      if (k < run.ticks.size()) return run.ticks[k].delta_rad;
+      return run.ticks.empty() ? 0.0 : run.ticks.back().delta_rad;
+    }
+    return k == 0 ? 0.0 : run.ticks[k - 1].delta_rad;
+  };
+  auto add = [&](const std::vector<double>& x, std::size_t k, double t_s) {
+    SolutionState st = st_state(x, steering(k), v);
+    if (ks) st.velocity_mps = x.size() >= 6 ? x[3] : x[3] * std::cos(st.slip_angle_rad);
+    st.time_step = o.initial_time_step + static_cast<int>(std::lround(t_s / o.time_step_s));
+    s.states.push_back(st);
+  };
+  if (!run.initial_ego.empty()) add(run.initial_ego, 0, 0.0);
+  for (std::size_t i = 0; i < run.ticks.size(); ++i) {
+    add(run.ticks[i].ego, i + (run.initial_ego.empty() ? 0 : 1), run.ticks[i].time_s);
   }
   return s;
 }
@@ -87,20 +104,21 @@ std::string solution_xml(const Solution& solution) {
   // The schema types computation_time as a float; CommonRoad requires it > 0.
   root->SetAttribute("computation_time",
                      text_of(std::max(solution.computation_time_s, 1e-6)).c_str());
-  tinyxml2::XMLElement* traj = root->InsertNewChildElement("stTrajectory");
+  const bool ks = solution.vehicle_model == "KS";
+  tinyxml2::XMLElement* traj = root->InsertNewChildElement(ks ? "ksTrajectory" : "stTrajectory");
   traj->SetAttribute("planningProblem", solution.planning_problem_id.c_str());
   for (const SolutionState& s : solution.states) {
-    tinyxml2::XMLElement* e = traj->InsertNewChildElement("stState");
+    tinyxml2::XMLElement* e = traj->InsertNewChildElement(ks ? "ksState" : "stState");
     auto add = [&](const char* name, double value) {
       e->InsertNewChildElement(name)->SetText(text_of(value).c_str());
     };
     add("x", s.x_m);
     add("y", s.y_m);
     add("orientation", s.orientation_rad);
-    add("yawRate", s.yaw_rate_radps);
+    if (!ks) add("yawRate", s.yaw_rate_radps);
     add("velocity", s.velocity_mps);
     add("steeringAngle", s.steering_angle_rad);
-    add("slipAngle", s.slip_angle_rad);
+    if (!ks) add("slipAngle", s.slip_angle_rad);
     e->InsertNewChildElement("time")->SetText(s.time_step);
   }
   tinyxml2::XMLPrinter printer;
@@ -137,19 +155,22 @@ Solution read_solution_text(const std::string& text, const std::string& file) {
   s.scenario_id = parts[2];
   s.version = parts[3];
   s.computation_time_s = root->DoubleAttribute("computation_time", 0.0);
-  const tinyxml2::XMLElement* traj = root->FirstChildElement("stTrajectory");
-  if (!traj) throw ImportError(file, root->GetLineNum(), "no <stTrajectory>");
+  const bool ks = root->FirstChildElement("ksTrajectory") != nullptr;
+  const char* traj_name = ks ? "ksTrajectory" : "stTrajectory";
+  const char* state_name = ks ? "ksState" : "stState";
+  const tinyxml2::XMLElement* traj = root->FirstChildElement(traj_name);
+  if (!traj) throw ImportError(file, root->GetLineNum(), "no <ksTrajectory> or <stTrajectory>");
   const char* pp = traj->Attribute("planningProblem");
   if (!pp) throw ImportError(file, traj->GetLineNum(), "no planningProblem attribute");
   s.planning_problem_id = pp;
-  for (const tinyxml2::XMLElement* e = traj->FirstChildElement("stState"); e;
-       e = e->NextSiblingElement("stState")) {
+  for (const tinyxml2::XMLElement* e = traj->FirstChildElement(state_name); e;
+       e = e->NextSiblingElement(state_name)) {
     auto num = [&](const char* name) {
       const tinyxml2::XMLElement* c = e->FirstChildElement(name);
       double v = 0.0;
       if (!c || c->QueryDoubleText(&v) != tinyxml2::XML_SUCCESS) {
         throw ImportError(file, e->GetLineNum(),
-                          std::string("<stState> needs a numeric <") + name + ">");
+                          std::string("<") + state_name + "> needs a numeric <" + name + ">");
       }
       return v;
     };
@@ -157,13 +178,14 @@ Solution read_solution_text(const std::string& text, const std::string& file) {
     st.x_m = num("x");
     st.y_m = num("y");
     st.orientation_rad = num("orientation");
-    st.yaw_rate_radps = num("yawRate");
+    if (!ks) st.yaw_rate_radps = num("yawRate");
     st.velocity_mps = num("velocity");
     st.steering_angle_rad = num("steeringAngle");
-    st.slip_angle_rad = num("slipAngle");
+    if (!ks) st.slip_angle_rad = num("slipAngle");
     const tinyxml2::XMLElement* t = e->FirstChildElement("time");
     if (!t || t->QueryIntText(&st.time_step) != tinyxml2::XML_SUCCESS) {
-      throw ImportError(file, e->GetLineNum(), "<stState> needs an integer <time>");
+      throw ImportError(file, e->GetLineNum(),
+                        std::string("<") + state_name + "> needs an integer <time>");
     }
     s.states.push_back(st);
   }

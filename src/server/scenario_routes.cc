@@ -63,18 +63,21 @@ void register_scenario_routes(httplib::Server& http, ApiContext& ctx) {
 
   // ?details=1: [{name, source, format}] instead of the names (the page's picker
   // marks CommonRoad files).
-  http.Get("/api/scenarios", guarded([&ctx](const httplib::Request& req, httplib::Response& res) {
-             const bool details = req.get_param_value("details") == "1";
-             nlohmann::json names = nlohmann::json::array();
-             for (const ScenarioEntry& e : ctx.store->list()) {
-               if (details) {
-                 names.push_back({{"name", e.name}, {"source", e.source}, {"format", e.format}});
-               } else {
-                 names.push_back(e.name);
-               }
-             }
-             send_json(res, 200, names);
-           }));
+  http.Get(
+      "/api/scenarios", guarded([&ctx](const httplib::Request& req, httplib::Response& res) {
+        const bool details = req.get_param_value("details") == "1";
+        nlohmann::json names = nlohmann::json::array();
+        for (const ScenarioEntry& e : ctx.store->list()) {
+          if (details) {
+            nlohmann::json entry = {{"name", e.name}, {"source", e.source}, {"format", e.format}};
+            if (!e.version.empty()) entry["version"] = e.version;
+            names.push_back(std::move(entry));
+          } else {
+            names.push_back(e.name);
+          }
+        }
+        send_json(res, 200, names);
+      }));
 
   http.Get(R"(/api/scenarios/([^/]+))",
            guarded([&ctx](const httplib::Request& req, httplib::Response& res) {

@@ -3,6 +3,7 @@
 #include <algorithm>
 #include <cstdlib>
 #include <filesystem>
+#include <fstream>
 
 #include "dtmpc/commonroad/import.h"
 #include "dtmpc/io/atomic_file.h"
@@ -38,6 +39,21 @@ std::vector<std::string> xml_stems(const fs::path& directory) {
   return names;
 }
 
+/// The commonRoadVersion attribute of a CommonRoad file's root element, read
+/// from its first 4 KiB ("" when not found there).
+std::string commonroad_version(const fs::path& file) {
+  std::ifstream in(file, std::ios::binary);
+  std::string head(4096, '\0');
+  in.read(head.data(), static_cast<std::streamsize>(head.size()));
+  head.resize(static_cast<std::size_t>(in.gcount()));
+  const std::string key = "commonRoadVersion=\"";
+  const std::size_t at = head.find(key);
+  if (at == std::string::npos) return "";
+  const std::size_t end = head.find('"', at + key.size());
+  if (end == std::string::npos || end - at - key.size() > 16) return "";
+  return head.substr(at + key.size(), end - at - key.size());
+}
+
 /// Where a name may live, in the order list() and find() look.
 struct Place {
   fs::path dir;
@@ -68,8 +84,9 @@ std::vector<ScenarioEntry> ScenarioStore::list() const {
       const bool shadowed =
           std::any_of(out.begin(), out.end(), [&](const ScenarioEntry& e) { return e.name == n; });
       if (shadowed) continue;
+      const fs::path file = place.dir / (n + (json ? ".json" : ".xml"));
       out.push_back(
-          {n, place.source, (place.dir / (n + (json ? ".json" : ".xml"))).string(), place.format});
+          {n, place.source, file.string(), place.format, json ? "" : commonroad_version(file)});
     }
   }
   return out;
@@ -82,7 +99,8 @@ std::optional<ScenarioEntry> ScenarioStore::find(const std::string& name) const 
     const bool json = std::string(place.format) == "json";
     const fs::path p = place.dir / (name + (json ? ".json" : ".xml"));
     if (fs::is_regular_file(p, ec))
-      return ScenarioEntry{name, place.source, p.string(), place.format};
+      return ScenarioEntry{name, place.source, p.string(), place.format,
+                           json ? "" : commonroad_version(p)};
   }
   return std::nullopt;
 }

@@ -102,7 +102,7 @@ TEST(ReadDocument, ANonNumberIsAnErrorWithItsLine) {
   EXPECT_NE(e.reason.find("expected a finite number, got \"fast\""), std::string::npos) << e.what();
 }
 
-TEST(ReadDocument, OccupancySetPredictionsAreRefused) {
+TEST(ReadDocument, AnEmptyOccupancySetIsAnErrorWithItsLine) {
   const std::string obstacle =
       "<dynamicObstacle id=\"5\"><type>car</type><shape><rectangle><length>4</length>"
       "<width>2</width></rectangle></shape><initialState><position><point><x>30</x><y>-1.75</y>"
@@ -111,8 +111,7 @@ TEST(ReadDocument, OccupancySetPredictionsAreRefused) {
       "<occupancySet/></dynamicObstacle>\n";
   const ImportError e = expect_error(two_lane_document(obstacle, "<time><exact>5</exact></time>"));
   EXPECT_EQ(e.line, 6);
-  EXPECT_NE(e.reason.find("occupancy-set predictions are not supported"), std::string::npos)
-      << e.what();
+  EXPECT_NE(e.reason.find("an <occupancySet> needs an <occupancy>"), std::string::npos) << e.what();
 }
 
 TEST(ReadDocument, ATrafficLightIsAWarningWithItsLine) {

@@ -43,10 +43,11 @@ TEST(ImportCommonRoad, TutorialEgoStartsAtThePlanningProblemsInitialState) {
   EXPECT_EQ(s.commonroad->benchmark_id, "ZAM_Tutorial-1_1_T-1");
   EXPECT_EQ(s.commonroad->planning_problem_id, "100");
   EXPECT_EQ(s.commonroad->initial_time_step, 0);
-  // The time step becomes the sample time; the ego is CommonRoad's vehicle 2.
+  // The time step becomes the sample time; the ego is CommonRoad's vehicle 1.
   EXPECT_DOUBLE_EQ(s.config.ocp.sample_time_s, 0.1);
-  EXPECT_DOUBLE_EQ(s.config.ocp.vehicle.length_m, CommonRoadVehicle::kLength);
-  EXPECT_DOUBLE_EQ(s.config.ocp.vehicle.width_m, CommonRoadVehicle::kWidth);
+  EXPECT_DOUBLE_EQ(s.config.ocp.vehicle.length_m, kFordEscort.length_m);
+  EXPECT_DOUBLE_EQ(s.config.ocp.vehicle.width_m, kFordEscort.width_m);
+  EXPECT_DOUBLE_EQ(s.config.ocp.vehicle.lr_m, kFordEscort.b_m);
 }
 
 TEST(ImportCommonRoad, TutorialGoalRegionAndDuration) {
@@ -73,15 +74,17 @@ TEST(ImportCommonRoad, DynamicObstaclesReplayTheirRecordedTrajectory) {
     const AgentSpec& a = s.agents[i];
     SCOPED_TRACE(o.id);
     EXPECT_EQ(a.id, o.id);
-    EXPECT_DOUBLE_EQ(a.length_m, o.length_m);
-    EXPECT_DOUBLE_EQ(a.width_m, o.width_m);
+    ASSERT_EQ(o.shape.size(), 1u);
+    EXPECT_NEAR(a.length_m, o.shape.front().length_m, 1e-9);
+    EXPECT_NEAR(a.width_m, o.shape.front().width_m, 1e-9);
     EXPECT_TRUE(a.real);
     if (!o.dynamic) {
       EXPECT_EQ(a.behavior.kind, AgentBehavior::Kind::kStatic);
       const Eigen::Vector2d p = s.route(a.route).route->frenet_to_cartesian(a.s_m, a.d_m);
       EXPECT_NEAR((p - o.initial.position).norm(), 0.0, 1e-6);
       ASSERT_TRUE(a.behavior.heading_rad);
-      EXPECT_DOUBLE_EQ(*a.behavior.heading_rad, o.initial.orientation_rad);
+      EXPECT_NEAR(std::remainder(*a.behavior.heading_rad - o.initial.orientation_rad, 2 * M_PI),
+                  0.0, 1e-9);
       continue;
     }
     ASSERT_EQ(a.behavior.kind, AgentBehavior::Kind::kRecordedTrajectory);
@@ -187,19 +190,18 @@ TEST(ImportCommonRoad, AGoalLaneletNoPathReachesIsAnErrorWithTheLine) {
   }
 }
 
-TEST(ImportCommonRoad, SeveralPlanningProblemsNeedAChoice) {
+TEST(ImportCommonRoad, SeveralPlanningProblemsSolveTheFirstUnlessOneIsChosen) {
   std::string doc = two_lane_document("", "<time><exact>5</exact></time>");
   const std::size_t at = doc.find("<planningProblem");
   std::string second = doc.substr(at, doc.find("</planningProblem>") + 18 - at);
   second.replace(second.find("id=\"7\""), 6, "id=\"8\"");
   doc.insert(doc.find("</commonRoad>"), second + "\n");
   const Document d = read_document_text(doc, "two.xml");
-  try {
-    import_document(d);
-    FAIL() << "expected an ImportError";
-  } catch (const ImportError& e) {
-    EXPECT_NE(e.reason.find("2 planning problems (7, 8)"), std::string::npos) << e.what();
-  }
+  const ImportResult first = import_document(d);
+  EXPECT_EQ(first.scenario["commonroad"]["planning_problem_id"], "7");
+  EXPECT_TRUE(any_contains(first.warnings,
+                           "two.xml:5: the file has 2 planning problems (7, 8): solving the "
+                           "first, 7 (choose another with --planning-problem)"));
   ImportOptions o;
   o.planning_problem_id = "8";
   EXPECT_EQ(import_document(d, o).scenario["commonroad"]["planning_problem_id"], "8");

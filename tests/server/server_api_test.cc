@@ -82,10 +82,14 @@ TEST_F(ServerApiTest, CommonRoadFilesAreScenariosAsTheirConversion) {
   const nlohmann::json names = get_json(*server_, "/api/scenarios");
   EXPECT_NE(std::find(names.begin(), names.end(), name), names.end());
   const nlohmann::json details = get_json(*server_, "/api/scenarios?details=1");
-  std::set<std::string> commonroad;
+  std::set<std::string> commonroad, versions;
   for (const nlohmann::json& e : details) {
-    if (e.at("format") == "commonroad") commonroad.insert(e.at("name").get<std::string>());
+    if (e.at("format") != "commonroad") continue;
+    commonroad.insert(e.at("name").get<std::string>());
+    versions.insert(e.at("version").get<std::string>());
   }
+  // Both formats are offered, each labelled with its version.
+  EXPECT_EQ(versions, (std::set<std::string>{"2018b", "2020a"}));
   std::set<std::string> files;
   for (const auto& f :
        fs::directory_iterator(std::string(DTMPC_SOURCE_DIR) + "/scenarios/commonroad")) {

@@ -4,10 +4,11 @@
 // so they are interchangeable and resumable: the same spec gives the same
 // records whichever ran them.
 //
-// Local: worker processes on this machine, one forked process per episode,
-// at most `jobs` at a time. A worker that crashes (a signal, a non-zero exit)
-// leaves its episode without a record, is reported, and the others go on; a
-// rerun retries it. Workers die with the parent (PR_SET_PDEATHSIG).
+// Local: worker processes on this machine (campaign/worker_pool.h), one
+// forked process per episode, at most `jobs` at a time. A worker that
+// crashes (a signal, a non-zero exit) leaves its episode without a record, is
+// reported, and the others go on; a rerun retries it. Workers die with the
+// parent (PR_SET_PDEATHSIG).
 //
 // Slurm: the episodes as a job array, chunked so one array task runs
 // `chunk_size` consecutive episodes (global numbering of all_episodes()):
@@ -48,6 +49,17 @@ struct SlurmOptions {
   std::string time_limit;     ///< --time (e.g. "01:00:00"), if not empty
   std::string dtmpc_program;  ///< absolute path of the dtmpc executable the tasks run
 };
+
+/// `s` quoted for a POSIX shell.
+std::string shell_quoted(const std::string& s);
+
+/// An sbatch script of `tasks` array tasks: each runs `command` (a shell
+/// command line, which reads its task number from "$SLURM_ARRAY_TASK_ID"),
+/// its output in DIRECTORY/slurm/; `description` opens the script as a
+/// comment (later lines of it must start with "# ").
+std::string sbatch_array_script(const std::string& job_name, const std::string& description,
+                                int tasks, const std::string& directory,
+                                const SlurmOptions& options, const std::string& command);
 
 /// The sbatch script of the campaign (`spec_file` and `directory` as the
 /// tasks will see them: absolute paths on a shared file system).

@@ -2,25 +2,34 @@
 // CommonRoad scenario -> dtmpc scenario document (scenarios/schema.json),
 // for `dtmpc import-commonroad` and `dtmpc run FILE.xml` (docs/commonroad.md).
 //
-// Mapping (one planning problem):
+// Mapping (one planning problem: the one chosen, else the first, with a
+// warning naming the others):
 //   - ego: the planning problem's initial state (position, orientation,
 //     velocity); its route is the lanelet path from the lanelet it starts on
 //     to the goal's lanelets (successors, lane changes where the goal needs
 //     them), the centerline the mean of the left and right bounds. A goal
 //     without a position follows successors, straight through intersections.
-//   - dynamic obstacles: agents replaying their recorded trajectory
-//     (behavior "recorded_trajectory"), on a route through the lanelets they
-//     drive on; static obstacles: static agents with their orientation. Both
-//     go through the perception model's noise and carry
-//     ImportOptions::existence_probability.
+//     The lanelet path has the fewest lane changes, then the shortest
+//     length, as CommonRoad's route planner chooses it.
+//   - obstacles: their shapes covered by boxes (commonroad/covering.h), one
+//     agent per box. Dynamic obstacles replay their recorded trajectory
+//     (behavior "recorded_trajectory"; an uncertain state as the rectangle
+//     enclosing it, an occupancy set as the box around each occupancy), on a
+//     route through the lanelets they drive on; static obstacles are static
+//     agents with their orientation, their boxes farther than
+//     kStaticRelevanceM from the ego route left out (with a warning). All go
+//     through the perception model's noise and carry
+//     ImportOptions::existence_probability; the boxes of one obstacle are
+//     one hypothesis group.
 //   - goal: every goal state, time steps in seconds from the initial state,
 //     lanelet positions as the lanelets' polygons; reaching it ends the run,
 //     and the run lasts until the end of the latest goal time window.
 //   - speed limits: a route's limit is the lowest maximum-speed sign on its
 //     lanelets, else ImportOptions::default_speed_limit_mps.
 //   - configuration: the time step becomes horizon.sample_time_s (the
-//     horizon keeps 6 s); the ego vehicle's size and axle distances are those
-//     of CommonRoad vehicle type 2 (BMW 320i), which the solution file states.
+//     horizon keeps 6 s); the ego vehicle's size, axle distances and
+//     steering limit are those of CommonRoad vehicle type 1 (Ford Escort,
+//     commonroad/vehicle_parameters.h), which the solution file states.
 // Everything dtmpc does not use is named in a warning with its line; what
 // would change the problem is an ImportError (document.h).
 
@@ -31,13 +40,14 @@
 #include <nlohmann/json.hpp>
 
 #include "dtmpc/commonroad/document.h"
+#include "dtmpc/commonroad/vehicle_parameters.h"
 #include "dtmpc/scenario/scenario.h"
 
 namespace dtmpc::commonroad {
 
 struct ImportOptions {
-  /// Planning problem to solve; unset = the only one (an error when there
-  /// are several).
+  /// Planning problem to solve; unset = the first in the file (a warning
+  /// names the others when there are several).
   std::optional<std::string> planning_problem_id;
   /// Existence probability the perception reports for every imported
   /// obstacle, in [0, 1] (all of them exist: AgentSpec::real stays true).
@@ -47,15 +57,12 @@ struct ImportOptions {
   std::optional<double> default_speed_limit_mps;
 };
 
-/// CommonRoad vehicle type 2 (BMW 320i) of the CommonRoad vehicle models:
-/// the ego's body and axle distances in an imported scenario [m].
-struct CommonRoadVehicle {
-  static constexpr int kType = 2;
-  static constexpr double kLength = 4.508;
-  static constexpr double kWidth = 1.610;
-  static constexpr double kLf = 1.156;  ///< centre of gravity to front axle
-  static constexpr double kLr = 1.423;  ///< centre of gravity to rear axle
-};
+/// Static obstacle parts farther than this from the ego route [m] are left
+/// out of the planner's world: the planner keeps the ego within its corridor
+/// around the route (limits.corridor_half_width_m, 3 m by default), so with
+/// the vehicle's half diagonal (2.3 m) it cannot reach them. The judge still
+/// checks them.
+inline constexpr double kStaticRelevanceM = 10.0;
 
 struct ImportResult {
   nlohmann::json scenario;            ///< a dtmpc scenario document
@@ -63,9 +70,10 @@ struct ImportResult {
 };
 
 /// Imports `doc` (read_document()). Throws ImportError (with the line) when
-/// the planning problem cannot be mapped: unknown planning problem id, an
-/// initial position on no lanelet, a goal whose lanelets no path reaches,
-/// a goal time window ending before the initial time step.
+/// the planning problem cannot be mapped: a file without a planning problem
+/// (a map), an unknown planning problem id, an initial position on no
+/// lanelet, a goal whose lanelets no path reaches, a goal time window ending
+/// before the initial time step.
 ImportResult import_document(const Document& doc, const ImportOptions& options = {});
 
 /// read_document(path) and import_document().

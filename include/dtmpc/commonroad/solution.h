@@ -3,23 +3,26 @@
 // (CommonRoadSolution_schema.xsd of the CommonRoad project), which
 // CommonRoad's own tools (commonroad_dc solution_checker) evaluate:
 //
-//   <CommonRoadSolution benchmark_id="ST2:SM1:ZAM_Tutorial-1_1_T-1:2020a"
+//   <CommonRoadSolution benchmark_id="KS1:SM1:ZAM_Tutorial-1_1_T-1:2020a"
 //                       computation_time="1.234">
-//     <stTrajectory planningProblem="100">
-//       <stState><x/><y/><orientation/><yawRate/><velocity/><steeringAngle/>
-//                <slipAngle/><time/></stState> ...
+//     <ksTrajectory planningProblem="100">
+//       <ksState><x/><y/><orientation/><velocity/><steeringAngle/><time/></ksState> ...
 //
-// Vehicle model ST (single track, referenced at the centre of gravity, as
-// dtmpc's models are), vehicle type 2 (BMW 320i, whose size and axle
-// distances the importer gives the ego), cost function SM1 unless chosen
-// otherwise. One state per CommonRoad time step from the planning problem's
-// initial state: position = the centre of gravity (where CommonRoad's checks
-// centre the vehicle rectangle), steeringAngle = the steering executed
-// during the step that ended there (0 at the initial state), slipAngle and
-// yawRate = the kinematic bicycle's (beta(delta), v sin(beta) / lr), or the
-// dynamic bicycle's own (atan2(v_y, v_x), r; velocity |v|). The optional
-// date attribute is left out: the schema types it xs:date while CommonRoad's
-// reader expects a date-time, so either form fails one of them.
+// Vehicle type 1 (Ford Escort, whose size and axle distances the importer
+// gives the ego), cost function SM1 unless chosen otherwise, vehicle model
+// KS (kinematic single track, the model the CommonRoad judge checks) or ST
+// (single track). One state per CommonRoad time step from the planning
+// problem's initial state; position = the centre of gravity (where
+// CommonRoad's checks centre the vehicle rectangle and from which its KS
+// model finds the rear axle, b behind it). KS: steeringAngle = the steering
+// executed during the step that starts there (the last state keeps the
+// previous one), velocity = the rear axle's speed v cos(beta). ST:
+// steeringAngle = the steering executed during the step that ended there (0
+// at the initial state), slipAngle and yawRate = the kinematic bicycle's
+// (beta(delta), v sin(beta) / lr), or the dynamic bicycle's own
+// (atan2(v_y, v_x), r; velocity |v|). The optional date attribute is left
+// out: the schema types it xs:dateTime while older schemas typed it xs:date,
+// so either form fails one of them.
 
 #include <string>
 #include <vector>
@@ -44,9 +47,9 @@ struct SolutionState {
 };
 
 struct Solution {
-  std::string benchmark_id;  ///< "<model><type>:<cost>:<scenario id>:<version>"
-  std::string vehicle_model = "ST";
-  int vehicle_type = 2;
+  std::string benchmark_id;          ///< "<model><type>:<cost>:<scenario id>:<version>"
+  std::string vehicle_model = "KS";  ///< "KS" or "ST"
+  int vehicle_type = 1;
   std::string cost_function = "SM1";
   std::string scenario_id;
   std::string version;
@@ -57,15 +60,18 @@ struct Solution {
 
 /// The solution of `run` of `scenario` (which must have a CommonRoad origin,
 /// and whose sample time must equal its time step; std::invalid_argument
-/// otherwise, or for a cost function not in kCostFunctions).
+/// otherwise, for a cost function not in kCostFunctions or a vehicle model
+/// other than "KS" and "ST").
 Solution make_solution(const Scenario& scenario, const RunResult& run,
-                       const std::string& cost_function = "SM1");
+                       const std::string& cost_function = "SM1",
+                       const std::string& vehicle_model = "KS");
 
 /// The solution as XML text.
 std::string solution_xml(const Solution& solution);
 
-/// Parses a solution file written by solution_xml() (an stTrajectory of one
-/// planning problem); throws ImportError (document.h) naming the line.
+/// Parses a solution file written by solution_xml() (a ksTrajectory or an
+/// stTrajectory of one planning problem); throws ImportError (document.h)
+/// naming the line.
 Solution read_solution_text(const std::string& text, const std::string& file);
 
 }  // namespace dtmpc::commonroad

@@ -10,7 +10,7 @@
 // the file system (hard link), not by an earlier existence check. Built-in
 // names cannot be saved over.
 //
-// CommonRoad scenarios (.xml, format 2020a) are offered too: the built-in
+// CommonRoad scenarios (.xml, formats 2018b and 2020a) are offered too: the built-in
 // samples in <builtin_dir>/commonroad/ and .xml files in the user directory,
 // named by their file stem. Their document is what the CommonRoad importer
 // converts them into (commonroad/import.h, default import options, as
@@ -32,6 +32,9 @@ struct ScenarioEntry {
   std::string source;           ///< "builtin" | "user"
   std::string path;             ///< the file
   std::string format = "json";  ///< "json" | "commonroad" (.xml, converted on reading)
+  /// CommonRoad: the file's commonRoadVersion as its header states it
+  /// ("2018b", "2020a"; "" when the header has none).
+  std::string version;
 };
 
 enum class SaveOutcome { kCreated, kReplaced, kExists, kBuiltinName };

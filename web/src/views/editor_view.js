@@ -87,7 +87,8 @@ export class EditorView extends View {
     const entries = r.body.map((s) => (typeof s === 'string' ? { name: s } : s));
     const names = entries.map((e) => e.name);
     this.select.replaceChildren(...entries.map((e) => el('option', { value: e.name, 'data-format': e.format || 'json' },
-      e.format === 'commonroad' ? `${e.name} (CommonRoad .xml)` : e.source === 'user' ? `${e.name} (saved)` : e.name)));
+      e.format === 'commonroad' ? `${e.name} (CommonRoad ${e.version ? `${e.version} ` : ''}.xml)`
+        : e.source === 'user' ? `${e.name} (saved)` : e.name)));
     const first = names.includes(info.default_scenario) ? info.default_scenario : names[0];
     this.select.value = first;
     await this.load(first, { start: false });
