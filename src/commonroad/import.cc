@@ -131,7 +131,8 @@ class Importer {
                       {{"length_m", kEgoVehicle.length_m},
                        {"width_m", kEgoVehicle.width_m},
                        {"lf_m", kEgoVehicle.a_m},
-                       {"lr_m", kEgoVehicle.b_m}}}};
+                       {"lr_m", kEgoVehicle.b_m}}},
+                     {"limits", {{"corridor_half_width_m", corridor_m_}}}};
     return {std::move(doc), std::move(warnings_)};
   }
 
@@ -309,6 +310,8 @@ class Importer {
     }
     const std::vector<Eigen::Vector2d> vertices = net_.centerline(path);
     ego_vertices_ = vertices;
+    corridor_m_ = std::max(kMinCorridorM, net_.narrowest_half_width(path) -
+                                              0.5 * kEgoVehicle.width_m - kCorridorMarginM);
     const std::string id = add_route(path, vertices, "", &ego_route_length_);
     const FrenetPoint f = Route(vertices).cartesian_to_frenet(pp.position.x(), pp.position.y());
     (*doc)["ego"] = {{"s_m", std::clamp(f.s, 0.0, ego_route_length_)},
@@ -794,6 +797,7 @@ class Importer {
   double default_limit_ = 13.89;
   double ego_route_length_ = 0.0;
   std::vector<Eigen::Vector2d> ego_vertices_;
+  double corridor_m_ = 3.0;
 };
 
 }  // namespace

@@ -298,4 +298,10 @@ double LaneletNetwork::half_width(const LaneletPath& path) const {
   return count > 0 ? sum / count : 1.75;
 }
 
+double LaneletNetwork::narrowest_half_width(const LaneletPath& path) const {
+  double out = std::numeric_limits<double>::infinity();
+  for (const PathStep& s : path) out = std::min(out, half_width({s}));
+  return std::isfinite(out) ? out : 1.75;
+}
+
 }  // namespace dtmpc::commonroad

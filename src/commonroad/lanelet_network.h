@@ -86,6 +86,8 @@ class LaneletNetwork {
 
   /// Mean half width of the lanelets of `path` [m].
   double half_width(const LaneletPath& path) const;
+  /// The smallest of the lanelets' mean half widths along `path` [m].
+  double narrowest_half_width(const LaneletPath& path) const;
 
  private:
   const Document& doc_;

@@ -325,7 +325,14 @@ double uncovered_area(const std::vector<Eigen::Vector2d>& polygon,
     Region r;
     r.vertices = raw;
     if (boxes_apart(box, bounds(r))) continue;
-    const std::vector<Vec> piece = counter_clockwise(raw);
+    // Without repeated vertices: a zero-length edge would cut nothing off and
+    // keep the part on both sides.
+    std::vector<Vec> piece;
+    for (const Vec& v : counter_clockwise(raw)) {
+      if (piece.empty() || (v - piece.back()).norm() > 1e-9) piece.push_back(v);
+    }
+    while (piece.size() > 1 && (piece.back() - piece.front()).norm() <= 1e-9) piece.pop_back();
+    if (piece.size() < 3) continue;
     std::vector<std::vector<Vec>> next;
     for (std::vector<Vec> part : rest) {
       // part \ piece = the union over the piece's edges k of part cut to the

@@ -372,6 +372,9 @@ TEST(Route, AGoalInTheNeighbouringLaneChangesLanesOnceAndSmoothly) {
   }
   EXPECT_LT(max_heading, 0.25);
   EXPECT_LT(max_curvature, 0.02);
+  // The corridor keeps the ego in its 3.5 m lanes: 1.75 - 1.674 / 2 - 0.15 m.
+  EXPECT_NEAR(s.config.ocp.corridor_half_width_m,
+              1.75 - 0.5 * kFordEscort.width_m - kCorridorMarginM, 1e-9);
   // One lane change: the route is in the left lane from x = 60 m on (the
   // change is made in the first section, where the ego is).
   const FrenetPoint f = r.cartesian_to_frenet(60.0, 1.75);

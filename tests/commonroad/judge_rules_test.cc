@@ -8,6 +8,7 @@
 #include <gtest/gtest.h>
 
 #include "dtmpc/commonroad/judge.h"
+#include "dtmpc/commonroad/occupancy.h"
 
 #include "commonroad_test_util.h"
 
@@ -102,6 +103,15 @@ TEST(JudgeRoad, TheEgoMustStayInsideTheUnionOfTheLanelets) {
   v = judge_road(d, {at(3, 99.0, -1.75)}, P);
   EXPECT_FALSE(v.on_road);
   EXPECT_NEAR(v.max_outside_m2, (99.0 + 0.5 * P.length_m - 100.0) * P.width_m, 1e-9);
+}
+
+TEST(JudgeRoad, ARepeatedVertexOfALaneletPieceCountsItsAreaOnce) {
+  // The unit square, covered by its left half given with a repeated vertex
+  // (as lanelets whose bound points repeat give them): 0.5 m^2 remain.
+  const std::vector<Eigen::Vector2d> square = {{0, 0}, {1, 0}, {1, 1}, {0, 1}};
+  const std::vector<Eigen::Vector2d> half = {{0, 0}, {0.5, 0}, {0.5, 0}, {0.5, 1}, {0, 1}};
+  EXPECT_NEAR(uncovered_area(square, {half}), 0.5, 1e-12);
+  EXPECT_NEAR(uncovered_area(square, {half, {{0.5, 0}, {1, 0}, {1, 1}, {0.5, 1}}}), 0.0, 1e-12);
 }
 
 // KS states of the model itself from the initial state under the inputs

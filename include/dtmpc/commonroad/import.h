@@ -17,7 +17,8 @@
 //     enclosing it, an occupancy set as the box around each occupancy), on a
 //     route through the lanelets they drive on; static obstacles are static
 //     agents with their orientation, their boxes farther than
-//     kStaticRelevanceM from the ego route left out (with a warning). All go
+//     kStaticRelevanceM from the ego route left out (with a warning; the
+//     planner's corridor keeps it nearer than that). All go
 //     through the perception model's noise and carry
 //     ImportOptions::existence_probability; the boxes of one obstacle are
 //     one hypothesis group.
@@ -26,6 +27,12 @@
 //     and the run lasts until the end of the latest goal time window.
 //   - speed limits: a route's limit is the lowest maximum-speed sign on its
 //     lanelets, else ImportOptions::default_speed_limit_mps.
+//   - the planner's corridor (limits.corridor_half_width_m, how far the
+//     ego's centre may leave its reference): the narrowest lanelet's half
+//     width along the ego route less half the vehicle's width and
+//     kCorridorMarginM, at least kMinCorridorM, so that the planned motion
+//     stays on the road (which the judge requires) wherever the lanes are
+//     at least that wide.
 //   - configuration: the time step becomes horizon.sample_time_s (the
 //     horizon keeps 6 s); the ego vehicle's size, axle distances and
 //     steering limit are those of CommonRoad vehicle type 1 (Ford Escort,
@@ -59,10 +66,16 @@ struct ImportOptions {
 
 /// Static obstacle parts farther than this from the ego route [m] are left
 /// out of the planner's world: the planner keeps the ego within its corridor
-/// around the route (limits.corridor_half_width_m, 3 m by default), so with
-/// the vehicle's half diagonal (2.3 m) it cannot reach them. The judge still
-/// checks them.
+/// around the route (limits.corridor_half_width_m: 3 m by default, the lane
+/// less the vehicle in an imported scenario), so with the vehicle's half
+/// diagonal (2.3 m) it cannot reach them. The judge still checks them.
 inline constexpr double kStaticRelevanceM = 10.0;
+/// Room kept between the ego's side and the lane's edge by the corridor [m]:
+/// the corners of a vehicle 0.07 rad off its reference heading reach 0.15 m
+/// beyond its sides.
+inline constexpr double kCorridorMarginM = 0.15;
+/// The narrowest corridor an import sets [m].
+inline constexpr double kMinCorridorM = 0.2;
 
 struct ImportResult {
   nlohmann::json scenario;            ///< a dtmpc scenario document
