@@ -14,10 +14,12 @@ add_library(dtmpc_lib
   commonroad/solution.cc
   core/version.cc
   eval/bench.cc
+  eval/solution_race.cc
   environment/perception.cc
   io/atomic_file.cc
   io/run_log.cc
   ocp/evaluator.cc
+  ocp/plan_distance.cc
   ocp/weighted_cost.cc
   ocp/scene.cc
   planner/braking_reference.cc

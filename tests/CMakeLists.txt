@@ -9,7 +9,7 @@ function(dtmpc_test name)
 endfunction()
 
 # One directory per area, mirroring include/dtmpc/<area>/.
-foreach(area IN ITEMS deps uncertainty safety costs route vehicle ocp solvers environment planner sim scenario commonroad campaign io cli plot results dds layering server)
+foreach(area IN ITEMS deps uncertainty safety costs route vehicle ocp solvers environment planner sim scenario commonroad campaign eval io cli plot results dds layering server)
   if(EXISTS ${CMAKE_CURRENT_SOURCE_DIR}/${area}/CMakeLists.txt)
     add_subdirectory(${area})
   endif()

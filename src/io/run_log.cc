@@ -97,9 +97,8 @@ nlohmann::json truth_to_json(const ReplanContext& c) {
   return {{"ego", state_to_json(c.ego, c.ego_s_m)}, {"agents", agents}};
 }
 
-/// The shared evaluator's judgement of a replan (evaluate_plan, the same for
-/// every backend): ok when the plan was accepted and its largest constraint
-/// violation is within solver.constraint_tolerance; `label` says it in words.
+}  // namespace
+
 nlohmann::json verdict_to_json(const PlannerStep& p, double tolerance) {
   const double violation = p.evaluation.max_violation_overall();
   const bool within = violation <= tolerance;
@@ -124,6 +123,8 @@ nlohmann::json verdict_to_json(const PlannerStep& p, double tolerance) {
           {"within_tolerance", within},
           {"min_collision_distance", num(p.evaluation.min_collision_distance)}};
 }
+
+namespace {
 
 /// Per predicted object, columns over the support points 0..N (what the
 /// page's s-t bands and ellipses are drawn from): the centre's pose, its

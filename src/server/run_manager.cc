@@ -43,6 +43,8 @@ struct RunManager::Run {
   std::string error;
   std::optional<std::string> log_text;
   nlohmann::json summary;
+  nlohmann::json race_replans = nlohmann::json::array();  ///< a race's comparisons
+  nlohmann::json race_standings = nlohmann::json::array();
 
   /// Fields of `run` and `run_state` events and of GET /api/runs.
   nlohmann::json describe() const {
@@ -64,6 +66,7 @@ struct RunManager::Run {
                         {"log_available", log_text.has_value()},
                         {"cpu_ms", log_number(cpu_ms)}};
     if (!error.empty()) j["error"] = error;
+    if (spec.race) j["race_backends"] = spec.race->backends();
     return j;
   }
 };
@@ -203,6 +206,20 @@ void RunManager::execute(std::shared_ptr<SseBroadcaster> events,
       result = run_closed_loop(scenario, {}, [&](const RunResult& r, int i) {
         const SteadyClock::time_point made = SteadyClock::now();
         events->publish("replan", run->id, replan_event_data(run->id, step_to_json(r, i)), made);
+        if (run->spec.race) {
+          // the rivals solve this replan's problem while the lane is held
+          SolutionRace& race = *run->spec.race;
+          nlohmann::json comparison = race_replan_to_json(
+              race.race(r, i), race.reference(), scenario.config.solver.constraint_tolerance);
+          nlohmann::json standings = race_standings_to_json(race.standings());
+          nlohmann::json event = {{"run_id", run->id}};
+          for (auto& [k, v] : comparison.items()) event[k] = v;
+          event["standings"] = standings;
+          events->publish("race", run->id, event.dump());
+          std::lock_guard lock(run->mutex);
+          run->race_replans.push_back(std::move(comparison));
+          run->race_standings = std::move(standings);
+        }
         const ReplanContext& c = r.contexts[i];
         const double t =
             c.num_ticks > 0 ? r.ticks[c.first_tick + c.num_ticks - 1].time_s : r.steps[i].time_s;
@@ -241,6 +258,7 @@ void RunManager::execute(std::shared_ptr<SseBroadcaster> events,
       run->summary = summary_to_json(result.summary);
       run->log_text = run_log_text(scenario, result);
       extra["summary"] = run->summary;
+      if (run->spec.race) extra["race_standings"] = run->race_standings;
     }
   }
   publish_state(extra);
@@ -302,6 +320,24 @@ std::optional<std::string> RunManager::log(int id, bool* found) const {
   }
   std::lock_guard lock(run->mutex);
   return run->log_text;
+}
+
+std::optional<nlohmann::json> RunManager::race(int id, bool* found) const {
+  std::shared_ptr<Run> run;
+  {
+    std::lock_guard lock(mutex_);
+    const auto it = runs_.find(id);
+    *found = it != runs_.end();
+    if (!*found) return std::nullopt;
+    run = it->second;
+  }
+  if (!run->spec.race) return std::nullopt;
+  std::lock_guard lock(run->mutex);
+  return nlohmann::json{{"run_id", id},
+                        {"reference", run->spec.race->reference()},
+                        {"backends", run->spec.race->backends()},
+                        {"replans", run->race_replans},
+                        {"standings", run->race_standings}};
 }
 
 std::size_t RunManager::active_runs() const {

@@ -1,4 +1,4 @@
-// POST /api/runs, /api/compare, /api/race; GET /api/runs[/{id}[/log]];
+// POST /api/runs, /api/compare, /api/race; GET /api/runs[/{id}[/log|/race]];
 // POST /api/runs/{id}/pause|resume|stop (docs/dashboard.md, "REST API").
 //
 // A run request names a scenario or carries a document, and may set the
@@ -235,34 +235,71 @@ void register_run_routes(httplib::Server& http, ApiContext& ctx) {
   http.Post(
       "/api/race", guarded([&ctx, keys](const httplib::Request& req, httplib::Response& res) {
         const nlohmann::json body = parse_body(req);
-        check_body_keys(body, keys({"planner", "backends"}));
+        check_body_keys(body, keys({"planner", "backends", "budget_mode", "time_budget_s"}));
         const std::string planner = body.contains("planner") ? get_string(body, "planner") : "";
-        std::vector<std::string> backends = {"ipopt", "slsqp", "ceres"};
+        RaceOptions race;
+        std::vector<std::string> names;  // the reference first
         if (body.contains("backends")) {
           const nlohmann::json& b = body["backends"];
-          if (!b.is_array() || b.empty() || b.size() > 3) {
-            throw field_error("/backends", "expected an array of 1 to 3 backend names");
+          if (!b.is_array() || b.size() < 2 || b.size() > ctx.backends.size()) {
+            throw field_error("/backends", "expected an array of 2 to " +
+                                               std::to_string(ctx.backends.size()) +
+                                               " backend names (the reference first)");
           }
-          backends.clear();
           for (size_t i = 0; i < b.size(); ++i) {
             const std::string ptr = "/backends/" + std::to_string(i);
             if (!b[i].is_string()) throw field_error(ptr, "expected a backend name");
             const std::string name = b[i].get<std::string>();
-            if (std::find(backends.begin(), backends.end(), name) != backends.end()) {
+            if (std::find(names.begin(), names.end(), name) != names.end()) {
               throw field_error(ptr, "backend '" + name + "' is listed twice");
             }
-            backends.push_back(name);
+            check_backend(ctx, name, ptr);
+            names.push_back(name);
+          }
+        } else {
+          for (const nlohmann::json& b : ctx.backends) {
+            if (b.at("available").get<bool>()) names.push_back(b.at("name").get<std::string>());
+          }
+          if (names.size() < 2) {
+            throw field_error("/backends", "fewer than two backends are available in this build");
           }
         }
-        const Prepared p = prepare(ctx, body);
-        std::vector<RunSpec> specs;
-        for (size_t i = 0; i < backends.size(); ++i) {
-          specs.push_back(
-              build(ctx, p, "race", planner, "/planner", backends[i],
-                    body.contains("backends") ? "/backends/" + std::to_string(i) : "/backends"));
-          specs.back().label = (p.label.empty() ? p.name : p.label) + " (" + backends[i] + ")";
+        race.reference = names.front();
+        race.rivals.assign(names.begin() + 1, names.end());
+        if (body.contains("time_budget_s")) {
+          const nlohmann::json& t = body["time_budget_s"];
+          if (!t.is_object()) {
+            throw field_error("/time_budget_s", "expected an object of \"backend\": seconds");
+          }
+          for (const auto& [name, value] : t.items()) {
+            const std::string ptr = "/time_budget_s/" + name;
+            if (std::find(names.begin(), names.end(), name) == names.end()) {
+              throw field_error(ptr, "backend '" + name + "' is not in the race");
+            }
+            if (!value.is_number() || !(value.get<double>() > 0.0) || value.get<double>() > 60.0) {
+              throw field_error(ptr, "expected a budget in (0, 60] s");
+            }
+            race.time_budget_s[name] = value.get<double>();
+          }
         }
-        send_json(res, 201, started_json(ctx.runs->start(std::move(specs))));
+        Prepared p = prepare(ctx, body);
+        if (body.contains("budget_mode")) {
+          set_config(p, "solver.budget_mode", body["budget_mode"], "/budget_mode");
+        }
+        RunSpec spec = build(ctx, p, "race", planner, "/planner", names.front(), "/backends");
+        try {
+          spec.race = std::make_shared<SolutionRace>(*spec.scenario, race);
+        } catch (const std::invalid_argument& e) {
+          throw field_error("/backends", e.what());
+        }
+        spec.scenario = std::make_shared<Scenario>(spec.race->loop_scenario());
+        spec.label = (p.label.empty() ? p.name : p.label) + " (race)";
+        std::vector<RunSpec> specs;
+        specs.push_back(std::move(spec));
+        nlohmann::json answer = started_json(ctx.runs->start(std::move(specs)));
+        answer["backends"] = names;
+        answer["reference"] = race.reference;
+        send_json(res, 201, answer);
       }));
 
   http.Get("/api/runs", guarded([&ctx](const httplib::Request&, httplib::Response& res) {
@@ -294,6 +331,16 @@ void register_run_routes(httplib::Server& http, ApiContext& ctx) {
              res.set_header("Content-Disposition",
                             "attachment; filename=\"dtmpc-run-" + std::to_string(id) + ".json\"");
              res.set_content(*text, "application/json");
+           }));
+
+  http.Get(R"(/api/runs/(\d+)/race)",
+           guarded([&ctx](const httplib::Request& req, httplib::Response& res) {
+             const int id = run_id(req);
+             bool found = false;
+             const std::optional<nlohmann::json> race = ctx.runs->race(id, &found);
+             if (!found) throw ApiError{404, "no run " + std::to_string(id)};
+             if (!race) throw ApiError{404, "run " + std::to_string(id) + " is not a race"};
+             send_json(res, 200, *race);
            }));
 
   http.Post(R"(/api/runs/(\d+)/(pause|resume|stop))",

@@ -1,7 +1,8 @@
 // The REST API of `dtmpc serve`: validation with the strict loader (200 /
 // 422 with JSON pointer and reason), saving (201, 409 without overwrite,
 // atomic, loadable by the CLI's loader), runs with pause/resume/stop, the
-// DT-vs-conventional pair and the backend race, and the run log endpoint
+// DT-vs-conventional pair and the backend race (every available backend
+// solving the reference loop's problems), and the run log endpoint
 // (identical to what `dtmpc run --out` writes).
 
 #include <fstream>
@@ -333,7 +334,7 @@ TEST_F(ServerApiTest, PauseResumeStop) {
   EXPECT_EQ(log.at("steps").size(), run.at("replans").get<size_t>());
 }
 
-TEST_F(ServerApiTest, CompareAndRaceStartGroupsOfRuns) {
+TEST_F(ServerApiTest, CompareStartsBothPlannersAsAGroup) {
   const nlohmann::json base = {{"scenario", "phantom_cleared"},
                                {"overrides", {{"loop.duration_s", 0.8}}}};
   httplib::Result r = post_json(*server_, "/api/compare", base);
@@ -343,15 +344,7 @@ TEST_F(ServerApiTest, CompareAndRaceStartGroupsOfRuns) {
   ASSERT_EQ(compare.at("run_ids").size(), 2u);
   EXPECT_EQ(compare.at("group").get<std::string>().rfind("compare-", 0), 0u);
 
-  nlohmann::json race_body = base;
-  race_body["backends"] = {"ipopt", "slsqp", "ceres"};
-  r = post_json(*server_, "/api/race", race_body);
-  ASSERT_TRUE(r);
-  ASSERT_EQ(r->status, 201) << r->body;
-  const nlohmann::json race = nlohmann::json::parse(r->body);
-  ASSERT_EQ(race.at("run_ids").size(), 3u);
-
-  std::set<std::string> planners, backends;
+  std::set<std::string> planners;
   for (int id : compare.at("run_ids")) {
     const nlohmann::json run = wait_for_state(id, {"finished", "failed", "stopped"});
     EXPECT_EQ(run.at("state"), "finished");
@@ -359,28 +352,145 @@ TEST_F(ServerApiTest, CompareAndRaceStartGroupsOfRuns) {
     planners.insert(run.at("planner").get<std::string>());
   }
   EXPECT_EQ(planners, (std::set<std::string>{"dt", "conventional"}));
-  for (int id : race.at("run_ids")) {
-    const nlohmann::json run = wait_for_state(id, {"finished", "failed", "stopped"});
-    EXPECT_EQ(run.at("state"), "finished") << run;
-    EXPECT_EQ(run.at("kind"), "race");
-    backends.insert(run.at("backend").get<std::string>());
-    // Every replan of every backend carries the shared evaluator's verdict.
-    httplib::Client c = server_->client();
-    const nlohmann::json log =
-        nlohmann::json::parse(c.Get(("/api/runs/" + std::to_string(id) + "/log").c_str())->body);
-    EXPECT_EQ(log.at("solver"), run.at("backend"));
-    for (const nlohmann::json& step : log.at("steps")) {
-      ASSERT_TRUE(step.contains("verdict"));
-      EXPECT_EQ(
-          step.at("verdict").at("ok").get<bool>(),
-          step.at("accepted").get<bool>() && step.at("verdict").at("within_tolerance").get<bool>());
-      EXPECT_EQ(step.at("solver").at("name"), run.at("backend"));
+}
+
+TEST_F(ServerApiTest, RaceComparesEveryAvailableBackendOnTheReferenceLoopsProblems) {
+  // every available backend of the registry, the first (ipopt) the reference
+  std::vector<std::string> registry;
+  const nlohmann::json info = get_json(*server_, "/api/info");
+  for (const nlohmann::json& b : info.at("backends")) {
+    if (b.at("available").get<bool>()) registry.push_back(b.at("name").get<std::string>());
+  }
+  ASSERT_GE(registry.size(), 2u);
+  const nlohmann::json body = {
+      {"scenario", "phantom_cleared"},
+      {"budget_mode", "iterations"},
+      {"time_budget_s", {{registry.back(), 0.3}}},
+      {"overrides", {{"loop.duration_s", 0.8}, {"horizon.num_steps", 24}}}};
+  httplib::Result r = post_json(*server_, "/api/race", body);
+  ASSERT_TRUE(r);
+  ASSERT_EQ(r->status, 201) << r->body;
+  const nlohmann::json started = nlohmann::json::parse(r->body);
+  ASSERT_EQ(started.at("run_ids").size(), 1u);
+  EXPECT_EQ(started.at("backends"), registry);
+  EXPECT_EQ(started.at("reference"), registry.front());
+  const int id = started.at("run_id");
+  const nlohmann::json run = wait_for_state(id, {"finished", "failed", "stopped"});
+  EXPECT_EQ(run.at("state"), "finished") << run;
+  EXPECT_EQ(run.at("kind"), "race");
+  EXPECT_EQ(run.at("backend"), registry.front());
+  EXPECT_EQ(run.at("race_backends"), registry);
+
+  httplib::Client c = server_->client();
+  const nlohmann::json log =
+      nlohmann::json::parse(c.Get(("/api/runs/" + std::to_string(id) + "/log").c_str())->body);
+  const httplib::Result rr = c.Get(("/api/runs/" + std::to_string(id) + "/race").c_str());
+  ASSERT_TRUE(rr);
+  ASSERT_EQ(rr->status, 200) << rr->body;
+  const nlohmann::json race = nlohmann::json::parse(rr->body);
+  EXPECT_EQ(race.at("reference"), registry.front());
+  EXPECT_EQ(race.at("backends"), registry);
+  ASSERT_EQ(race.at("replans").size(), log.at("steps").size());
+  ASSERT_GE(race.at("replans").size(), 2u);
+  for (size_t i = 0; i < race.at("replans").size(); ++i) {
+    const nlohmann::json& rep = race.at("replans")[i];
+    const nlohmann::json& step = log.at("steps")[i];
+    EXPECT_EQ(rep.at("index"), i);
+    EXPECT_EQ(rep.at("t_s"), step.at("t_s"));
+    ASSERT_EQ(rep.at("entries").size(), registry.size());
+    for (size_t b = 0; b < registry.size(); ++b) {
+      const nlohmann::json& e = rep.at("entries")[b];
+      EXPECT_EQ(e.at("backend"), registry[b]);
+      for (const char* key : {"status", "accepted", "solve_ms", "iterations", "met_realtime_budget",
+                              "plan_distance_m", "max_violation_by_family", "verdict"}) {
+        EXPECT_TRUE(e.contains(key)) << key;
+      }
+      const nlohmann::json& v = e.at("verdict");
+      EXPECT_EQ(v.at("cost_by_family").size(),
+                5u);  // drive, comfort, collision, mpcc, regularization
+      EXPECT_TRUE(v.contains("max_violation") && v.contains("label") && v.contains("ok"));
+      // every solve ran (no fault in this scenario): each plan has its distance
+      ASSERT_TRUE(e.at("plan_distance_m").is_number()) << e;
+      EXPECT_GE(e.at("plan_distance_m").get<double>(), 0.0);
+      if (b == 0) {
+        EXPECT_EQ(e.at("plan_distance_m").get<double>(), 0.0);
+      }
+      EXPECT_TRUE(v.at("total_cost").is_number()) << e;
+      EXPECT_TRUE(v.at("max_violation").is_number()) << e;
+      if (e.at("met_realtime_budget").get<bool>()) {
+        EXPECT_TRUE(e.at("accepted").get<bool>());
+      }
+    }
+    // the reference's entry is the logged replan itself
+    EXPECT_EQ(rep.at("entries")[0].at("verdict"), step.at("verdict"));
+    EXPECT_EQ(rep.at("entries")[0].at("iterations"), step.at("solver").at("iterations"));
+  }
+  // the budget given to the last backend, in iterations (0.3 s x 250 / s)
+  EXPECT_EQ(race.at("replans").back().at("entries").back().at("iteration_budget"), 75);
+  ASSERT_EQ(race.at("standings").size(), registry.size());
+  for (size_t b = 0; b < registry.size(); ++b) {
+    const nlohmann::json& s = race.at("standings")[b];
+    EXPECT_EQ(s.at("backend"), registry[b]);
+    EXPECT_EQ(s.at("replans"), race.at("replans").size());
+    EXPECT_LE(s.at("met_budget").get<int>(), s.at("accepted").get<int>());
+    EXPECT_EQ(s.at("cost_by_family_mean").size(), 5u);
+    for (const char* key : {"solve_ms_median", "total_cost_mean", "max_violation",
+                            "plan_distance_median_m", "plan_distance_max_m", "common_replans"}) {
+      EXPECT_TRUE(s.contains(key)) << key;
     }
   }
-  EXPECT_EQ(backends, (std::set<std::string>{"ipopt", "slsqp", "ceres"}));
-  r = post_json(*server_, "/api/race",
-                {{"scenario", "phantom_cleared"}, {"backends", {"ipopt", "ipopt"}}});
-  EXPECT_EQ(r->status, 422);
+  // one `race` event per replan on the stream, with the standings so far
+  const std::vector<SseEvent> events = read_events(
+      *server_,
+      [&](const std::vector<SseEvent>& ev) {
+        size_t n = 0;
+        for (const SseEvent& e : ev) {
+          if (e.type == "race" && nlohmann::json::parse(e.data).at("run_id") == id) ++n;
+        }
+        return n >= race.at("replans").size();
+      },
+      std::chrono::seconds(30), 0);
+  std::vector<nlohmann::json> race_events;
+  for (const SseEvent& e : events) {
+    if (e.type != "race") continue;
+    const nlohmann::json d = nlohmann::json::parse(e.data);
+    if (d.at("run_id") == id) race_events.push_back(d);
+  }
+  ASSERT_EQ(race_events.size(), race.at("replans").size());
+  EXPECT_EQ(race_events.back().at("standings"), race.at("standings"));
+  EXPECT_EQ(race_events.back().at("entries"), race.at("replans").back().at("entries"));
+
+  // a run that is not a race has no race table
+  const nlohmann::json runs = get_json(*server_, "/api/runs");
+  for (const nlohmann::json& other : runs) {
+    if (other.at("kind") == "race") continue;
+    EXPECT_EQ(
+        c.Get(("/api/runs/" + std::to_string(other.at("run_id").get<int>()) + "/race").c_str())
+            ->status,
+        404);
+    break;
+  }
+  EXPECT_EQ(c.Get("/api/runs/99999/race")->status, 404);
+}
+
+TEST_F(ServerApiTest, RaceRefusesWhatItCannotRace) {
+  const nlohmann::json base = {{"scenario", "phantom_cleared"}};
+  auto refused = [&](nlohmann::json extra, const std::string& pointer) {
+    nlohmann::json body = base;
+    for (auto& [k, v] : extra.items()) body[k] = v;
+    const httplib::Result r = post_json(*server_, "/api/race", body);
+    ASSERT_TRUE(r);
+    EXPECT_EQ(r->status, 422) << body << " -> " << r->body;
+    const nlohmann::json err = nlohmann::json::parse(r->body);
+    EXPECT_EQ(err.at("errors")[0].at("pointer"), pointer) << r->body;
+  };
+  refused({{"backends", {"ipopt", "ipopt"}}}, "/backends/1");
+  refused({{"backends", {"ipopt"}}}, "/backends");
+  refused({{"backends", {"ipopt", "no_such_backend"}}}, "/backends/1");
+  refused({{"backends", {"ipopt", "ceres"}}, {"time_budget_s", {{"slsqp", 1.0}}}},
+          "/time_budget_s/slsqp");
+  refused({{"time_budget_s", {{"ceres", -1.0}}}}, "/time_budget_s/ceres");
+  refused({{"budget_mode", "sometimes"}}, "/budget_mode");
 }
 
 }  // namespace

@@ -55,6 +55,13 @@ inline constexpr int kPredictionSignificantDigits = 5;
 nlohmann::json log_number(double value, int digits = kLogSignificantDigits);
 
 nlohmann::json summary_to_json(const RunSummary& summary);
+/// The record's "verdict": the shared evaluator's judgement of `step`
+/// (evaluate_plan, the same for every backend) — "ok" when the plan was
+/// accepted and its largest constraint violation is within `tolerance`,
+/// "label" saying it in words, "total_cost", "cost_by_family" (weighted, by
+/// CostFamily name), "max_violation", "tolerance", "within_tolerance",
+/// "min_collision_distance".
+nlohmann::json verdict_to_json(const PlannerStep& step, double tolerance);
 /// The planner's part of a replan record (the schema-1 fields).
 nlohmann::json step_to_json(const PlannerStep& step, int state_dim);
 /// What a planner alone knows of replan `index` (the part a `dtmpc node`

@@ -94,9 +94,12 @@ class Planner {
   /// Budget [s] of the next solve: loop.initial_time_budget_s for the first
   /// one (before the ego engages), solver.time_budget_s afterwards; a zero
   /// solver budget stays zero (fallback tests).
-  double next_time_budget_s() const {
-    if (replanned_ || !(config_.solver.time_budget_s > 0.0)) return config_.solver.time_budget_s;
-    return std::max(config_.solver.time_budget_s, config_.loop.initial_time_budget_s);
+  double next_time_budget_s() const { return time_budget_s(config_, !replanned_); }
+  /// The same rule for any configuration: the budget [s] of a run's first
+  /// solve (first = true) or of a later one.
+  static double time_budget_s(const RunConfig& config, bool first) {
+    if (!first || !(config.solver.time_budget_s > 0.0)) return config.solver.time_budget_s;
+    return std::max(config.solver.time_budget_s, config.loop.initial_time_budget_s);
   }
   /// A steady input holding the current speed and following the route at s.
   std::vector<double> hold_input(const std::vector<double>& x) const;

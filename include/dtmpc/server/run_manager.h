@@ -15,6 +15,13 @@
 // starts, `replan` per replan, `run_state` on every state change (with the
 // summary once it has ended).
 //
+// A race (RunSpec::race, eval/solution_race.h) is one run of the reference
+// backend whose every replan is also solved by the rival backends, on the same
+// worker thread while it holds the planner lane (their solves never overlap
+// another run's): after each `replan` event a `race` event carries that
+// replan's comparison (race_replan_to_json, with "run_id" and the
+// "standings" so far); GET /api/runs/{id}/race (race()) returns them all.
+//
 // Pacing: a run with realtime_factor f > 0 keeps simulated time at f times
 // wall time (1: real time), so a page watches it live; f = 0 runs as fast as
 // the solver goes.
@@ -32,6 +39,7 @@
 
 #include <nlohmann/json.hpp>
 
+#include "dtmpc/eval/solution_race.h"
 #include "dtmpc/scenario/scenario.h"
 #include "dtmpc/server/planner_lanes.h"
 #include "dtmpc/server/sse_broadcaster.h"
@@ -44,6 +52,9 @@ struct RunSpec {
   std::string kind = "run";      ///< "run" | "compare" | "race"
   std::string group;             ///< ties the runs of one compare/race request ("race-3"); "" alone
   double realtime_factor = 1.0;  ///< simulated seconds per wall second; 0 = as fast as possible
+  /// Set for a race: its rivals solve every replan; `scenario` is then
+  /// race->loop_scenario(). Used by the run's worker thread only.
+  std::shared_ptr<SolutionRace> race;
 };
 
 struct RunManagerOptions {
@@ -100,6 +111,12 @@ class RunManager {
   /// --out`); nullopt with *found = false for an unknown id, with
   /// *found = true while it is still active.
   std::optional<std::string> log(int id, bool* found) const;
+
+  /// A race's comparisons so far: {"run_id", "reference", "backends",
+  /// "replans": [race_replan_to_json per replan], "standings"}; nullopt with
+  /// *found = false for an unknown id, with *found = true for a run that is
+  /// not a race.
+  std::optional<nlohmann::json> race(int id, bool* found) const;
 
   std::size_t active_runs() const;
 

@@ -217,6 +217,8 @@ export function routeEvent(hub, type, data, receivedMs) {
     hub.addReplan(id, data, receivedMs);
   } else if (type === 'run_state') {
     hub.setState(data.run_id, data.state, data.summary);
+  } else if (type === 'race') {
+    hub.addRace(data.run_id, data);
   }
 }
 
@@ -232,5 +234,6 @@ export function runMeta(d) {
     world: d.world || null,
     config: d.config || null,
     group: d.group ?? null,
+    raceBackends: Array.isArray(d.race_backends) ? d.race_backends : null,
   };
 }

@@ -31,7 +31,7 @@ export class Column {
 /** One run: its world, its replan records by index and per-replan columns. */
 export class Run {
   constructor({ id, label = '', planner = '', backend = '', model = '', scenario = '', world = null,
-    config = null, group = null } = {}) {
+    config = null, group = null, raceBackends = null } = {}) {
     this.id = id;
     this.label = label;
     this.planner = planner;
@@ -40,6 +40,11 @@ export class Run {
     this.scenario = scenario;
     this.group = group;
     this.config = config;
+    // a race (docs/dashboard.md): its backends (the reference first), one
+    // comparison per replan index as the server computed it, the standings so far
+    this.raceBackends = raceBackends;
+    this.race = [];
+    this.raceStandings = null;
     this.worldRaw = world;
     this.world = readWorld(world, config);
     this.records = [];
@@ -145,6 +150,15 @@ export class Run {
     return [...new Set([...this.marginCols.keys()].map(constraintFamily))];
   }
 
+  /** One `race` event: replan data.index's comparison and the standings so far. */
+  addRace(data) {
+    if (!Number.isInteger(data.index) || data.index < 0) throw new Error(`run ${this.id}: race event without an index`);
+    this.race[data.index] = data;
+    if (Array.isArray(data.standings)) this.raceStandings = data.standings;
+    if (!this.raceBackends && Array.isArray(data.entries)) this.raceBackends = data.entries.map((e) => e.backend);
+    this.version += 1;
+  }
+
   setState(state, summary) {
     this.state = state;
     if (summary) this.summary = summary;
@@ -195,6 +209,12 @@ export class RunHub {
       this._emit('replan', run);
     }
     return added;
+  }
+  addRace(runId, data) {
+    const run = this.runs.get(String(runId));
+    if (!run) throw new Error(`race event of unknown run ${runId}`);
+    run.addRace(data);
+    this._emit('race', run);
   }
   setState(runId, state, summary) {
     const run = this.runs.get(String(runId));

@@ -9,6 +9,7 @@ import path from 'node:path';
 import { execFileSync } from 'node:child_process';
 import { launch, newPage } from '../support/browser.mjs';
 import { startServer, api, REPO } from '../support/server.mjs';
+import { fmt } from '../../src/lib/format.js';
 
 let server;
 let browser;
@@ -294,20 +295,56 @@ test('a saved scenario loads in dtmpc run, and saving again never overwrites sil
   assert.equal(fs.readFileSync(file, 'utf8'), saved, 'the stored file is unchanged');
 });
 
-test('the race view shows three backends side by side', async () => {
+test('the race table shows cost, violation and plan distance for every registered backend', async () => {
+  const info = await api(server.url, 'GET', '/api/info');
+  const backends = info.json.backends.filter((b) => b.available).map((b) => b.name);
+  assert.ok(backends.length >= 2, `available backends: ${backends}`);
   await page.locator('#tabs button[data-tab=race]').click();
-  await page.locator('[data-testid=race-start]').click();
-  await waitFor(() => {
+  // one budget field per backend of the registry, none named by the page
+  assert.deepEqual(await app(() => [...document.querySelectorAll('[data-budget]')].map((i) => i.dataset.budget)), backends);
+  await page.locator('[data-testid=race-start]').click(); // wall-clock budgets of the scenario: quick replans
+  await waitFor((n) => {
     const ids = window.dtmpc.views.race.ids;
-    return ids.length === 3 && ids.every((id) => { const r = window.dtmpc.hub.get(id); return r && r.count >= 2; }) &&
-      document.querySelectorAll('[data-testid=race-table] th[data-backend]').length === 3;
-  }, null, 'three racing runs with replans');
-  const table = await app(() => [...document.querySelectorAll('[data-testid=race-table] tr')].map((tr) => [...tr.children].map((c) => c.textContent)));
-  assert.deepEqual(table[0].slice(1).sort(), ['ceres', 'ipopt', 'slsqp']);
-  const row = (name) => table.find((r) => r[0] === name).slice(1);
-  for (const cell of row('status')) assert.notEqual(cell, '—');
-  for (const cell of row('verdict')) assert.notEqual(cell, '—');
-  for (const cell of row('solve [ms]')) assert.match(cell, /^\d+\.\d$/);
+    const r = ids.length === 1 && window.dtmpc.hub.get(ids[0]);
+    return r && r.race.filter(Boolean).length >= 2 &&
+      document.querySelectorAll('[data-testid=race-table] th[data-backend]').length === n;
+  }, backends.length, 'two raced replans');
+  const id = await app(() => window.dtmpc.views.race.ids[0]);
+  // the player shows the race's own run (the reference's loop); pin replan 1 and stop the race
+  // (its next replan boundary frees the planner lane for the tests after this one)
+  await app((id) => { window.dtmpc.selectRun(id); window.dtmpc.player.seek(1); }, id);
+  const stop = await api(server.url, 'POST', `/api/runs/${id}/stop`, {});
+  assert.equal(stop.status, 200, stop.text);
+  await waitFor(() => document.querySelector('[data-testid=race-note]').textContent.includes('replan 2 of'), null, 'the race table at replan 2');
+  const read = (sel) => app((sel) => Object.fromEntries([...document.querySelectorAll(`${sel} tr[data-row]`)].map((tr) =>
+    [tr.dataset.row, Object.fromEntries([...tr.querySelectorAll('td')].map((td) => [td.dataset.backend, td.textContent]))])), sel);
+  const table = await read('[data-testid=race-table]');
+  const header = await app(() => [...document.querySelectorAll('[data-testid=race-table] th[data-backend]')].map((th) => th.dataset.backend));
+  assert.deepEqual(header, backends, 'every available backend, the reference first');
+  const number = /^-?\d+(\.\d+)?(e[-+]?\d+)?$/;
+  const distanceRow = `plan distance to ${backends[0]} [m]`;
+  const families = Object.keys(table).filter((k) => k.startsWith('cost: '));
+  assert.ok(families.length >= 4, `cost families: ${Object.keys(table)}`);
+  for (const rowName of ['cost J (weighted)', 'max violation', distanceRow, ...families]) {
+    assert.ok(table[rowName], `row ${rowName} in ${Object.keys(table)}`);
+    for (const b of backends) assert.match(table[rowName][b], number, `${rowName} of ${b}`);
+  }
+  assert.equal(table[distanceRow][backends[0]], '0.000');
+  for (const b of backends) assert.match(table['met real-time budget'][b], /^(✓ yes|✗ no)$/);
+  // the page shows the server's numbers (it computes none)
+  const race = await api(server.url, 'GET', `/api/runs/${id}/race`);
+  assert.equal(race.status, 200, race.text);
+  const rep = race.json.replans[1];
+  for (const e of rep.entries) {
+    assert.equal(table[distanceRow][e.backend], fmt(e.plan_distance_m, 3));
+    assert.equal(table['solve [ms]'][e.backend], fmt(e.solve_ms, 1));
+  }
+  const summary = await read('[data-testid=race-summary]');
+  for (const b of backends) {
+    assert.match(summary.accepted[b], /^\d+ \/ \d+$/);
+    assert.match(summary['met real-time budget'][b], /^\d+ \/ \d+$/);
+  }
+  await waitFor((id) => { const r = window.dtmpc.hub.get(id); return r && !r.active; }, id, 'the stopped race');
 });
 
 test('DT vs conventional: both planners on the same scenario, overlaid', async () => {

@@ -2,7 +2,7 @@ import test from 'node:test';
 import assert from 'node:assert/strict';
 import http from 'node:http';
 import { RunHub } from '../../src/lib/run_store.js';
-import { LiveSource } from '../../src/lib/live_source.js';
+import { LiveSource, routeEvent } from '../../src/lib/live_source.js';
 import { fakeRecord, fakeLog } from '../support/fake_run.mjs';
 
 // A loopback SSE server that numbers events globally, honours Last-Event-ID,
@@ -82,4 +82,21 @@ test('a broken event is reported on the source, the stream goes on', async () =>
     for (const c of s.clients) c.destroy();
     s.server.close();
   }
+});
+
+test('race events land on their run by replan index, with the standings so far', () => {
+  const hub = new RunHub();
+  routeEvent(hub, 'run', { run_id: 7, kind: 'race', backend: 'ipopt', race_backends: ['ipopt', 'slsqp', 'new_backend'] });
+  const run = hub.get(7);
+  assert.deepEqual(run.raceBackends, ['ipopt', 'slsqp', 'new_backend']);
+  const entries = ['ipopt', 'slsqp', 'new_backend'].map((b, i) => ({ backend: b, plan_distance_m: i * 0.5 }));
+  const v0 = run.version;
+  routeEvent(hub, 'race', { run_id: 7, index: 1, t_s: 0.4, reference: 'ipopt', entries, standings: [{ backend: 'ipopt' }] });
+  assert.equal(run.race.length, 2);
+  assert.equal(run.race[0], undefined, 'replan 0 not raced yet');
+  assert.equal(run.race[1].entries[2].plan_distance_m, 1);
+  assert.deepEqual(run.raceStandings, [{ backend: 'ipopt' }]);
+  assert.ok(run.version > v0);
+  assert.throws(() => routeEvent(hub, 'race', { run_id: 8, index: 0, entries }), /unknown run 8/);
+  assert.throws(() => routeEvent(hub, 'race', { run_id: 7, entries }), /without an index/);
 });
