@@ -19,10 +19,12 @@ add_library(dtmpc_lib
   core/version.cc
   eval/bench.cc
   eval/commonroad_benchmark.cc
+  eval/solution_race.cc
   environment/perception.cc
   io/atomic_file.cc
   io/run_log.cc
   ocp/evaluator.cc
+  ocp/plan_distance.cc
   ocp/weighted_cost.cc
   ocp/scene.cc
   planner/braking_reference.cc
