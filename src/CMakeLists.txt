@@ -25,8 +25,8 @@ set(DTMPC_AREAS
   runlog          # the run log (JSON of a run)
   commonroad      # CommonRoad import, judge and solution files
   plot            # SVG figures and tables
-  eval            # benchmark cases
-  campaign        # risk campaigns
+  campaign        # risk campaigns and their worker pool
+  eval            # benchmark cases, the CommonRoad benchmark, the backend race
   results         # the report generator (docs/results.md)
   server          # the dashboard server
   dds             # ROS 2-compatible data exchange over Cyclone DDS

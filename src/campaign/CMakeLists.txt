@@ -7,6 +7,7 @@ dtmpc_area_library(campaign
   statistics.cc
   store.cc
   summary.cc
+  worker_pool.cc
 )
 target_link_libraries(dtmpc_campaign
   PUBLIC dtmpc_core dtmpc_scenario dtmpc_sim

@@ -6,6 +6,7 @@ dtmpc_area_library(cli
   bench.cc
   build_info.cc
   campaign.cc
+  commonroad_benchmark.cc
   compare.cc
   compare_json.cc
   compare_request.cc

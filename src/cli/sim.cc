@@ -6,7 +6,7 @@
 #include <cstdio>
 #include <iostream>
 
-#include "dtmpc/commonroad/judge.h"
+#include "dtmpc/commonroad/run_judge.h"
 #include "dtmpc/dds/dds_sim.h"
 #include "dtmpc/io/atomic_file.h"
 #include "dtmpc/runlog/run_log.h"

@@ -9,6 +9,7 @@ dtmpc_area_library(ocp
   ocp_builder_linear_kinematic.cc
   ocp_builder_point_mass.cc
   ocp_problem.cc
+  plan_distance.cc
   scene.cc
   single_shooting.cc
   weighted_cost.cc

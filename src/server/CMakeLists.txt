@@ -16,5 +16,5 @@ dtmpc_area_library(server
   static_routes.cc
 )
 target_link_libraries(dtmpc_server
-  PUBLIC dtmpc_scenario PkgConfig::HTTPLIB Threads::Threads
+  PUBLIC dtmpc_eval dtmpc_scenario PkgConfig::HTTPLIB Threads::Threads
   PRIVATE dtmpc_commonroad dtmpc_core dtmpc_io dtmpc_runlog dtmpc_sim dtmpc_solvers)

@@ -1,7 +1,7 @@
 // Goal region, recorded trajectories and the CommonRoad collision verdict
-// (sim/goal.h, sim/world.h, commonroad/judge.h).
+// (sim/goal.h, sim/world.h, commonroad/run_judge.h).
 
-#include "dtmpc/commonroad/judge.h"
+#include "dtmpc/commonroad/run_judge.h"
 
 #include <cmath>
 #include <numbers>

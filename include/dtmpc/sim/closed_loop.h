@@ -82,7 +82,7 @@ struct RunSummary {
   std::string goal_note;
   /// CommonRoad scenarios (Scenario::commonroad): no overlap of the ego's
   /// rectangle with a recorded obstacle at any time step, judged as
-  /// CommonRoad would (commonroad/judge.h judge_commonroad(), which the
+  /// CommonRoad would (commonroad/run_judge.h judge_commonroad(), which the
   /// reporters of a run call: the closed loop leaves these unset). Unset when
   /// not a CommonRoad scenario (note empty) or when it cannot be judged (the
   /// note says why).
@@ -209,7 +209,7 @@ RunResult run_closed_loop(const Scenario& scenario, const ProgressCallback& prog
 
 /// Summary metrics of a run (RunResult::summary), from its ticks and steps
 /// (without the goal and CommonRoad verdicts, which need the scenario:
-/// judge_goal_of() and commonroad/judge.h judge_commonroad()).
+/// judge_goal_of() and commonroad/run_judge.h judge_commonroad()).
 RunSummary summarize(const RunResult& run);
 
 /// The executed ego motion of `run`: its initial state and every tick.
