@@ -1,14 +1,13 @@
 // Goal region, recorded trajectories and the CommonRoad collision verdict
 // (sim/goal.h, sim/world.h, commonroad/run_judge.h).
 
-#include "dtmpc/commonroad/run_judge.h"
-
 #include <cmath>
 #include <numbers>
 
 #include <gtest/gtest.h>
 
 #include "dtmpc/commonroad/import.h"
+#include "dtmpc/commonroad/run_judge.h"
 #include "dtmpc/scenario/scenario_loader.h"
 #include "dtmpc/sim/goal.h"
 #include "dtmpc/sim/world.h"

@@ -25,6 +25,7 @@
 #include "dtmpc/solvers/solver.h"
 
 #include "ocp/ocp_test_util.h"
+#include <unistd.h>
 
 namespace dtmpc {
 namespace {
@@ -133,7 +134,9 @@ TEST(IpoptOcp, IpoptDerivativeCheckerFindsNoErrors) {
                                          testing::initial_state_of(guess), guess);
   MultipleShootingNlp nlp(p);
 
-  const std::string log = ::testing::TempDir() + "dtmpc_ipopt_derivative_checker.txt";
+  // One file per process: the test may run in several builds at once.
+  const std::string log = ::testing::TempDir() + "dtmpc_ipopt_derivative_checker_" +
+                          std::to_string(::getpid()) + ".txt";
   std::remove(log.c_str());
   IpoptOptions io;
   io.string_options["derivative_test"] = "second-order";
