@@ -355,7 +355,7 @@ test('a reconnect resumes the stream without gaps or duplicates', async () => {
   assert.equal(got.liveDup, 0, 'the server resent nothing the page had');
 });
 
-test('the scenario picker lists the CommonRoad .xml scenarios; picking one plans its conversion', async () => {
+test('the scenario picker lists the CommonRoad .xml scenarios of both formats; picking one plans its conversion', async () => {
   await page.locator('#tabs button[data-tab=editor]').click();
   const name = 'ZAM_Tutorial-1_1_T-1';
   const xml = path.join(REPO, 'scenarios/commonroad', `${name}.xml`);
@@ -363,7 +363,8 @@ test('the scenario picker lists the CommonRoad .xml scenarios; picking one plans
     .map((o) => ({ value: o.value, format: o.dataset.format, text: o.textContent })));
   const files = fs.readdirSync(path.dirname(xml)).filter((f) => f.endsWith('.xml')).map((f) => f.slice(0, -4)).sort();
   assert.deepEqual(options.filter((o) => o.format === 'commonroad').map((o) => o.value).sort(), files);
-  assert.match(options.find((o) => o.value === name).text, /CommonRoad \.xml/);
+  assert.match(options.find((o) => o.value === name).text, /CommonRoad 2020a \.xml/);
+  assert.match(options.find((o) => o.value === 'DEU_A9-3_1_T-1').text, /CommonRoad 2018b \.xml/);
   const before = await app(() => window.dtmpc.views.editor.runId);
   await page.locator('[data-testid=scenario-select]').selectOption(name);
   await waitFor(([name, before]) => {
