@@ -14,6 +14,7 @@
 #include "dtmpc/commonroad/occupancy.h"
 #include "dtmpc/route/route.h"
 #include "dtmpc/scenario/scenario_loader.h"
+#include "dtmpc/sim/goal.h"
 
 #include "lanelet_network.h"
 
@@ -35,6 +36,13 @@ std::string joined(const std::vector<std::string>& ids, const char* sep = ", ") 
 }
 
 json point_json(const Eigen::Vector2d& p) { return json::array({p.x(), p.y()}); }
+
+// Length over which the ego route moves sideways to pass through the goal
+// region's centre [m].
+constexpr double kGoalBlendM = 30.0;
+// Slack on a goal's orientation interval when choosing the goal's lanelets
+// by their direction [rad] (20 degrees).
+constexpr double kGoalHeadingSlackRad = 0.35;
 
 // Distance from p to the polyline [m].
 double polyline_distance(const Eigen::Vector2d& p, const std::vector<Eigen::Vector2d>& line) {
@@ -221,15 +229,65 @@ class Importer {
     };
     for (const GoalState& g : pp.goals) {
       add(g.lanelets);
+      // Where the goal gives an orientation, the lanelets driven in it (as
+      // the goal's own heading interval, widened by kGoalHeadingSlackRad):
+      // a goal polygon over an intersection lies on crossing lanelets too.
+      auto on = [&](const Eigen::Vector2d& p) {
+        std::vector<std::string> ids = net_.containing(p);
+        if (!g.orientation_rad) return ids;
+        std::vector<std::string> aligned;
+        for (const std::string& id : ids) {
+          const double dir = net_.direction_at(id, p);
+          const std::array<double, 2> wide = {g.orientation_rad->lo - kGoalHeadingSlackRad,
+                                              g.orientation_rad->hi + kGoalHeadingSlackRad};
+          if (angle_in_interval(dir, wide)) aligned.push_back(id);
+        }
+        return aligned.empty() ? ids : aligned;
+      };
       for (const Region& r : regions_of(g.shape)) {
         if (r.kind == Region::Kind::kCircle) {
-          add(net_.containing(r.center));
+          add(on(r.center));
           continue;
         }
-        add(net_.containing(polygon_centroid(r.vertices)));
-        for (const Eigen::Vector2d& p : r.vertices) add(net_.containing(p));
+        add(on(polygon_centroid(r.vertices)));
+        for (const Eigen::Vector2d& p : r.vertices) add(on(p));
       }
     }
+    return out;
+  }
+
+  // The route shifted sideways over its last kGoalBlendM before the goal so
+  // that it passes through the centre of the first goal state's first region
+  // (a goal region is where the recorded vehicle was, not always the lane's
+  // centre), by at most the corridor: the shifted route stays where the ego
+  // may drive. Unchanged when the centre is within 0.3 m of it, behind the
+  // ego or beyond the route's end.
+  std::vector<Eigen::Vector2d> through_goal(std::vector<Eigen::Vector2d> v,
+                                            const PlanningProblem& pp, double s_ego) {
+    const GoalState& g = pp.goals.front();
+    if (g.shape.empty() || v.size() < 3) return v;
+    const Region r = region_of(g.shape.front());
+    const Eigen::Vector2d c =
+        r.kind == Region::Kind::kCircle ? r.center : polygon_centroid(r.vertices);
+    const Route route(v);
+    const FrenetPoint f = route.cartesian_to_frenet(c.x(), c.y());
+    if (std::abs(f.d) < 0.3 || f.s <= s_ego + 1.0 || f.s >= route.length()) return v;
+    const double shift = std::clamp(f.d, -corridor_m_, corridor_m_);
+    const double blend = std::min(kGoalBlendM, f.s - s_ego);
+    std::vector<double> arc = {0.0};
+    for (std::size_t i = 1; i < v.size(); ++i) arc.push_back(arc.back() + (v[i] - v[i - 1]).norm());
+    std::vector<Eigen::Vector2d> out = v;
+    for (std::size_t i = 0; i < v.size(); ++i) {
+      const Eigen::Vector2d t =
+          (v[std::min(i + 1, v.size() - 1)] - v[i == 0 ? 0 : i - 1]).normalized();
+      const double x = std::clamp((arc[i] - (f.s - blend)) / blend, 0.0, 1.0);
+      const double w = x * x * x * (10.0 + x * (-15.0 + 6.0 * x));  // C2 smootherstep
+      out[i] = v[i] + w * shift * Eigen::Vector2d(-t.y(), t.x());
+    }
+    warn(g.position_line,
+         "the goal region's centre lies " + fixed(std::abs(f.d)) + " m " +
+             (f.d > 0 ? "left" : "right") + " of the lanes' centre: the ego route moves " +
+             fixed(std::abs(shift)) + " m towards it over the " + fixed(blend, 0) + " m before it");
     return out;
   }
 
@@ -308,12 +366,19 @@ class Importer {
                                                ", which dtmpc does not model");
       }
     }
-    const std::vector<Eigen::Vector2d> vertices = net_.centerline(path);
-    ego_vertices_ = vertices;
+    std::vector<Eigen::Vector2d> vertices = net_.centerline(path);
     corridor_m_ = std::max(kMinCorridorM, net_.narrowest_half_width(path) -
                                               0.5 * kEgoVehicle.width_m - kCorridorMarginM);
+    // The ego lies on the path's first lanelet: its position along the route
+    // is sought there (a route that returns to its start, a lap, passes the
+    // start twice).
+    const double s_hint = net_.fraction_along(path.front().lanelet, pp.position) *
+                          net_.lanelet(path.front().lanelet).length();
+    if (positioned) vertices = through_goal(vertices, pp, s_hint);
+    ego_vertices_ = vertices;
     const std::string id = add_route(path, vertices, "", &ego_route_length_);
-    const FrenetPoint f = Route(vertices).cartesian_to_frenet(pp.position.x(), pp.position.y());
+    const FrenetPoint f =
+        Route(vertices).cartesian_to_frenet(pp.position.x(), pp.position.y(), s_hint);
     (*doc)["ego"] = {{"s_m", std::clamp(f.s, 0.0, ego_route_length_)},
                      {"d_m", f.d},
                      {"speed_mps", pp.velocity_mps},

@@ -169,6 +169,11 @@ std::pair<std::string, double> LaneletNetwork::nearest(const Eigen::Vector2d& p)
   return best;
 }
 
+double LaneletNetwork::direction_at(const std::string& id, const Eigen::Vector2d& p) const {
+  const Polyline c(lanelet(id).centerline());
+  return c.heading_at(c.project(p).first);
+}
+
 double LaneletNetwork::fraction_along(const std::string& id, const Eigen::Vector2d& p) const {
   return Polyline(lanelet(id).centerline()).project(p).first;
 }

@@ -58,6 +58,10 @@ class LaneletNetwork {
   std::vector<std::string> containing(const Eigen::Vector2d& p,
                                       std::optional<double> heading_rad = std::nullopt) const;
 
+  /// The direction [rad] of the lanelet's centerline at the foot of the
+  /// perpendicular from `p`.
+  double direction_at(const std::string& lanelet, const Eigen::Vector2d& p) const;
+
   /// The lanelet whose centerline passes closest to `p`, and that distance.
   std::pair<std::string, double> nearest(const Eigen::Vector2d& p) const;
 

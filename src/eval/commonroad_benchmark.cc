@@ -44,13 +44,14 @@ json finite_or_null(double v) { return std::isfinite(v) ? json(v) : json(nullptr
 
 // Where the ego's run ended along its route relative to the goal: the
 // smallest route position of the goal's regions (nullopt without a
-// position).
+// position), sought near the route's end, where the import ends it (a lap
+// passes the goal at its start too).
 std::optional<double> goal_start_s(const Scenario& s) {
   if (!s.goal) return std::nullopt;
   const Route& route = *s.route(s.ego.route).route;
   std::optional<double> best;
   auto see = [&](const Eigen::Vector2d& p) {
-    const FrenetPoint f = route.cartesian_to_frenet(p.x(), p.y());
+    const FrenetPoint f = route.cartesian_to_frenet(p.x(), p.y(), route.length(), 200.0);
     best = best ? std::min(*best, f.s) : f.s;
   };
   for (const GoalState& g : s.goal->states) {

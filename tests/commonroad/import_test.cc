@@ -8,6 +8,7 @@
 
 #include <gtest/gtest.h>
 
+#include "dtmpc/commonroad/vehicle_parameters.h"
 #include "dtmpc/route/route.h"
 #include "dtmpc/scenario/scenario_loader.h"
 
@@ -129,7 +130,12 @@ TEST(ImportCommonRoad, HighwayTimeWindowAndAllObstacles) {
   EXPECT_EQ(s.agents.size(), 22u);
   ASSERT_TRUE(s.goal && s.goal->states.front().time_s);
   EXPECT_NEAR((*s.goal->states.front().time_s)[1], s.config.loop.duration_s, 1e-12);
-  EXPECT_TRUE(s.commonroad->import_warnings.empty());
+  // Nothing read over; the one warning: the route moves towards the goal
+  // region's centre (the recorded vehicle's place in its lane).
+  ASSERT_EQ(s.commonroad->import_warnings.size(), 1u);
+  EXPECT_NE(s.commonroad->import_warnings[0].find("the goal region's centre lies"),
+            std::string::npos)
+      << s.commonroad->import_warnings[0];
 }
 
 TEST(ImportCommonRoad, TheDocumentRoundTripsThroughTheLoader) {
@@ -172,6 +178,30 @@ TEST(ImportCommonRoad, AGoalOnTheNeighbourLaneGivesALaneChange) {
   // The goal is lanelet 2's polygon; the run lasts to the end of the window.
   EXPECT_EQ(s.goal->states.front().polygons.front().size(), 4u);
   EXPECT_DOUBLE_EQ(s.config.loop.duration_s, 6.0);
+}
+
+TEST(ImportCommonRoad, TheRouteMovesTowardsAGoalRegionOffTheLanesCentre) {
+  // A goal rectangle centred 0.75 m left of the ego lane's centre (y = -1.75)
+  // at x = 80: the route ends 0.75 m left, capped at the corridor
+  // (1.75 - 1.674 / 2 - 0.25 = 0.663 m), and is the centerline before the
+  // 30 m blend.
+  const std::string goal =
+      "<position><rectangle><length>4</length><width>2</width><orientation>0</orientation>"
+      "<center><x>80</x><y>-1.0</y></center></rectangle></position><time><intervalStart>0"
+      "</intervalStart><intervalEnd>60</intervalEnd></time>";
+  const ImportResult r =
+      import_document(read_document_text(two_lane_document("", goal), "offset.xml"));
+  const Scenario s = scenario_from_json(r.scenario, builtin_defaults(), "offset.xml");
+  const Route& route = *s.route(s.ego.route).route;
+  const double corridor = 1.75 - 0.5 * kFordEscort.width_m - kCorridorMarginM;
+  EXPECT_NEAR(route.vertices().back().y(), -1.75 + corridor, 1e-6);
+  EXPECT_NEAR(route.frenet_to_cartesian(route.cartesian_to_frenet(40, -1.75).s, 0.0).y(), -1.75,
+              1e-6);
+  const FrenetPoint at_goal = route.cartesian_to_frenet(80, -1.0);
+  EXPECT_NEAR(route.frenet_to_cartesian(at_goal.s, 0.0).y(), -1.75 + corridor, 1e-3);
+  EXPECT_TRUE(any_contains(r.warnings,
+                           "the goal region's centre lies 0.75 m left of the lanes' "
+                           "centre: the ego route moves 0.66 m towards it"));
 }
 
 TEST(ImportCommonRoad, AGoalLaneletNoPathReachesIsAnErrorWithTheLine) {

@@ -7,8 +7,11 @@
 //   - ego: the planning problem's initial state (position, orientation,
 //     velocity); its route is the lanelet path from the lanelet it starts on
 //     to the goal's lanelets (successors, lane changes where the goal needs
-//     them), the centerline the mean of the left and right bounds. A goal
-//     without a position follows successors, straight through intersections.
+//     them; a goal with an orientation on the lanelets driven in it), the
+//     centerline the mean of the left and right bounds, moved sideways over
+//     its last 30 m before the goal to pass through the goal region's centre
+//     (by at most the corridor). A goal without a position follows
+//     successors, straight through intersections.
 //     The lanelet path has the fewest lane changes, then the shortest
 //     length, as CommonRoad's route planner chooses it.
 //   - obstacles: their shapes covered by boxes (commonroad/covering.h), one
@@ -71,9 +74,9 @@ struct ImportOptions {
 /// diagonal (2.3 m) it cannot reach them. The judge still checks them.
 inline constexpr double kStaticRelevanceM = 10.0;
 /// Room kept between the ego's side and the lane's edge by the corridor [m]:
-/// the corners of a vehicle 0.07 rad off its reference heading reach 0.15 m
+/// the corners of a vehicle 0.1 rad off its reference heading reach 0.21 m
 /// beyond its sides.
-inline constexpr double kCorridorMarginM = 0.15;
+inline constexpr double kCorridorMarginM = 0.25;
 /// The narrowest corridor an import sets [m].
 inline constexpr double kMinCorridorM = 0.2;
 
