@@ -9,8 +9,7 @@
 # OUT/<planner> (default OUT = commonroad-benchmark-runs). Usage, from the
 # repository root, after a build:
 #   bash scripts/commonroad-benchmark.sh path/to/dtmpc [--jobs N] [--out OUT] PATH...
-# e.g. bash scripts/commonroad-benchmark.sh build/ci/src/dtmpc --jobs 2 \
-#        ../shared/data/commonroad-exercise ../shared/data/commonroad
+# e.g. bash scripts/commonroad-benchmark.sh build/ci/src/dtmpc --jobs 2 EXERCISE_DIR SAMPLES_DIR
 # With --doc-only the runs are not made: the doc is regenerated from
 # docs/data/commonroad-benchmark/.
 set -euo pipefail

@@ -259,9 +259,16 @@ json benchmark_summary(const BenchmarkConfig& config, const std::vector<json>& r
     json row = {{"name", r.value("name", "?")}, {"category", cat}};
     for (const char* k :
          {"version", "obstacles", "collision_free", "goal_reached", "ks_feasible", "on_road",
-          "min_gap_m", "max_decel_mps2", "solve_ms_median", "solve_ms_max", "reason"}) {
+          "min_gap_m", "max_decel_mps2", "solve_ms_median", "solve_ms_max"}) {
       if (r.contains(k)) row[k] = r[k];
     }
+    // The reason names the file without its folder (the summary is shared).
+    std::string reason = r.value("reason", "");
+    const std::string folder = fs::path(r.value("file", "")).parent_path().string() + "/";
+    for (std::size_t at; folder.size() > 1 && (at = reason.find(folder)) != std::string::npos;) {
+      reason.erase(at, folder.size());
+    }
+    if (!reason.empty()) row["reason"] = reason;
     rows.push_back(std::move(row));
   }
   const int n = static_cast<int>(records.size());

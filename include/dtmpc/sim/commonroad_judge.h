@@ -1,12 +1,15 @@
 #pragma once
 // A run judged as CommonRoad's own tools judge a solution
-// (commonroad_dc.feasibility.solution_checker.obstacle_collision): the ego is
-// a rectangle of the vehicle's length and width centred on its position and
-// turned by its heading, every obstacle is its recorded shape at its recorded
-// pose, and they collide when they overlap (touching counts) at the same time
-// step. Obstacles are taken from the scenario's recorded ground truth —
-// standing agents and recorded trajectories, present only within their
-// recording — never from dtmpc's perception or predictions.
+// (commonroad_dc.feasibility.solution_checker.obstacle_collision), on the
+// scenario alone: the ego is a rectangle of the vehicle's length and width
+// centred on its position and turned by its heading, every obstacle the
+// agents' boxes at their recorded poses (the import's cover of its shape:
+// exact for rectangles, commonroad/covering.h), and they collide when they
+// overlap (touching counts) at the same time step. Obstacles are taken from
+// the scenario's recorded ground truth — standing agents and recorded
+// trajectories, present only within their recording — never from dtmpc's
+// perception or predictions. The judge on the file's exact shapes, the road
+// and the KS model is commonroad/judge.h (dtmpc commonroad-benchmark).
 
 #include <optional>
 #include <string>
