@@ -400,7 +400,7 @@ test('the scenario picker lists the CommonRoad .xml scenarios; picking one plans
     .map((o) => ({ value: o.value, format: o.dataset.format, text: o.textContent })));
   const files = fs.readdirSync(path.dirname(xml)).filter((f) => f.endsWith('.xml')).map((f) => f.slice(0, -4)).sort();
   assert.deepEqual(options.filter((o) => o.format === 'commonroad').map((o) => o.value).sort(), files);
-  assert.match(options.find((o) => o.value === name).text, /CommonRoad \.xml/);
+  assert.match(options.find((o) => o.value === name).text, /CommonRoad (2018b|2020a) \.xml/);
   const before = await app(() => window.dtmpc.views.editor.runId);
   await page.locator('[data-testid=scenario-select]').selectOption(name);
   await waitFor(([name, before]) => {
