@@ -9,3 +9,6 @@ target_compile_definitions(
           DTMPC_COMMONROAD_DIR="${PROJECT_SOURCE_DIR}/scenarios/commonroad"
           DTMPC_COMMONROAD_FIXTURES="${PROJECT_SOURCE_DIR}/tests/commonroad/fixtures")
 add_dependencies(commonroad_benchmark_test dtmpc)
+
+# The backend race (eval/solution_race.h): closed loops on scenarios/, seconds each.
+dtmpc_test(eval_solution_race_test solution_race_test.cc)
