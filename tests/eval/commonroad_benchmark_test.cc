@@ -68,7 +68,9 @@ TEST(BenchmarkSummary, CountsRatesAndCategories) {
       {{"name", "c"},
        {"category", "refused"},
        {"imported", false},
-       {"has_planning_problem", false}},
+       {"has_planning_problem", false},
+       {"file", "/data/set/c.xml"},
+       {"reason", "/data/set/c.xml:3: the file has no <planningProblem>"}},
       {{"name", "d"},
        {"category", "timeout"},
        {"imported", false},
@@ -82,7 +84,9 @@ TEST(BenchmarkSummary, CountsRatesAndCategories) {
   EXPECT_EQ(s["timeouts"], 1);
   EXPECT_EQ(s["by_category"]["rear-ended"], 1);
   EXPECT_EQ(s["by_category"]["hit ahead"], 0);
-  EXPECT_EQ(s["rows"][2]["reason"], "c.xml:3: the file has no <planningProblem>");  // no folder
+  // The reason names the file without its folder.
+  EXPECT_EQ(s["rows"][2]["reason"].get<std::string>(),
+            "c.xml:3: the file has no <planningProblem>");
   const std::string md = benchmark_summary_md(s);
   EXPECT_NE(md.find("| dt | 4 | 3 | 2 (50.0 %) | 1 | 33.3 % | 0 | 1 |"), std::string::npos) << md;
 }
