@@ -21,6 +21,7 @@ packages=(
   nlohmann-json3-dev     # nlohmann-json
   libtinyxml2-dev        # tinyxml2: the XML parser of the CommonRoad import (src/commonroad)
   libxml2-utils          # xmllint: the test validating CommonRoad solution files against an XSD
+  python3-jsonschema     # scripts/validate-json.py: the run log against docs/schema (CTest)
   libgtest-dev libgmock-dev  # GoogleTest
   libbenchmark-dev       # Google Benchmark
   slurm-wlm munge        # Slurm + munge: dtmpc campaign --slurm; the test starts a one-node cluster

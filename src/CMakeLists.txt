@@ -27,6 +27,7 @@ add_library(dtmpc_lib
   planner/planner.cc
   planner/planning_scene.cc
   planner/prediction.cc
+  planner/replan_record.cc
   planner/weight_override.cc
   planner/warm_start.cc
   planner/z_plan.cc

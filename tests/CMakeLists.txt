@@ -8,6 +8,25 @@ function(dtmpc_test name)
   gtest_discover_tests(${name} TEST_PREFIX "${name}." DISCOVERY_TIMEOUT 60)
 endfunction()
 
+# The sample run log the page's tests read (web/test), written by the build with `dtmpc run` in
+# the iterations budget mode (the same file on every machine) whenever dtmpc or the scenario
+# changes; the run-log schema test validates it too.
+set(DTMPC_SAMPLE_RUN ${PROJECT_BINARY_DIR}/tests/data/sample_run.json CACHE INTERNAL
+    "the build's sample run log")
+add_custom_command(
+  OUTPUT ${DTMPC_SAMPLE_RUN}
+  COMMAND ${CMAKE_COMMAND} -E make_directory ${PROJECT_BINARY_DIR}/tests/data
+  COMMAND $<TARGET_FILE:dtmpc> run phantom_cleared --deterministic --quiet
+          --set loop.duration_s=3.0 --out ${DTMPC_SAMPLE_RUN}
+  DEPENDS dtmpc ${PROJECT_SOURCE_DIR}/scenarios/phantom_cleared.json
+          ${PROJECT_SOURCE_DIR}/scenarios/defaults.json
+  COMMENT "tests: the sample run log (dtmpc run phantom_cleared --deterministic, 3 s)"
+  VERBATIM)
+add_custom_target(dtmpc_sample_run ALL DEPENDS ${DTMPC_SAMPLE_RUN})
+
+# Debian's python3 with python3-jsonschema (scripts/install-deps.sh) checks JSON Schemas.
+find_program(DTMPC_PYTHON3 python3 PATHS /usr/bin NO_DEFAULT_PATH REQUIRED)
+
 # One directory per area, mirroring include/dtmpc/<area>/.
 foreach(area IN ITEMS deps uncertainty safety costs route vehicle ocp solvers environment planner sim scenario commonroad campaign io cli plot results dds layering server)
   if(EXISTS ${CMAKE_CURRENT_SOURCE_DIR}/${area}/CMakeLists.txt)

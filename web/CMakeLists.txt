@@ -40,10 +40,12 @@ add_custom_target(dtmpc_web ALL DEPENDS ${CMAKE_CURRENT_BINARY_DIR}/web-build.st
 if(DTMPC_BUILD_TESTS)
   file(GLOB web_unit_tests CONFIGURE_DEPENDS ${web_dir}/test/unit/*.test.mjs)
   add_test(NAME web.unit COMMAND ${DTMPC_NODE} --test ${web_unit_tests} WORKING_DIRECTORY ${web_dir})
+  # Both read the build's sample run log (tests/CMakeLists.txt: dtmpc_sample_run).
+  set_tests_properties(web.unit PROPERTIES ENVIRONMENT "DTMPC_SAMPLE_RUN=${DTMPC_SAMPLE_RUN}")
   # One chromium and one `dtmpc serve --port 0` for all browser tests (see the file).
   add_test(NAME web.browser
            COMMAND ${DTMPC_NODE} --test ${web_dir}/test/browser/dashboard.test.mjs
            WORKING_DIRECTORY ${web_dir})
   set_tests_properties(web.browser PROPERTIES TIMEOUT 900
-                       ENVIRONMENT "DTMPC_BIN=$<TARGET_FILE:dtmpc>")
+                       ENVIRONMENT "DTMPC_BIN=$<TARGET_FILE:dtmpc>;DTMPC_SAMPLE_RUN=${DTMPC_SAMPLE_RUN}")
 endif()

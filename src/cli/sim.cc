@@ -106,7 +106,7 @@ int sim_command(int argc, char** argv, int first) {
     write_file_atomically(*out, csv);
   }
   if (const auto out = p.maybe("out")) {
-    write_file_atomically(*out, run_to_json(scenario, run).dump(1) + "\n");
+    write_file_atomically(*out, run_log_text(scenario, run));
     std::cout << "log written to " << *out << "\n";
   }
   if (g_stop.load()) {

@@ -90,30 +90,36 @@ class SimTransport {
     ego_.write(*m);
   }
 
+  /// A decoded plan: the step to execute and its record as the node sent it.
+  struct Received {
+    PlannerStep step;
+    ReplanRecord record;
+  };
+
   /// Waits until `deadline` for the plan answering the ego state stamped t_s; older plans (and
-  /// stale-input commands for earlier stamps) are dropped. Returns the decoded step, or nullopt
+  /// stale-input commands for earlier stamps) are dropped. Returns the decoded plan, or nullopt
   /// with *why set.
-  std::optional<PlannerStep> wait_plan(double t_s, Clock::time_point deadline,
-                                       const RunConfig& config, std::string* why) {
+  std::optional<Received> wait_plan(double t_s, Clock::time_point deadline, const RunConfig& config,
+                                    std::string* why) {
     // The stamp travels in nanoseconds: the answer is within a microsecond of t_s.
     const double stamp_s = from_stamp(to_stamp(t_s));
-    std::optional<PlannerStep> found;
+    std::optional<Received> found;
     for (;;) {
       plans_.take_all([&](const msg::Plan& m, const dds_sample_info_t&) {
         // The first answer for the stamp is the node's plan for it; anything after it for the
         // same stamp (a stale-input command) is about a silence that followed.
         if (found || std::abs(m.t_s - stamp_s) > 1e-6) return;
-        PlannerStep step;
+        Received plan;
         std::string error;
         const auto t0 = Clock::now();
-        const bool decoded = decode(m, config, &step, nullptr, &error);
+        const bool decoded = decode(m, config, &plan.step, &plan.record, &error);
         decode_ms.add(std::chrono::duration<double, std::milli>(Clock::now() - t0).count());
         if (!decoded) {
           *why = "the node's plan was rejected: " + error;
           found.reset();
           return;
         }
-        found = std::move(step);
+        found = std::move(plan);
       });
       if (found || !why->empty()) return found;
       // A node that leaves the domain (killed, restarted) will not answer: no need to wait for
@@ -203,7 +209,7 @@ RunResult run_dds_simulation(const Scenario& scenario, dds_domainid_t domain,
   while (!sim.done() && !(stop != nullptr && stop->load())) {
     const LoopSimulation::Request& r = sim.begin_replan();
     std::string why;
-    std::optional<PlannerStep> step;
+    std::optional<SimTransport::Received> plan;
     if (!dds.plan_writer_matched()) {
       why = "no dtmpc node on the domain";
       fresh_node = true;
@@ -218,14 +224,14 @@ RunResult run_dds_simulation(const Scenario& scenario, dds_domainid_t domain,
       const double wait_s = cfg.solver.deterministic()
                                 ? std::max(budget + options.plan_margin_s, options.wait_for_node_s)
                                 : budget + options.plan_margin_s;
-      step = dds.wait_plan(r.time_s, Clock::now() + wall(wait_s), cfg, &why);
-      if (step && latency != nullptr && step->summary.status != SolveStatus::kNotRun) {
+      plan = dds.wait_plan(r.time_s, Clock::now() + wall(wait_s), cfg, &why);
+      if (plan && latency != nullptr && plan->step.summary.status != SolveStatus::kNotRun) {
         const double round_trip_ms =
             std::chrono::duration<double, std::milli>(Clock::now() - sent).count();
-        latency->added_ms.add(round_trip_ms - step->replan_ms);
-        latency->samples.push_back({r.time_s, round_trip_ms, step->replan_ms});
+        latency->added_ms.add(round_trip_ms - plan->step.replan_ms);
+        latency->samples.push_back({r.time_s, round_trip_ms, plan->step.replan_ms});
       }
-      if (!step && why.empty()) {
+      if (!plan && why.empty()) {
         why = "no plan from the node within " + fixed(wait_s, 2) + " s";
         fresh_node = true;
       }
@@ -233,18 +239,20 @@ RunResult run_dds_simulation(const Scenario& scenario, dds_domainid_t domain,
     std::vector<double> executed = r.pinned;  // as the planner takes them (its own copy)
     if (!r.x0.empty())
       clip_pinned_at_standstill(r.x0[StateIndex::kV], cfg.ocp.sample_time_s, &executed);
-    if (step && step->pinned != executed) {
+    if (plan && plan->step.pinned != executed) {
       why = "the node planned for other pinned inputs than the vehicle executes";
-      step.reset();
+      plan.reset();
     }
-    if (step) {
+    if (plan) {
       if (was_absent && options.verbose) {
         log << "dtmpc sim: t = " << fixed(r.time_s, 1) << " s: plans from the node again\n";
       }
       fresh_node = false;
       was_absent = false;
-      step->time_s = r.time_s;  // the stamp carried it to the nanosecond; log the sim's own time
-      sim.finish_replan(std::move(*step));
+      plan->step.time_s = r.time_s;  // the stamp carried it to the nanosecond; log the sim's own
+      // The run's replan number, not the node's (a restarted node counts from 0 again).
+      plan->record.index = static_cast<int>(sim.run().steps.size());
+      sim.finish_replan(std::move(plan->step), std::move(plan->record));
     } else {
       if (!was_absent && options.verbose) {
         log << "dtmpc sim: t = " << fixed(r.time_s, 1) << " s: " << why

@@ -13,6 +13,7 @@
 #include "dtmpc/dds/topics.h"
 #include "dtmpc/planner/command_queue.h"
 #include "dtmpc/planner/replan_deadline.h"
+#include "dtmpc/planner/replan_record.h"
 #include "dtmpc/planner/weight_override.h"
 #include "dtmpc/solvers/backend_registry.h"
 
@@ -450,9 +451,10 @@ void PlannerNode::Impl::command_z_plan(const std::string& reason) {
 void PlannerNode::Impl::publish(const PlannerStep& step) {
   const RunConfig& cfg = scenario->config;
   const Clock::time_point t0 = Clock::now();
+  const ReplanRecord record = make_replan_record(step, index++, cfg);  // for the Plan and views
   {
     OwnedSample<msg::Plan> m;
-    encode(step, index++, nx, cfg, opt.frame_id, m.get());
+    encode(step, record, nx, opt.frame_id, m.get());
     plan_writer.write(*m);
   }
   const Clock::time_point t1 = Clock::now();
@@ -480,7 +482,7 @@ void PlannerNode::Impl::publish(const PlannerStep& step) {
     z_path_writer.write(*path);
   }
   OwnedSample<msg::MarkerArray> markers;
-  encode_markers(step, cfg, opt.frame_id, markers.get());
+  encode_markers(step, record, cfg, opt.frame_id, markers.get());
   markers_writer.write(*markers);
   stats.views_write_ms.add(seconds(Clock::now() - t1) * 1e3);
 }

@@ -4,10 +4,9 @@
 #include <cmath>
 #include <cstdio>
 #include <limits>
+#include <stdexcept>
 
 #include "dtmpc/dds/adapter.h"
-#include "dtmpc/safety/collision_ellipse.h"
-#include "dtmpc/uncertainty/quantile.h"
 
 #include "adapter_checks.h"
 #include "idl_util.h"
@@ -46,37 +45,14 @@ bool parse_status(const std::string& name, SolveStatus* out) {
   return false;
 }
 
-/// The verdict of the run log (the shared evaluator's judgement): ok when accepted and within
-/// the constraint tolerance, with a one-line label.
-struct Verdict {
-  bool ok = false;
-  bool within = false;
-  std::string label;
-};
-Verdict judge(const PlannerStep& p, double tolerance) {
-  const double violation = p.evaluation.max_violation_overall();
-  Verdict v;
-  v.within = violation <= tolerance;
-  v.ok = p.solved && v.within;
-  v.label = "ok";
-  if (!p.solved) {
-    v.label = "rejected: " + (p.note.empty() ? std::string(to_string(p.summary.status)) : p.note);
-  } else if (!v.within) {
-    char buf[96];
-    std::snprintf(buf, sizeof buf, "violation %.1e above the tolerance %.1e", violation, tolerance);
-    v.label = buf;
-  }
-  return v;
-}
-
 }  // namespace
 
 // ---- the plan ----
 
-void encode(const PlannerStep& p, int index, int nx, const RunConfig& config,
-            const std::string& frame_id, msg::Plan* out) {
+void encode(const PlannerStep& p, const ReplanRecord& record, int nx, const std::string& frame_id,
+            msg::Plan* out) {
   out->header = header(p.time_s, frame_id);
-  out->index = index;
+  out->index = record.index;
   out->t_s = p.time_s;
   out->accepted = p.solved;
   out->deadline_missed = p.deadline_missed;
@@ -107,21 +83,17 @@ void encode(const PlannerStep& p, int index, int nx, const RunConfig& config,
   assign_named(out->weights, weights);
   out->decision = dup(p.decision.summary);
   size_t chance = 0;
-  std::map<int, double> crc;  // g_crc per support point: the smallest normalised distance D
-  for (const SafetyRow& r : p.evaluation.safety_rows) {
-    if (r.family == ConstraintFamily::kChance) ++chance;
-    if (r.family != ConstraintFamily::kCollision) continue;
-    auto [it, inserted] = crc.emplace(r.stage, 1.0 - r.value);
-    if (!inserted) it->second = std::min(it->second, 1.0 - r.value);
-  }
+  for (const SafetyRow& r : p.evaluation.safety_rows)
+    chance += r.family == ConstraintFamily::kChance;
   auto margins = resize(out->chance_margins, chance);
   size_t ci = 0;
   for (const SafetyRow& r : p.evaluation.safety_rows) {
     if (r.family == ConstraintFamily::kChance) margins[ci++] = {dup(r.label), r.stage, -r.value};
   }
-  auto dist = resize(out->collision_distance, crc.size());
-  size_t di = 0;
-  for (const auto& [stage, d] : crc) dist[di++] = {stage, d};
+  auto dist = resize(out->collision_distance, record.collision_distance.size());
+  for (size_t i = 0; i < dist.size(); ++i) {
+    dist[i] = {record.collision_distance[i].index, record.collision_distance[i].min_distance};
+  }
   std::vector<std::pair<std::string, double>> viol;
   for (int f = 0; f < kNumConstraintFamilies; ++f) {
     viol.emplace_back(std::string(to_string(static_cast<ConstraintFamily>(f))),
@@ -154,31 +126,38 @@ void encode(const PlannerStep& p, int index, int nx, const RunConfig& config,
   os.objective = s.objective;
   os.max_violation = p.evaluation.max_violation_overall();
   out->t_pin_s = p.time_budget_s;
-  const double tolerance = config.solver.constraint_tolerance;
-  const Verdict v = judge(p, tolerance);
+  const ReplanVerdict& v = record.verdict;
   out->verdict.ok = v.ok;
   out->verdict.label = dup(v.label);
-  out->verdict.total_cost = p.evaluation.total_cost;
+  out->verdict.total_cost = v.total_cost;
   std::vector<std::pair<std::string, double>> cost;
   for (int f = 0; f < kNumCostFamilies; ++f) {
-    cost.emplace_back(std::string(to_string(static_cast<CostFamily>(f))),
-                      p.evaluation.cost_by_family[f]);
+    cost.emplace_back(std::string(to_string(static_cast<CostFamily>(f))), v.cost_by_family[f]);
   }
   assign_named(out->verdict.cost_by_family, cost);
-  out->verdict.max_violation = p.evaluation.max_violation_overall();
-  out->verdict.tolerance = tolerance;
-  out->verdict.within_tolerance = v.within;
-  out->verdict.min_collision_distance = p.evaluation.min_collision_distance;
-  const double quantile = chance_quantile(config.ocp.risk_alpha);
+  out->verdict.max_violation = v.max_violation;
+  out->verdict.tolerance = v.tolerance;
+  out->verdict.within_tolerance = v.within_tolerance;
+  out->verdict.min_collision_distance = v.min_collision_distance;
+  if (record.predictions.size() != p.scene.objects.size()) {
+    throw std::logic_error("encode(Plan): the record has " +
+                           std::to_string(record.predictions.size()) + " predictions for " +
+                           std::to_string(p.scene.objects.size()) + " objects");
+  }
   auto preds = resize(out->predictions, p.scene.objects.size());
   for (size_t i = 0; i < preds.size(); ++i) {
     const ObjectPrediction& ob = p.scene.objects[i];
+    const PredictionRecord& pr = record.predictions[i];
     auto& m = preds[i];
     m.id = dup(ob.id);
     m.existence_probability = ob.existence_probability;
     m.length_m = ob.length_m;
     m.width_m = ob.width_m;
     const size_t n = ob.samples.size();
+    if (pr.sigma_lon_m.size() != n || pr.sigma_lat_m.size() != n || pr.ellipse_m.size() != n) {
+      throw std::logic_error("encode(Plan): the record's prediction " + ob.id +
+                             " has other columns than its " + std::to_string(n) + " samples");
+    }
     auto x = resize(m.x_m, n), y = resize(m.y_m, n), h = resize(m.heading_rad, n),
          v = resize(m.speed_mps, n), cov = resize(m.covariance_m2, 3 * n), s = resize(m.s_m, n),
          d = resize(m.d_m, n), lon = resize(m.sigma_lon_m, n), lat = resize(m.sigma_lat_m, n),
@@ -195,19 +174,18 @@ void encode(const PlannerStep& p, int index, int nx, const RunConfig& config,
       cov[3 * j + 2] = smp.covariance(1, 1);
       s[j] = smp.s_m;
       d[j] = smp.d_m;
-      lon[j] = std::sqrt(std::max(0.0, smp.variance_lon_m2));
-      lat[j] = std::sqrt(std::max(0.0, smp.variance_lat_m2));
+      lon[j] = pr.sigma_lon_m[j];
+      lat[j] = pr.sigma_lat_m[j];
       along[j] = smp.speed_along_mps;
       near[j] = smp.near_route;
       follow[j] = smp.follow;
-      const EllipseObstacle e = occupancy_ellipse(ob, smp, quantile);
-      ell[2 * j] = e.semi_major_m;
-      ell[2 * j + 1] = e.semi_minor_m;
+      ell[2 * j] = pr.ellipse_m[j][0];
+      ell[2 * j + 1] = pr.ellipse_m[j][1];
     }
   }
 }
 
-bool decode(const msg::Plan& in, const RunConfig& config, PlannerStep* out, int* index,
+bool decode(const msg::Plan& in, const RunConfig& config, PlannerStep* out, ReplanRecord* record,
             std::string* error) {
   Check c(error);
   const int N = config.ocp.num_steps;
@@ -284,9 +262,10 @@ bool decode(const msg::Plan& in, const RunConfig& config, PlannerStep* out, int*
     p.evaluation.safety_rows.push_back(
         {ConstraintFamily::kChance, str(r.constraint), r.index, -r.margin_m});
   }
+  ReplanRecord rec;
+  rec.index = in.index;
   for (const auto& r : view(in.collision_distance)) {
-    p.evaluation.safety_rows.push_back(
-        {ConstraintFamily::kCollision, "collision", r.index, 1.0 - r.min_distance});
+    rec.collision_distance.push_back({r.index, r.min_distance});
   }
   for (const auto& v : view(in.max_violation_by_family)) {
     for (int f = 0; f < kNumConstraintFamilies; ++f) {
@@ -322,15 +301,22 @@ bool decode(const msg::Plan& in, const RunConfig& config, PlannerStep* out, int*
   ps.num_constraints = s.constraints;
   ps.objective = s.objective;
   p.time_budget_s = in.t_pin_s;
-  p.evaluation.total_cost = in.verdict.total_cost;
+  ReplanVerdict& verdict = rec.verdict;
+  verdict.ok = in.verdict.ok;
+  verdict.label = str(in.verdict.label);
+  verdict.total_cost = in.verdict.total_cost;
   for (const auto& v : view(in.verdict.cost_by_family)) {
     for (int f = 0; f < kNumCostFamilies; ++f) {
-      if (to_string(static_cast<CostFamily>(f)) == str(v.name)) {
-        p.evaluation.cost_by_family[f] = v.value;
-      }
+      if (to_string(static_cast<CostFamily>(f)) == str(v.name)) verdict.cost_by_family[f] = v.value;
     }
   }
-  p.evaluation.min_collision_distance = in.verdict.min_collision_distance;
+  verdict.max_violation = in.verdict.max_violation;
+  verdict.tolerance = in.verdict.tolerance;
+  verdict.within_tolerance = in.verdict.within_tolerance;
+  verdict.min_collision_distance = in.verdict.min_collision_distance;
+  p.evaluation.total_cost = verdict.total_cost;
+  p.evaluation.cost_by_family = verdict.cost_by_family;
+  p.evaluation.min_collision_distance = verdict.min_collision_distance;
   const auto preds = view(in.predictions);
   for (size_t i = 0; i < preds.size(); ++i) {
     const auto& m = preds[i];
@@ -351,7 +337,11 @@ bool decode(const msg::Plan& in, const RunConfig& config, PlannerStep* out, int*
                     "columns must hold one entry per support point (" + std::to_string(n) +
                         "; covariance_m2 three, ellipse_m two)");
     }
+    PredictionRecord pr;
     for (size_t j = 0; j < n; ++j) {
+      pr.sigma_lon_m.push_back(m.sigma_lon_m._buffer[j]);
+      pr.sigma_lat_m.push_back(m.sigma_lat_m._buffer[j]);
+      pr.ellipse_m.push_back({m.ellipse_m._buffer[2 * j], m.ellipse_m._buffer[2 * j + 1]});
       ObjectPrediction::Sample smp;
       smp.x_m = m.x_m._buffer[j];
       smp.y_m = m.y_m._buffer[j];
@@ -369,9 +359,10 @@ bool decode(const msg::Plan& in, const RunConfig& config, PlannerStep* out, int*
       ob.samples.push_back(smp);
     }
     p.scene.objects.push_back(std::move(ob));
+    rec.predictions.push_back(std::move(pr));
   }
   *out = std::move(p);
-  if (index != nullptr) *index = in.index;
+  *record = std::move(rec);
   return true;
 }
 

@@ -59,6 +59,7 @@ struct PlanFeed::Impl {
   /// Plans taken but not yet forwarded, oldest first, with when they were taken.
   struct Pending {
     PlannerStep step;
+    ReplanRecord record;  ///< as the wire carried it
     PlanSource source;
     std::chrono::steady_clock::time_point taken;
   };
@@ -158,7 +159,7 @@ void PlanFeed::loop() {
     while (!m.pending.empty()) {
       Impl::Pending& p = m.pending.front();
       if (!m.inputs_settled(p.step) && now - p.taken < wait) return;
-      nlohmann::json record = plan_record_to_json(p.step, p.source.index, m.config);
+      nlohmann::json record = plan_record_to_json(p.step, p.record, m.config);
       if (const std::optional<Perception> perception = m.perception_of(p.step)) {
         record["perception"] = perception_record_to_json(*perception, p.step);
       }
@@ -185,11 +186,12 @@ void PlanFeed::loop() {
       p.source.publication = info.publication_handle;
       p.taken = Clock::now();
       std::string error;
-      if (!decode(s, m.config, &p.step, &p.source.index, &error)) {
+      if (!decode(s, m.config, &p.step, &p.record, &error)) {
         ++rejected_;
         if (m.on_reject) m.on_reject("/dtmpc/plan: " + error);
         return;
       }
+      p.source.index = p.record.index;
       m.pending.push_back(std::move(p));
     });
     forward(Clock::now());

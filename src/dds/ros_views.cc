@@ -2,10 +2,10 @@
 
 #include <cmath>
 #include <cstdio>
+#include <stdexcept>
 
 #include "dtmpc/dds/adapter.h"
 #include "dtmpc/safety/collision_ellipse.h"
-#include "dtmpc/uncertainty/quantile.h"
 
 #include "idl_util.h"
 
@@ -79,13 +79,17 @@ void encode_path(const ZPlan& z, double t_s, double sample_time_s, const std::st
   }
 }
 
-void encode_markers(const PlannerStep& p, const RunConfig& config, const std::string& frame_id,
-                    msg::MarkerArray* out) {
+void encode_markers(const PlannerStep& p, const ReplanRecord& record, const RunConfig& config,
+                    const std::string& frame_id, msg::MarkerArray* out) {
+  if (record.predictions.size() != p.scene.objects.size()) {
+    throw std::logic_error("encode_markers: the record has " +
+                           std::to_string(record.predictions.size()) + " predictions for " +
+                           std::to_string(p.scene.objects.size()) + " objects");
+  }
   const OcpOptions& o = config.ocp;
   const double t = p.time_s;
   const int nx = p.x0.empty() ? 0 : static_cast<int>(p.x0.size());
   const EgoCircles circles = EgoCircles::covering(o.vehicle.length_m, o.vehicle.width_m);
-  const double quantile = chance_quantile(o.risk_alpha);
   size_t count = 1 + 2 * p.scene.objects.size() + 2 * p.plan.num_branches() + 1;
   if (nx > 0) count += 3;
   auto markers = resize(out->markers, count);
@@ -116,12 +120,11 @@ void encode_markers(const PlannerStep& p, const RunConfig& config, const std::st
     line.scale.x = 0.1;
     line.color = kObject;
     line.color.a = 0.5f;
-    if (ob.samples.empty()) continue;
+    if (ob.samples.empty() || record.predictions[i].ellipse_m.empty()) continue;
     const ObjectPrediction::Sample& s0 = ob.samples[0];
-    const EllipseObstacle ell = occupancy_ellipse(ob, s0, quantile);
+    const std::array<double, 2>& ell = record.predictions[i].ellipse_m[0];
     e.pose = {{s0.x_m, s0.y_m, 0.0}, yaw_quaternion(s0.heading_rad)};
-    e.scale = {2.0 * (ell.semi_major_m + o.ellipse_epsilon_m),
-               2.0 * (ell.semi_minor_m + o.ellipse_epsilon_m), 0.05};
+    e.scale = {2.0 * (ell[0] + o.ellipse_epsilon_m), 2.0 * (ell[1] + o.ellipse_epsilon_m), 0.05};
     e.color = kObject;
     e.color.a = static_cast<float>(0.15 + 0.6 * ob.existence_probability);
     auto pts = resize(line.points, ob.samples.size());

@@ -5,6 +5,7 @@
 #include <cstdio>
 #include <map>
 #include <sstream>
+#include <stdexcept>
 
 #include "dtmpc/safety/collision_ellipse.h"
 #include "dtmpc/scenario/scenario_loader.h"
@@ -97,32 +98,21 @@ nlohmann::json truth_to_json(const ReplanContext& c) {
   return {{"ego", state_to_json(c.ego, c.ego_s_m)}, {"agents", agents}};
 }
 
-/// The shared evaluator's judgement of a replan (evaluate_plan, the same for
-/// every backend): ok when the plan was accepted and its largest constraint
-/// violation is within solver.constraint_tolerance; `label` says it in words.
-nlohmann::json verdict_to_json(const PlannerStep& p, double tolerance) {
-  const double violation = p.evaluation.max_violation_overall();
-  const bool within = violation <= tolerance;
-  std::string label = "ok";
-  if (!p.solved) {
-    label = "rejected: " + (p.note.empty() ? std::string(to_string(p.summary.status)) : p.note);
-  } else if (!within) {
-    char buf[96];
-    std::snprintf(buf, sizeof buf, "violation %.1e above the tolerance %.1e", violation, tolerance);
-    label = buf;
-  }
+/// The record's verdict (make_replan_record: the shared evaluator's judgement, the same for
+/// every backend).
+nlohmann::json verdict_to_json(const ReplanVerdict& v) {
   nlohmann::json cost = nlohmann::json::object();
   for (int f = 0; f < kNumCostFamilies; ++f) {
-    cost[std::string(to_string(static_cast<CostFamily>(f)))] = num(p.evaluation.cost_by_family[f]);
+    cost[std::string(to_string(static_cast<CostFamily>(f)))] = num(v.cost_by_family[f]);
   }
-  return {{"ok", p.solved && within},
-          {"label", label},
-          {"total_cost", num(p.evaluation.total_cost)},
+  return {{"ok", v.ok},
+          {"label", v.label},
+          {"total_cost", num(v.total_cost)},
           {"cost_by_family", cost},
-          {"max_violation", num(violation)},
-          {"tolerance", num(tolerance)},
-          {"within_tolerance", within},
-          {"min_collision_distance", num(p.evaluation.min_collision_distance)}};
+          {"max_violation", num(v.max_violation)},
+          {"tolerance", num(v.tolerance)},
+          {"within_tolerance", v.within_tolerance},
+          {"min_collision_distance", num(v.min_collision_distance)}};
 }
 
 /// Per predicted object, columns over the support points 0..N (what the
@@ -130,28 +120,38 @@ nlohmann::json verdict_to_json(const PlannerStep& p, double tolerance) {
 /// projection on the ego route (eq:cartesian2frenet) with the projected
 /// standard deviations (eq:projection), whether that projection is used
 /// (near_route, 1/0), and the semi-axes [major along heading_rad, minor] of
-/// the occupancy ellipse of g_crc (occupancy_ellipse()); the ellipse of
-/// eq:collision_ellipse adds world.ellipse_epsilon_m to both. Written with
+/// the occupancy ellipse of g_crc (the record's, PredictionRecord); the ellipse
+/// of eq:collision_ellipse adds world.ellipse_epsilon_m to both. Written with
 /// kPredictionSignificantDigits: a prediction is uncertain by sigma >= the
 /// sensor's (0.2 m by default), 5 digits resolve 1 cm up to 999 m.
-nlohmann::json predictions_to_json(const OcpScene& scene, const OcpOptions& o) {
-  const double quantile = chance_quantile(o.risk_alpha);
+nlohmann::json predictions_to_json(const OcpScene& scene, const ReplanRecord& record) {
+  if (record.predictions.size() != scene.objects.size()) {
+    throw std::logic_error("replan record: " + std::to_string(record.predictions.size()) +
+                           " predictions for " + std::to_string(scene.objects.size()) + " objects");
+  }
   auto p = [](double v) { return log_number(v, kPredictionSignificantDigits); };
   nlohmann::json out = nlohmann::json::array();
-  for (const ObjectPrediction& ob : scene.objects) {
+  for (size_t o = 0; o < scene.objects.size(); ++o) {
+    const ObjectPrediction& ob = scene.objects[o];
+    const PredictionRecord& pr = record.predictions[o];
+    const size_t n = ob.samples.size();
+    if (pr.sigma_lon_m.size() != n || pr.sigma_lat_m.size() != n || pr.ellipse_m.size() != n) {
+      throw std::logic_error("replan record: prediction " + ob.id + " has other columns than " +
+                             std::to_string(n) + " samples");
+    }
     nlohmann::json x = nlohmann::json::array(), y = x, heading = x, s = x, d = x, sig_lon = x,
                    sig_lat = x, near = x, ellipse = x;
-    for (const ObjectPrediction::Sample& smp : ob.samples) {
+    for (size_t i = 0; i < n; ++i) {
+      const ObjectPrediction::Sample& smp = ob.samples[i];
       x.push_back(p(smp.x_m));
       y.push_back(p(smp.y_m));
       heading.push_back(p(smp.heading_rad));
       s.push_back(p(smp.s_m));
       d.push_back(p(smp.d_m));
-      sig_lon.push_back(p(std::sqrt(std::max(0.0, smp.variance_lon_m2))));
-      sig_lat.push_back(p(std::sqrt(std::max(0.0, smp.variance_lat_m2))));
+      sig_lon.push_back(p(pr.sigma_lon_m[i]));
+      sig_lat.push_back(p(pr.sigma_lat_m[i]));
       near.push_back(smp.near_route ? 1 : 0);
-      const EllipseObstacle e = occupancy_ellipse(ob, smp, quantile);
-      ellipse.push_back({p(e.semi_major_m), p(e.semi_minor_m)});
+      ellipse.push_back({p(pr.ellipse_m[i][0]), p(pr.ellipse_m[i][1])});
     }
     out.push_back({{"id", ob.id},
                    {"existence_probability", num(ob.existence_probability)},
@@ -259,17 +259,6 @@ nlohmann::json step_to_json(const PlannerStep& p, int nx) {
     chance.push_back({{"constraint", r.label}, {"index", r.stage}, {"margin_m", num(-r.value)}});
   }
   j["chance_margins"] = chance;
-  // g_crc per support point: the smallest normalised distance D (> 1 clear).
-  std::map<int, double> crc;
-  for (const SafetyRow& r : p.evaluation.safety_rows) {
-    if (r.family != ConstraintFamily::kCollision) continue;
-    auto [it, inserted] = crc.emplace(r.stage, 1.0 - r.value);
-    if (!inserted) it->second = std::min(it->second, 1.0 - r.value);
-  }
-  nlohmann::json crc_rows = nlohmann::json::array();
-  for (const auto& [stage, dist] : crc)
-    crc_rows.push_back({{"index", stage}, {"min_distance", num(dist)}});
-  j["collision_distance"] = crc_rows;
   nlohmann::json viol = nlohmann::json::object();
   for (int f = 0; f < kNumConstraintFamilies; ++f) {
     viol[std::string(to_string(static_cast<ConstraintFamily>(f)))] =
@@ -307,12 +296,18 @@ nlohmann::json step_to_json(const PlannerStep& p, int nx) {
   return j;
 }
 
-nlohmann::json plan_record_to_json(const PlannerStep& p, int index, const RunConfig& config) {
+nlohmann::json plan_record_to_json(const PlannerStep& p, const ReplanRecord& record,
+                                   const RunConfig& config) {
   nlohmann::json j = step_to_json(p, mpcc_state_dim(config.loop.planner_model));
-  j["index"] = index;
+  // g_crc per support point: the smallest normalised distance D (> 1 clear).
+  nlohmann::json crc_rows = nlohmann::json::array();
+  for (const CollisionDistanceRecord& c : record.collision_distance)
+    crc_rows.push_back({{"index", c.index}, {"min_distance", num(c.min_distance)}});
+  j["collision_distance"] = crc_rows;
+  j["index"] = record.index;
   j["t_pin_s"] = num(p.time_budget_s);
-  j["verdict"] = verdict_to_json(p, config.solver.constraint_tolerance);
-  j["predictions"] = predictions_to_json(p.scene, config.ocp);
+  j["verdict"] = verdict_to_json(record.verdict);
+  j["predictions"] = predictions_to_json(p.scene, record);
   return j;
 }
 
@@ -324,7 +319,7 @@ nlohmann::json perception_record_to_json(const Perception& perception, const Pla
 nlohmann::json step_to_json(const RunResult& run, int index) {
   const PlannerStep& p = run.steps.at(index);
   const ReplanContext& c = run.contexts.at(index);
-  nlohmann::json j = plan_record_to_json(p, index, run.config);
+  nlohmann::json j = plan_record_to_json(p, run.records.at(index), run.config);
   j["perception"] = perception_record_to_json(c.perception, p);
   j["truth"] = truth_to_json(c);
   nlohmann::json ticks = nlohmann::json::array();

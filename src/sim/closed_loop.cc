@@ -243,7 +243,7 @@ const LoopSimulation::Request& LoopSimulation::begin_replan() {
   return request_;
 }
 
-void LoopSimulation::finish_replan(PlannerStep step) {
+void LoopSimulation::finish_replan(PlannerStep step, std::optional<ReplanRecord> record) {
   State& st = *state_;
   const RunConfig& cfg = scenario_.config;
   const OcpOptions& o = cfg.ocp;
@@ -253,6 +253,9 @@ void LoopSimulation::finish_replan(PlannerStep step) {
   const Route& route = *scenario_.route(scenario_.ego.route).route;
   // Commit: after the pinned k inputs, the C segment of an accepted plan; else nothing new.
   st.queue.commit(step);
+  run_.records.push_back(record
+                             ? std::move(*record)
+                             : make_replan_record(step, static_cast<int>(run_.steps.size()), cfg));
   run_.steps.push_back(std::move(step));
   st.context.perception = request_.perception;
   st.context.first_tick = static_cast<int>(run_.ticks.size());

@@ -70,14 +70,18 @@ TEST(PlanAdapter, RunLogRecordFromTheMessageEqualsTheRecordFromThePlannerStep) {
   const int nx = mpcc_state_dim(run.config.loop.planner_model);
   for (size_t i = 0; i < run.steps.size(); ++i) {
     const PlannerStep& step = run.steps[i];
+    const ReplanRecord& record = run.records[i];
     OwnedSample<msg::Plan> m;
-    encode(step, static_cast<int>(i), nx, run.config, kDefaultFrameId, m.get());
+    encode(step, record, nx, kDefaultFrameId, m.get());
     PlannerStep back;
-    int index = -1;
+    ReplanRecord back_record;
     std::string error;
-    ASSERT_TRUE(decode(*m, run.config, &back, &index, &error)) << error;
-    EXPECT_EQ(index, static_cast<int>(i));
-    EXPECT_TRUE(same_record(step_to_json(back, nx), step_to_json(step, nx))) << "replan " << i;
+    ASSERT_TRUE(decode(*m, run.config, &back, &back_record, &error)) << error;
+    EXPECT_EQ(back_record.index, static_cast<int>(i));
+    EXPECT_TRUE(same_record(plan_record_to_json(back, back_record, run.config),
+                            plan_record_to_json(step, record, run.config)))
+        << "replan " << i;
+    EXPECT_EQ(back_record, record) << "replan " << i;
     // Beyond the schema-1 fields: the plan executes exactly, and costs, budget and predictions
     // (what the dashboard draws) arrive unchanged.
     ASSERT_EQ(back.plan.num_branches(), step.plan.num_branches());
@@ -109,27 +113,59 @@ TEST(PlanAdapter, RunLogRecordFromTheMessageEqualsTheRecordFromThePlannerStep) {
   EXPECT_FALSE(run.steps[0].scene.objects.empty());
 }
 
+// The receiver logs the sender's judgement: a receiver configured with another tolerance and
+// risk level reads the verdict and the occupancy ellipses from the wire instead of recomputing
+// them with its own.
+TEST(PlanAdapter, TheDecodedRecordIsTheSendersNotTheReceiversJudgement) {
+  const RunResult& run = sample_run();
+  const int nx = mpcc_state_dim(run.config.loop.planner_model);
+  const PlannerStep& step = run.steps[0];
+  ASSERT_FALSE(step.scene.objects.empty());
+  OwnedSample<msg::Plan> m;
+  encode(step, run.records[0], nx, kDefaultFrameId, m.get());
+  RunConfig receiver = run.config;
+  receiver.solver.constraint_tolerance = 1e-30;  // the receiver would call the plan violating
+  receiver.ocp.risk_alpha = 0.4;                 // and draw smaller ellipses
+  PlannerStep back;
+  ReplanRecord record;
+  std::string error;
+  ASSERT_TRUE(decode(*m, receiver, &back, &record, &error)) << error;
+  EXPECT_EQ(record, run.records[0]);
+  const nlohmann::json logged = plan_record_to_json(back, record, receiver);
+  EXPECT_EQ(logged.at("verdict").at("tolerance"),
+            log_number(run.config.solver.constraint_tolerance));
+  EXPECT_EQ(logged.at("verdict").at("ok"), run.records[0].verdict.ok);
+  EXPECT_EQ(
+      logged.at("predictions").at(0).at("ellipse_m").at(0).at(0),
+      log_number(run.records[0].predictions[0].ellipse_m[0][0], kPredictionSignificantDigits));
+  // What the receiver's own judgement would have been differs, so the check above can fail.
+  const ReplanRecord own = make_replan_record(back, 0, receiver);
+  EXPECT_NE(own.verdict.tolerance, record.verdict.tolerance);
+  EXPECT_NE(own.predictions[0].ellipse_m[0], record.predictions[0].ellipse_m[0]);
+}
+
 TEST(PlanAdapter, RejectsAPlanOfAnotherLayoutOrWithNonFiniteInputs) {
   const RunResult& run = sample_run();
   const int nx = mpcc_state_dim(run.config.loop.planner_model);
   OwnedSample<msg::Plan> m;
-  encode(run.steps[0], 0, nx, run.config, kDefaultFrameId, m.get());
+  encode(run.steps[0], run.records[0], nx, kDefaultFrameId, m.get());
   PlannerStep back;
+  ReplanRecord record;
   std::string error;
   RunConfig other = run.config;
   other.ocp.num_steps = 40;
-  EXPECT_FALSE(decode(*m, other, &back, nullptr, &error));
+  EXPECT_FALSE(decode(*m, other, &back, &record, &error));
   EXPECT_NE(error.find("branches[0].states and inputs must hold"), std::string::npos) << error;
   other = run.config;
   other.loop.planner_model = VehicleModelKind::kDynamic;
-  EXPECT_FALSE(decode(*m, other, &back, nullptr, &error));
+  EXPECT_FALSE(decode(*m, other, &back, &record, &error));
   EXPECT_NE(error.find("state_layout 'x,y,psi,v,s' is not the planner model's"), std::string::npos)
       << error;
   m->branches._buffer[1].inputs._buffer[7] = kNaN;
-  EXPECT_FALSE(decode(*m, run.config, &back, nullptr, &error));
+  EXPECT_FALSE(decode(*m, run.config, &back, &record, &error));
   EXPECT_EQ(error, "branches[1].inputs[7] must be finite, got nan");
   m->accepted = false;  // a rejected candidate may hold anything
-  EXPECT_TRUE(decode(*m, run.config, &back, nullptr, &error)) << error;
+  EXPECT_TRUE(decode(*m, run.config, &back, &record, &error)) << error;
 }
 
 /// Perception of s_shape_two_groups at t = 0 (several objects), and its scenario.

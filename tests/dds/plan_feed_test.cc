@@ -70,7 +70,7 @@ TEST(PlanFeed, ForwardsTheInProcessRecordOfEveryPlanAndReportsForeignLayouts) {
     const Perception& p = run.contexts[i].perception;
     const auto write_plan = [&] {
       OwnedSample<msg::Plan> m;
-      encode(run.steps[i], static_cast<int>(i), nx, run.config, kDefaultFrameId, m.get());
+      encode(run.steps[i], run.records[i], nx, kDefaultFrameId, m.get());
       writer.write(*m);
     };
     if (i == 1) {
@@ -107,7 +107,9 @@ TEST(PlanFeed, ForwardsTheInProcessRecordOfEveryPlanAndReportsForeignLayouts) {
   const int k = run.config.ocp.pinned_steps;
   {
     OwnedSample<msg::Plan> m;
-    encode(run.steps[0], 99, nx, run.config, kDefaultFrameId, m.get());
+    ReplanRecord other = run.records[0];
+    other.index = 99;
+    encode(run.steps[0], other, nx, kDefaultFrameId, m.get());
     m->pinned_steps = k + 1;
     writer.write(*m);
   }
@@ -160,7 +162,7 @@ TEST(PlanFeed, APlanWhoseInputsNeverComeIsForwardedWithoutPerceptionAfterTheWait
   Writer<msg::EgoState> ego(participant.get(), ros_topic(topics::kEgoState), qos.get());
   ASSERT_TRUE(testing::wait_for([&] { return ego.matched() == 1 && feed.nodes() == 1; }));
   OwnedSample<msg::Plan> m;
-  encode(run.steps[0], 0, nx, run.config, kDefaultFrameId, m.get());
+  encode(run.steps[0], run.records[0], nx, kDefaultFrameId, m.get());
   const Clock::time_point sent = Clock::now();
   writer.write(*m);
   ASSERT_TRUE(testing::wait_for([&] {

@@ -385,9 +385,10 @@ TEST(PlanSize, TwoBranchesOverSixtyStepsOnTheWire) {
   ASSERT_EQ(N, 60);
   const int nx = mpcc_state_dim(run.config.loop.planner_model);
   OwnedSample<msg::Plan> plan;
-  encode(step, 0, nx, run.config, kDefaultFrameId, plan.get());
+  const ReplanRecord& record = run.records.back();
+  encode(step, record, nx, kDefaultFrameId, plan.get());
   OwnedSample<msg::MarkerArray> markers;
-  encode_markers(step, run.config, kDefaultFrameId, markers.get());
+  encode_markers(step, record, run.config, kDefaultFrameId, markers.get());
   Wire wire(104);
   const Bytes plan_bytes = wire.serialized(*plan, "rt/dtmpc_test/plan");
   const Bytes marker_bytes = wire.serialized(*markers, "rt/dtmpc_test/markers");
@@ -396,8 +397,8 @@ TEST(PlanSize, TwoBranchesOverSixtyStepsOnTheWire) {
   EXPECT_LT(plan_bytes.size(), 1u << 20);
   std::cout << "serialized Plan (M = " << M << ", N = " << N << ", nx = " << nx
             << "): " << plan_bytes.size() << " bytes; MarkerArray: " << marker_bytes.size()
-            << " bytes; run-log record: " << step_to_json(step, nx).dump().size()
-            << " bytes of JSON\n";
+            << " bytes; run-log record: "
+            << plan_record_to_json(step, record, run.config).dump().size() << " bytes of JSON\n";
 }
 
 }  // namespace

@@ -153,9 +153,9 @@ extern "C" int LLVMFuzzerTestOneInput(const std::uint8_t* data, std::size_t size
     default:
       run<msg::Plan>(wire, n, [&](const msg::Plan& s) {
         PlannerStep step;
-        int index = 0;
+        ReplanRecord record;
         std::string error;
-        check_refusal(decode(s, r.scenario.config, &step, &index, &error), error, "Plan");
+        check_refusal(decode(s, r.scenario.config, &step, &record, &error), error, "Plan");
       });
       break;
   }

@@ -114,7 +114,7 @@ void dds_seeds(const fs::path& dir, const std::string& name, int index) {
     step.time_s = r.time_s;
     step.note = "seed: no plan";
     OwnedSample<msg::Plan> m;
-    encode(step, 0, helpers.state_dim(), cfg, kDefaultFrameId, m.get());
+    encode(step, make_replan_record(step, 0, cfg), helpers.state_dim(), kDefaultFrameId, m.get());
     write_sample(dir, name + "-plan", 6, index, *m);
   }
 }

@@ -7,9 +7,9 @@
 //
 // The mapping is one to one with the run log (src/io/run_log.cc, docs/ros2.md): a Plan carries
 // every quantity of the replan record under the record's names, so that
-// step_to_json(decode(encode(step))) == step_to_json(step), and the perception inputs carry the
-// record's "perception" block. Units are SI, times are the simulation or measurement clock of the
-// stamps (builtin_interfaces/Time, t = sec + nanosec 1e-9).
+// plan_record_to_json(decode(encode(step, record))) == plan_record_to_json(step, record), and the
+// perception inputs carry the record's "perception" block. Units are SI, times are the simulation
+// or measurement clock of the stamps (builtin_interfaces/Time, t = sec + nanosec 1e-9).
 //
 // Standard ROS views of a plan for RViz and Foxglove (nav_msgs/Path, MarkerArray) and the node's
 // DiagnosticArray are in dds/ros_views.h.
@@ -23,6 +23,7 @@
 #include "dtmpc/dds/types.h"
 #include "dtmpc/environment/perception.h"
 #include "dtmpc/planner/planner.h"
+#include "dtmpc/planner/replan_record.h"
 #include "dtmpc/scenario/scenario.h"
 
 namespace dtmpc::dds {
@@ -103,18 +104,22 @@ bool decode(const msg::ManeuverWeights& in, std::map<std::string, double>* out, 
 
 // ---- the plan (the node encodes, the simulator and the dashboard decode) ----
 
-/// Replan `index` of a node: the record fields of `step` (state dimension nx of the planner
-/// model, verdict against config.solver.constraint_tolerance).
-void encode(const PlannerStep& step, int index, int nx, const RunConfig& config,
+/// A replan of a node: the fields of `step` and of its record (made once by make_replan_record:
+/// index, verdict, collision distances, the predictions' sigmas and ellipses), state dimension nx
+/// of the planner model.
+void encode(const PlannerStep& step, const ReplanRecord& record, int nx,
             const std::string& frame_id, msg::Plan* out);
 
-/// The PlannerStep a Plan describes, complete for the run log (step_to_json), the run summary
-/// and for executing it: time, acceptance, note, x0, pinned inputs, every branch, the Z-plan, the
-/// scene's maneuvers, visibility and yield points and predicted objects, the evaluation's safety
-/// rows, violations, margins and costs, the solver summary and budget. Checks the layout against
-/// `config` (N, k, the planner model's nx) and, for an accepted plan, that every state and input
-/// is finite. *index receives the node's replan number.
-bool decode(const msg::Plan& in, const RunConfig& config, PlannerStep* out, int* index,
+/// The PlannerStep a Plan describes, complete for the run summary and for executing it: time,
+/// acceptance, note, x0, pinned inputs, every branch, the Z-plan, the scene's maneuvers,
+/// visibility and yield points and predicted objects, the evaluation's chance rows, violations,
+/// margins and costs, the solver summary and budget; and its record as the wire carries it (the
+/// sender's verdict, collision distances, sigmas and ellipses: nothing is recomputed with the
+/// receiver's tolerance or risk). Checks the layout against `config` (N, k, the planner model's
+/// nx), for an accepted plan that every state and input is finite, and that every prediction
+/// column has one entry per support point. *index receives the node's replan number
+/// (record->index).
+bool decode(const msg::Plan& in, const RunConfig& config, PlannerStep* out, ReplanRecord* record,
             std::string* error);
 
 }  // namespace dtmpc::dds

@@ -1,10 +1,11 @@
 #pragma once
-// The dashboard's view of the wire (issue 10, item 4): the run-log record of every Plan published
+// The dashboard's view of the wire: the run-log record of every Plan published
 // on /dtmpc/plan of a domain — by a `dtmpc node` or any participant speaking dtmpc_msgs — for
 // `dtmpc serve --dds` to forward as SSE `replan` events. The record is the one the dashboard gets
 // for a run in its own process (io/run_log.h), built from what is on the wire:
 //   - the Plan gives plan_record_to_json(): the planner part, index, t_pin_s, verdict and
-//     predictions (the Plan maps 1:1 to these fields, src/dds/dtmpc_msgs/msg/Plan.msg);
+//     predictions, as the wire carries them (the Plan maps 1:1 to these fields,
+//     src/dds/dtmpc_msgs/msg/Plan.msg; the verdict and ellipses are the node's);
 //   - "perception" is the node's input, read from /dtmpc/ego_state, /dtmpc/objects and
 //     /dtmpc/visibility: the ego state stamped with the plan's t_s and the latest object list
 //     and visibility stamped at or before it. Absent when no EgoState of that stamp was seen

@@ -11,6 +11,7 @@
 
 #include "dtmpc/dds/types.h"
 #include "dtmpc/planner/planner.h"
+#include "dtmpc/planner/replan_record.h"
 
 namespace dtmpc::dds {
 
@@ -29,12 +30,13 @@ inline constexpr const char* kMarkerNamespaces[] = {"ego",      "objects", "pred
 
 /// The scene of a replan: a DELETEALL marker first (so markers of vanished objects and branches
 /// go), then the ego's three collision circles at x_0 ("ego"), each predicted object's occupancy
-/// ellipse enlarged by epsilon at support point 0 with opacity growing with its existence
-/// probability ("objects") and its predicted centre line ("predictions"), every branch as a line
-/// strip ("branches") with a text "<maneuver> w=<weight>" at its end ("labels"), and the Z-plan
-/// ("z_plan").
-void encode_markers(const PlannerStep& step, const RunConfig& config, const std::string& frame_id,
-                    msg::MarkerArray* out);
+/// ellipse (the record's, enlarged by config.ocp.ellipse_epsilon_m) at support point 0 with
+/// opacity growing with its existence probability ("objects") and its predicted centre line
+/// ("predictions"), every branch as a line strip ("branches") with a text "<maneuver>
+/// w=<weight>" at its end ("labels"), and the Z-plan ("z_plan"). `record` is the step's
+/// (make_replan_record); `config` gives the ego's body and epsilon.
+void encode_markers(const PlannerStep& step, const ReplanRecord& record, const RunConfig& config,
+                    const std::string& frame_id, msg::MarkerArray* out);
 
 /// One diagnostic_msgs/DiagnosticStatus.
 struct DiagnosticEntry {

@@ -4,6 +4,10 @@
 // SSE `replan` event (docs/dashboard.md, "Event schema"), so what the page
 // draws is what the file holds.
 //
+// Every replan record is serialized from the PlannerStep and its ReplanRecord
+// (planner/replan_record.h: verdict, sigmas, ellipses and collision distances
+// computed once); the JSON Schema of the file is docs/schema/run_log.schema.json.
+//
 // Top level:
 //   "schema"   "dtmpc.run/2"
 //   "scenario", "planner", "model", "solver", "config" (the full run configuration),
@@ -37,6 +41,7 @@
 
 #include <nlohmann/json.hpp>
 
+#include "dtmpc/planner/replan_record.h"
 #include "dtmpc/scenario/scenario.h"
 #include "dtmpc/sim/closed_loop.h"
 
@@ -55,16 +60,21 @@ inline constexpr int kPredictionSignificantDigits = 5;
 nlohmann::json log_number(double value, int digits = kLogSignificantDigits);
 
 nlohmann::json summary_to_json(const RunSummary& summary);
-/// The planner's part of a replan record (the schema-1 fields).
+/// The PlannerStep's own part of a replan record (the schema-1 fields but
+/// collision_distance, which the ReplanRecord holds).
 nlohmann::json step_to_json(const PlannerStep& step, int state_dim);
-/// What a planner alone knows of replan `index` (the part a `dtmpc node`
-/// publishes as dtmpc_msgs/Plan): the planner part plus index, t_pin_s,
-/// verdict (against config.solver.constraint_tolerance) and predictions.
-nlohmann::json plan_record_to_json(const PlannerStep& step, int index, const RunConfig& config);
+/// What a planner alone knows of a replan (the part a `dtmpc node` publishes
+/// as dtmpc_msgs/Plan): the step's part plus the record's index, verdict,
+/// collision_distance and predictions (the scene's objects with the record's
+/// sigmas and ellipses), and t_pin_s. `config` gives the state layout. Throws
+/// std::logic_error when `record` does not have one prediction per object
+/// and one entry per sample (it was not made from `step`).
+nlohmann::json plan_record_to_json(const PlannerStep& step, const ReplanRecord& record,
+                                   const RunConfig& config);
 /// The record's "perception" block: what `step` was planned on (the ego's s
 /// is the last entry of step.x0).
 nlohmann::json perception_record_to_json(const Perception& perception, const PlannerStep& step);
-/// The full record of replan `index` of `run`: plan_record_to_json plus
+/// The full record of replan `index` of `run` (its step and record): plan_record_to_json plus
 /// "perception", and the simulator's "truth" and "ticks".
 nlohmann::json step_to_json(const RunResult& run, int index);
 /// The run's static world: routes with their centerline polylines,

@@ -25,6 +25,7 @@
 #include "dtmpc/environment/perception.h"
 #include "dtmpc/planner/command_queue.h"
 #include "dtmpc/planner/planner.h"
+#include "dtmpc/planner/replan_record.h"
 #include "dtmpc/scenario/scenario.h"
 #include "dtmpc/sim/loop_hooks.h"
 
@@ -114,6 +115,9 @@ struct RunResult {
   RunConfig config;
   std::vector<double> initial_ego;  ///< true ego state at t = 0 (layout of Tick::ego)
   std::vector<PlannerStep> steps;
+  /// One per step, same index: what the serialized replan record derives from the step (verdict,
+  /// sigmas, ellipses; planner/replan_record.h), made once when the step was committed.
+  std::vector<ReplanRecord> records;
   std::vector<ReplanContext> contexts;  ///< one per step, same index
   std::vector<Tick> ticks;
   RunSummary summary;
@@ -156,8 +160,10 @@ class LoopSimulation {
   /// Senses the world at the current tick and forms the replan request.
   const Request& begin_replan();
   /// Commits `step` (accepted: its C segment follows the pinned inputs; otherwise the committed
-  /// inputs run out into the Z-plan) and executes up to k ticks. Records the step and the ticks.
-  void finish_replan(PlannerStep step);
+  /// inputs run out into the Z-plan) and executes up to k ticks. Records the step, its record
+  /// (`record`, e.g. as a Plan message carried it, or else make_replan_record(step) with the
+  /// scenario's configuration and the replan's index) and the ticks.
+  void finish_replan(PlannerStep step, std::optional<ReplanRecord> record = std::nullopt);
   /// The run so far (steps and ticks; the summary is filled by result()).
   const RunResult& run() const { return run_; }
   /// The finished run with its summary.

@@ -1,8 +1,11 @@
 // Readers of the run-log schema (`dtmpc run --out`, `GET /api/runs/{id}/log`) and
 // of the SSE events (`run`, `replan`, `run_state`). One replan record is the
-// output of step_to_json (src/io/run_log.cc); docs/dashboard.md "Event schema"
-// names every field. The readers never invent data: a field the record lacks
-// reads as undefined/null and the view that needs it says so on its error line.
+// output of step_to_json (src/io/run_log.cc); docs/schema/run_log.schema.json
+// is its JSON Schema and docs/dashboard.md "Event schema" names every field.
+// The readers read those names only and never invent data: a field the record
+// lacks reads as undefined/null/NaN and the view that needs it says so on its
+// error line. The only quantities derived here are branchColumns' (absolute
+// times, lateral acceleration, jerk: docs/dashboard.md "Derived on the page").
 
 const DEFAULT_STATE_LAYOUT = 'x,y,psi,v,s';
 
@@ -69,15 +72,11 @@ export function readWorld(world, config) {
   const h = (config && config.horizon) || {};
   const veh = (config && config.vehicle) || {};
   const egoW = w.ego || {};
-  const length = finite(egoW.length_m) ?? finite(veh.length_m) ?? 4.5;
-  const width = finite(egoW.width_m) ?? finite(veh.width_m) ?? 1.8;
-  let offsets = egoW.circle_offsets_m || (egoW.circles && egoW.circles.offsets_m);
-  let radius = finite(egoW.circle_radius_m) ?? finite(egoW.circles && egoW.circles.radius_m);
-  if (!Array.isArray(offsets) || radius === null) {
-    const seg = length / 3;
-    offsets = [-seg, 0, seg];
-    radius = Math.hypot(seg / 2, width / 2);
-  }
+  const length = finite(egoW.length_m) ?? finite(veh.length_m);
+  const width = finite(egoW.width_m) ?? finite(veh.width_m);
+  // The covering circles of eq:collision_ellipse as the world gives them (EgoCircles::covering).
+  const offsets = Array.isArray(egoW.circle_offsets_m) ? egoW.circle_offsets_m : [];
+  const radius = finite(egoW.circle_radius_m);
   const cfg = (path, fallback = null) => {
     let o = config;
     for (const p of path) o = o && o[p];
@@ -88,73 +87,65 @@ export function readWorld(world, config) {
     routes: (w.routes || []).map((r) => ({
       id: r.id,
       speedLimit: finite(r.speed_limit_mps),
-      halfWidth: finite(r.lane_half_width_m) ?? 1.75,
-      centerline: r.centerline_m || r.centerline || r.polyline || [],
+      halfWidth: finite(r.lane_half_width_m),
+      centerline: r.centerline_m || [],
     })),
-    occluders: (w.occluders || []).map((o) => ({ id: o.id, polygon: o.polygon_m || o.polygon || [] })),
+    occluders: (w.occluders || []).map((o) => ({ id: o.id, polygon: o.polygon_m || [] })),
     intersections: w.intersections || [],
     agents: w.agents || [],
     ego: { route: egoW.route, length, width, offsets, radius },
-    ts: finite(w.sample_time_s) ?? finite(w.t_s) ?? cfg(['horizon', 'sample_time_s'], 0.1),
-    N: finite(w.num_steps) ?? finite(w.N) ?? finite(h.num_steps) ?? 60,
-    k: finite(w.pinned_steps) ?? finite(w.k) ?? finite(h.pinned_steps) ?? 2,
-    riskAlpha: finite(w.risk_alpha) ?? cfg(['safety', 'risk_alpha'], 0.05),
+    ts: finite(w.sample_time_s) ?? finite(h.sample_time_s),
+    N: finite(w.num_steps) ?? finite(h.num_steps),
+    k: finite(w.pinned_steps) ?? finite(h.pinned_steps),
+    riskAlpha: finite(w.risk_alpha) ?? cfg(['safety', 'risk_alpha']),
     quantile: finite(w.quantile),
-    epsilon: finite(w.ellipse_epsilon_m) ?? finite(w.epsilon_m) ?? cfg(['safety', 'ellipse_epsilon_m'], 0.2),
-    sensorRange: finite(w.sensor_range_m) ?? cfg(['sensor', 'range_m'], 100),
+    epsilon: finite(w.ellipse_epsilon_m) ?? cfg(['safety', 'ellipse_epsilon_m']),
+    sensorRange: finite(w.sensor_range_m) ?? cfg(['sensor', 'range_m']),
     planner: w.planner, model: w.model, backend: w.backend,
   };
 }
 
 function readObjects(perception) {
-  const objs = (perception && (perception.objects || perception.perceived)) || [];
+  const objs = (perception && perception.objects) || [];
   return objs.map((o) => ({
     id: o.id,
-    x: num(o.x_m ?? o.x), y: num(o.y_m ?? o.y),
-    psi: num(o.psi_rad ?? o.heading_rad ?? 0),
-    v: num(o.v_mps ?? o.speed_mps ?? 0),
-    cov: o.covariance_m2 ?? o.covariance ?? o.cov ?? null,
-    p: num(o.existence_probability ?? 1),
+    x: num(o.x_m), y: num(o.y_m),
+    psi: num(o.heading_rad),
+    v: num(o.speed_mps),
+    cov: o.covariance_m2 ?? null,
+    p: num(o.existence_probability),
     route: o.route, group: o.group,
-    length: num(o.length_m ?? 4.5), width: num(o.width_m ?? 1.8),
+    length: num(o.length_m), width: num(o.width_m),
     raw: o,
   }));
 }
 
 function readTruth(truth) {
   const t = truth || {};
-  const agents = (t.agents || t.objects || []).map((a) => ({
-    id: a.id, x: num(a.x_m ?? a.x), y: num(a.y_m ?? a.y), psi: num(a.psi_rad ?? a.heading_rad ?? 0),
-    v: num(a.v_mps ?? a.speed_mps ?? 0), real: a.real !== false,
-    length: num(a.length_m ?? NaN), width: num(a.width_m ?? NaN), raw: a,
+  const agents = (t.agents || []).map((a) => ({
+    id: a.id, x: num(a.x_m), y: num(a.y_m), psi: num(a.heading_rad),
+    v: num(a.speed_mps), real: a.real !== false,
+    length: num(a.length_m), width: num(a.width_m), raw: a,
   }));
   const e = t.ego || null;
-  const ego = e && (Array.isArray(e)
-    ? { x: e[0], y: e[1], psi: e[2], v: e[3] }
-    : { x: num(e.x_m), y: num(e.y_m), psi: num(e.psi_rad), v: num(e.v_mps) });
+  const ego = e && { x: num(e.x_m), y: num(e.y_m), psi: num(e.psi_rad), v: num(e.v_mps) };
   return { ego, agents };
 }
 
-/** Predictions: columnar per object ({id, s_m: [...], ellipse_m: [[a, b], ...]})
- *  as step_to_json writes them, or one row per support point ({samples: [...]}). */
+/** Predictions: columnar per object ({id, s_m: [...], ellipse_m: [[a, b], ...]}) as
+ *  step_to_json writes them; sigma_lon_m, sigma_lat_m and ellipse_m are the ReplanRecord's. */
 function readPredictions(pred) {
   return (pred || []).map((p) => {
-    if (Array.isArray(p.samples)) {
-      return { id: p.id, p: num(p.existence_probability ?? 1), samples: p.samples.map((q, i) => ({
-        index: q.index ?? i, s: num(q.s_m), d: num(q.d_m), sigmaLon: num(q.sigma_lon_m), sigmaLat: num(q.sigma_lat_m),
-        x: num(q.x_m), y: num(q.y_m), psi: num(q.heading_rad ?? q.psi_rad ?? 0), near: q.near_route === undefined ? true : Boolean(q.near_route),
-        axes: q.ellipse_m || q.semi_axes_m || null, axesEps: q.ellipse_eps_m || q.semi_axes_eps_m || null })) };
-    }
     const n = Math.max(...['s_m', 'x_m', 'sigma_lon_m'].map((k) => (Array.isArray(p[k]) ? p[k].length : 0)));
     const at = (k, i) => (Array.isArray(p[k]) ? p[k][i] : undefined);
     const samples = [];
     for (let i = 0; i < n; ++i) {
       samples.push({ index: i, s: num(at('s_m', i)), d: num(at('d_m', i)), sigmaLon: num(at('sigma_lon_m', i)),
         sigmaLat: num(at('sigma_lat_m', i)), x: num(at('x_m', i)), y: num(at('y_m', i)),
-        psi: num(at('heading_rad', i) ?? 0), near: at('near_route', i) === undefined ? true : Boolean(at('near_route', i)),
-        axes: at('ellipse_m', i) || null, axesEps: at('ellipse_eps_m', i) || null });
+        psi: num(at('heading_rad', i)), near: at('near_route', i) === undefined ? true : Boolean(at('near_route', i)),
+        axes: at('ellipse_m', i) || null });
     }
-    return { id: p.id, p: num(p.existence_probability ?? 1), length: num(p.length_m), width: num(p.width_m), samples };
+    return { id: p.id, p: num(p.existence_probability), length: num(p.length_m), width: num(p.width_m), samples };
   });
 }
 
@@ -217,7 +208,7 @@ export function readRecord(raw, world, fallbackIndex) {
     truth: readTruth(raw.truth),
     predictions: readPredictions(raw.predictions),
     ticks: raw.ticks || [],
-    verdict: raw.verdict ?? raw.evaluation ?? null,
+    verdict: raw.verdict ?? null,
     runId: raw.run_id,
   };
 }

@@ -14,6 +14,11 @@ let server;
 let browser;
 let page;
 const T = 120000; // generous: the machine is shared
+// The build's sample run log (dtmpc run --deterministic; CTest passes its path).
+const sampleRunFile = () => {
+  if (!process.env.DTMPC_SAMPLE_RUN) throw new Error('DTMPC_SAMPLE_RUN is not set: run this through ctest');
+  return process.env.DTMPC_SAMPLE_RUN;
+};
 
 const app = (fn, arg) => page.evaluate(fn, arg);
 async function waitFor(fn, arg, what, timeout = T) {
@@ -153,7 +158,7 @@ test('scrubbing to replan k shows replan k\'s numbers', async () => {
 });
 
 test('a recorded run log (dtmpc run --out) plays in the same views', async () => {
-  const file = path.join(REPO, 'tests/server/data/sample_run.json');
+  const file = sampleRunFile();
   const log = JSON.parse(fs.readFileSync(file, 'utf8'));
   await page.locator('#open-log').setInputFiles(file);
   await waitFor(() => window.dtmpc.player.run && window.dtmpc.player.run.label === 'sample_run.json', null, 'the file run');
@@ -170,7 +175,7 @@ test('a recorded run log (dtmpc run --out) plays in the same views', async () =>
 test('a failed replan shows as such, with the fallback in the scene', async () => {
   // the sample log with replan k marked as the closed loop writes a rejected
   // solve: accepted false, a note, and its period's ticks from the fallback
-  const log = JSON.parse(fs.readFileSync(path.join(REPO, 'tests/server/data/sample_run.json'), 'utf8'));
+  const log = JSON.parse(fs.readFileSync(sampleRunFile(), 'utf8'));
   const k = 3;
   log.steps[k].accepted = false;
   log.steps[k].note = 'test: solver failed';

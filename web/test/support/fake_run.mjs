@@ -25,7 +25,8 @@ export function fakeLog(n = 5) {
   return {
     schema: 'dtmpc.run/2', scenario: 'fake', planner: 'dt', model: 'kinematic', solver: 'ipopt',
     config: { horizon: { sample_time_s: 0.1, num_steps: 10, pinned_steps: 2 }, safety: { risk_alpha: 0.05 } },
-    world: { routes: [{ id: 'road', lane_half_width_m: 1.75, centerline: [[0, 0], [300, 0]] }] },
+    world: { routes: [{ id: 'road', lane_half_width_m: 1.75, centerline_m: [[0, 0], [300, 0]] }],
+      ego: { route: 'road', length_m: 4.5, width_m: 1.8, circle_offsets_m: [-1.5, 0, 1.5], circle_radius_m: 1.2 } },
     steps: Array.from({ length: n }, (_, i) => fakeRecord(i)),
     trajectory: [], summary: { collisions: 0 },
   };

@@ -1,14 +1,15 @@
-// The schema readers on a log written by dtmpc itself (websrv's sample,
-// `dtmpc run phantom_cleared --out`, schema dtmpc.run/2).
+// The schema readers on a log written by dtmpc itself: the build's sample run log
+// (`dtmpc run phantom_cleared --deterministic`, schema dtmpc.run/2; tests/CMakeLists.txt writes
+// it and CTest passes its path as DTMPC_SAMPLE_RUN).
 import test from 'node:test';
 import assert from 'node:assert/strict';
 import fs from 'node:fs';
-import { fileURLToPath } from 'node:url';
 import { readRunLog } from '../../src/lib/schema.js';
 import { RunHub } from '../../src/lib/run_store.js';
 import { loadRecordedRun } from '../../src/lib/player.js';
 
-const file = fileURLToPath(new URL('../../../tests/server/data/sample_run.json', import.meta.url));
+const file = process.env.DTMPC_SAMPLE_RUN;
+if (!file) throw new Error('DTMPC_SAMPLE_RUN is not set: run this through ctest (the build writes the sample run log)');
 const json = JSON.parse(fs.readFileSync(file, 'utf8'));
 
 test('the sample log reads: world, records, perception, truth, predictions', () => {

@@ -35,11 +35,17 @@ test('run log reader normalises records and keeps the raw ones', () => {
   assert.throws(() => readRunLog({ steps: [{}] }), /no numeric t_s/);
 });
 
-test('world reader falls back to the config and the covering circles', () => {
+test('world reader reads the record names only: constants from the world or the config, nothing invented', () => {
   const w = readWorld(null, { horizon: { sample_time_s: 0.05, num_steps: 40, pinned_steps: 3 }, vehicle: { length_m: 6, width_m: 2 } });
   assert.equal(w.ts, 0.05);
   assert.equal(w.N, 40);
   assert.equal(w.k, 3);
-  assert.deepEqual(w.ego.offsets, [-2, 0, 2]);
-  assert.ok(Math.abs(w.ego.radius - Math.hypot(1, 1)) < 1e-12);
+  assert.equal(w.ego.length, 6);
+  assert.deepEqual(w.ego.offsets, []); // the covering circles come from world.ego only
+  assert.equal(w.ego.radius, null);
+  const named = readWorld({ ego: { circle_offsets_m: [-1.5, 0, 1.5], circle_radius_m: 1.2 }, routes: [{ id: 'r', centerline: [[0, 0], [1, 0]] }] }, null);
+  assert.deepEqual(named.ego.offsets, [-1.5, 0, 1.5]);
+  assert.equal(named.ego.radius, 1.2);
+  assert.deepEqual(named.routes[0].centerline, [], 'only centerline_m is a centre line');
+  assert.equal(named.ts, null);
 });
