@@ -8,16 +8,23 @@ add_library(dtmpc_lib
   campaign/statistics.cc
   campaign/store.cc
   campaign/summary.cc
+  campaign/worker_pool.cc
+  commonroad/covering.cc
   commonroad/document.cc
   commonroad/import.cc
+  commonroad/judge.cc
   commonroad/lanelet_network.cc
+  commonroad/occupancy.cc
   commonroad/solution.cc
   core/version.cc
   eval/bench.cc
+  eval/commonroad_benchmark.cc
+  eval/solution_race.cc
   environment/perception.cc
   io/atomic_file.cc
   io/run_log.cc
   ocp/evaluator.cc
+  ocp/plan_distance.cc
   ocp/weighted_cost.cc
   ocp/scene.cc
   planner/braking_reference.cc
@@ -126,6 +133,7 @@ add_executable(dtmpc
   cli/args.cc
   cli/bench.cc
   cli/campaign.cc
+  cli/commonroad_benchmark.cc
   cli/build_info.cc
   cli/compare.cc
   cli/compare_json.cc

@@ -98,8 +98,8 @@ nlohmann::json truth_to_json(const ReplanContext& c) {
   return {{"ego", state_to_json(c.ego, c.ego_s_m)}, {"agents", agents}};
 }
 
-/// The record's verdict (make_replan_record: the shared evaluator's judgement, the same for
-/// every backend).
+}  // namespace
+
 nlohmann::json verdict_to_json(const ReplanVerdict& v) {
   nlohmann::json cost = nlohmann::json::object();
   for (int f = 0; f < kNumCostFamilies; ++f) {
@@ -114,6 +114,8 @@ nlohmann::json verdict_to_json(const ReplanVerdict& v) {
           {"within_tolerance", v.within_tolerance},
           {"min_collision_distance", num(v.min_collision_distance)}};
 }
+
+namespace {
 
 /// Per predicted object, columns over the support points 0..N (what the
 /// page's s-t bands and ellipses are drawn from): the centre's pose, its

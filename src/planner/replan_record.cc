@@ -8,9 +8,7 @@
 #include "dtmpc/uncertainty/quantile.h"
 
 namespace dtmpc {
-namespace {
-
-ReplanVerdict judge(const PlannerStep& p, double tolerance) {
+ReplanVerdict judge_replan(const PlannerStep& p, double tolerance) {
   ReplanVerdict v;
   v.max_violation = p.evaluation.max_violation_overall();
   v.tolerance = tolerance;
@@ -31,12 +29,10 @@ ReplanVerdict judge(const PlannerStep& p, double tolerance) {
   return v;
 }
 
-}  // namespace
-
 ReplanRecord make_replan_record(const PlannerStep& p, int index, const RunConfig& config) {
   ReplanRecord r;
   r.index = index;
-  r.verdict = judge(p, config.solver.constraint_tolerance);
+  r.verdict = judge_replan(p, config.solver.constraint_tolerance);
   const double quantile = chance_quantile(config.ocp.risk_alpha);
   r.predictions.reserve(p.scene.objects.size());
   for (const ObjectPrediction& ob : p.scene.objects) {

@@ -154,8 +154,10 @@ def mode_sse(exe, schema, out_dir):
                 record = json.loads(line[5:])
                 if record.get("run_id") == run_id:
                     data.append(line[5:].strip())
-                    if len(data) >= 3:
-                        break
+            elif line.startswith("data:") and event == "run_state":
+                state = json.loads(line[5:])
+                if state.get("run_id") == run_id and state.get("state") not in ("running", "paused"):
+                    break  # the run has ended: every replan event of it has been sent
             elif not line:
                 event = None
         if not data:

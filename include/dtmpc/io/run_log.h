@@ -60,6 +60,12 @@ inline constexpr int kPredictionSignificantDigits = 5;
 nlohmann::json log_number(double value, int digits = kLogSignificantDigits);
 
 nlohmann::json summary_to_json(const RunSummary& summary);
+/// The record's "verdict" (ReplanRecord::verdict, judge_replan): "ok" when
+/// the plan was accepted and its largest constraint violation is within the
+/// tolerance, "label" saying it in words, "total_cost", "cost_by_family"
+/// (weighted, by CostFamily name), "max_violation", "tolerance",
+/// "within_tolerance", "min_collision_distance".
+nlohmann::json verdict_to_json(const ReplanVerdict& verdict);
 /// The PlannerStep's own part of a replan record (the schema-1 fields but
 /// collision_distance, which the ReplanRecord holds).
 nlohmann::json step_to_json(const PlannerStep& step, int state_dim);

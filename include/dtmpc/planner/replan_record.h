@@ -64,6 +64,10 @@ struct ReplanRecord {
   bool operator==(const ReplanRecord&) const = default;
 };
 
+/// The shared evaluator's judgement of `step` against `tolerance` (the verdict of
+/// make_replan_record; for callers that judge a step without a record, e.g. a backend race).
+ReplanVerdict judge_replan(const PlannerStep& step, double tolerance);
+
 /// The record of replan `index`: the verdict against config.solver.constraint_tolerance, the
 /// ellipses at chance_quantile(config.ocp.risk_alpha), the collision distances from the
 /// evaluation's g_crc rows (D = 1 - g).
