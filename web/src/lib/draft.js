@@ -86,7 +86,8 @@ export class ScenarioDraft {
   /** World of the draft: routes from the effective scenario, occluders from the draft. */
   _rebuildWorld() {
     const ew = this.effective.world || {};
-    const w = { ...ew, occluders: ((this.working && this.working.occluders) || []).map((o) => ({ id: o.id, polygon: o.polygon })) };
+    // in the world's names (world_to_json): the document's polygon is the world's polygon_m
+    const w = { ...ew, occluders: ((this.working && this.working.occluders) || []).map((o) => ({ id: o.id, polygon_m: o.polygon })) };
     this.world = readWorld(w, this.effectiveConfig());
     this.lines = new Map();
     for (const r of this.world.routes) if (r.centerline.length >= 2) this.lines.set(r.id, new Polyline(r.centerline));

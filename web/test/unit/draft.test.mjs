@@ -6,7 +6,7 @@ import { RunHub } from '../../src/lib/run_store.js';
 const body = () => ({
   document: { name: 'straight', ego: { route: 'road', s_m: 10 }, agents: [{ id: 'car', route: 'road', s_m: 40, speed_mps: 5 }],
     occluders: [{ id: 'house', polygon: [[20, 5], [30, 5], [30, 10], [20, 10]] }] },
-  effective: { duration_s: 8, world: { routes: [{ id: 'road', lane_half_width_m: 1.75, centerline: [[0, 0], [200, 0]] }] },
+  effective: { duration_s: 8, world: { routes: [{ id: 'road', lane_half_width_m: 1.75, centerline_m: [[0, 0], [200, 0]] }] },
     config: { sensor: { range_m: 50 } } },
 });
 
