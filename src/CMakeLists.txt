@@ -20,7 +20,7 @@ set(DTMPC_AREAS
   solvers         # the solver backends and their registry
   scenario        # scenario files and run configurations
   environment     # the environment model (perception), plain data
-  planner         # the DT-MPC planner
+  planner         # the DT-MPC planner and its replan record
   sim             # the closed-loop simulator
   runlog          # the run log (JSON of a run)
   commonroad      # CommonRoad import, judge and solution files

@@ -60,4 +60,4 @@ dtmpc_area_library(dds
 )
 target_link_libraries(dtmpc_dds
   PUBLIC dtmpc_environment dtmpc_planner dtmpc_scenario dtmpc_sim dtmpc_msgs_c CycloneDDS::ddsc
-  PRIVATE dtmpc_runlog dtmpc_safety dtmpc_solvers dtmpc_uncertainty)
+  PRIVATE dtmpc_runlog dtmpc_safety dtmpc_solvers)

@@ -44,13 +44,14 @@ json finite_or_null(double v) { return std::isfinite(v) ? json(v) : json(nullptr
 
 // Where the ego's run ended along its route relative to the goal: the
 // smallest route position of the goal's regions (nullopt without a
-// position).
+// position), sought near the route's end, where the import ends it (a lap
+// passes the goal at its start too).
 std::optional<double> goal_start_s(const Scenario& s) {
   if (!s.goal) return std::nullopt;
   const Route& route = *s.route(s.ego.route).route;
   std::optional<double> best;
   auto see = [&](const Eigen::Vector2d& p) {
-    const FrenetPoint f = route.cartesian_to_frenet(p.x(), p.y());
+    const FrenetPoint f = route.cartesian_to_frenet(p.x(), p.y(), route.length(), 200.0);
     best = best ? std::min(*best, f.s) : f.s;
   };
   for (const GoalState& g : s.goal->states) {
@@ -258,9 +259,16 @@ json benchmark_summary(const BenchmarkConfig& config, const std::vector<json>& r
     json row = {{"name", r.value("name", "?")}, {"category", cat}};
     for (const char* k :
          {"version", "obstacles", "collision_free", "goal_reached", "ks_feasible", "on_road",
-          "min_gap_m", "max_decel_mps2", "solve_ms_median", "solve_ms_max", "reason"}) {
+          "min_gap_m", "max_decel_mps2", "solve_ms_median", "solve_ms_max"}) {
       if (r.contains(k)) row[k] = r[k];
     }
+    // The reason names the file without its folder (the summary is shared).
+    std::string reason = r.value("reason", "");
+    const std::string folder = fs::path(r.value("file", "")).parent_path().string() + "/";
+    for (std::size_t at; folder.size() > 1 && (at = reason.find(folder)) != std::string::npos;) {
+      reason.erase(at, folder.size());
+    }
+    if (!reason.empty()) row["reason"] = reason;
     rows.push_back(std::move(row));
   }
   const int n = static_cast<int>(records.size());

@@ -7,10 +7,11 @@ dtmpc_area_library(planner
   planner.cc
   planning_scene.cc
   prediction.cc
+  replan_record.cc
   warm_start.cc
   weight_override.cc
   z_plan.cc
 )
 target_link_libraries(dtmpc_planner
-  PUBLIC dtmpc_environment dtmpc_ocp dtmpc_scenario dtmpc_solvers
-  PRIVATE dtmpc_route dtmpc_safety dtmpc_uncertainty)
+  PUBLIC dtmpc_environment dtmpc_ocp dtmpc_route dtmpc_scenario dtmpc_solvers
+  PRIVATE dtmpc_safety dtmpc_uncertainty)

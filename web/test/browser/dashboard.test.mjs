@@ -15,6 +15,11 @@ let server;
 let browser;
 let page;
 const T = 120000; // generous: the machine is shared
+// The build's sample run log (dtmpc run --deterministic; CTest passes its path).
+const sampleRunFile = () => {
+  if (!process.env.DTMPC_SAMPLE_RUN) throw new Error('DTMPC_SAMPLE_RUN is not set: run this through ctest');
+  return process.env.DTMPC_SAMPLE_RUN;
+};
 
 const app = (fn, arg) => page.evaluate(fn, arg);
 async function waitFor(fn, arg, what, timeout = T) {
@@ -154,7 +159,7 @@ test('scrubbing to replan k shows replan k\'s numbers', async () => {
 });
 
 test('a recorded run log (dtmpc run --out) plays in the same views', async () => {
-  const file = path.join(REPO, 'tests/server/data/sample_run.json');
+  const file = sampleRunFile();
   const log = JSON.parse(fs.readFileSync(file, 'utf8'));
   await page.locator('#open-log').setInputFiles(file);
   await waitFor(() => window.dtmpc.player.run && window.dtmpc.player.run.label === 'sample_run.json', null, 'the file run');
@@ -171,7 +176,7 @@ test('a recorded run log (dtmpc run --out) plays in the same views', async () =>
 test('a failed replan shows as such, with the fallback in the scene', async () => {
   // the sample log with replan k marked as the closed loop writes a rejected
   // solve: accepted false, a note, and its period's ticks from the fallback
-  const log = JSON.parse(fs.readFileSync(path.join(REPO, 'tests/server/data/sample_run.json'), 'utf8'));
+  const log = JSON.parse(fs.readFileSync(sampleRunFile(), 'utf8'));
   const k = 3;
   log.steps[k].accepted = false;
   log.steps[k].note = 'test: solver failed';
@@ -392,7 +397,7 @@ test('a reconnect resumes the stream without gaps or duplicates', async () => {
   assert.equal(got.liveDup, 0, 'the server resent nothing the page had');
 });
 
-test('the scenario picker lists the CommonRoad .xml scenarios; picking one plans its conversion', async () => {
+test('the scenario picker lists the CommonRoad .xml scenarios of both formats; picking one plans its conversion', async () => {
   await page.locator('#tabs button[data-tab=editor]').click();
   const name = 'ZAM_Tutorial-1_1_T-1';
   const xml = path.join(REPO, 'scenarios/commonroad', `${name}.xml`);
@@ -400,7 +405,8 @@ test('the scenario picker lists the CommonRoad .xml scenarios; picking one plans
     .map((o) => ({ value: o.value, format: o.dataset.format, text: o.textContent })));
   const files = fs.readdirSync(path.dirname(xml)).filter((f) => f.endsWith('.xml')).map((f) => f.slice(0, -4)).sort();
   assert.deepEqual(options.filter((o) => o.format === 'commonroad').map((o) => o.value).sort(), files);
-  assert.match(options.find((o) => o.value === name).text, /CommonRoad \.xml/);
+  assert.match(options.find((o) => o.value === name).text, /CommonRoad 2020a \.xml/);
+  assert.match(options.find((o) => o.value === 'DEU_A9-3_1_T-1').text, /CommonRoad 2018b \.xml/);
   const before = await app(() => window.dtmpc.views.editor.runId);
   await page.locator('[data-testid=scenario-select]').selectOption(name);
   await waitFor(([name, before]) => {
