@@ -12,6 +12,7 @@ endif()
 
 option(DTMPC_WARNINGS_AS_ERRORS "Treat compiler warnings as errors (on in CI)" OFF)
 option(DTMPC_BUILD_TESTS "Build the GoogleTest suite" ON)
+option(DTMPC_REQUIRE_FASTDDS "Fail the configure step when the Fast DDS interop test cannot be built (on in CI)" OFF)
 
 add_library(dtmpc_warnings INTERFACE)
 # -Wno-restrict: GCC 12 reports false positives inside libstdc++'s

@@ -45,6 +45,9 @@ dtmpc_require(nlohmann_json_FOUND "nlohmann-json" "nlohmann-json3-dev")
 find_package(tinyxml2 QUIET CONFIG)
 dtmpc_require(tinyxml2_FOUND "tinyxml2 (the XML parser of the CommonRoad import)" "libtinyxml2-dev")
 
+find_package(OpenSSL QUIET COMPONENTS Crypto)
+dtmpc_require(OpenSSL_FOUND "OpenSSL's libcrypto (SHA-256 of the ROS 2 type hashes)" "libssl-dev")
+
 find_package(Threads REQUIRED)
 
 if(DTMPC_BUILD_TESTS)

@@ -17,6 +17,10 @@ packages=(
   libceres-dev           # Ceres solver + ceres/jet.h (automatic differentiation)
   cyclonedds-dev         # Cyclone DDS C library
   cyclonedds-tools       # idlc, ddsperf
+  libssl-dev             # OpenSSL libcrypto: SHA-256 of the ROS 2 type hashes (src/dds/type_hash.cc)
+  # Fast DDS 2.9 (ROS 2's default middleware) and its IDL generator, which runs on Java: the
+  # interop test against a second DDS vendor (tests/dds/fastdds_interop_test.cc).
+  libfastrtps-dev fastddsgen default-jre-headless
   libcpp-httplib-dev     # cpp-httplib
   nlohmann-json3-dev     # nlohmann-json
   libtinyxml2-dev        # tinyxml2: the XML parser of the CommonRoad import (src/commonroad)

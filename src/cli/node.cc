@@ -37,7 +37,7 @@ int node_command(int argc, char** argv, int first) {
   p.positional("SCENARIO", "scenario name (see scenarios/) or path to a scenario .json file",
                false);
   add_run_options(p);
-  add_dds_options(p);
+  add_dds_options(p, "dtmpc_node");
   p.option("stale-after", "S", "inputs older than S seconds are stale", "1.0");
   p.option("sync-window", "S", "wait up to S seconds for objects and visibility of a new ego state",
            "0.05");
@@ -49,6 +49,7 @@ int node_command(int argc, char** argv, int first) {
   const bool quiet = p.has("quiet");
   dds::NodeOptions options;
   options.frame_id = p.get("frame-id");
+  options.ros = ros_identity(p);
   options.stale_after_s = p.get_double("stale-after");
   options.sync_window_s = p.get_double("sync-window");
   if (auto v = p.maybe("run-for")) options.run_for_s = p.get_double("run-for");

@@ -35,7 +35,7 @@ int sim_command(int argc, char** argv, int first) {
                false);
   p.flag("dds", "take the plans from DDS (required: the in-process loop is `dtmpc run`)");
   add_run_options(p);
-  add_dds_options(p);
+  add_dds_options(p, "dtmpc_sim");
   p.option("out", "FILE.json", "write the JSON log (as dtmpc run --out) atomically to FILE");
   p.option("latency-out", "FILE.csv",
            "write the transport latency of every answered replan (t_s, round_trip_ms,\n"
@@ -52,6 +52,7 @@ int sim_command(int argc, char** argv, int first) {
   const bool quiet = p.has("quiet");
   dds::SimOptions options;
   options.frame_id = p.get("frame-id");
+  options.ros = ros_identity(p);
   options.wait_for_node_s = p.get_double("wait-for-node");
   options.plan_margin_s = p.get_double("plan-margin");
   options.realtime_factor = p.get_double("realtime-factor");

@@ -1,14 +1,15 @@
 # ROS 2-compatible data exchange over Cyclone DDS (docs/ros2.md).
 #
 # 1. dtmpc_msg2idl turns the .msg files of the ROS 2 package dtmpc_msgs/ and of the standard ROS
-#    types in ros_interfaces/ into DDS IDL (pkg::msg::dds_::Name_, include/dtmpc/dds/msg_idl.h);
+#    types in ros_interfaces/ into DDS IDL (pkg::msg::dds_::Name_, include/dtmpc/dds/msg_idl.h)
+#    and a table of their RIHS01 type hashes (type_hashes.cc, include/dtmpc/dds/type_hash.h);
 # 2. idlc compiles that IDL to C types and descriptors, every struct @final (XCDR1), as
 #    rmw_cyclonedds_cpp registers them;
 # 3. dtmpc_dds holds the adapter, the QoS and the entities, the node and the simulator.
 
-add_library(dtmpc_msg_idl STATIC msg_idl.cc)
+add_library(dtmpc_msg_idl STATIC msg_idl.cc type_hash.cc)
 target_include_directories(dtmpc_msg_idl PUBLIC ${PROJECT_SOURCE_DIR}/include)
-target_link_libraries(dtmpc_msg_idl PRIVATE dtmpc_warnings)
+target_link_libraries(dtmpc_msg_idl PRIVATE dtmpc_warnings OpenSSL::Crypto)
 
 add_executable(dtmpc_msg2idl msg2idl_main.cc)
 target_link_libraries(dtmpc_msg2idl PRIVATE dtmpc_msg_idl dtmpc_warnings)
@@ -26,7 +27,7 @@ foreach(msg IN LISTS msg_files)
   list(APPEND idl_files ${idl_dir}/${pkg}/msg/${name}.idl)
 endforeach()
 add_custom_command(
-  OUTPUT ${idl_files}
+  OUTPUT ${idl_files} ${idl_dir}/type_hashes.cc
   COMMAND dtmpc_msg2idl ${idl_dir} ${msg_files}
   DEPENDS dtmpc_msg2idl ${msg_files}
   COMMENT "Generating DDS IDL from ${CMAKE_CURRENT_SOURCE_DIR}/{dtmpc_msgs,ros_interfaces}"
@@ -54,6 +55,8 @@ add_library(dtmpc_dds STATIC
   entities.cc
   qos.cc
   ros_views.cc
+  ros_graph.cc
   ${CMAKE_CURRENT_BINARY_DIR}/loopback_config.cc
+  ${idl_dir}/type_hashes.cc
 )
 target_link_libraries(dtmpc_dds PUBLIC dtmpc_lib dtmpc_msgs_c CycloneDDS::ddsc PRIVATE dtmpc_warnings)

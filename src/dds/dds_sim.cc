@@ -5,6 +5,7 @@
 #include <cmath>
 #include <cstdio>
 #include <limits>
+#include <memory>
 #include <optional>
 #include <thread>
 
@@ -32,7 +33,8 @@ std::string fixed(double v, int digits) {
 /// The DDS side of the simulator: the perception writers, the route map and the plan reader.
 class SimTransport {
  public:
-  SimTransport(dds_domainid_t domain, const std::string& frame_id) : frame_id_(frame_id) {
+  SimTransport(dds_domainid_t domain, const std::string& frame_id, const RosNodeIdentity& ros)
+      : frame_id_(frame_id) {
     participant_ = make_participant(domain);
     const dds_entity_t p = participant_.get();
     const QosPtr qos = ros_qos();
@@ -42,6 +44,13 @@ class SimTransport {
     visibility_ = Writer<msg::Visibility>(p, ros_topic(topics::kVisibility), qos.get());
     routes_ = Writer<msg::RouteArray>(p, ros_topic(topics::kRoutes), latched.get());
     plans_ = Reader<msg::Plan>(p, ros_topic(topics::kPlan), qos.get());
+    graph_ = std::make_unique<RosGraphNode>(p, ros);
+    graph_->add_reader(plans_.entity());
+    for (dds_entity_t w :
+         {ego_.entity(), objects_.entity(), visibility_.entity(), routes_.entity()}) {
+      graph_->add_writer(w);
+    }
+    graph_->publish();
     waitset_ = Entity(dds_create_waitset(p), "dds_create_waitset");
     const dds_entity_t cond =
         check(dds_create_readcondition(plans_.entity(), DDS_ANY_STATE), "dds_create_readcondition");
@@ -54,10 +63,12 @@ class SimTransport {
     routes_.write(*m);
   }
 
-  /// A node is there: it publishes plans and reads all three perception topics.
+  /// A node is there: it publishes plans and reads all three perception topics reliably. Its
+  /// best-effort readers of them (dds/input_reader.h) take no sample of these reliable writers;
+  /// publishing before its reliable readers have matched would lose the first inputs.
   bool node_matched() const {
-    return plans_.matched() > 0 && ego_.matched() > 0 && objects_.matched() > 0 &&
-           visibility_.matched() > 0;
+    return plans_.matched() > 0 && ego_.matched_reliable() > 0 && objects_.matched_reliable() > 0 &&
+           visibility_.matched_reliable() > 0;
   }
   bool plan_writer_matched() const { return plans_.matched() > 0; }
 
@@ -143,6 +154,7 @@ class SimTransport {
   Writer<msg::Visibility> visibility_;
   Writer<msg::RouteArray> routes_;
   Reader<msg::Plan> plans_;
+  std::unique_ptr<RosGraphNode> graph_;
   Entity waitset_;
 };
 
@@ -172,7 +184,7 @@ RunResult run_dds_simulation(const Scenario& scenario, dds_domainid_t domain,
   // The planner here is only the vehicle's route-following helper (hold, Z-plan inputs).
   const Planner helpers(scenario, make_solver(cfg.loop.solver, backend_options(cfg)));
   LoopSimulation sim(scenario, helpers);
-  SimTransport dds(domain, options.frame_id);
+  SimTransport dds(domain, options.frame_id, options.ros);
   dds.publish_routes(scenario);
 
   const auto waiting_since = Clock::now();

@@ -2,6 +2,9 @@
 
 #include <cerrno>
 #include <cstdlib>
+#include <vector>
+
+#include "dtmpc/dds/type_hash.h"
 
 namespace dtmpc::dds {
 
@@ -18,6 +21,43 @@ std::string ros_topic(const std::string& ros_name) {
     throw std::invalid_argument("ROS topic names start with '/', got '" + ros_name + "'");
   }
   return "rt" + ros_name;
+}
+
+uint32_t count_reliable_readers(dds_entity_t writer) {
+  std::vector<dds_instance_handle_t> handles(8);
+  for (;;) {
+    const dds_return_t n =
+        check(dds_get_matched_subscriptions(writer, handles.data(), handles.size()),
+              "dds_get_matched_subscriptions");
+    if (static_cast<size_t>(n) <= handles.size()) {
+      handles.resize(static_cast<size_t>(n));
+      break;
+    }
+    handles.resize(static_cast<size_t>(n));  // more matched than room: ask again
+  }
+  uint32_t reliable = 0;
+  for (const dds_instance_handle_t h : handles) {
+    dds_builtintopic_endpoint_t* ep = dds_get_matched_subscription_data(writer, h);
+    if (ep == nullptr) continue;  // unmatched in between
+    dds_reliability_kind_t kind = DDS_RELIABILITY_BEST_EFFORT;
+    dds_duration_t blocking = 0;
+    // A reader's QoS without the policy has the default of readers: best-effort.
+    if (dds_qget_reliability(ep->qos, &kind, &blocking) && kind == DDS_RELIABILITY_RELIABLE) {
+      ++reliable;
+    }
+    dds_builtintopic_free_endpoint(ep);
+  }
+  return reliable;
+}
+
+QosPtr with_type_hash(const dds_qos_t* qos, const dds_topic_descriptor_t* type) {
+  QosPtr copy(dds_create_qos());
+  if (qos != nullptr) check(dds_copy_qos(copy.get(), qos), "dds_copy_qos");
+  if (const char* hash = known_type_hash(type->m_typename)) {
+    const std::string user_data = std::string("typehash=") + hash + ";";
+    dds_qset_userdata(copy.get(), user_data.data(), user_data.size());
+  }
+  return copy;
 }
 
 Entity::Entity(dds_entity_t handle, const char* what) : handle_(check(handle, what)) {}

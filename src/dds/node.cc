@@ -8,6 +8,7 @@
 #include <optional>
 #include <sstream>
 
+#include "dtmpc/dds/input_reader.h"
 #include "dtmpc/dds/qos.h"
 #include "dtmpc/dds/ros_views.h"
 #include "dtmpc/dds/topics.h"
@@ -105,10 +106,12 @@ struct PlannerNode::Impl {
   int nx = 0;
   // DDS entities (the participant owns them all; members are destroyed before it).
   Entity participant;
-  Reader<msg::EgoState> ego_reader;
+  // Measurements from any publisher (input_reader.h); odometry, which the simulator never
+  // publishes, best-effort only (a ROS stack's SensorDataQoS and default publishers alike).
+  InputReader<msg::EgoState> ego_reader;
   Reader<msg::Odometry> odom_reader;
-  Reader<msg::ObjectList> objects_reader;
-  Reader<msg::Visibility> visibility_reader;
+  InputReader<msg::ObjectList> objects_reader;
+  InputReader<msg::Visibility> visibility_reader;
   Reader<msg::RouteArray> routes_reader;
   Reader<msg::ManeuverWeights> weights_reader;
   Writer<msg::Plan> plan_writer;
@@ -117,6 +120,7 @@ struct PlannerNode::Impl {
   int branches_shown = 0;
   Writer<msg::MarkerArray> markers_writer;
   Writer<msg::DiagnosticArray> diagnostics_writer;
+  std::unique_ptr<RosGraphNode> graph;  // after the endpoints it lists
   Entity waitset;
   std::atomic<bool> stop{false};
   // Latest good inputs.
@@ -153,20 +157,35 @@ PlannerNode::Impl::Impl(const Scenario& s, dds_domainid_t domain, NodeOptions o,
   const dds_entity_t p = participant.get();
   const QosPtr qos = ros_qos();
   const QosPtr latched = ros_qos(Durability::kTransientLocal);
-  ego_reader = Reader<msg::EgoState>(p, ros_topic(topics::kEgoState), qos.get());
-  odom_reader = Reader<msg::Odometry>(p, ros_topic(topics::kOdometry), qos.get());
-  objects_reader = Reader<msg::ObjectList>(p, ros_topic(topics::kObjects), qos.get());
-  visibility_reader = Reader<msg::Visibility>(p, ros_topic(topics::kVisibility), qos.get());
+  ego_reader = InputReader<msg::EgoState>(p, ros_topic(topics::kEgoState));
+  odom_reader = Reader<msg::Odometry>(p, ros_topic(topics::kOdometry), sensor_qos().get());
+  objects_reader = InputReader<msg::ObjectList>(p, ros_topic(topics::kObjects));
+  visibility_reader = InputReader<msg::Visibility>(p, ros_topic(topics::kVisibility));
   routes_reader = Reader<msg::RouteArray>(p, ros_topic(topics::kRoutes), latched.get());
   weights_reader = Reader<msg::ManeuverWeights>(p, ros_topic(topics::kWeightsOverride), qos.get());
   plan_writer = Writer<msg::Plan>(p, ros_topic(topics::kPlan), qos.get());
   z_path_writer = Writer<msg::Path>(p, ros_topic(topics::kZPlanPath), qos.get());
   markers_writer = Writer<msg::MarkerArray>(p, ros_topic(topics::kMarkers), qos.get());
   diagnostics_writer = Writer<msg::DiagnosticArray>(p, ros_topic(topics::kDiagnostics), qos.get());
+  graph = std::make_unique<RosGraphNode>(p, opt.ros);
+  for (dds_entity_t reader :
+       {ego_reader.reliable_entity(), ego_reader.best_effort_entity(), odom_reader.entity(),
+        objects_reader.reliable_entity(), objects_reader.best_effort_entity(),
+        visibility_reader.reliable_entity(), visibility_reader.best_effort_entity(),
+        routes_reader.entity(), weights_reader.entity()}) {
+    graph->add_reader(reader);
+  }
+  for (dds_entity_t writer : {plan_writer.entity(), z_path_writer.entity(), markers_writer.entity(),
+                              diagnostics_writer.entity()}) {
+    graph->add_writer(writer);
+  }
+  graph->publish();
   waitset = Entity(dds_create_waitset(p), "dds_create_waitset");
   for (dds_entity_t reader :
-       {ego_reader.entity(), odom_reader.entity(), objects_reader.entity(),
-        visibility_reader.entity(), routes_reader.entity(), weights_reader.entity()}) {
+       {ego_reader.reliable_entity(), ego_reader.best_effort_entity(), odom_reader.entity(),
+        objects_reader.reliable_entity(), objects_reader.best_effort_entity(),
+        visibility_reader.reliable_entity(), visibility_reader.best_effort_entity(),
+        routes_reader.entity(), weights_reader.entity()}) {
     const dds_entity_t cond =
         check(dds_create_readcondition(reader, DDS_ANY_STATE), "dds_create_readcondition");
     check(dds_waitset_attach(waitset.get(), cond, reader), "dds_waitset_attach");
@@ -225,8 +244,6 @@ void PlannerNode::Impl::run() {
       if (ego && seconds(t - std::max(ego_received, replan_ended)) > opt.stale_after_s) {
         command_z_plan("no ego state for " + fixed(seconds(t - ego_received), 1) +
                        " s (threshold " + fixed(opt.stale_after_s, 1) + " s)");
-      } else if (!ego) {
-        last_stale = "no ego state received yet";
       }
     }
     if (t >= next_diagnostics) publish_diagnostics();
@@ -463,6 +480,8 @@ void PlannerNode::Impl::publish(const PlannerStep& step) {
     branch_writers.emplace_back(
         participant.get(), ros_topic(topics::branch_path(static_cast<int>(branch_writers.size()))),
         qos.get());
+    graph->add_writer(branch_writers.back().entity());
+    graph->publish();
   }
   for (int m = 0; m < std::max(M, branches_shown); ++m) {
     OwnedSample<msg::Path> path;
@@ -488,9 +507,18 @@ void PlannerNode::Impl::publish(const PlannerStep& step) {
 void PlannerNode::Impl::publish_diagnostics() {
   const auto now = Clock::now();
   next_diagnostics = now + std::chrono::seconds(1);
-  DiagnosticEntry inputs{DiagnosticEntry::kOk, "dtmpc_node: inputs", "ok", {}};
+  DiagnosticEntry inputs{DiagnosticEntry::kOk, opt.ros.name + ": inputs", "ok", {}};
   const bool recent_rejection = !last_rejection.empty() && seconds(now - last_rejection_time) < 5.0;
-  if (!last_stale.empty()) {
+  std::string missing;  // inputs never received: STALE (no data yet), as diagnostic_updater says
+  for (const auto& [have, what] : {std::pair<bool, const char*>{ego.has_value(), "ego state"},
+                                   {objects.has_value(), "object list"},
+                                   {visibility.has_value(), "visibility"}}) {
+    if (!have) missing += (missing.empty() ? "" : ", ") + std::string(what);
+  }
+  if (!missing.empty()) {
+    inputs.level = DiagnosticEntry::kStale;
+    inputs.message = "waiting for inputs: no " + missing + " received yet";
+  } else if (!last_stale.empty()) {
     inputs.level = DiagnosticEntry::kStale;
     inputs.message = "stale: " + last_stale + "; Z-plan commanded";
   } else if (recent_rejection) {
@@ -504,7 +532,8 @@ void PlannerNode::Impl::publish_diagnostics() {
                    {"rejected_samples", std::to_string(stats.rejected_samples)},
                    {"last_rejection", last_rejection},
                    {"stale_after_s", fixed(opt.stale_after_s, 3)}};
-  DiagnosticEntry planner_status{DiagnosticEntry::kOk, "dtmpc_node: planner", "no plan yet", {}};
+  DiagnosticEntry planner_status{
+      DiagnosticEntry::kStale, opt.ros.name + ": planner", "no plan yet", {}};
   if (last_step) {
     planner_status.level = last_step->solved ? DiagnosticEntry::kOk : DiagnosticEntry::kWarn;
     planner_status.message = last_step->solved ? "accepted" : last_step->note;

@@ -7,6 +7,7 @@
 #include <optional>
 
 #include "dtmpc/dds/adapter.h"
+#include "dtmpc/dds/input_reader.h"
 #include "dtmpc/dds/qos.h"
 #include "dtmpc/dds/topics.h"
 #include "dtmpc/io/run_log.h"
@@ -49,9 +50,10 @@ struct PlanFeed::Impl {
   OnReject on_reject;
   Entity participant;
   Reader<msg::Plan> plans;
-  Reader<msg::EgoState> ego;
-  Reader<msg::ObjectList> objects;
-  Reader<msg::Visibility> visibility;
+  // The node's inputs as the node reads them (dds/input_reader.h): from any publisher.
+  InputReader<msg::EgoState> ego;
+  InputReader<msg::ObjectList> objects;
+  InputReader<msg::Visibility> visibility;
   Entity waitset;
   std::deque<EgoMeasurement> ego_seen;
   std::deque<ObjectsMeasurement> objects_seen;
@@ -84,13 +86,13 @@ PlanFeed::PlanFeed(dds_domainid_t domain, const Scenario& scenario, OnRecord on_
   m.participant = make_participant(domain);
   const QosPtr qos = ros_qos();
   m.plans = Reader<msg::Plan>(m.participant.get(), ros_topic(topics::kPlan), qos.get());
-  m.ego = Reader<msg::EgoState>(m.participant.get(), ros_topic(topics::kEgoState), qos.get());
-  m.objects = Reader<msg::ObjectList>(m.participant.get(), ros_topic(topics::kObjects), qos.get());
-  m.visibility =
-      Reader<msg::Visibility>(m.participant.get(), ros_topic(topics::kVisibility), qos.get());
+  m.ego = InputReader<msg::EgoState>(m.participant.get(), ros_topic(topics::kEgoState));
+  m.objects = InputReader<msg::ObjectList>(m.participant.get(), ros_topic(topics::kObjects));
+  m.visibility = InputReader<msg::Visibility>(m.participant.get(), ros_topic(topics::kVisibility));
   m.waitset = Entity(dds_create_waitset(m.participant.get()), "dds_create_waitset");
-  for (dds_entity_t reader :
-       {m.plans.entity(), m.ego.entity(), m.objects.entity(), m.visibility.entity()}) {
+  for (dds_entity_t reader : {m.plans.entity(), m.ego.reliable_entity(), m.ego.best_effort_entity(),
+                              m.objects.reliable_entity(), m.objects.best_effort_entity(),
+                              m.visibility.reliable_entity(), m.visibility.best_effort_entity()}) {
     const dds_entity_t cond =
         check(dds_create_readcondition(reader, DDS_ANY_STATE), "dds_create_readcondition");
     check(dds_waitset_attach(m.waitset.get(), cond, 0), "dds_waitset_attach");

@@ -2,10 +2,11 @@
 # use the loopback configuration and domain ids 100-199, one per test, so parallel runs never meet.
 set_property(DIRECTORY PROPERTY LABELS dds)
 
-dtmpc_test(dds_msg_idl_test msg_idl_test.cc)
+dtmpc_test(dds_msg_idl_test msg_idl_test.cc type_hash_test.cc)
 target_link_libraries(dds_msg_idl_test PRIVATE dtmpc_msg_idl)
 target_compile_definitions(dds_msg_idl_test
-  PRIVATE DTMPC_MSGS_DIR="${PROJECT_SOURCE_DIR}/src/dds/dtmpc_msgs")
+  PRIVATE DTMPC_MSGS_DIR="${PROJECT_SOURCE_DIR}/src/dds/dtmpc_msgs"
+          DTMPC_ROS_INTERFACES_DIR="${PROJECT_SOURCE_DIR}/src/dds/ros_interfaces")
 
 dtmpc_test(dds_adapter_test adapter_test.cc fuzz_findings_test.cc)
 target_link_libraries(dds_adapter_test PRIVATE dtmpc_dds)
@@ -31,7 +32,7 @@ endfunction()
 # 120-121: two_process_loop_test.
 dtmpc_dds_process_test(dds_two_process_loop_test two_process_loop_test.cc)
 
-# 110: discovery_test.
+# 110-111: discovery_test.
 dtmpc_dds_process_test(dds_discovery_test discovery_test.cc)
 
 # 140: ddsperf ping/pong (cyclonedds-tools) with the loopback configuration.
@@ -53,3 +54,48 @@ target_link_libraries(dds_plan_feed_test PRIVATE dtmpc_dds)
 dtmpc_dds_process_test(dds_serve_test serve_dds_test.cc)
 target_link_libraries(dds_serve_test PRIVATE PkgConfig::HTTPLIB Threads::Threads)
 target_compile_definitions(dds_serve_test PRIVATE DTMPC_BINARY="$<TARGET_FILE:dtmpc>")
+
+# 211-232 (a free one, chosen at run time): fastdds_interop_test, against Fast DDS 2.9 (Debian's
+# libfastrtps-dev) with types fastddsgen generates from the test's own IDL (fastdds/). Fast DDS
+# cannot carry Cyclone's discovery tag, so the test picks a domain of that range no one uses.
+find_package(fastcdr QUIET)
+find_package(fastrtps QUIET)
+find_program(DTMPC_FASTDDSGEN fastddsgen)
+find_program(DTMPC_JAVA java)
+if(TARGET fastrtps AND TARGET fastcdr AND DTMPC_FASTDDSGEN AND DTMPC_JAVA)
+  set(fastdds_gen_dir ${CMAKE_CURRENT_BINARY_DIR}/fastdds_gen)
+  set(fastdds_gen_files ${fastdds_gen_dir}/ros2_types.h ${fastdds_gen_dir}/ros2_types.cxx
+                        ${fastdds_gen_dir}/ros2_typesPubSubTypes.h
+                        ${fastdds_gen_dir}/ros2_typesPubSubTypes.cxx)
+  add_custom_command(
+    OUTPUT ${fastdds_gen_files}
+    COMMAND ${CMAKE_COMMAND} -E make_directory ${fastdds_gen_dir}
+    COMMAND ${DTMPC_FASTDDSGEN} -replace -d ${fastdds_gen_dir}
+            ${CMAKE_CURRENT_SOURCE_DIR}/fastdds/ros2_types.idl
+    DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/fastdds/ros2_types.idl
+    COMMENT "fastddsgen: the Fast DDS types of tests/dds/fastdds/ros2_types.idl"
+    VERBATIM)
+  # The generated code is eProsima's, compiled without dtmpc's warning flags.
+  add_library(dds_fastdds_types STATIC ${fastdds_gen_dir}/ros2_types.cxx
+                                       ${fastdds_gen_dir}/ros2_typesPubSubTypes.cxx)
+  target_include_directories(dds_fastdds_types SYSTEM PUBLIC ${fastdds_gen_dir})
+  target_link_libraries(dds_fastdds_types PUBLIC fastrtps fastcdr)
+  add_executable(dds_fastdds_peer fastdds/peer.cc)
+  target_link_libraries(dds_fastdds_peer PRIVATE dds_fastdds_types nlohmann_json::nlohmann_json
+                                                 Threads::Threads dtmpc_warnings)
+
+  dtmpc_dds_process_test(dds_fastdds_interop_test fastdds_interop_test.cc)
+  add_dependencies(dds_fastdds_interop_test dds_fastdds_peer)
+  target_compile_definitions(dds_fastdds_interop_test
+    PRIVATE DTMPC_FASTDDS_PEER="$<TARGET_FILE:dds_fastdds_peer>"
+            DTMPC_FASTDDS_PROFILE="${CMAKE_CURRENT_SOURCE_DIR}/fastdds/fastdds-loopback.xml")
+elseif(DTMPC_REQUIRE_FASTDDS)
+  message(FATAL_ERROR
+    "dtmpc: the Fast DDS interop test needs Debian's libfastrtps-dev, fastddsgen and a Java "
+    "runtime (default-jre-headless); scripts/install-deps.sh installs them. "
+    "(DTMPC_REQUIRE_FASTDDS is ON in the ci preset.)")
+else()
+  message(STATUS
+    "dtmpc: dds_fastdds_interop_test skipped: libfastrtps-dev, fastddsgen or java missing "
+    "(scripts/install-deps.sh installs them)")
+endif()

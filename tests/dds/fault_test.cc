@@ -50,8 +50,10 @@ class Vehicle {
     visibility_ =
         Writer<msg::Visibility>(participant_.get(), ros_topic(topics::kVisibility), qos.get());
   }
+  /// The node's reliable readers matched (its best-effort ones take no sample of these writers).
   bool matched() const {
-    return ego_.matched() > 0 && objects_.matched() > 0 && visibility_.matched() > 0;
+    return ego_.matched_reliable() > 0 && objects_.matched_reliable() > 0 &&
+           visibility_.matched_reliable() > 0;
   }
   void objects(double t, std::vector<PerceivedObject> objects, bool nan_x = false) {
     OwnedSample<msg::ObjectList> m;

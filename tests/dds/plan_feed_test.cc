@@ -58,8 +58,10 @@ TEST(PlanFeed, ForwardsTheInProcessRecordOfEveryPlanAndReportsForeignLayouts) {
   Writer<msg::ObjectList> objects(participant.get(), ros_topic(topics::kObjects), qos.get());
   Writer<msg::Visibility> visibility(participant.get(), ros_topic(topics::kVisibility), qos.get());
   ASSERT_TRUE(testing::wait_for([&] {
-    return writer.matched() == 1 && ego.matched() == 1 && objects.matched() == 1 &&
-           visibility.matched() == 1 && feed.nodes() == 1;
+    // The feed reads each input reliably (and best-effort, for best-effort publishers).
+    return writer.matched() == 1 && ego.matched_reliable() == 1 &&
+           objects.matched_reliable() == 1 && visibility.matched_reliable() == 1 &&
+           feed.nodes() == 1;
   }));
   std::vector<nlohmann::json> expected;
   const std::vector<std::string> intersections = InputSchema::of(s).intersection_ids;
@@ -158,7 +160,7 @@ TEST(PlanFeed, APlanWhoseInputsNeverComeIsForwardedWithoutPerceptionAfterTheWait
   const QosPtr qos = ros_qos();
   Writer<msg::Plan> writer(participant.get(), ros_topic(topics::kPlan), qos.get());
   Writer<msg::EgoState> ego(participant.get(), ros_topic(topics::kEgoState), qos.get());
-  ASSERT_TRUE(testing::wait_for([&] { return ego.matched() == 1 && feed.nodes() == 1; }));
+  ASSERT_TRUE(testing::wait_for([&] { return ego.matched_reliable() == 1 && feed.nodes() == 1; }));
   OwnedSample<msg::Plan> m;
   encode(run.steps[0], 0, nx, run.config, kDefaultFrameId, m.get());
   const Clock::time_point sent = Clock::now();

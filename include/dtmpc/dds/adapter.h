@@ -27,7 +27,8 @@
 
 namespace dtmpc::dds {
 
-/// The frame of every stamped message: the scenario's Cartesian frame.
+/// The frame_id of the messages with positions (plan, paths, markers, inputs): the scenario's
+/// Cartesian frame. /diagnostics has an empty frame_id (ros_views.h), by ROS convention.
 inline constexpr const char* kDefaultFrameId = "map";
 
 /// builtin_interfaces/Time of t [s] (rounded to the nanosecond) and back.

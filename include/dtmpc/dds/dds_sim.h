@@ -22,12 +22,15 @@
 #include <dds/dds.h>
 
 #include "dtmpc/dds/recent_times.h"
+#include "dtmpc/dds/ros_graph.h"
 #include "dtmpc/scenario/scenario.h"
 #include "dtmpc/sim/closed_loop.h"
 
 namespace dtmpc::dds {
 
 struct SimOptions {
+  /// The simulator in the ROS 2 graph (ros_discovery_info, dds/ros_graph.h).
+  RosNodeIdentity ros{"dtmpc_sim"};
   std::string frame_id = "map";
   /// How long to wait at the start for a node to appear [s] (it may start later than the sim).
   double wait_for_node_s = 60.0;

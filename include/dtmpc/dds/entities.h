@@ -5,7 +5,7 @@
 //
 // Topic names follow ROS 2 (shared/ROS2-INTEROP.md): the ROS topic "/dtmpc/plan" is the DDS topic
 // "rt/dtmpc/plan" (ros_topic()); type names come from the idlc descriptors
-// ("dtmpc_msgs::msg::dds_::Plan_").
+// ("dtmpc_msgs::msg::dds_::Plan_"), and every endpoint carries its type's hash as rmw does.
 
 #include <cstdint>
 #include <cstring>
@@ -35,6 +35,9 @@ dds_return_t check(dds_return_t rc, const char* what);
 /// The DDS topic of ROS 2 topic `ros_name` (which starts with '/'): "rt" + ros_name.
 std::string ros_topic(const std::string& ros_name);
 
+/// How many of the readers matched with `writer` requested RELIABLE.
+uint32_t count_reliable_readers(dds_entity_t writer);
+
 /// Owns one entity handle; dds_delete on destruction (children go with it). Move-only.
 class Entity {
  public:
@@ -60,6 +63,11 @@ struct QosDeleter {
   void operator()(dds_qos_t* q) const { dds_delete_qos(q); }
 };
 using QosPtr = std::unique_ptr<dds_qos_t, QosDeleter>;
+
+/// A copy of `qos` with the user data ROS 2 (Iron and later) endpoints carry:
+/// "typehash=RIHS01_<hex>;", the RIHS01 hash of `type` (dds/type_hash.h); `qos` unchanged (but
+/// copied) for a type without a known hash. Writer and Reader apply it to every endpoint.
+QosPtr with_type_hash(const dds_qos_t* qos, const dds_topic_descriptor_t* type);
 
 /// The descriptor of an idlc type, declared once per type in dds/types.h.
 template <class T>
@@ -94,7 +102,9 @@ class Writer {
       : topic_(dds_create_topic(participant, TypeDescriptor<T>::get(), dds_topic.c_str(), nullptr,
                                 nullptr),
                "dds_create_topic"),
-        writer_(dds_create_writer(participant, topic_.get(), qos, nullptr), "dds_create_writer") {}
+        writer_(dds_create_writer(participant, topic_.get(),
+                                  with_type_hash(qos, TypeDescriptor<T>::get()).get(), nullptr),
+                "dds_create_writer") {}
 
   /// Publishes `sample`; with keep-last history this never waits for slow readers.
   void write(const T& sample) const { check(dds_write(writer_.get(), &sample), "dds_write"); }
@@ -105,6 +115,9 @@ class Writer {
           "dds_get_publication_matched_status");
     return s.current_count;
   }
+  /// Number of readers currently matched that requested reliability (the ones this writer resends
+  /// lost samples to; a best-effort reader gets each sample once at most).
+  uint32_t matched_reliable() const { return count_reliable_readers(writer_.get()); }
   dds_entity_t entity() const { return writer_.get(); }
 
  private:
@@ -121,7 +134,9 @@ class Reader {
       : topic_(dds_create_topic(participant, TypeDescriptor<T>::get(), dds_topic.c_str(), nullptr,
                                 nullptr),
                "dds_create_topic"),
-        reader_(dds_create_reader(participant, topic_.get(), qos, nullptr), "dds_create_reader") {}
+        reader_(dds_create_reader(participant, topic_.get(),
+                                  with_type_hash(qos, TypeDescriptor<T>::get()).get(), nullptr),
+                "dds_create_reader") {}
 
   /// Takes every sample available now (never waits) and calls f(const T&, const
   /// dds_sample_info_t&) for each one carrying data. The samples are loaned and returned before

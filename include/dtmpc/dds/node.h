@@ -25,11 +25,16 @@
 
 #include "dtmpc/dds/adapter.h"
 #include "dtmpc/dds/recent_times.h"
+#include "dtmpc/dds/ros_graph.h"
 #include "dtmpc/scenario/scenario.h"
 
 namespace dtmpc::dds {
 
 struct NodeOptions {
+  /// The node in the ROS 2 graph (ros_discovery_info, dds/ros_graph.h); its name also prefixes
+  /// the /diagnostics status names ("dtmpc_node: inputs").
+  RosNodeIdentity ros{"dtmpc_node"};
+  /// header.frame_id of the plan, paths and markers (not of /diagnostics, which has none).
   std::string frame_id = kDefaultFrameId;
   /// Age (wall clock, ego state) or lag behind the ego state's stamp (objects, visibility)
   /// beyond which an input is stale [s].

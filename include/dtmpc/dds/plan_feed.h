@@ -55,9 +55,9 @@ class PlanFeed {
   static constexpr double kInputWaitS = 0.25;
 
   /// Joins `domain` (ensure_dds_config() must have run) with readers of /dtmpc/plan and of the
-  /// node's inputs (QoS as their writers) and starts the thread. `scenario` gives the layout the
-  /// plans must have (N, k, planner model) and the routes and intersections the inputs refer to.
-  /// Throws DdsError.
+  /// node's inputs (as the node reads them, dds/input_reader.h) and starts the thread. `scenario`
+  /// gives the layout the plans must have (N, k, planner model) and the routes and intersections
+  /// the inputs refer to. Throws DdsError.
   PlanFeed(dds_domainid_t domain, const Scenario& scenario, OnRecord on_record,
            OnReject on_reject = {});
   ~PlanFeed();

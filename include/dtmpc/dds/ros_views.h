@@ -45,6 +45,8 @@ struct DiagnosticEntry {
   std::vector<std::pair<std::string, std::string>> values;
 };
 
+/// header.stamp t_s and an empty header.frame_id, as ROS's diagnostic_updater publishes them
+/// (diagnostics are about a node, not in a frame).
 void encode_diagnostics(const std::vector<DiagnosticEntry>& entries, double t_s,
                         const std::string& hardware_id, msg::DiagnosticArray* out);
 
