@@ -1,6 +1,7 @@
 // Columnar storage of one run's replans, appended as they arrive (live) or all
 // at once (recorded file). Views read columns; nothing here draws.
 import { readRecord, readWorld, constraintFamily } from './schema.js';
+import { ScenarioDraft } from './draft.js';
 
 /** A growable Float64 column (amortised doubling; NaN for missing values). */
 export class Column {
@@ -30,7 +31,7 @@ export class Column {
 /** One run: its world, its replan records by index and per-replan columns. */
 export class Run {
   constructor({ id, label = '', planner = '', backend = '', model = '', scenario = '', world = null,
-    config = null, group = null } = {}) {
+    config = null, group = null, raceBackends = null } = {}) {
     this.id = id;
     this.label = label;
     this.planner = planner;
@@ -39,6 +40,11 @@ export class Run {
     this.scenario = scenario;
     this.group = group;
     this.config = config;
+    // a race (docs/dashboard.md): its backends (the reference first), one
+    // comparison per replan index as the server computed it, the standings so far
+    this.raceBackends = raceBackends;
+    this.race = [];
+    this.raceStandings = null;
     this.worldRaw = world;
     this.world = readWorld(world, config);
     this.records = [];
@@ -144,6 +150,15 @@ export class Run {
     return [...new Set([...this.marginCols.keys()].map(constraintFamily))];
   }
 
+  /** One `race` event: replan data.index's comparison and the standings so far. */
+  addRace(data) {
+    if (!Number.isInteger(data.index) || data.index < 0) throw new Error(`run ${this.id}: race event without an index`);
+    this.race[data.index] = data;
+    if (Array.isArray(data.standings)) this.raceStandings = data.standings;
+    if (!this.raceBackends && Array.isArray(data.entries)) this.raceBackends = data.entries.map((e) => e.backend);
+    this.version += 1;
+  }
+
   setState(state, summary) {
     this.state = state;
     if (summary) this.summary = summary;
@@ -151,12 +166,20 @@ export class Run {
   }
 }
 
-/** All runs the page knows, by id, with change listeners (run list, race, compare). */
+/**
+ * The page's shared state: all runs it knows, by id, with change listeners (run
+ * list, race, compare); the scenario draft every panel edits or starts runs from
+ * (draft.js); and named selections of runs (the runs a compare or race started),
+ * so that panels share them through the hub, never through each other's fields.
+ */
 export class RunHub {
   constructor() {
     this.runs = new Map();
     this.listeners = new Set();
     this.replansReceived = 0;
+    this.draft = new ScenarioDraft();
+    this.selections = new Map(); // name -> [run id]
+    this.selectionVersion = 0;
   }
   on(fn) {
     this.listeners.add(fn);
@@ -187,11 +210,27 @@ export class RunHub {
     }
     return added;
   }
+  addRace(runId, data) {
+    const run = this.runs.get(String(runId));
+    if (!run) throw new Error(`race event of unknown run ${runId}`);
+    run.addRace(data);
+    this._emit('race', run);
+  }
   setState(runId, state, summary) {
     const run = this.runs.get(String(runId));
     if (!run) return;
     run.setState(state, summary);
     this._emit('state', run);
+  }
+  /** Names the runs of a selection (e.g. 'compare': the runs a compare started). */
+  select(name, ids) {
+    this.selections.set(name, ids.map(String));
+    this.selectionVersion += 1;
+    this._emit('selection', null);
+  }
+  /** Run ids of a selection ([] if none). */
+  selection(name) {
+    return this.selections.get(name) || [];
   }
   /** Runs started by one compare/race request, in arrival order. */
   group(group) {
