@@ -38,10 +38,14 @@ class SimTransport {
     participant_ = make_participant(domain);
     const dds_entity_t p = participant_.get();
     const QosPtr qos = ros_qos();
+    // The perception writers keep their last samples for readers that join late (the
+    // dashboard's feed started after the first replan's inputs, dds/plan_feed.h); the node's
+    // readers are volatile and take only what is written after they matched.
     const QosPtr latched = ros_qos(Durability::kTransientLocal);
-    ego_ = Writer<msg::EgoState>(p, ros_topic(topics::kEgoState), qos.get());
-    objects_ = Writer<msg::ObjectList>(p, ros_topic(topics::kObjects), qos.get());
-    visibility_ = Writer<msg::Visibility>(p, ros_topic(topics::kVisibility), qos.get());
+    const QosPtr perception = ros_qos(Durability::kTransientLocal, 10);
+    ego_ = Writer<msg::EgoState>(p, ros_topic(topics::kEgoState), perception.get());
+    objects_ = Writer<msg::ObjectList>(p, ros_topic(topics::kObjects), perception.get());
+    visibility_ = Writer<msg::Visibility>(p, ros_topic(topics::kVisibility), perception.get());
     routes_ = Writer<msg::RouteArray>(p, ros_topic(topics::kRoutes), latched.get());
     plans_ = Reader<msg::Plan>(p, ros_topic(topics::kPlan), qos.get());
     graph_ = std::make_unique<RosGraphNode>(p, ros);

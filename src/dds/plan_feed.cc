@@ -50,7 +50,7 @@ struct PlanFeed::Impl {
   OnReject on_reject;
   Entity participant;
   Reader<msg::Plan> plans;
-  // The node's inputs as the node reads them (dds/input_reader.h): from any publisher.
+  // The node's inputs (dds/input_reader.h): from any publisher.
   InputReader<msg::EgoState> ego;
   InputReader<msg::ObjectList> objects;
   InputReader<msg::Visibility> visibility;
@@ -86,9 +86,14 @@ PlanFeed::PlanFeed(dds_domainid_t domain, const Scenario& scenario, OnRecord on_
   m.participant = make_participant(domain);
   const QosPtr qos = ros_qos();
   m.plans = Reader<msg::Plan>(m.participant.get(), ros_topic(topics::kPlan), qos.get());
-  m.ego = InputReader<msg::EgoState>(m.participant.get(), ros_topic(topics::kEgoState));
-  m.objects = InputReader<msg::ObjectList>(m.participant.get(), ros_topic(topics::kObjects));
-  m.visibility = InputReader<msg::Visibility>(m.participant.get(), ros_topic(topics::kVisibility));
+  // Transient-local reliable readers: the simulator's writers keep their last sample, so a feed
+  // that joins after a replan's inputs were written still receives them.
+  constexpr Durability kLatched = Durability::kTransientLocal;
+  m.ego = InputReader<msg::EgoState>(m.participant.get(), ros_topic(topics::kEgoState), kLatched);
+  m.objects =
+      InputReader<msg::ObjectList>(m.participant.get(), ros_topic(topics::kObjects), kLatched);
+  m.visibility =
+      InputReader<msg::Visibility>(m.participant.get(), ros_topic(topics::kVisibility), kLatched);
   m.waitset = Entity(dds_create_waitset(m.participant.get()), "dds_create_waitset");
   for (dds_entity_t reader : {m.plans.entity(), m.ego.reliable_entity(), m.ego.best_effort_entity(),
                               m.objects.reliable_entity(), m.objects.best_effort_entity(),

@@ -16,11 +16,11 @@ QosPtr make_qos(dds_reliability_kind_t reliability, dds_durability_kind_t durabi
 
 }  // namespace
 
-QosPtr ros_qos(Durability durability) {
+QosPtr ros_qos(Durability durability, int32_t depth) {
   const bool latched = durability == Durability::kTransientLocal;
   return make_qos(DDS_RELIABILITY_RELIABLE,
                   latched ? DDS_DURABILITY_TRANSIENT_LOCAL : DDS_DURABILITY_VOLATILE,
-                  latched ? 1 : 10);
+                  depth > 0 ? depth : (latched ? 1 : 10));
 }
 
 QosPtr sensor_qos() { return make_qos(DDS_RELIABILITY_BEST_EFFORT, DDS_DURABILITY_VOLATILE, 10); }

@@ -46,7 +46,7 @@ set_tests_properties(dds_ddsperf_pingpong PROPERTIES TIMEOUT 120 LABELS dds)
 # 130-133: fault_test.
 dtmpc_dds_process_test(dds_fault_test fault_test.cc)
 
-# 112: plan_feed_test (the dashboard's view of /dtmpc/plan).
+# 112-113, 116: plan_feed_test (the dashboard's view of /dtmpc/plan).
 dtmpc_test(dds_plan_feed_test plan_feed_test.cc)
 target_link_libraries(dds_plan_feed_test PRIVATE dtmpc_dds)
 

@@ -2,7 +2,8 @@
 // /dtmpc/plan, the record the dashboard's event stream carries for the same replan run in its
 // own process (step_to_json(run, i)) — every field but the simulator's "truth" and "ticks", with
 // "perception" read from the input topics, also for a plan that arrives before its inputs — and
-// reports a plan of another layout naming the field instead of forwarding it.
+// reports a plan of another layout naming the field instead of forwarding it; a feed that joins
+// after a replan's inputs were published still shows them.
 
 #include "dtmpc/dds/plan_feed.h"
 
@@ -50,13 +51,16 @@ TEST(PlanFeed, ForwardsTheInProcessRecordOfEveryPlanAndReportsForeignLayouts) {
         errors.push_back(e);
       });
 
-  // A node stand-in and its vehicle on their own participant.
+  // A node stand-in and its vehicle on their own participant, the inputs with the simulator's
+  // QoS (reliable, transient-local).
   Entity participant = make_participant(domain);
   const QosPtr qos = ros_qos();
+  const QosPtr inputs = ros_qos(Durability::kTransientLocal, 10);
   Writer<msg::Plan> writer(participant.get(), ros_topic(topics::kPlan), qos.get());
-  Writer<msg::EgoState> ego(participant.get(), ros_topic(topics::kEgoState), qos.get());
-  Writer<msg::ObjectList> objects(participant.get(), ros_topic(topics::kObjects), qos.get());
-  Writer<msg::Visibility> visibility(participant.get(), ros_topic(topics::kVisibility), qos.get());
+  Writer<msg::EgoState> ego(participant.get(), ros_topic(topics::kEgoState), inputs.get());
+  Writer<msg::ObjectList> objects(participant.get(), ros_topic(topics::kObjects), inputs.get());
+  Writer<msg::Visibility> visibility(participant.get(), ros_topic(topics::kVisibility),
+                                     inputs.get());
   ASSERT_TRUE(testing::wait_for([&] {
     // The feed reads each input reliably (and best-effort, for best-effort publishers).
     return writer.matched() == 1 && ego.matched_reliable() == 1 &&
@@ -159,7 +163,8 @@ TEST(PlanFeed, APlanWhoseInputsNeverComeIsForwardedWithoutPerceptionAfterTheWait
   Entity participant = make_participant(domain);
   const QosPtr qos = ros_qos();
   Writer<msg::Plan> writer(participant.get(), ros_topic(topics::kPlan), qos.get());
-  Writer<msg::EgoState> ego(participant.get(), ros_topic(topics::kEgoState), qos.get());
+  Writer<msg::EgoState> ego(participant.get(), ros_topic(topics::kEgoState),
+                            ros_qos(Durability::kTransientLocal, 10).get());
   ASSERT_TRUE(testing::wait_for([&] { return ego.matched_reliable() == 1 && feed.nodes() == 1; }));
   OwnedSample<msg::Plan> m;
   encode(run.steps[0], 0, nx, run.config, kDefaultFrameId, m.get());
@@ -175,6 +180,63 @@ TEST(PlanFeed, APlanWhoseInputsNeverComeIsForwardedWithoutPerceptionAfterTheWait
   const double waited_s = std::chrono::duration<double>(records[0].second - sent).count();
   EXPECT_GE(waited_s, PlanFeed::kInputWaitS - 0.01) << "forwarded before its inputs could come";
   EXPECT_EQ(feed.received(), 1);
+}
+
+TEST(PlanFeed, AFeedThatJoinsAfterAReplansInputsStillShowsItsPerception) {
+  // The simulator's writers are transient-local: a dashboard whose feed starts between a
+  // replan's inputs and its plan (started at about the same time as node and sim, on a loaded
+  // machine) still receives the inputs. With volatile writers it would not, ever.
+  testing::use_loopback_config();
+  const int domain = 116;
+  const Scenario s =
+      load_scenario("phantom_cleared", {"loop.duration_s=0.2", "solver.time_budget_s=5.0"});
+  const RunResult run = run_closed_loop(s);
+  ASSERT_GE(run.steps.size(), 1u);
+  const int nx = mpcc_state_dim(run.config.loop.planner_model);
+  Entity participant = make_participant(domain);
+  const QosPtr inputs = ros_qos(Durability::kTransientLocal, 10);
+  Writer<msg::Plan> writer(participant.get(), ros_topic(topics::kPlan), ros_qos().get());
+  Writer<msg::EgoState> ego(participant.get(), ros_topic(topics::kEgoState), inputs.get());
+  Writer<msg::ObjectList> objects(participant.get(), ros_topic(topics::kObjects), inputs.get());
+  Writer<msg::Visibility> visibility(participant.get(), ros_topic(topics::kVisibility),
+                                     inputs.get());
+  const Perception& p = run.contexts[0].perception;
+  {
+    OwnedSample<msg::ObjectList> m;
+    encode(ObjectsMeasurement{p.time_s, p.objects}, kDefaultFrameId, m.get());
+    objects.write(*m);
+    OwnedSample<msg::Visibility> v;
+    encode(VisibilityMeasurement{p.time_s, p.ego_visible_m, p.crossing_visible_m},
+           InputSchema::of(s).intersection_ids, kDefaultFrameId, v.get());
+    visibility.write(*v);
+    EgoMeasurement e;
+    e.time_s = p.time_s;
+    e.state = p.ego_state;
+    OwnedSample<msg::EgoState> g;
+    encode(e, kDefaultFrameId, g.get());
+    ego.write(*g);
+  }
+  std::mutex mutex;
+  std::vector<nlohmann::json> records;
+  PlanFeed feed(domain, s, [&](const nlohmann::json& r, const PlanSource&) {
+    std::lock_guard<std::mutex> lock(mutex);
+    records.push_back(r);
+  });
+  ASSERT_TRUE(testing::wait_for([&] {
+    return feed.nodes() == 1 && ego.matched_reliable() == 1 && objects.matched_reliable() == 1 &&
+           visibility.matched_reliable() == 1;
+  }));
+  OwnedSample<msg::Plan> m;
+  encode(run.steps[0], 0, nx, run.config, kDefaultFrameId, m.get());
+  writer.write(*m);
+  ASSERT_TRUE(testing::wait_for([&] {
+    std::lock_guard<std::mutex> lock(mutex);
+    return records.size() == 1;
+  }));
+  std::lock_guard<std::mutex> lock(mutex);
+  ASSERT_TRUE(records[0].contains("perception"));
+  nlohmann::json expected = step_to_json(run, 0);
+  EXPECT_EQ(records[0]["perception"], expected["perception"]);
 }
 
 }  // namespace

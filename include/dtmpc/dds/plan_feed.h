@@ -10,9 +10,12 @@
 //     and visibility stamped at or before it. Absent when no EgoState of that stamp was seen
 //     (e.g. the node is fed nav_msgs/Odometry, or the inputs were rejected).
 //     Samples of different writers are not ordered on the wire, so a plan can arrive before the
-//     inputs it was made from (an input packet lost and resent). A plan is therefore held until
-//     every input topic with a matched writer has delivered a sample stamped at or after the
-//     plan's t_s, at most kInputWaitS; plans are forwarded in the order they arrived.
+//     inputs it was made from (an input packet lost and resent, or the first samples on new
+//     readers, which under load take a while). A plan is therefore held until every input topic
+//     with a matched writer has delivered a sample stamped at or after the plan's t_s, at most
+//     kInputWaitS; plans are forwarded in the order they arrived. The simulator's input writers
+//     are transient-local and the feed's reliable readers too, so a feed that joins between a
+//     replan's inputs and its plan still receives the inputs.
 //   - "truth" and "ticks" belong to the simulator (ground truth, executed motion); no node
 //     publishes them, so the record has neither.
 //
@@ -50,12 +53,14 @@ class PlanFeed {
   using OnReject = std::function<void(const std::string& error)>;
   /// Input samples kept per topic to find a plan's perception (at 10 Hz: 6.4 s).
   static constexpr std::size_t kInputHistory = 64;
-  /// Longest a plan waits for the inputs of its stamp [s] (a reliable resend on loopback
-  /// takes milliseconds; a topic published at a lower rate than the plans costs up to this).
-  static constexpr double kInputWaitS = 0.25;
+  /// Longest a plan waits for the inputs of its stamp [s]: what inputs that never come (a
+  /// topic published at a lower rate than the plans, a sample the node rejected) cost. Inputs
+  /// that come are forwarded at once: a reliable resend on loopback takes milliseconds, the
+  /// first samples on new readers under load (a loaded machine) hundreds of them.
+  static constexpr double kInputWaitS = 2.0;
 
   /// Joins `domain` (ensure_dds_config() must have run) with readers of /dtmpc/plan and of the
-  /// node's inputs (as the node reads them, dds/input_reader.h) and starts the thread. `scenario`
+  /// node's inputs (from any publisher, dds/input_reader.h) and starts the thread. `scenario`
   /// gives the layout the plans must have (N, k, planner model) and the routes and intersections
   /// the inputs refer to. Throws DdsError.
   PlanFeed(dds_domainid_t domain, const Scenario& scenario, OnRecord on_record,

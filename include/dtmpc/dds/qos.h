@@ -7,6 +7,7 @@
 //     that are commands rather than measurements (weights override);
 //   - ros_qos(kTransientLocal): RELIABLE, TRANSIENT_LOCAL, KEEP_LAST 1, like a latched ROS map
 //     (the route map; rmw's ros_discovery_info): a reader that joins late still receives it;
+//     the simulator's perception writers keep their last 10 so (ros_qos(kTransientLocal, 10));
 //   - sensor_qos(): rclcpp's SensorDataQoS for the readers of measurements (odometry, ego state,
 //     objects, visibility), BEST_EFFORT, VOLATILE, KEEP_LAST. A best-effort reader matches
 //     best-effort and reliable writers alike (DDS matches when the offered reliability is at
@@ -23,9 +24,10 @@ enum class Durability {
   kTransientLocal,  ///< the writer keeps its last sample for readers that join later
 };
 
-/// Reliable, keep-last (10 volatile, 1 transient-local), XCDR1. The reliability's
-/// max_blocking_time is 100 ms; with keep-last history a write never blocks for a slow reader.
-QosPtr ros_qos(Durability durability = Durability::kVolatile);
+/// Reliable, keep-last `depth` (0: 10 volatile, 1 transient-local), XCDR1. The reliability's
+/// max_blocking_time is 100 ms; with keep-last history a write never blocks for a slow reader (a
+/// sample not yet acknowledged when `depth` newer ones were written is no longer resent).
+QosPtr ros_qos(Durability durability = Durability::kVolatile, int32_t depth = 0);
 
 /// Best-effort, volatile, keep last 10, XCDR1: rclcpp's SensorDataQoS (whose depth is 5; a
 /// reader's depth is its own and does not take part in matching).
