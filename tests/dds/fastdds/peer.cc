@@ -725,7 +725,8 @@ int main_publish(int domain, const std::string& profile, const std::string& inpu
     return write_out(out_file) ? code : 3;
   };
 
-  // 1. Every writer matched by the node's readers, every reader by its writers.
+  // 1. Every writer matched by the node's readers, every reader by its writers (discovery on
+  //    loopback takes seconds at most, even on a loaded machine).
   if (!wait_until(
           [&] {
             for (auto* r : out.node_writers) {
@@ -734,7 +735,7 @@ int main_publish(int domain, const std::string& profile, const std::string& inpu
             return matched(odom_reliable) > 0 && matched(odom_best_effort) > 0 &&
                    matched(objects) > 0 && matched(vis) > 0;
           },
-          end)) {
+          std::min(end, Clock::now() + std::chrono::seconds(120)))) {
     return finish(1, "the node's endpoints did not match");
   }
   steps["matched"] = true;
