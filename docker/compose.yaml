@@ -5,12 +5,14 @@
 #                                                               # /dtmpc/plan
 #   docker compose -f docker/compose.yaml restart node          # the sim falls back and resumes
 # The services find each other over DDS on the compose network (docker/cyclonedds-compose.xml);
-# ROS_DOMAIN_ID (default 0) selects the domain for all of them. The sim's log lands in
-# docker/out/sim.json.
+# ROS_DOMAIN_ID (default 0) selects the domain for all of them; ROS_DISTRO (default jazzy) the
+# ROS 2 graph layout node and sim publish (set ROS_DISTRO=humble with a Humble ROS2_IMAGE). The
+# sim's log lands in docker/out/sim.json.
 x-dtmpc: &dtmpc
   image: dtmpc
   environment:
     ROS_DOMAIN_ID: "${ROS_DOMAIN_ID:-0}"
+    ROS_DISTRO: "${ROS_DISTRO:-jazzy}"
     CYCLONEDDS_URI: "file:///dtmpc/docker/cyclonedds-compose.xml"
   networks: [dds]
   init: true  # SIGTERM reaches dtmpc: `docker compose stop` ends node and sim cleanly
