@@ -9,6 +9,7 @@
 #include "dtmpc/io/run_log.h"
 #include "dtmpc/ocp/plan_distance.h"
 #include "dtmpc/planner/replan_deadline.h"
+#include "dtmpc/planner/replan_record.h"
 #include "dtmpc/solvers/backend_registry.h"
 
 namespace dtmpc {
@@ -223,7 +224,7 @@ nlohmann::json race_replan_to_json(const RaceReplan& replan, const std::string& 
       viol[std::string(to_string(static_cast<ConstraintFamily>(f)))] =
           s.summary.ran() ? num(s.evaluation.max_violation[f]) : nlohmann::json();
     }
-    nlohmann::json verdict = verdict_to_json(s, tolerance);
+    nlohmann::json verdict = verdict_to_json(judge_replan(s, tolerance));
     if (!s.summary.ran()) {
       // nothing was solved: no cost and no violation to show (not zeros)
       for (const char* key : {"total_cost", "max_violation", "min_collision_distance"}) {
