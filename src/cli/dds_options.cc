@@ -27,7 +27,9 @@ dds::RosNodeIdentity ros_identity(const ArgParser& p) {
   try {
     id.layout = dds::ros_graph_layout(given.value_or(dds::default_ros_distro()));
   } catch (const std::invalid_argument& e) {
-    throw UsageError(std::string(given ? "--ros-distro" : "ROS_DISTRO") + ": " + e.what());
+    throw UsageError(given
+                         ? std::string("--ros-distro: ") + e.what()
+                         : std::string("ROS_DISTRO: ") + e.what() + " (--ros-distro overrides it)");
   }
   try {
     dds::check_ros_node_name(id.name, id.ns);

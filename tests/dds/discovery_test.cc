@@ -194,8 +194,9 @@ TEST(Ros2Discovery, TopicAndTypeNamesQosTypeHashesAndGraphAsRos2ToolsSeeThem) {
   testing::use_loopback_config();
   const int domain = 110;
   const std::string dir = testing::scratch_dir();
+  // The layout asked for explicitly: a ROS 2 shell's ROS_DISTRO would choose otherwise.
   testing::ChildProcess node({DTMPC_EXE, "node", "phantom_cleared", "--domain",
-                              std::to_string(domain), "--run-for", "120"},
+                              std::to_string(domain), "--run-for", "120", "--ros-distro", "jazzy"},
                              dir + "/discovery_node.out");
   ASSERT_TRUE(node.started());
   Watcher watch(domain);
@@ -381,6 +382,14 @@ TEST(Ros2Discovery, HumbleGraphLayoutAndTheNodeNameAsGiven) {
   EXPECT_NE(bad.output().find("--ros-distro: unknown ROS 2 distribution 'noetic'"),
             std::string::npos)
       << bad.output();
+  // So is one of ROS_DISTRO, the default (a ROS 1 shell), naming the variable.
+  setenv("ROS_DISTRO", "noetic", /*overwrite=*/1);
+  testing::ChildProcess env({DTMPC_EXE, "node", "phantom_cleared"},
+                            dir + "/discovery_bad_env_distro.out");
+  unsetenv("ROS_DISTRO");
+  EXPECT_EQ(env.wait(std::chrono::seconds(60)), 2);
+  EXPECT_NE(env.output().find("ROS_DISTRO: unknown ROS 2 distribution 'noetic'"), std::string::npos)
+      << env.output();
 }
 
 }  // namespace

@@ -13,8 +13,10 @@
 //       a Visibility, and the node plans from them: the plan for the simulator's first
 //       perception equals the simulator's first replan, the best-effort writer's odometry is
 //       planned from, and a NaN position is refused on /diagnostics.
-// A changed topic or type name, QoS or encoding on dtmpc's side fails (a) and (b). Every wait is
-// bounded; the children bound their own lives (--run-for, --wait-for-node, the peer's 900 s).
+// A changed topic or type name, QoS or encoding on dtmpc's side fails (a) or (b). Node and sim
+// publish the graph layout of Iron and later (--ros-distro jazzy), whatever a shell's ROS_DISTRO.
+// Every wait is bounded; the children bound their own lives (--run-for, --wait-for-node, the peer's
+// 900 s).
 
 #include <chrono>
 #include <cmath>
@@ -294,7 +296,7 @@ TEST(FastDdsInterop, PlansPathsMarkersDiagnosticsAndGraphToFastDdsAndOdometryObj
   // program's samples come from three writers, in no order.
   testing::ChildProcess node(
       with_overrides({DTMPC_EXE, "node", "phantom_cleared", "--domain", d, "--run-for", "1200",
-                      "--frame-id", kFrame, "--sync-window", "2.0"}),
+                      "--frame-id", kFrame, "--sync-window", "2.0", "--ros-distro", "jazzy"}),
       dir + "fastdds_node.out");
   testing::ChildProcess listen({DTMPC_FASTDDS_PEER, "listen", d, DTMPC_FASTDDS_PROFILE, listen_out},
                                dir + "fastdds_listen.out");
@@ -308,7 +310,7 @@ TEST(FastDdsInterop, PlansPathsMarkersDiagnosticsAndGraphToFastDdsAndOdometryObj
   // (a) The lockstep run, watched by Fast DDS.
   testing::ChildProcess sim(
       with_overrides({DTMPC_EXE, "sim", "--dds", "phantom_cleared", "--domain", d, "--out", sim_log,
-                      "--frame-id", kFrame, "--wait-for-node", "120"}),
+                      "--frame-id", kFrame, "--wait-for-node", "120", "--ros-distro", "jazzy"}),
       dir + "fastdds_sim.out");
   ASSERT_EQ(sim.wait(std::chrono::minutes(15)), 0) << sim.output() << "\nnode:\n" << node.output();
   std::this_thread::sleep_for(std::chrono::seconds(1));  // the node's last samples on their way
