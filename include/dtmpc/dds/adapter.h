@@ -29,7 +29,8 @@
 
 namespace dtmpc::dds {
 
-/// The frame of every stamped message: the scenario's Cartesian frame.
+/// The frame_id of the messages with positions (plan, paths, markers, inputs): the scenario's
+/// Cartesian frame. /diagnostics has an empty frame_id (ros_views.h), by ROS convention.
 inline constexpr const char* kDefaultFrameId = "map";
 
 /// What the receiver of inputs knows, for checking them: the routes objects may follow, the
