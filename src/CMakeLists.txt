@@ -100,9 +100,11 @@ target_link_libraries(dtmpc_lib
 # The dashboard server (cpp-httplib); see include/dtmpc/server/dashboard_server.h.
 add_library(dtmpc_server
   server/api_util.cc
+  server/connection_gate.cc
   server/connections.cc
   server/dashboard_server.cc
   server/event_stream.cc
+  server/gated_http_server.cc
   server/http_security.cc
   server/planner_lanes.cc
   server/replan_event.cc

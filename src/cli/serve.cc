@@ -61,6 +61,15 @@ int serve_command(int argc, char** argv, int first) {
   p.option("max-runs", "N", "simultaneous runs; more get 429", "6");
   p.option("heartbeat-ms", "MS", "interval of SSE heartbeat comments (disconnect detection)",
            "1000");
+  p.option("max-connections", "N", "open connections, all clients; more get 503", "256");
+  p.option("max-connections-per-client", "N", "open connections from one address; more get 503",
+           "128");
+  p.option("request-deadline-ms", "MS",
+           "a request's headers and body must have arrived within MS of the connection (or of "
+           "its first byte on a kept-alive one); else 408",
+           "5000");
+  p.option("keep-alive-ms", "MS", "an idle kept-alive connection is closed after MS", "5000");
+  p.option("keep-alive-requests", "N", "requests per connection (the last says close)", "100");
   p.option("run-for", "S", "stop after S seconds, as on SIGTERM (default: until a signal)");
   add_serve_dds_options(p);
   if (!p.parse(argc, argv, first)) return 0;
@@ -85,6 +94,24 @@ int serve_command(int argc, char** argv, int first) {
   o.max_sse_clients = static_cast<std::size_t>(clients);
   o.runs.max_active_runs = static_cast<std::size_t>(runs);
   o.heartbeat = std::chrono::milliseconds(heartbeat);
+  const int conns = p.get_int("max-connections"),
+            per_client = p.get_int("max-connections-per-client");
+  const int deadline = p.get_int("request-deadline-ms"), keep_ms = p.get_int("keep-alive-ms");
+  const int keep_n = p.get_int("keep-alive-requests");
+  if (conns < 1 || conns > 900) throw UsageError("--max-connections must be in 1..900");
+  if (per_client < 1 || per_client > conns) {
+    throw UsageError("--max-connections-per-client must be in 1..--max-connections");
+  }
+  if (deadline < 100 || deadline > 600000) {
+    throw UsageError("--request-deadline-ms must be in 100..600000");
+  }
+  if (keep_ms < 0 || keep_ms > 600000) throw UsageError("--keep-alive-ms must be in 0..600000");
+  if (keep_n < 1 || keep_n > 100000) throw UsageError("--keep-alive-requests must be in 1..100000");
+  o.gate.max_connections = static_cast<std::size_t>(conns);
+  o.gate.max_connections_per_client = static_cast<std::size_t>(per_client);
+  o.gate.request_deadline = std::chrono::milliseconds(deadline);
+  o.gate.keep_alive_timeout = std::chrono::milliseconds(keep_ms);
+  o.gate.keep_alive_max_requests = keep_n;
   // With --dds, SCENARIO is the scenario of the nodes watched (a name or a .json path, as for
   // `dtmpc node`) and no local run starts.
   const std::shared_ptr<const Scenario> wire_scenario = serve_dds_scenario(p, &o);

@@ -4,6 +4,7 @@
 // "message"}]}, bodies are parsed by the strict loader's parser).
 
 #include <cstdint>
+#include <functional>
 #include <memory>
 #include <optional>
 #include <string>
@@ -18,6 +19,7 @@
 #undef _res
 
 #include "dtmpc/scenario/scenario_loader.h"
+#include "dtmpc/server/connection_gate.h"
 #include "dtmpc/server/dashboard_server.h"
 #include "dtmpc/server/run_manager.h"
 #include "dtmpc/server/scenario_store.h"
@@ -34,6 +36,7 @@ struct ApiContext {
   StaticFiles* files = nullptr;
   nlohmann::json backends;  ///< GET /api/info "backends"
   std::int64_t started_unix_ms = 0;
+  std::function<GateStats()> gate_stats;  ///< the connection gate's counters (GET /api/stats)
 };
 
 /// A request the API refuses: status, message and optional pointer errors.

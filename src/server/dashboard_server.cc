@@ -10,6 +10,7 @@
 #include "dtmpc/solvers/backend_registry.h"
 
 #include "api.h"
+#include "gated_http_server.h"
 #include <sys/socket.h>
 
 namespace dtmpc::server {
@@ -75,7 +76,8 @@ struct DashboardServer::Impl {
           return b;
         }())),
         runs(events, options.runs),
-        files(options.web_dir) {}
+        files(options.web_dir),
+        http(options.gate, options.max_sse_clients + options.request_threads) {}
 
   ServerOptions options;
   ScenarioStore store;
@@ -84,7 +86,7 @@ struct DashboardServer::Impl {
   StaticFiles files;
   internal::ApiContext ctx;
   SecurityPolicy policy;
-  httplib::Server http;
+  internal::GatedHttpServer http;
   int port = -1;
   std::once_flag stopped;
   std::atomic<bool> stop_requested{false};
@@ -112,12 +114,11 @@ DashboardServer::DashboardServer(ServerOptions options)
   m.ctx.files = &m.files;
   m.ctx.backends = api_backends();
   m.ctx.started_unix_ms = unix_ms_now();
+  m.ctx.gate_stats = [&m] { return m.http.gate_stats(); };
   m.policy.widened = !is_loopback_address(o.bind_address);
   m.policy.allowed_hosts = o.allowed_hosts;
 
-  httplib::Server& http = m.http;
-  const std::size_t threads = o.max_sse_clients + o.request_threads;
-  http.new_task_queue = [threads] { return new httplib::ThreadPool(threads); };
+  httplib::Server& http = m.http;  // its connection threads are the gate's (gated_http_server.h)
   http.set_payload_max_length(o.max_body_bytes);
   http.set_tcp_nodelay(true);
   // cpp-httplib's default also sets SO_REUSEPORT, which lets a second
@@ -127,7 +128,8 @@ DashboardServer::DashboardServer(ServerOptions options)
     const int yes = 1;
     ::setsockopt(sock, SOL_SOCKET, SO_REUSEADDR, &yes, sizeof yes);
   });
-  http.set_keep_alive_timeout(5);
+  // Reads end at the gate's request deadline and keep-alive is the gate's; the
+  // write timeout of the gated stream is 5 s per write.
   http.set_read_timeout(5);
   http.set_write_timeout(5);
   http.set_pre_routing_handler([&m](const httplib::Request& req, httplib::Response& res) {
@@ -193,7 +195,9 @@ bool DashboardServer::run() {
     }
   }
   if (m.stop_requested) return true;
-  return m.http.listen_after_bind();
+  const bool ok = m.http.listen_after_bind();
+  m.http.stop_gate();  // after stop(): held connections closed, connection threads joined
+  return ok;
 }
 
 void DashboardServer::stop() {

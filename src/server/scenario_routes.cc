@@ -18,6 +18,14 @@ ScenarioEntry find_or_404(const ApiContext& ctx, const std::string& name) {
   return *entry;
 }
 
+/// The connection gate's counters (connection_gate.h).
+nlohmann::json gate_json(const ApiContext& ctx) {
+  if (!ctx.gate_stats) return nullptr;
+  const GateStats g = ctx.gate_stats();
+  return {{"open", g.open},           {"held", g.held},           {"refused", g.refused},
+          {"timed_out", g.timed_out}, {"oversized", g.oversized}, {"served", g.served}};
+}
+
 }  // namespace
 
 void register_scenario_routes(httplib::Server& http, ApiContext& ctx) {
@@ -36,30 +44,36 @@ void register_scenario_routes(httplib::Server& http, ApiContext& ctx) {
                         {"limits",
                          {{"max_body_bytes", o.max_body_bytes},
                           {"max_sse_clients", o.max_sse_clients},
-                          {"max_active_runs", o.runs.max_active_runs}}}});
+                          {"max_active_runs", o.runs.max_active_runs},
+                          {"max_connections", o.gate.max_connections},
+                          {"max_connections_per_client", o.gate.max_connections_per_client},
+                          {"request_deadline_ms", o.gate.request_deadline.count()},
+                          {"keep_alive_ms", o.gate.keep_alive_timeout.count()},
+                          {"keep_alive_max_requests", o.gate.keep_alive_max_requests}}}});
            }));
 
-  http.Get("/api/stats", guarded([&ctx](const httplib::Request&, httplib::Response& res) {
-             const BroadcasterStats s = ctx.events->stats();
-             send_json(res, 200,
-                       {{"sse_clients", s.clients},
-                        {"last_event_id", s.last_id},
-                        {"history_events", s.history_events},
-                        {"history_bytes", s.history_bytes},
-                        {"refused_clients", s.refused},
-                        {"lagging_clients", s.lagging},
-                        {"disconnects", s.disconnects},
-                        {"active_runs", ctx.runs->active_runs()},
-                        {"latency_us",
-                         {{"samples", s.latency_samples},
-                          {"median", s.latency_median_us},
-                          {"p95", s.latency_p95_us},
-                          {"max", s.latency_max_us}}},
-                        {"queued_latency_us",
-                         {{"median", s.queued_median_us},
-                          {"p95", s.queued_p95_us},
-                          {"max", s.queued_max_us}}}});
-           }));
+  http.Get(
+      "/api/stats", guarded([&ctx](const httplib::Request&, httplib::Response& res) {
+        const BroadcasterStats s = ctx.events->stats();
+        send_json(
+            res, 200,
+            {{"sse_clients", s.clients},
+             {"last_event_id", s.last_id},
+             {"history_events", s.history_events},
+             {"history_bytes", s.history_bytes},
+             {"refused_clients", s.refused},
+             {"lagging_clients", s.lagging},
+             {"disconnects", s.disconnects},
+             {"active_runs", ctx.runs->active_runs()},
+             {"latency_us",
+              {{"samples", s.latency_samples},
+               {"median", s.latency_median_us},
+               {"p95", s.latency_p95_us},
+               {"max", s.latency_max_us}}},
+             {"queued_latency_us",
+              {{"median", s.queued_median_us}, {"p95", s.queued_p95_us}, {"max", s.queued_max_us}}},
+             {"connections", gate_json(ctx)}});
+      }));
 
   // ?details=1: [{name, source, format}] instead of the names (the page's picker
   // marks CommonRoad files).

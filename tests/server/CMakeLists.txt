@@ -13,6 +13,7 @@ dtmpc_server_test(server_api_test server_api_test.cc)
 dtmpc_server_test(server_events_test server_events_test.cc)
 dtmpc_server_test(server_shutdown_test server_shutdown_test.cc)
 dtmpc_server_test(server_fuzz_findings_test fuzz_findings_test.cc)
+dtmpc_server_test(server_slow_clients_test server_slow_clients_test.cc)
 # Unit tests of the server's parts (no process).
 dtmpc_test(server_parts_test http_security_test.cc sse_broadcaster_test.cc static_files_test.cc)
 target_link_libraries(server_parts_test PRIVATE dtmpc_server)

@@ -17,7 +17,14 @@
 //      read, minus that replan's own setup + solve time;
 //   5. shutdown: SIGTERM during a run with streams open -> process exit;
 //   6. serialization (in this process, no server): CPU and wall time of
-//      step_to_json + dump of phantom_cleared's first (M = 2) record.
+//      step_to_json + dump of phantom_cleared's first (M = 2) record;
+//   7. slow clients: 100 connections that each trickle a header line every
+//      2 s (a slow-loris; one the server closes is opened again, so 100 are
+//      open throughout), for 20 s, while GET /api/info is timed every
+//      500 ms (10 s timeout) and an event stream connected before them
+//      counts its heartbeats (gaps between them).
+// DTMPC_SERVE_BINARY=PATH runs the parts against another build of dtmpc
+// (e.g. one without a fix, for a before/after comparison).
 
 #include <algorithm>
 #include <atomic>
@@ -330,6 +337,81 @@ nlohmann::json bench_serialize(int trials) {
           {"wall_ms", to_json(stats_of(wall))}};
 }
 
+/// Part 7 (see the header).
+nlohmann::json bench_slow_clients(const TempDir& user, int seconds_held) {
+  ServerProcess server({"--no-autostart", "--scenario-dir", user.str()});
+  const std::string host = "Host: " + server.base() + "\r\n";
+  RawConnection sse(server.port());
+  sse.send("GET /api/events HTTP/1.1\r\n" + host + "\r\n");
+  sse.read("event: hello", std::chrono::seconds(20));
+  std::vector<std::unique_ptr<RawConnection>> slow;
+  for (int i = 0; i < 100; ++i) {
+    slow.push_back(std::make_unique<RawConnection>(server.port()));
+    slow.back()->send("GET /api/info HTTP/1.1\r\n");
+  }
+  std::atomic<bool> running{true};
+  int reopened = 0;  // the attacker keeps 100 open: one the server cut off is opened again
+  std::thread trickle([&] {
+    for (int round = 0; running; ++round) {
+      for (auto& c : slow) {
+        if (c->readable_now()) {  // answered (408) or closed by the server
+          c = std::make_unique<RawConnection>(server.port());
+          c->send("GET /api/info HTTP/1.1\r\n");
+          ++reopened;
+        }
+        c->send("X-Slow-" + std::to_string(round) + ": 1\r\n");
+      }
+      for (int t = 0; t < 100 && running; ++t)
+        std::this_thread::sleep_for(std::chrono::milliseconds(20));
+    }
+  });
+  // heartbeats of the existing stream, timestamped as they arrive
+  std::vector<double> beats;
+  std::thread reader([&] {
+    const auto t0 = Clock::now();
+    std::size_t seen = 0;
+    while (running) {
+      const std::string got = sse.read("\x01never", std::chrono::milliseconds(50));
+      for (std::size_t at = got.find(": heartbeat", seen); at != std::string::npos;
+           at = got.find(": heartbeat", at + 1)) {
+        beats.push_back(ms_since(t0));
+        seen = at + 1;
+      }
+    }
+  });
+  std::this_thread::sleep_for(std::chrono::seconds(1));
+  std::vector<double> info_ms;
+  int failed = 0;
+  const auto end = Clock::now() + std::chrono::seconds(seconds_held);
+  while (Clock::now() < end) {
+    httplib::Client c("127.0.0.1", server.port());
+    c.set_connection_timeout(std::chrono::seconds(10));
+    c.set_read_timeout(std::chrono::seconds(10));
+    const auto t0 = Clock::now();
+    const httplib::Result r = c.Get("/api/info");
+    if (r && r->status == 200) {
+      info_ms.push_back(ms_since(t0));
+    } else {
+      ++failed;
+    }
+    std::this_thread::sleep_for(std::chrono::milliseconds(500));
+  }
+  running = false;
+  trickle.join();
+  reader.join();
+  std::vector<double> gaps;
+  for (std::size_t i = 1; i < beats.size(); ++i) gaps.push_back(beats[i] - beats[i - 1]);
+  std::fprintf(stderr, "  GET /api/info: %zu answered, %d failed; median %.1f ms, max %.1f ms\n",
+               info_ms.size(), failed, stats_of(info_ms).median, stats_of(info_ms).max);
+  return {{"slow_connections", 100},
+          {"slow_connections_reopened", reopened},
+          {"seconds", seconds_held},
+          {"info_ms", to_json(stats_of(info_ms))},
+          {"info_failed", failed},
+          {"sse_heartbeats", beats.size()},
+          {"sse_heartbeat_gap_ms", to_json(stats_of(gaps))}};
+}
+
 }  // namespace
 }  // namespace dtmpc::testing
 
@@ -347,7 +429,7 @@ int main(int argc, char** argv) {
       only = argv[++i];
     } else {
       std::cerr << "usage: server_bench [--trials N] [--json FILE] "
-                   "[--only size|streams|edit|serialize|shutdown]\n";
+                   "[--only size|streams|edit|serialize|shutdown|slow]\n";
       return 2;
     }
   }
@@ -373,6 +455,10 @@ int main(int argc, char** argv) {
   if (part("shutdown")) {
     std::cerr << "shutdown ...\n";
     report["shutdown"] = bench_shutdown(user, trials);
+  }
+  if (part("slow")) {
+    std::cerr << "slow clients ...\n";
+    report["slow_clients"] = bench_slow_clients(user, 20);
   }
   report["machine"] = {{"hardware_concurrency", std::thread::hardware_concurrency()}};
   std::cout << report.dump(2) << "\n";

@@ -7,6 +7,7 @@
 
 #include <chrono>
 #include <cstdint>
+#include <cstdlib>
 #include <cstring>
 #include <filesystem>
 #include <functional>
@@ -58,10 +59,15 @@ class TempDir {
 /// `dtmpc serve --port 0 ...` as a child process.
 class ServerProcess {
  public:
+  /// The dtmpc binary to start: the build's, or $DTMPC_SERVE_BINARY when set (to run a test
+  /// or the benchmark against another build, e.g. one without a fix).
+  static inline std::string binary =
+      std::getenv("DTMPC_SERVE_BINARY") ? std::getenv("DTMPC_SERVE_BINARY") : DTMPC_BINARY;
+
   explicit ServerProcess(std::vector<std::string> args) {
     int out[2];
     if (::pipe(out) != 0) throw std::runtime_error("pipe failed");
-    args.insert(args.begin(), {DTMPC_BINARY, "serve", "--port", "0", "--bind", "127.0.0.1"});
+    args.insert(args.begin(), {binary, "serve", "--port", "0", "--bind", "127.0.0.1"});
     pid_ = ::fork();
     if (pid_ < 0) throw std::runtime_error("fork failed");
     if (pid_ == 0) {
@@ -200,6 +206,11 @@ class RawConnection {
       received_.append(buf, static_cast<size_t>(n));
     }
     return received_;
+  }
+  /// Whether bytes or the peer's close are waiting to be read (no wait).
+  bool readable_now() const {
+    pollfd p{fd_, POLLIN, 0};
+    return ::poll(&p, 1, 0) > 0;
   }
   /// Closes with a reset (SO_LINGER 0): the peer sees the connection vanish.
   void reset() {

@@ -3,10 +3,14 @@
 // the built page (static_files.h), the REST API and the SSE stream
 // (docs/dashboard.md), behind the request filter of http_security.h.
 //
-// Threads: one listening thread (run()), a fixed pool of max_sse_clients +
-// request_threads connection threads (an SSE stream holds one for its life;
-// the cap keeps request threads free), one worker thread per closed-loop run
-// (run_manager.h). Nothing plans on a connection thread.
+// Threads: one listening thread (run()), the connection gate's thread
+// (connection_gate.h: it holds every connection until its request has
+// arrived, with a whole-request deadline, per-client and total caps and
+// bounded keep-alive), a fixed pool of max_sse_clients + request_threads
+// connection threads that answer complete requests (an SSE stream holds one
+// for its life; the cap keeps request threads free), one worker thread per
+// closed-loop run (run_manager.h). Nothing plans on a connection thread, and
+// no slow client holds one while it sends.
 //
 // Shutdown (stop(), from any thread, e.g. a signal-waiting one): every SSE
 // stream is closed, the listening socket and the accepted connections are
@@ -20,6 +24,7 @@
 #include <string>
 #include <vector>
 
+#include "dtmpc/server/connection_gate.h"
 #include "dtmpc/server/run_manager.h"
 
 namespace dtmpc::server {
@@ -42,6 +47,7 @@ struct ServerOptions {
   std::chrono::milliseconds heartbeat{1000};      ///< SSE comment interval (disconnect detection)
   std::size_t max_body_bytes = 1u << 20;          ///< larger request bodies get 413
   std::chrono::milliseconds shutdown_grace{600};  ///< wait for runs inside a solve
+  GateOptions gate;  ///< connection caps, request deadline, keep-alive (connection_gate.h)
   RunManagerOptions runs;
   BroadcasterOptions events;
 };
