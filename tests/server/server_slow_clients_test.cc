@@ -95,14 +95,22 @@ TEST(ServerSlowClients, InfoAndAnEventStreamAnswerWhile100SlowConnectionsTrickle
     slow.push_back(std::make_unique<SourcedConnection>(server.port(), "127.0.0.1"));
     ASSERT_TRUE(slow.back()->send("GET /api/info HTTP/1.1\r\n"));
   }
-  // each trickles one header line every 500 ms (a read timeout would restart at every line)
-  std::atomic<bool> trickling{true};
-  std::thread trickle([&] {
-    for (int round = 0; trickling; ++round) {
+  // each trickles one header line every 500 ms (a read timeout would restart at every line);
+  // the thread ends with this scope, also when an assertion returns early
+  struct Trickle {
+    std::atomic<bool> on{true};
+    std::thread thread;
+    ~Trickle() {
+      on = false;
+      if (thread.joinable()) thread.join();
+    }
+  } trickle;
+  trickle.thread = std::thread([&] {
+    for (int round = 0; trickle.on; ++round) {
       for (size_t i = 0; i < slow.size(); ++i) {
         slow[i]->send("X-Slow-" + std::to_string(round) + ": " + std::to_string(i) + "\r\n");
       }
-      for (int t = 0; t < 25 && trickling; ++t) std::this_thread::sleep_for(milliseconds(20));
+      for (int t = 0; t < 25 && trickle.on; ++t) std::this_thread::sleep_for(milliseconds(20));
     }
   });
   // all 100 are held by the server (waiting for the rest of their requests)
@@ -139,8 +147,6 @@ TEST(ServerSlowClients, InfoAndAnEventStreamAnswerWhile100SlowConnectionsTrickle
   // ... and the slow connections were still open and unanswered all along
   int untouched = 0;
   for (auto& s : slow) untouched += s->touched() ? 0 : 1;
-  trickling = false;
-  trickle.join();
   EXPECT_EQ(untouched, 100);
   std::printf("with 100 slow connections held: GET /api/info %.1f ms, next SSE heartbeat %.1f ms\n",
               info_ms, sse_ms);
