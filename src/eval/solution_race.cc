@@ -69,7 +69,7 @@ struct SolutionRace::Tally {
   int replans = 0, solved = 0, accepted = 0, met_budget = 0, common = 0;
   std::vector<double> solve_ms;
   std::array<double, kNumCostFamilies> cost_sum{};
-  double total_cost_sum = 0.0;
+  double total_cost_sum = 0.0, reference_cost_sum = 0.0;
   double max_violation = kNaN;
   std::vector<double> distances;
 };
@@ -154,8 +154,6 @@ RaceReplan SolutionRace::race(const RunResult& run, int index) {
     }
     out.entries.push_back(std::move(e));
   }
-  const bool all_accepted = std::all_of(out.entries.begin(), out.entries.end(),
-                                        [](const RaceEntry& e) { return e.step.solved; });
   for (size_t b = 0; b < out.entries.size(); ++b) {
     RaceEntry& e = out.entries[b];
     const PlannerStep& s = e.step;
@@ -178,10 +176,11 @@ RaceReplan SolutionRace::race(const RunResult& run, int index) {
     if (s.solved && ref.solved && !std::isnan(e.plan_distance_m)) {
       t.distances.push_back(e.plan_distance_m);
     }
-    if (all_accepted) {
+    if (s.solved && ref.solved) {
       ++t.common;
       for (int f = 0; f < kNumCostFamilies; ++f) t.cost_sum[f] += s.evaluation.cost_by_family[f];
       t.total_cost_sum += s.evaluation.total_cost;
+      t.reference_cost_sum += ref.evaluation.total_cost;
     }
   }
   return out;
@@ -204,6 +203,7 @@ std::vector<RaceStanding> SolutionRace::standings() const {
       s.cost_by_family_mean[f] = t.common > 0 ? t.cost_sum[f] / t.common : kNaN;
     }
     s.total_cost_mean = t.common > 0 ? t.total_cost_sum / t.common : kNaN;
+    s.reference_total_cost_mean = t.common > 0 ? t.reference_cost_sum / t.common : kNaN;
     s.max_violation = t.max_violation;
     s.plan_distance_median_m = t.distances.empty() ? kNaN : percentile(t.distances, 0.5);
     s.plan_distance_max_m =
@@ -270,6 +270,7 @@ nlohmann::json race_standings_to_json(const std::vector<RaceStanding>& standings
                    {"common_replans", s.common_replans},
                    {"cost_by_family_mean", cost},
                    {"total_cost_mean", num(s.total_cost_mean)},
+                   {"reference_total_cost_mean", num(s.reference_total_cost_mean)},
                    {"max_violation", num(s.max_violation)},
                    {"plan_distance_median_m", num(s.plan_distance_median_m)},
                    {"plan_distance_max_m", num(s.plan_distance_max_m)}});

@@ -92,15 +92,14 @@ TEST(SolutionRace, EveryBackendSolvesTheReferenceLoopsProblems) {
   ASSERT_EQ(st.size(), names.size());
   for (size_t b = 0; b < st.size(); ++b) {
     int accepted = 0, met = 0, common = 0;
-    double cost = 0.0;
+    double cost = 0.0, ref_cost = 0.0;
     for (const RaceReplan& r : replans) {
       accepted += r.entries[b].step.solved ? 1 : 0;
       met += r.entries[b].met_realtime_budget ? 1 : 0;
-      bool all = true;
-      for (const RaceEntry& e : r.entries) all = all && e.step.solved;
-      if (all) {
+      if (r.entries[b].step.solved && r.entries[0].step.solved) {
         ++common;
         cost += r.entries[b].step.evaluation.total_cost;
+        ref_cost += r.entries[0].step.evaluation.total_cost;
       }
     }
     EXPECT_EQ(st[b].backend, names[b]);
@@ -110,8 +109,13 @@ TEST(SolutionRace, EveryBackendSolvesTheReferenceLoopsProblems) {
     EXPECT_EQ(st[b].common_replans, common);
     if (common > 0) {
       EXPECT_NEAR(st[b].total_cost_mean, cost / common, 1e-9 * std::abs(cost / common) + 1e-12);
+      EXPECT_NEAR(st[b].reference_total_cost_mean, ref_cost / common,
+                  1e-9 * std::abs(ref_cost / common) + 1e-12);
     } else {
       EXPECT_TRUE(std::isnan(st[b].total_cost_mean));
+    }
+    if (b == 0) {
+      EXPECT_EQ(st[b].common_replans, st[b].accepted);
     }
   }
   EXPECT_EQ(st[0].plan_distance_max_m, 0.0);
@@ -143,7 +147,7 @@ TEST(SolutionRace, ABackendWithoutTimeIsRejectedAndFarFromNothing) {
   const std::vector<RaceStanding> st = race.standings();
   EXPECT_EQ(st[1].accepted, replans[0].entries[1].step.solved ? 1 : 0);
   EXPECT_EQ(st[1].met_budget, replans[0].entries[1].met_realtime_budget ? 1 : 0);
-  EXPECT_LE(st[1].common_replans, 1);
+  EXPECT_LE(st[1].common_replans, st[1].accepted);
   EXPECT_EQ(st[1].replans, static_cast<int>(replans.size()));
   EXPECT_GT(st[0].accepted, 1);
 

@@ -438,8 +438,9 @@ TEST_F(ServerApiTest, RaceComparesEveryAvailableBackendOnTheReferenceLoopsProble
     EXPECT_EQ(s.at("replans"), race.at("replans").size());
     EXPECT_LE(s.at("met_budget").get<int>(), s.at("accepted").get<int>());
     EXPECT_EQ(s.at("cost_by_family_mean").size(), 5u);
-    for (const char* key : {"solve_ms_median", "total_cost_mean", "max_violation",
-                            "plan_distance_median_m", "plan_distance_max_m", "common_replans"}) {
+    for (const char* key :
+         {"solve_ms_median", "total_cost_mean", "max_violation", "plan_distance_median_m",
+          "plan_distance_max_m", "common_replans", "reference_total_cost_mean"}) {
       EXPECT_TRUE(s.contains(key)) << key;
     }
   }

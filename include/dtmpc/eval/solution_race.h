@@ -79,12 +79,15 @@ struct RaceStanding {
   int accepted = 0;    ///< its plan was accepted (PlannerStep::solved)
   int met_budget = 0;  ///< accepted within the real-time budget
   double solve_ms_median = 0.0, solve_ms_max = 0.0;  ///< over the solves that ran (0: none)
-  /// Over the replans in which every backend's plan was accepted (the same
-  /// problems for all, `common_replans` of them): the mean weighted cost per
-  /// family and in total (NaN when there is none).
+  /// Over the replans in which its plan and the reference's were both
+  /// accepted (`common_replans` of them; for the reference, all it accepted):
+  /// its mean weighted cost per family and in total, and the reference's mean
+  /// total over the same replans — the same problems, so the two compare
+  /// (NaN when there is none).
   int common_replans = 0;
   std::array<double, kNumCostFamilies> cost_by_family_mean{};
   double total_cost_mean = 0.0;
+  double reference_total_cost_mean = 0.0;
   /// Largest constraint violation of its accepted plans (NaN: none accepted).
   double max_violation = 0.0;
   /// plan_distance_m over the replans where its plan and the reference's were
@@ -140,8 +143,9 @@ nlohmann::json race_replan_to_json(const RaceReplan& replan, const std::string& 
                                    double tolerance);
 /// The standings as JSON: [{"backend", "replans", "solved", "accepted",
 /// "met_budget", "solve_ms_median", "solve_ms_max", "common_replans",
-/// "cost_by_family_mean" {family: value}, "total_cost_mean", "max_violation",
-/// "plan_distance_median_m", "plan_distance_max_m"}] (NaN as null).
+/// "cost_by_family_mean" {family: value}, "total_cost_mean",
+/// "reference_total_cost_mean", "max_violation", "plan_distance_median_m",
+/// "plan_distance_max_m"}] (NaN as null).
 nlohmann::json race_standings_to_json(const std::vector<RaceStanding>& standings);
 
 }  // namespace dtmpc

@@ -97,13 +97,14 @@ export class RaceView extends GroupView {
     const st = new Map((run.raceStandings || []).map((s) => [s.backend, s]));
     const srow = (name, f) => el('tr', { 'data-row': name }, el('th', {}, name),
       ...backends.map((b) => el('td', { 'data-backend': b }, st.has(b) ? f(st.get(b)) : '—')));
-    const common = st.size ? st.values().next().value.common_replans : 0;
     const sfamilies = st.size ? Object.keys(st.values().next().value.cost_by_family_mean || {}) : [];
     this.summary.replaceChildren(head(),
       srow('accepted', (s) => ratio(s.accepted, s.replans)),
       srow('met real-time budget', (s) => ratio(s.met_budget, s.replans)),
       srow('solve median / max [ms]', (s) => `${fmt(s.solve_ms_median, 1)} / ${fmt(s.solve_ms_max, 1)}`),
-      srow(`mean cost J (${common} replans all accepted)`, (s) => fmt(s.total_cost_mean, 3)),
+      srow(`replans it and ${ref} both accepted`, (s) => String(s.common_replans)),
+      srow('mean cost J on those', (s) => fmt(s.total_cost_mean, 3)),
+      srow(`${ref}'s mean cost J on the same`, (s) => fmt(s.reference_total_cost_mean, 3)),
       ...sfamilies.map((f) => srow(`mean cost: ${f}`, (s) => fmt(s.cost_by_family_mean[f], 3))),
       srow('max violation (accepted plans)', (s) => fmt(s.max_violation, 2)),
       srow(`plan distance to ${ref} median / max [m]`, (s) => `${fmt(s.plan_distance_median_m, 3)} / ${fmt(s.plan_distance_max_m, 3)}`));
