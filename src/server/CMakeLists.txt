@@ -1,9 +1,11 @@
 # server: the dashboard server (cpp-httplib); see include/dtmpc/server/dashboard_server.h.
 dtmpc_area_library(server
   api_util.cc
+  connection_gate.cc
   connections.cc
   dashboard_server.cc
   event_stream.cc
+  gated_http_server.cc
   http_security.cc
   planner_lanes.cc
   replan_event.cc
