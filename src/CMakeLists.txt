@@ -31,6 +31,9 @@ add_library(dtmpc_lib
   planner/warm_start.cc
   planner/z_plan.cc
   sim/closed_loop.cc
+  sim/closed_loop_run.cc
+  sim/replay.cc
+  sim/scenario_edit.cc
   sim/faults.cc
   sim/commonroad_judge.cc
   sim/goal.cc

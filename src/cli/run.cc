@@ -10,12 +10,76 @@
 #include "dtmpc/io/run_log.h"
 #include "dtmpc/scenario/scenario_loader.h"
 #include "dtmpc/sim/closed_loop.h"
+#include "dtmpc/sim/replay.h"
 
 #include "args.h"
 #include "commands.h"
 #include "run_options.h"
 
 namespace dtmpc::cli {
+namespace {
+
+/// `dtmpc run --replay LOG`: the log's run again, its plans compared with the log's.
+int replay_command(const ArgParser& p, const std::string& file) {
+  for (const char* o : {"SCENARIO", "planner", "model", "sim-model", "solver",
+                        "commonroad-solution", "planning-problem", "default-speed-limit"}) {
+    if (p.maybe(o)) {
+      throw UsageError(std::string("--replay takes the scenario and its configuration from the "
+                                   "log: ") +
+                       (o == std::string("SCENARIO") ? "SCENARIO" : "--" + std::string(o)) +
+                       " cannot be given with it");
+    }
+  }
+  if (!p.all("set").empty() || p.has("deterministic")) {
+    throw UsageError(
+        "--replay takes the configuration from the log: --set and --deterministic "
+        "cannot be given with it");
+  }
+  const nlohmann::json log = read_run_log(file);
+  const ReplayedRun replayed = replay_run_log(log, file);
+  const RunResult& run = replayed.run;
+  const RunConfig& config = run.config;
+  std::cout << "dtmpc run --replay " << file << ": " << run.scenario << " (" << log["steps"].size()
+            << " replans, " << run.edits.size() << " edits)\n"
+            << "  budget per replan: " << budget_description(config.solver) << "\n";
+  bool wall_clock = !config.solver.deterministic();
+  for (const AppliedEdit& e : run.edits) wall_clock |= !e.scenario->config.solver.deterministic();
+  if (wall_clock) {
+    std::cout << "  note: the run used the wall-clock budget, so its solves' iterations depended "
+                 "on the machine: the replay need not reproduce its plans (the iterations budget, "
+                 "solver.budget_mode=iterations, does)\n";
+  }
+  print_summary(std::cout, run.summary);
+  if (const auto out = p.maybe("out")) {
+    write_file_atomically(*out, run_log_text(*replayed.scenario, run));
+    std::cout << "log of the replay written to " << *out << "\n";
+  }
+  // Compare the replan records (timing fields aside) and the edits.
+  const nlohmann::json& logged = log["steps"];
+  std::string difference;
+  if (logged.size() != run.steps.size()) {
+    difference = "the log has " + std::to_string(logged.size()) + " replans, the replay " +
+                 std::to_string(run.steps.size());
+  }
+  for (size_t i = 0; difference.empty() && i < run.steps.size(); ++i) {
+    const std::string d = replan_record_difference(logged[i], step_to_json(run, int(i)));
+    if (!d.empty()) difference = "replan " + std::to_string(i) + ": " + d;
+  }
+  const size_t logged_edits = log.value("edits", nlohmann::json::array()).size();
+  if (difference.empty() && logged_edits != run.edits.size()) {
+    difference = "the log has " + std::to_string(logged_edits) + " edits, the replay applied " +
+                 std::to_string(run.edits.size());
+  }
+  if (!difference.empty()) {
+    std::cout << "replay DIFFERS from the log: " << difference << "\n";
+    return 1;
+  }
+  std::cout << "replay reproduces the log: " << run.steps.size()
+            << " replan records identical apart from their timing fields\n";
+  return 0;
+}
+
+}  // namespace
 
 int run_command(int argc, char** argv, int first) {
   ArgParser p("run",
@@ -38,11 +102,17 @@ int run_command(int argc, char** argv, int first) {
            "SM2, SM3, MW1, TR1)",
            "SM1");
   p.flag("quiet", "no progress output");
+  p.option("replay", "LOG.json",
+           "run the run of a log (`--out`, or a dashboard run's log with its edits) again from "
+           "its scenario document and edits, and compare the replan records with the log's "
+           "(timing fields aside): exit status 1 when they differ. Exact in the iterations "
+           "budget mode. --out writes the replay's log");
   p.flag("deterministic",
          "measure each replan's budget in solver iterations instead of wall-clock time (the "
          "same as --set solver.budget_mode=iterations): the run then gives the same result on "
          "any machine and under any load");
   if (!p.parse(argc, argv, first)) return 0;
+  if (const auto log = p.maybe("replay")) return replay_command(p, *log);
 
   Scenario scenario = load_configured_scenario(p, "phantom_cleared");
   if (p.has("deterministic")) scenario.config.solver.budget_mode = BudgetMode::kIterations;

@@ -324,7 +324,7 @@ nlohmann::json perception_record_to_json(const Perception& perception, const Pla
 nlohmann::json step_to_json(const RunResult& run, int index) {
   const PlannerStep& p = run.steps.at(index);
   const ReplanContext& c = run.contexts.at(index);
-  nlohmann::json j = plan_record_to_json(p, index, run.config);
+  nlohmann::json j = plan_record_to_json(p, index, run.config_at(index));
   j["perception"] = perception_record_to_json(c.perception, p);
   j["truth"] = truth_to_json(c);
   nlohmann::json ticks = nlohmann::json::array();
@@ -403,11 +403,35 @@ nlohmann::json world_to_json(const Scenario& scenario, const RunConfig& config) 
           {"backend", config.loop.solver}};
 }
 
+nlohmann::json continuity_to_json(const ReplanContinuity& c) {
+  return {{"warm_start",
+           {{"kept", c.warm_start_kept},
+            {"multipliers_kept", c.multipliers_kept},
+            {"reason", c.warm_start_reason}}},
+          {"pinned_inputs", {{"kept", c.pinned_inputs_kept}, {"reason", c.pinned_inputs_reason}}}};
+}
+
+nlohmann::json edit_to_json(const AppliedEdit& e) {
+  nlohmann::json j = {{"index", e.index},
+                      {"before_replan", e.before_replan},
+                      {"t_s", num(e.time_s)},
+                      {"patch", e.patch},
+                      {"undo_of", e.undo_of ? nlohmann::json(*e.undo_of) : nlohmann::json()}};
+  const nlohmann::json continuity = continuity_to_json(e.continuity);
+  j["warm_start"] = continuity["warm_start"];
+  j["pinned_inputs"] = continuity["pinned_inputs"];
+  j["world"] = world_to_json(*e.scenario, e.scenario->config);
+  j["config"] = config_to_json(e.scenario->config);
+  return j;
+}
+
 namespace {
 
 /// The top-level members of a log except the steps, in file order.
 std::vector<std::pair<std::string, nlohmann::json>> log_head(const Scenario& scenario,
                                                              const RunResult& run) {
+  nlohmann::json edits = nlohmann::json::array();
+  for (const AppliedEdit& e : run.edits) edits.push_back(edit_to_json(e));
   return {{"schema", kRunLogSchema},
           {"scenario", run.scenario},
           {"planner", std::string(to_string(run.config.loop.planner))},
@@ -415,7 +439,9 @@ std::vector<std::pair<std::string, nlohmann::json>> log_head(const Scenario& sce
           {"solver", run.config.loop.solver},
           {"stopped_early", run.stopped_early},
           {"config", config_to_json(run.config)},
-          {"world", world_to_json(scenario, run.config)}};
+          {"world", world_to_json(scenario, run.config)},
+          {"document", run.document.is_null() ? scenario_to_json(scenario) : run.document},
+          {"edits", edits}};
 }
 
 nlohmann::json trajectory_to_json(const RunResult& run) {
@@ -447,6 +473,12 @@ std::string run_log_text(const Scenario& scenario, const RunResult& run) {
   };
   out << "{";
   for (const auto& [key, value] : log_head(scenario, run)) {
+    if (key == "edits") {  // one edit per line, as the steps
+      out << "\n \"edits\": ";
+      array_lines(value);
+      out << ",";
+      continue;
+    }
     out << "\n " << nlohmann::json(key).dump() << ": " << value.dump() << ",";
   }
   out << "\n \"steps\": [";
@@ -458,6 +490,28 @@ std::string run_log_text(const Scenario& scenario, const RunResult& run) {
   array_lines(trajectory_to_json(run));
   out << ",\n \"summary\": " << summary_to_json(run.summary).dump() << "\n}\n";
   return out.str();
+}
+
+std::string replan_record_difference(const nlohmann::json& a, const nlohmann::json& b) {
+  auto untimed = [](nlohmann::json r) {
+    r.erase("emitted_unix_ms");
+    if (r.contains("solver") && r["solver"].is_object()) {
+      for (const char* k : {"solve_ms", "setup_ms", "replan_ms", "derivative_ms", "function_ms",
+                            "linear_solver_ms"}) {
+        r["solver"].erase(k);
+      }
+    }
+    return r;
+  };
+  const nlohmann::json ua = untimed(a), ub = untimed(b);
+  const nlohmann::json d = nlohmann::json::diff(ua, ub);
+  if (d.empty()) return "";
+  const nlohmann::json& op = d[0];
+  const std::string path = op["path"].get<std::string>();
+  const nlohmann::json::json_pointer ptr(path);
+  if (op["op"] == "add") return path + ": missing in a";
+  if (op["op"] == "remove") return path + ": missing in b";
+  return path + ": " + ua.at(ptr).dump() + " vs " + ub.at(ptr).dump();
 }
 
 }  // namespace dtmpc

@@ -2,6 +2,7 @@
 
 #include <algorithm>
 #include <stdexcept>
+#include <string>
 
 namespace dtmpc {
 
@@ -15,11 +16,20 @@ void clip_pinned_at_standstill(double v0, double sample_time_s, std::vector<doub
 }
 
 CommandQueue::CommandQueue(const Planner& planner)
-    : planner_(planner), k_(planner.config().ocp.pinned_steps) {}
+    : planner_(&planner), k_(planner.config().ocp.pinned_steps) {}
+
+void CommandQueue::rebind(const Planner& planner) {
+  if (planner.config().ocp.pinned_steps != k_) {
+    throw std::invalid_argument("CommandQueue::rebind: the planner pins " +
+                                std::to_string(planner.config().ocp.pinned_steps) +
+                                " inputs, the queue " + std::to_string(k_));
+  }
+  planner_ = &planner;
+}
 
 void CommandQueue::hold(const std::vector<double>& x) {
   inputs_.clear();
-  const std::vector<double> u = planner_.hold_input(x);
+  const std::vector<double> u = planner_->hold_input(x);
   for (int i = 0; i < k_; ++i) inputs_.push_back({u, false});
 }
 
@@ -28,8 +38,8 @@ std::vector<double> CommandQueue::pinned(const std::vector<double>& x0) {
   if (size() < k_) {
     std::vector<std::vector<double>> committed;
     for (const Command& c : inputs_) committed.push_back(c.input);
-    const std::vector<double> from = planner_.predict_state(x0, committed);
-    const std::vector<double> z = planner_.z_plan_inputs(from, k_ - size());
+    const std::vector<double> from = planner_->predict_state(x0, committed);
+    const std::vector<double> z = planner_->z_plan_inputs(from, k_ - size());
     for (size_t i = 0; i < z.size(); i += nu) {
       inputs_.push_back({std::vector<double>(z.begin() + i, z.begin() + i + nu), true});
     }

@@ -59,4 +59,9 @@ double ObjectTracker::acceleration(const std::string& id, double time_s, double 
   return den > 0.0 ? num / den : 0.0;
 }
 
+void ObjectTracker::forget(const std::string& id) {
+  tracks_.erase(id);
+  position_tracks_.erase(id);
+}
+
 }  // namespace dtmpc

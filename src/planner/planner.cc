@@ -123,6 +123,42 @@ double Planner::committed_clearance(const Plan& plan, const OcpScene& scene) con
   return best;
 }
 
+PlannerMemory Planner::release_memory() {
+  PlannerMemory m;
+  m.last_plan = std::move(last_plan_);
+  m.warm_plan = std::move(warm_plan_);
+  m.warm_duals = std::move(warm_duals_);
+  m.warm_age = warm_age_;
+  m.replanned = replanned_;
+  m.intersection_known = std::move(intersection_known_);
+  m.tracker = std::move(tracker_);
+  last_plan_.reset();
+  warm_plan_.reset();
+  warm_duals_.reset();
+  warm_age_ = 0;
+  replanned_ = false;
+  intersection_known_.clear();
+  tracker_ = ObjectTracker{};
+  return m;
+}
+
+void Planner::adopt_memory(PlannerMemory memory, bool keep_warm_start, bool keep_multipliers,
+                           const std::vector<std::string>& forget_objects) {
+  last_plan_ = std::move(memory.last_plan);
+  intersection_known_ = std::move(memory.intersection_known);
+  tracker_ = std::move(memory.tracker);
+  for (const std::string& id : forget_objects) tracker_.forget(id);
+  if (keep_warm_start) {
+    warm_plan_ = std::move(memory.warm_plan);
+    warm_age_ = memory.warm_age;
+    if (keep_multipliers) warm_duals_ = std::move(memory.warm_duals);
+    replanned_ = memory.replanned;
+  } else {
+    // A cold start, as a run's first solve: the first solve's budget.
+    replanned_ = false;
+  }
+}
+
 PlannerStep Planner::replan(double time_s, const std::vector<double>& x0,
                             const std::vector<double>& pinned, const Perception& perception) {
   const auto t0 = Clock::now();

@@ -2,11 +2,13 @@
 
 #include <chrono>
 #include <ctime>
+#include <deque>
 
 #include "dtmpc/io/run_log.h"
 #include "dtmpc/scenario/scenario_loader.h"
 #include "dtmpc/server/replan_event.h"
 #include "dtmpc/sim/closed_loop.h"
+#include "dtmpc/sim/closed_loop_run.h"
 
 namespace dtmpc::server {
 
@@ -44,10 +46,26 @@ struct RunManager::Run {
   std::optional<std::string> log_text;
   nlohmann::json summary;
 
+  // Edits (guarded by mutex). `current`: the scenario in force (the last applied edit's);
+  // `base`/`base_document`: after the last accepted edit, what the next is checked against;
+  // `undo`: the accepted edits an undo can take back, newest last, with the state before each.
+  std::shared_ptr<const Scenario> current;
+  std::shared_ptr<const Scenario> base;
+  nlohmann::json base_document;
+  struct Undoable {
+    int edit = 0;
+    std::shared_ptr<const Scenario> scenario_before;
+    nlohmann::json document_before;
+  };
+  std::vector<Undoable> undo;
+  std::deque<PreparedEdit> pending;
+  int edits_accepted = 0;
+  int edits_applied = 0;
+
   /// Fields of `run` and `run_state` events and of GET /api/runs.
   nlohmann::json describe() const {
-    const RunConfig& c = spec.scenario->config;
     std::lock_guard lock(mutex);
+    const RunConfig& c = (current ? current : spec.scenario)->config;
     nlohmann::json j = {{"run_id", id},
                         {"label", spec.label},
                         {"kind", spec.kind},
@@ -62,7 +80,8 @@ struct RunManager::Run {
                         {"duration_s", c.loop.duration_s},
                         {"realtime_factor", spec.realtime_factor},
                         {"log_available", log_text.has_value()},
-                        {"cpu_ms", log_number(cpu_ms)}};
+                        {"cpu_ms", log_number(cpu_ms)},
+                        {"edits", edits_applied}};
     if (!error.empty()) j["error"] = error;
     return j;
   }
@@ -164,21 +183,28 @@ void RunManager::execute(std::shared_ptr<SseBroadcaster> events,
   // on by the time spent paused.
   SteadyClock::time_point origin = SteadyClock::now();
 
-  // Between replans, without a lane: pause while asked to, keep the pacing.
-  // False when the run is to stop.
+  // Between replans, without a lane: pause while asked to, keep the pacing. An accepted edit
+  // ends the wait at once (paused or not: a paused run makes that one replan). False when the
+  // run is to stop.
   auto wait_between_replans = [&](double sim_time_s) {
     std::unique_lock lock(run->mutex);
     for (;;) {
       if (run->stop) return false;
+      if (!run->pending.empty()) return true;
       if (run->pause) {
-        run->state = RunState::kPaused;
+        if (run->state != RunState::kPaused) {
+          run->state = RunState::kPaused;
+          lock.unlock();
+          publish_state(nlohmann::json::object());
+          lock.lock();
+          continue;
+        }
         const SteadyClock::time_point paused_at = SteadyClock::now();
-        lock.unlock();
-        publish_state(nlohmann::json::object());
-        lock.lock();
-        run->cv.wait(lock, [&] { return run->stop || !run->pause; });
+        run->cv.wait(lock, [&] { return run->stop || !run->pause || !run->pending.empty(); });
         origin += SteadyClock::now() - paused_at;
-        if (run->stop) return false;
+        continue;
+      }
+      if (run->state == RunState::kPaused) {
         run->state = RunState::kRunning;
         lock.unlock();
         publish_state({{"resumed", true}});
@@ -188,7 +214,10 @@ void RunManager::execute(std::shared_ptr<SseBroadcaster> events,
       if (factor <= 0.0) return true;
       const auto due = origin + std::chrono::duration_cast<SteadyClock::duration>(
                                     std::chrono::duration<double>(sim_time_s / factor));
-      if (run->cv.wait_until(lock, due, [&] { return run->stop.load() || run->pause; })) continue;
+      if (run->cv.wait_until(
+              lock, due, [&] { return run->stop.load() || run->pause || !run->pending.empty(); })) {
+        continue;
+      }
       return true;
     }
   };
@@ -197,10 +226,31 @@ void RunManager::execute(std::shared_ptr<SseBroadcaster> events,
   bool have_result = false;
   std::string error;
   try {
+    ClosedLoopRun loop(run->spec.scenario);
+    bool stopped = false;
     holding = lanes->acquire(cancelled);
     if (holding) {
       origin = SteadyClock::now();
-      result = run_closed_loop(scenario, {}, [&](const RunResult& r, int i) {
+      while (!loop.done()) {
+        // the edits accepted since the last replan, applied at this boundary
+        for (;;) {
+          PreparedEdit edit;
+          {
+            std::lock_guard lock(run->mutex);
+            if (run->pending.empty()) break;
+            edit = std::move(run->pending.front());
+            run->pending.pop_front();
+          }
+          const AppliedEdit& applied = loop.apply(std::move(edit));
+          events->publish("edit", run->id, replan_event_data(run->id, edit_to_json(applied)));
+          std::lock_guard lock(run->mutex);
+          run->current = loop.scenario_ptr();
+          run->edits_applied = applied.index + 1;
+        }
+        if (loop.done()) break;  // an edit may have shortened the run
+        loop.replan();
+        const RunResult& r = loop.run();
+        const int i = loop.replans() - 1;
         const SteadyClock::time_point made = SteadyClock::now();
         events->publish("replan", run->id, replan_event_data(run->id, step_to_json(r, i)), made);
         const ReplanContext& c = r.contexts[i];
@@ -214,10 +264,13 @@ void RunManager::execute(std::shared_ptr<SseBroadcaster> events,
         }
         lanes->release();
         holding = false;
-        if (!wait_between_replans(t)) return false;
-        holding = lanes->acquire(cancelled);
-        return holding;
-      });
+        if (!wait_between_replans(t) || !(holding = lanes->acquire(cancelled))) {
+          stopped = true;
+          break;
+        }
+      }
+      result = loop.result();
+      result.stopped_early = stopped && !loop.done();
       have_result = true;
     }
   } catch (const std::exception& e) {
@@ -228,6 +281,7 @@ void RunManager::execute(std::shared_ptr<SseBroadcaster> events,
   nlohmann::json extra = nlohmann::json::object();
   {
     std::lock_guard lock(run->mutex);
+    run->pending.clear();  // accepted, but the run ended before its next replan
     if (!error.empty()) {
       run->state = RunState::kFailed;
       run->error = error;
@@ -246,6 +300,100 @@ void RunManager::execute(std::shared_ptr<SseBroadcaster> events,
   publish_state(extra);
   events->mark_run_finished(run->id);
   run->ended = true;
+}
+
+RunManager::EditAccepted RunManager::edit(int id, EditRequest request,
+                                          const std::function<void(const Scenario&)>& check) {
+  std::shared_ptr<Run> run;
+  {
+    std::lock_guard lock(mutex_);
+    const auto it = runs_.find(id);
+    if (it == runs_.end()) throw EditRefused(404, "no run " + std::to_string(id));
+    run = it->second;
+  }
+  // Prepared outside the run's lock against a snapshot of its base; queued only if no other edit
+  // was accepted meanwhile (else prepared again against the new base).
+  for (int attempt = 0;; ++attempt) {
+    std::shared_ptr<const Scenario> base;
+    nlohmann::json base_document;
+    std::optional<Run::Undoable> undone;
+    int accepted = 0;
+    {
+      std::lock_guard lock(run->mutex);
+      if (!is_active(run->state) || run->stop) {
+        throw EditRefused(409, "run " + std::to_string(id) +
+                                   " has ended: an edit applies from the current instant of an "
+                                   "active run; restart from t = 0 with the edited scenario");
+      }
+      if (!run->base) {
+        run->base = run->spec.scenario;
+        run->base_document = scenario_to_json(*run->base);
+      }
+      base = run->base;
+      base_document = run->base_document;
+      accepted = run->edits_accepted;
+      if (request.undo) {
+        if (run->undo.empty()) {
+          throw EditRefused(409, "run " + std::to_string(id) + " has no edit to undo");
+        }
+        undone = run->undo.back();
+      }
+    }
+    PreparedEdit prepared;
+    if (undone) {
+      prepared = prepare_edit(*base, base_document,
+                              nlohmann::json::diff(base_document, undone->document_before));
+      prepared.undo_of = undone->edit;
+    } else if (request.patch) {
+      prepared = prepare_edit(*base, base_document, *request.patch);
+    } else if (request.edited) {
+      prepared = prepare_edit_to(*base, base_document, *request.edited);
+    } else {
+      throw EditRefused(400, "an edit needs a patch, an edited scenario or an undo");
+    }
+    if (check) check(*prepared.scenario);
+    {
+      std::lock_guard lock(run->mutex);
+      if (run->edits_accepted != accepted && attempt < 3) continue;
+      if (run->edits_accepted != accepted) {
+        throw EditRefused(409, "run " + std::to_string(id) +
+                                   " is being edited by another request; send the edit again");
+      }
+      if (!is_active(run->state) || run->stop) {
+        throw EditRefused(409, "run " + std::to_string(id) + " has ended");
+      }
+      EditAccepted out{run->edits_accepted, prepared.patch, prepared.undo_of, prepared.continuity};
+      if (undone) {
+        run->undo.pop_back();
+      } else {
+        run->undo.push_back({out.edit, base, base_document});
+      }
+      run->base = prepared.scenario;
+      run->base_document = prepared.document;
+      ++run->edits_accepted;
+      run->pending.push_back(std::move(prepared));
+      run->cv.notify_all();
+      return out;
+    }
+  }
+}
+
+std::optional<nlohmann::json> RunManager::edit_document(int id) const {
+  std::shared_ptr<Run> run;
+  {
+    std::lock_guard lock(mutex_);
+    const auto it = runs_.find(id);
+    if (it == runs_.end()) return std::nullopt;
+    run = it->second;
+  }
+  std::lock_guard lock(run->mutex);
+  return nlohmann::json{
+      {"run_id", id},
+      {"document", run->base ? run->base_document : scenario_to_json(*run->spec.scenario)},
+      {"edits_accepted", run->edits_accepted},
+      {"edits_applied", run->edits_applied},
+      {"undoable", run->undo.size()},
+      {"active", is_active(run->state) && !run->stop}};
 }
 
 int RunManager::reserve_id() {

@@ -1,5 +1,5 @@
-// POST /api/runs, /api/compare, /api/race; GET /api/runs[/{id}[/log]];
-// POST /api/runs/{id}/pause|resume|stop (docs/dashboard.md, "REST API").
+// POST /api/runs, /api/compare, /api/race; GET /api/runs[/{id}[/log|/scenario]];
+// POST /api/runs/{id}/pause|resume|stop|edit (docs/dashboard.md, "REST API").
 //
 // A run request names a scenario or carries a document, and may set the
 // planner, backend, model, configuration overrides ("dotted.key": value, as
@@ -9,6 +9,8 @@
 
 #include <algorithm>
 #include <map>
+
+#include "dtmpc/io/run_log.h"
 
 #include "api.h"
 
@@ -126,6 +128,21 @@ void check_backend(const ApiContext& ctx, const std::string& name, const std::st
   throw field_error(pointer, "unknown backend '" + name + "' (backends: " + names + ")");
 }
 
+/// Throws ScenarioError (document pointers) beyond the dashboard's run limits.
+void check_run_limits(const Scenario& scenario) {
+  const RunConfig& c = scenario.config;
+  if (c.loop.duration_s > kMaxDurationS) {
+    throw ScenarioError("request body", "/config/loop/duration_s",
+                        "a dashboard run may last at most " + std::to_string(int(kMaxDurationS)) +
+                            " s, got " + std::to_string(c.loop.duration_s));
+  }
+  if (c.ocp.num_steps > kMaxNumSteps) {
+    throw ScenarioError("request body", "/config/horizon/num_steps",
+                        "a dashboard run may have at most " + std::to_string(kMaxNumSteps) +
+                            " support points, got " + std::to_string(c.ocp.num_steps));
+  }
+}
+
 /// The validated scenario of `p` with `planner`/`backend` applied (empty:
 /// the document's own). Loader errors are mapped to pointers into the body.
 RunSpec build(const ApiContext& ctx, Prepared p, const std::string& kind,
@@ -140,17 +157,7 @@ RunSpec build(const ApiContext& ctx, Prepared p, const std::string& kind,
   try {
     auto scenario = std::make_shared<Scenario>(
         ctx.store->build(p.document, p.base.empty() ? p.file : "request body"));
-    const RunConfig& c = scenario->config;
-    if (c.loop.duration_s > kMaxDurationS) {
-      throw ScenarioError("request body", "/config/loop/duration_s",
-                          "a dashboard run may last at most " + std::to_string(int(kMaxDurationS)) +
-                              " s, got " + std::to_string(c.loop.duration_s));
-    }
-    if (c.ocp.num_steps > kMaxNumSteps) {
-      throw ScenarioError("request body", "/config/horizon/num_steps",
-                          "a dashboard run may have at most " + std::to_string(kMaxNumSteps) +
-                              " support points, got " + std::to_string(c.ocp.num_steps));
-    }
+    check_run_limits(*scenario);
     spec.scenario = std::move(scenario);
   } catch (const ScenarioError& e) {
     ApiError err = scenario_error(e);
@@ -174,6 +181,72 @@ int run_id(const httplib::Request& req) {
   const std::string text = req.matches[1];
   if (text.empty() || text.size() > 9) throw ApiError{404, "no run '" + text + "'"};
   return std::stoi(text);
+}
+
+/// POST /api/runs/{id}/edit: an edit from the current instant (run_manager.h).
+nlohmann::json edit_run(const ApiContext& ctx, int id, const nlohmann::json& body) {
+  check_body_keys(body, {"patch", "document", "undo"});
+  const int forms =
+      int(body.contains("patch")) + int(body.contains("document")) + int(body.contains("undo"));
+  if (forms != 1) {
+    throw field_error(body.contains("patch") ? "/document" : "/patch",
+                      "give exactly one of \"patch\" (RFC 6902 operations on the run's scenario "
+                      "document, GET /api/runs/{id}/scenario), \"document\" (the whole edited "
+                      "scenario) and \"undo\": true");
+  }
+  RunManager::EditRequest request;
+  std::string form = "undo";
+  if (body.contains("patch")) {
+    request.patch = body["patch"];
+    form = "patch";
+  } else if (body.contains("document")) {
+    form = "document";
+    const nlohmann::json& doc = body["document"];
+    if (!doc.is_object()) throw field_error("/document", "expected a JSON object");
+    try {
+      request.edited = std::make_shared<Scenario>(ctx.store->build(doc, "request body"));
+    } catch (const ScenarioError& e) {
+      ApiError err = scenario_error(e);
+      for (auto& item : err.errors)
+        item["pointer"] = "/document" + item["pointer"].get<std::string>();
+      throw err;
+    }
+  } else if (body["undo"] != true) {
+    throw field_error("/undo", "expected true");
+  } else {
+    request.undo = true;
+  }
+  RunManager::EditAccepted accepted;
+  try {
+    accepted = ctx.runs->edit(id, std::move(request), check_run_limits);
+  } catch (const RunManager::EditRefused& e) {
+    throw ApiError{e.status, e.what()};
+  } catch (const ScenarioError& e) {
+    // prepare_edit names "/patch/<i>/..." of the patch itself; a document's or a limit's
+    // pointer is into the document: "/document/..." of the body, or the patch operation that
+    // wrote it
+    ApiError err = scenario_error(e);
+    for (auto& item : err.errors) {
+      const std::string ptr = item["pointer"].get<std::string>();
+      if (form == "document") {
+        item["pointer"] = "/document" + ptr;
+      } else if (form == "patch" && ptr.rfind("/patch", 0) != 0) {
+        item["pointer"] = patch_pointer_of(body["patch"], ptr);
+        item["message"] = ptr + ": " + item["message"].get<std::string>();
+      }
+    }
+    throw err;
+  }
+  nlohmann::json out = {
+      {"run_id", id},
+      {"edit", accepted.edit},
+      {"patch", accepted.patch},
+      {"undo_of", accepted.undo_of ? nlohmann::json(*accepted.undo_of) : nlohmann::json()},
+      {"applies", "at the run's next replan boundary (an `edit` event says when)"}};
+  const nlohmann::json continuity = continuity_to_json(accepted.continuity);
+  out["warm_start"] = continuity["warm_start"];
+  out["pinned_inputs"] = continuity["pinned_inputs"];
+  return out;
 }
 
 nlohmann::json started_json(const RunManager::Started& s) {
@@ -294,6 +367,20 @@ void register_run_routes(httplib::Server& http, ApiContext& ctx) {
              res.set_header("Content-Disposition",
                             "attachment; filename=\"dtmpc-run-" + std::to_string(id) + ".json\"");
              res.set_content(*text, "application/json");
+           }));
+
+  http.Post(R"(/api/runs/(\d+)/edit)",
+            guarded([&ctx](const httplib::Request& req, httplib::Response& res) {
+              const int id = run_id(req);
+              send_json(res, 202, edit_run(ctx, id, parse_body(req)));
+            }));
+
+  http.Get(R"(/api/runs/(\d+)/scenario)",
+           guarded([&ctx](const httplib::Request& req, httplib::Response& res) {
+             const int id = run_id(req);
+             const std::optional<nlohmann::json> doc = ctx.runs->edit_document(id);
+             if (!doc) throw ApiError{404, "no run " + std::to_string(id)};
+             send_json(res, 200, *doc);
            }));
 
   http.Post(R"(/api/runs/(\d+)/(pause|resume|stop))",

@@ -6,12 +6,10 @@
 #include <numeric>
 
 #include "dtmpc/core/percentile.h"
-#include "dtmpc/planner/replan_deadline.h"
 #include "dtmpc/sim/commonroad_judge.h"
 #include "dtmpc/sim/goal.h"
 #include "dtmpc/sim/sensor.h"
 #include "dtmpc/sim/world.h"
-#include "dtmpc/solvers/backend_registry.h"
 #include "dtmpc/vehicle/integrators.h"
 #include "dtmpc/vehicle/models.h"
 
@@ -58,7 +56,15 @@ RunSummary summarize(const RunResult& run) {
   s.min_chance_margin_m = inf;
   s.min_z_plan_margin_m = inf;
   s.min_speed_mps = inf;
-  const double dt = run.config.ocp.sample_time_s;
+  // t_s of each tick: that of the replan which commanded it (an edit may change t_s)
+  std::vector<double> tick_dt(run.ticks.size(), run.config.ocp.sample_time_s);
+  if (!run.edits.empty()) {
+    for (size_t r = 0; r < run.contexts.size(); ++r) {
+      const ReplanContext& c = run.contexts[r];
+      const double dt_r = run.config_at(static_cast<int>(r)).ocp.sample_time_s;
+      for (int i = c.first_tick; i < c.first_tick + c.num_ticks; ++i) tick_dt.at(i) = dt_r;
+    }
+  }
   bool in_contact = false;
   double jerk2 = 0.0;
   int jerks = 0;
@@ -72,7 +78,7 @@ RunSummary summarize(const RunResult& run) {
     if (t.fallback) ++s.fallback_steps;
     if (t.z_plan) ++s.z_plan_steps;
     if (i > 0) {
-      const double j = (t.accel_mps2 - run.ticks[i - 1].accel_mps2) / dt;
+      const double j = (t.accel_mps2 - run.ticks[i - 1].accel_mps2) / tick_dt[i];
       s.max_abs_jerk_mps3 = std::max(s.max_abs_jerk_mps3, std::abs(j));
       jerk2 += j * j;
       ++jerks;
@@ -113,20 +119,6 @@ RunSummary summarize(const RunResult& run) {
 
 namespace {
 
-/// A replan that was not attempted or whose planner call threw: logged like a
-/// rejected solve, so the loop falls back and the log says why.
-PlannerStep failed_step(const LoopSimulation::Request& r, SolveStatus status,
-                        const std::string& why) {
-  PlannerStep step;
-  step.time_s = r.time_s;
-  step.x0 = r.x0;
-  step.pinned = r.pinned;
-  step.summary.status = status;
-  step.summary.message = why;
-  step.note = why;
-  return step;
-}
-
 /// "object X reported inside the ego" when a perceived object's footprint
 /// overlaps the ego's measured one, else "".
 std::string object_inside_ego(const Perception& p, const VehicleParams& vehicle) {
@@ -155,9 +147,44 @@ std::vector<double> initial_ego_state(const Scenario& scenario, VehicleModelKind
   return state;
 }
 
+const RunConfig& RunResult::config_at(int index) const {
+  const RunConfig* c = &config;
+  for (const AppliedEdit& e : edits) {
+    if (e.before_replan <= index) c = &e.scenario->config;
+  }
+  return *c;
+}
+
+namespace {
+
+/// The true ego state `x` of simulated model `from` in the layout of `to` (LoopSimulation::rebind).
+std::vector<double> convert_ego_state(std::vector<double> x, VehicleModelKind to,
+                                      const Route& route, double s_m) {
+  const bool dynamic = to == VehicleModelKind::kDynamic;
+  if (dynamic && x.size() < 6) {
+    x.resize(4);
+    x.push_back(0.0);
+    x.push_back(x[3] * route.curvature(s_m));
+  } else if (!dynamic && x.size() > 4) {
+    x.resize(4);
+  }
+  return x;
+}
+
+}  // namespace
+
 struct LoopSimulation::State {
   State(const Scenario& scenario, const Planner& planner)
       : world(scenario), sensor(scenario, scenario.config.sensor), queue(planner) {}
+  /// The state of an edited scenario continuing `previous` (rebind).
+  State(const Scenario& scenario, const State& previous, std::vector<std::string>* moved)
+      : world(scenario, previous.world, moved),
+        sensor(scenario, scenario.config.sensor, previous.sensor),
+        queue(previous.queue),
+        ego(previous.ego),
+        ego_s(previous.ego_s),
+        last_measured(previous.last_measured),
+        executed_since(previous.executed_since) {}
   World world;
   Sensor sensor;
   CommandQueue queue;
@@ -172,8 +199,8 @@ struct LoopSimulation::State {
 };
 
 LoopSimulation::LoopSimulation(const Scenario& scenario, const Planner& helpers, LoopHooks hooks)
-    : scenario_(scenario),
-      planner_(helpers),
+    : scenario_(&scenario),
+      planner_(&helpers),
       hooks_(std::move(hooks)),
       state_(std::make_unique<State>(scenario, helpers)) {
   run_.scenario = scenario.name;
@@ -187,20 +214,60 @@ LoopSimulation::LoopSimulation(const Scenario& scenario, const Planner& helpers,
   // The goal region ends the run at the first state that reaches it.
   goal_reached_ = reaches_goal(0.0, ego.state);
   state_->ego_s = scenario.ego.s_m;
-  state_->last_measured = planner_.mpcc_state(ego.state, state_->ego_s);
+  state_->last_measured = planner_->mpcc_state(ego.state, state_->ego_s);
   // Inputs committed for the coming ticks start with a steady hold, as if a previous plan had
   // pinned them.
-  state_->queue.hold(planner_.mpcc_state(ego.state, state_->ego_s));
+  state_->queue.hold(planner_->mpcc_state(ego.state, state_->ego_s));
   total_ticks_ = static_cast<int>(std::llround(cfg.loop.duration_s / cfg.ocp.sample_time_s));
 }
 
 LoopSimulation::~LoopSimulation() = default;
 
 bool LoopSimulation::reaches_goal(double t_s, const std::vector<double>& ego) const {
-  return scenario_.goal && goal_met(*scenario_.goal, ego_sample(t_s, ego));
+  return scenario_->goal && goal_met(*scenario_->goal, ego_sample(t_s, ego));
 }
 
-double LoopSimulation::time_s() const { return tick_ * scenario_.config.ocp.sample_time_s; }
+double LoopSimulation::time_s() const {
+  return time_base_s_ + (tick_ - tick_base_) * scenario_->config.ocp.sample_time_s;
+}
+
+std::vector<std::string> LoopSimulation::rebind(const Scenario& scenario, const Planner& helpers,
+                                                bool keep_pinned_inputs) {
+  const RunConfig& before = scenario_->config;
+  const RunConfig& after = scenario.config;
+  const double t = time_s();
+  std::vector<std::string> moved;
+  auto next = std::make_unique<State>(scenario, *state_, &moved);
+  const VehicleModelKind sim_model = after.loop.sim_model.value_or(after.loop.planner_model);
+  const Route& route = *scenario.route(scenario.ego.route).route;
+  next->ego.state = convert_ego_state(next->ego.state, sim_model, route, next->ego_s);
+  if (mpcc_state_dim(before.loop.planner_model) != mpcc_state_dim(after.loop.planner_model)) {
+    // the last measurement in the new planner's MPCC layout ([x, y, psi, v, (v_y, r)], s)
+    const std::vector<double>& m = next->last_measured;
+    next->last_measured = helpers.mpcc_state(std::vector<double>(m.begin(), m.end() - 1), m.back());
+  }
+  if (keep_pinned_inputs) {
+    next->queue.rebind(helpers);
+  } else {
+    next->queue = CommandQueue(helpers);
+    next->queue.hold(helpers.mpcc_state(next->ego.state, next->ego_s));
+  }
+  state_ = std::move(next);
+  scenario_ = &scenario;
+  planner_ = &helpers;
+  // Time goes on from t with the new t_s; the run ends at the new duration.
+  time_base_s_ = t;
+  tick_base_ = tick_;
+  const double dt = after.ocp.sample_time_s;
+  total_ticks_ =
+      tick_ + static_cast<int>(std::max(0LL, std::llround((after.loop.duration_s - t) / dt)));
+  return moved;
+}
+
+void LoopSimulation::record_edit(AppliedEdit edit, const nlohmann::json& initial_document) {
+  if (run_.edits.empty()) run_.document = initial_document;
+  run_.edits.push_back(std::move(edit));
+}
 
 const LoopSimulation::Request& LoopSimulation::begin_replan() {
   State& st = *state_;
@@ -220,14 +287,14 @@ const LoopSimulation::Request& LoopSimulation::begin_replan() {
                      std::to_string(st.ego.state.size());
   }
   if (request_.fault.empty()) {
-    st.last_measured = planner_.mpcc_state(perception.ego_state, st.ego_s);
+    st.last_measured = planner_->mpcc_state(perception.ego_state, st.ego_s);
     st.executed_since.clear();
     // An object reported overlapping the ego's measured footprint: a contact has happened or the
     // perception is wrong; either way no plan is made and the vehicle brakes (the soft g_crc rows
     // would let a solver accept a plan through the object).
-    request_.fault = object_inside_ego(perception, scenario_.config.ocp.vehicle);
+    request_.fault = object_inside_ego(perception, scenario_->config.ocp.vehicle);
   }
-  request_.x0 = planner_.predict_state(st.last_measured, st.executed_since);
+  request_.x0 = planner_->predict_state(st.last_measured, st.executed_since);
   // Pinned inputs: the next k committed ones; missing ones are the Z-plan.
   request_.pinned = st.queue.pinned(request_.x0);
   // What surrounded this replan, for the run log and the dashboard (never the planner's input).
@@ -245,12 +312,14 @@ const LoopSimulation::Request& LoopSimulation::begin_replan() {
 
 void LoopSimulation::finish_replan(PlannerStep step) {
   State& st = *state_;
-  const RunConfig& cfg = scenario_.config;
+  const RunConfig& cfg = scenario_->config;
   const OcpOptions& o = cfg.ocp;
   const int k = o.pinned_steps;
   const double dt = o.sample_time_s;
+  // Tick times from the time base (an edit that changed t_s started a new one).
+  auto tick_time = [&](int tick) { return time_base_s_ + (tick - tick_base_) * dt; };
   const VehicleModelKind sim_model = cfg.loop.sim_model.value_or(cfg.loop.planner_model);
-  const Route& route = *scenario_.route(scenario_.ego.route).route;
+  const Route& route = *scenario_->route(scenario_->ego.route).route;
   // Commit: after the pinned k inputs, the C segment of an accepted plan; else nothing new.
   st.queue.commit(step);
   run_.steps.push_back(std::move(step));
@@ -266,7 +335,7 @@ void LoopSimulation::finish_replan(PlannerStep step) {
     st.ego_s = route.cartesian_to_frenet(st.ego.state[0], st.ego.state[1], st.ego_s, 10.0).s;
     st.world.step(dt, st.ego_s);
     Tick tk;
-    tk.time_s = (tick_ + 1) * dt;
+    tk.time_s = tick_time(tick_ + 1);
     tk.ego = st.ego.state;
     tk.s_m = st.ego_s;
     tk.delta_rad = u[0];
@@ -295,41 +364,8 @@ void LoopSimulation::finish_replan(PlannerStep step) {
 
 RunResult LoopSimulation::result() {
   run_.summary = summarize(run_);
-  judge_benchmark(scenario_, &run_);
+  judge_benchmark(*scenario_, &run_);
   return run_;
-}
-
-RunResult run_closed_loop(const Scenario& scenario, const ProgressCallback& progress,
-                          const ReplanCallback& on_replan, const LoopHooks& hooks) {
-  std::unique_ptr<Solver> solver =
-      make_solver(scenario.config.loop.solver, backend_options(scenario.config));
-  if (hooks.solver_decorator) solver = hooks.solver_decorator(std::move(solver));
-  Planner planner(scenario, std::move(solver));
-  LoopSimulation sim(scenario, planner, hooks);
-  while (!sim.done()) {
-    const LoopSimulation::Request& r = sim.begin_replan();
-    PlannerStep step;
-    if (!r.fault.empty()) {
-      step = failed_step(r, SolveStatus::kNotRun, r.fault);
-    } else {
-      try {
-        step = planner.replan(r.time_s, r.x0, r.pinned, r.perception);
-      } catch (const std::exception& e) {
-        step =
-            failed_step(r, SolveStatus::kNumericalError, std::string("planner threw: ") + e.what());
-      }
-    }
-    enforce_replan_deadline(scenario.config, &step);
-    sim.finish_replan(std::move(step));
-    if (progress) progress(sim.time_s(), scenario.config.loop.duration_s);
-    if (on_replan && !on_replan(sim.run(), static_cast<int>(sim.run().steps.size()) - 1)) {
-      const bool early = !sim.done();
-      RunResult run = sim.result();
-      run.stopped_early = early;
-      return run;
-    }
-  }
-  return sim.result();
 }
 
 }  // namespace dtmpc

@@ -8,6 +8,14 @@ namespace dtmpc {
 Sensor::Sensor(const Scenario& scenario, const SensorConfig& config)
     : scenario_(scenario), config_(config), rng_(config.seed) {}
 
+Sensor::Sensor(const Scenario& scenario, const SensorConfig& config, const Sensor& previous)
+    : scenario_(scenario), config_(config), rng_(config.seed) {
+  if (config.seed == previous.config_.seed) {
+    rng_ = previous.rng_;
+    normal_ = previous.normal_;
+  }
+}
+
 double Sensor::visible_distance(const Route& route, double s_start, int dir, double max_m,
                                 const Eigen::Vector2d& eye, const World& world) const {
   const double step = config_.visibility_step_m;

@@ -64,6 +64,57 @@ World::World(const Scenario& scenario) : scenario_(scenario) {
   for (const OccluderSpec& o : scenario.occluders) occluders_.push_back(o.polygon);
 }
 
+World::World(const Scenario& next, const World& previous, std::vector<std::string>* moved)
+    : scenario_(next), time_s_(previous.time_s_) {
+  for (const AgentSpec& a : next.agents) {
+    const Route* route = next.route(a.route).route.get();
+    const bool recorded = a.behavior.kind == AgentBehavior::Kind::kRecordedTrajectory;
+    int j = -1;
+    for (int p = 0; p < previous.num_agents(); ++p) {
+      if (previous.spec(p).id == a.id) j = p;
+    }
+    AgentTruth t;
+    AgentPose pose;
+    bool placed = true;
+    if (j < 0 || previous.spec(j).route != a.route) {
+      // New (or on another route): as a scenario's agents at t = 0, but now.
+      t.s_m = a.s_m;
+      t.speed_mps = a.behavior.kind == AgentBehavior::Kind::kStatic ? 0.0 : a.speed_mps;
+    } else {
+      const AgentSpec& old = previous.spec(j);
+      t = previous.agents_[j];
+      pose = previous.poses_[j];
+      placed = false;
+      if (a.s_m != old.s_m) {
+        t.s_m += a.s_m - old.s_m;
+        placed = true;
+      }
+      if (a.speed_mps != old.speed_mps) {
+        t.speed_mps = a.speed_mps;
+        placed = true;
+      }
+      if (!(a.behavior == old.behavior)) {
+        t.accel_mps2 = 0.0;
+        t.braking = t.stopped = t.resumed = false;
+        t.present = true;
+        placed = true;
+      }
+      if (a.behavior.kind == AgentBehavior::Kind::kStatic) t.speed_mps = 0.0;
+    }
+    if (recorded && placed) {
+      pose = recorded_pose(a.behavior.trajectory, time_s_);
+      t.present = pose.present;
+      t.speed_mps = pose.speed_mps;
+      t.s_m = route->cartesian_to_frenet(pose.position.x(), pose.position.y(), t.s_m, 20.0).s;
+    }
+    if (placed && moved) moved->push_back(a.id);
+    agents_.push_back(t);
+    poses_.push_back(pose);
+    routes_.push_back(route);
+  }
+  for (const OccluderSpec& o : next.occluders) occluders_.push_back(o.polygon);
+}
+
 Eigen::Vector2d World::agent_position(int i) const {
   if (spec(i).behavior.kind == AgentBehavior::Kind::kRecordedTrajectory) {
     return poses_[i].position;

@@ -297,6 +297,129 @@ TEST_F(ServerApiTest, RunEndsWithTheLogOfDtmpcRun) {
   EXPECT_EQ(cli.at("steps")[0].at("truth"), srv.at("steps")[0].at("truth"));
 }
 
+/// s_shape_free with a static 1 m box beyond the sensor's range, in the iterations budget.
+nlohmann::json box_document() {
+  nlohmann::json doc = scenario_file("s_shape_free");
+  doc["duration_s"] = 8.0;
+  doc["config"]["solver"] = {{"budget_mode", "iterations"}, {"time_budget_s", 2.0}};
+  doc["agents"] = nlohmann::json::array({{{"id", "box"},
+                                          {"route", "s_road"},
+                                          {"s_m", 150.0},
+                                          {"d_m", 0.8},
+                                          {"speed_mps", 0.0},
+                                          {"length_m", 1.0},
+                                          {"width_m", 1.0},
+                                          {"behavior", {{"type", "static"}}}}});
+  return doc;
+}
+
+TEST_F(ServerApiTest, AnEditAppliesFromTheCurrentInstantAndABadOneChangesNothing) {
+  httplib::Result r =
+      post_json(*server_, "/api/runs", {{"document", box_document()}, {"realtime_factor", 1.0}});
+  ASSERT_EQ(r->status, 201) << r->body;
+  const int id = nlohmann::json::parse(r->body).at("run_id");
+  const std::string base = "/api/runs/" + std::to_string(id);
+  ASSERT_TRUE(eventually([&] { return get_json(*server_, base).at("replans") >= 3; },
+                         std::chrono::seconds(60)));
+  const nlohmann::json before = get_json(*server_, base + "/scenario");
+  EXPECT_EQ(before.at("edits_accepted"), 0);
+  auto edit = [&](const nlohmann::json& body) { return post_json(*server_, base + "/edit", body); };
+  auto error_at = [](const httplib::Result& res) {
+    return nlohmann::json::parse(res->body).at("errors").at(0);
+  };
+  // Refused, each naming the field: a value the loader rejects, a path that does not exist, an
+  // unknown operation, what the current instant cannot take, a bad whole document, two forms.
+  r = edit({{"patch",
+             {{{"op", "replace"}, {"path", "/agents/0/existence_probability"}, {"value", 1.5}}}}});
+  ASSERT_EQ(r->status, 422) << r->body;
+  EXPECT_EQ(error_at(r).at("pointer"), "/patch/0/value");
+  EXPECT_NE(error_at(r).at("message").get<std::string>().find(
+                "/agents/0/existence_probability: must be a probability in [0, 1]"),
+            std::string::npos)
+      << r->body;
+  r = edit({{"patch", {{{"op", "replace"}, {"path", "/agents/3/s_m"}, {"value", 1}}}}});
+  ASSERT_EQ(r->status, 422) << r->body;
+  EXPECT_EQ(error_at(r).at("pointer"), "/patch/0/path");
+  r = edit({{"patch", {{{"op", "swap"}, {"path", "/agents/0/s_m"}}}}});
+  ASSERT_EQ(r->status, 422) << r->body;
+  EXPECT_EQ(error_at(r).at("pointer"), "/patch/0/op");
+  r = edit({{"patch", {{{"op", "replace"}, {"path", "/ego/speed_mps"}, {"value", 3}}}}});
+  ASSERT_EQ(r->status, 422) << r->body;
+  EXPECT_NE(r->body.find("/ego/speed_mps: cannot change from the current instant"),
+            std::string::npos)
+      << r->body;
+  nlohmann::json bad = box_document();
+  bad["agents"][0]["width_m"] = -1;
+  r = edit({{"document", bad}});
+  ASSERT_EQ(r->status, 422) << r->body;
+  EXPECT_EQ(error_at(r).at("pointer"), "/document/agents/0/width_m");
+  r = edit({{"document", box_document()}, {"undo", true}});
+  EXPECT_EQ(r->status, 422) << r->body;
+  r = edit({{"undo", true}});
+  EXPECT_EQ(r->status, 409) << r->body;
+  EXPECT_EQ(post_json(*server_, "/api/runs/99999/edit", {{"undo", true}})->status, 404);
+  // Nothing was lost: the run goes on, its document and edits are unchanged.
+  nlohmann::json now = get_json(*server_, base);
+  EXPECT_EQ(now.at("state"), "running");
+  EXPECT_EQ(now.at("edits"), 0);
+  EXPECT_EQ(get_json(*server_, base + "/scenario").at("document"), before.at("document"));
+
+  // The box 15 m in front of the ego's current position (a whole document: the editor's form),
+  // then an undo.
+  const double ego_s = now.at("t_s").get<double>() * 7.0 + 5.0;  // about; the patch is checked
+  nlohmann::json moved = box_document();
+  moved["agents"][0]["s_m"] = ego_s + 15.0;
+  r = edit({{"document", moved}});
+  ASSERT_EQ(r->status, 202) << r->body;
+  nlohmann::json accepted = nlohmann::json::parse(r->body);
+  EXPECT_EQ(accepted.at("edit"), 0);
+  EXPECT_EQ(accepted.at("warm_start").at("kept"), true);
+  EXPECT_EQ(accepted.at("pinned_inputs").at("kept"), true);
+  ASSERT_EQ(accepted.at("patch").size(), 1u) << accepted.at("patch");
+  EXPECT_EQ(accepted.at("patch")[0].at("path"), "/agents/0/s_m");
+  ASSERT_TRUE(eventually([&] { return get_json(*server_, base).at("edits") == 1; },
+                         std::chrono::seconds(30)));
+  r = edit(
+      {{"patch", {{{"op", "replace"}, {"path", "/config/horizon/num_steps"}, {"value", 40}}}}});
+  ASSERT_EQ(r->status, 202) << r->body;
+  EXPECT_EQ(nlohmann::json::parse(r->body).at("warm_start").at("kept"), false);
+  r = edit({{"undo", true}});
+  ASSERT_EQ(r->status, 202) << r->body;
+  EXPECT_EQ(nlohmann::json::parse(r->body).at("undo_of"), 1);
+  ASSERT_TRUE(eventually([&] { return get_json(*server_, base).at("edits") == 3; },
+                         std::chrono::seconds(30)));
+  httplib::Client c = server_->client();
+  ASSERT_EQ(c.Post((base + "/stop").c_str(), "", "application/json")->status, 200);
+  wait_for_state(id, {"stopped", "finished", "failed"});
+  EXPECT_EQ(edit({{"undo", true}})->status, 409);
+  // The log: the same run (its id, its replans in one sequence of times), each edit at the
+  // boundary it preceded; the edited box's next replan sees it 15 m ahead.
+  const std::string log_text = c.Get((base + "/log").c_str())->body;
+  const nlohmann::json log = nlohmann::json::parse(log_text);
+  ASSERT_EQ(log.at("edits").size(), 3u);
+  const nlohmann::json& e0 = log["edits"][0];
+  const int at = e0.at("before_replan");
+  ASSERT_GE(at, 3);
+  ASSERT_LT(at, static_cast<int>(log["steps"].size()));
+  EXPECT_DOUBLE_EQ(log["steps"][at].at("t_s").get<double>(), e0.at("t_s").get<double>());
+  for (size_t i = 1; i < log["steps"].size(); ++i) {
+    EXPECT_NEAR(log["steps"][i]["t_s"].get<double>() - log["steps"][i - 1]["t_s"].get<double>(),
+                0.2, 1e-6)
+        << "replan " << i;
+  }
+  EXPECT_EQ(log["edits"][2].at("undo_of"), 1);
+  EXPECT_EQ(log["steps"].back()["plan"]["branches"][0]["states"].size(), 61u);
+  const nlohmann::json& truth = log["steps"][at]["truth"]["agents"][0];
+  EXPECT_NEAR(truth.at("s_m").get<double>(), ego_s + 15.0, 1e-3);
+  // ... and replays exactly from it.
+  const TempDir out("replay");
+  const std::string file = (out.path() / "edited.json").string();
+  std::ofstream(file) << log_text;
+  const std::string cmd = std::string(DTMPC_BINARY) + " run --replay " + file + " > " +
+                          (out.path() / "replay.txt").string();
+  EXPECT_EQ(std::system(cmd.c_str()), 0) << std::ifstream(out.path() / "replay.txt").rdbuf();
+}
+
 TEST_F(ServerApiTest, PauseResumeStop) {
   const httplib::Result r = post_json(*server_, "/api/runs",
                                       {{"scenario", "phantom_cleared"},

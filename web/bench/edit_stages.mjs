@@ -25,6 +25,9 @@ export async function editStages(page, count, { settleMs = 500, scenario = 'phan
     const app = window.dtmpc;
     const ed = app.views.editor;
     if (app.hub.draft.name !== name) await ed.load(name);
+    // this phase measures the restart from t = 0 (edit_now_stages.mjs: from the current instant)
+    const restart = document.querySelector('[data-testid=restart-each-edit]');
+    if (!restart.checked) restart.click();
     if (app.benchHooks) return;
     // stamps of the stages, keyed by run id; the hooks only record times
     const marks = new Map();

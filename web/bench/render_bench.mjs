@@ -8,9 +8,11 @@
 // rAF interval (frame time as the browser paced it), p50 / p95 / max in ms; and
 // from a Chrome trace the CPU time per frame (main thread + raster; trace_frames.mjs),
 // which a loaded machine inflates far less than wall-clock times.
-// and the edit-to-first-plan stages (edit_stages.mjs).
+// and the edit-to-first-plan stages: an edit that restarts the run from t = 0
+// (edit_stages.mjs) and one applied from the current instant of a live run, the warm
+// start kept (now: edit_now_stages.mjs).
 //   node web/bench/render_bench.mjs [--seconds 8] [--height 1000] [--edits 10]
-//        [--only play,scrub,live,edit] [--web-dir DIR] [--json out.json]
+//        [--only play,scrub,live,edit,now] [--web-dir DIR] [--json out.json]
 import fs from 'node:fs';
 import os from 'node:os';
 import path from 'node:path';
@@ -18,6 +20,7 @@ import { launch, newPage } from '../test/support/browser.mjs';
 import { startServer, api } from '../test/support/server.mjs';
 import { traceFrames, markedFrames } from './trace_frames.mjs';
 import { editStages, summarize } from './edit_stages.mjs';
+import { editNowStages } from './edit_now_stages.mjs';
 import { installPerfHarness } from './perf_harness.mjs';
 
 const a = process.argv.slice(2);
@@ -27,7 +30,7 @@ const scenario = opt('--scenario', 's_shape_two_groups');
 // 1000 px shows the scene and the first row of plots; --height 2400 shows every plot
 const height = Number(opt('--height', '1000'));
 const edits = Number(opt('--edits', '10'));
-const phases = opt('--only', 'play,scrub,live,edit').split(',');
+const phases = opt('--only', 'play,scrub,live,edit,now').split(',');
 const only = (name) => phases.includes(name);
 
 // --web-dir DIR: another build of the page (e.g. an older commit's, for a comparison)
@@ -52,7 +55,7 @@ try {
   };
   const waitState = (id, state) => page.waitForFunction(([id, s]) => { const r = window.dtmpc.hub.get(id); return r && r.state === s; }, [id, state], { timeout: 600000, polling: 200 });
 
-  if (phases.some((p) => p !== 'edit')) {
+  if (phases.some((p) => p !== 'edit' && p !== 'now')) {
     // play: record the run first (as fast as the solver goes)
     const rec = await start({ scenario, realtime_factor: 0, label: 'bench (recorded)' });
     await waitState(rec, 'finished');
@@ -131,6 +134,10 @@ try {
     const frames = markedFrames(events, 'dtmpc-first-plan-drawn');
     results.edit = result.map((r, i) => ({ ...r, frame: frames[i] || null }));
   }
+  // edit from the current instant -> the replan after it drawn (editNowStages)
+  if (only('now')) {
+    results.edit_now = await editNowStages(page, (p, body) => api(server.url, 'POST', p, body), edits);
+  }
   if (page.problems.length) results.page_problems = page.problems;
 } finally {
   await browser.close();
@@ -164,4 +171,17 @@ if (results.edit) {
     `wall ${st((r) => (r.frame ? r.frame.wall_ms : NaN))} ms`);
   console.log(`        previous run still active at the edit: ${e.filter((r) => r.prev_active).length} of ${e.length}`);
 }
-if (opt('--json', null)) fs.writeFileSync(opt('--json'), JSON.stringify(results, null, 1) + '\n');
+if (results.edit_now) {
+  const e = results.edit_now;
+  const st = (get) => { const s = summarize(e, get); return `median ${f(s.median)} p95 ${f(s.p95)} max ${f(s.max)}`; };
+  console.log(`  edit from the current instant to the replan after it drawn (${e.length} edits, warm start kept in ` +
+    `${e.filter((r) => r.warm_start_kept).length}): total ${st((r) => r.ms)} ms; server ${st((r) => r.server_ms)} ms ` +
+    `(of which the replan, setup + solve, ${st((r) => r.replan_ms)} ms); page ${st((r) => r.page_ms)} ms`);
+  for (const k of Object.keys(e[0].stages)) console.log(`        ${k.padEnd(12)} ${st((r) => r.stages[k])} ms`);
+  console.log(`        iterations of that replan: ${st((r) => r.iterations)}`);
+}
+// the file holds what the page and the server measured, not the machine's load (printed above)
+if (opt('--json', null)) {
+  const { loadavg_before: _load, ...saved } = results;
+  fs.writeFileSync(opt('--json'), JSON.stringify(saved, null, 1) + '\n');
+}

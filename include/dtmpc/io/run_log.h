@@ -8,6 +8,9 @@
 //   "schema"   "dtmpc.run/2"
 //   "scenario", "planner", "model", "solver", "config" (the full run configuration),
 //   "world"    static geometry and constants (world_to_json),
+//   "document" the scenario document the run started from (scenario_to_json), which a replay
+//              loads (sim/replay.h),
+//   "edits"    the edits applied from the current instant, one per line (edit_to_json),
 //   "steps"    one record per replan (step_to_json), one line each in the file,
 //   "trajectory"  the executed motion per tick (t_s),
 //   "summary"  the RunSummary metrics (see sim/closed_loop.h),
@@ -71,10 +74,24 @@ nlohmann::json step_to_json(const RunResult& run, int index);
 /// occluders, intersections, agent specs, the ego's body and collision
 /// circles, and the horizon and safety constants (config as in `run`).
 nlohmann::json world_to_json(const Scenario& scenario, const RunConfig& config);
+/// The keep/invalidate decision of an edit (sim/scenario_edit.h) as two members:
+/// "warm_start" {kept, multipliers_kept, reason} and "pinned_inputs" {kept, reason}.
+nlohmann::json continuity_to_json(const ReplanContinuity& continuity);
+/// One applied edit, as the log's "edits" entries and the SSE `edit` event write it: "index",
+/// "before_replan" (the replan it preceded), "t_s", "patch" (RFC 6902, of the scenario document
+/// before it), "undo_of" (the edit it undoes, or null), "warm_start", "pinned_inputs"
+/// (continuity_to_json), and the "world" (world_to_json) and "config" in force from then on.
+nlohmann::json edit_to_json(const AppliedEdit& edit);
 /// The whole log as one JSON value (parse(run_log_text(...)) equals it).
 nlohmann::json run_to_json(const Scenario& scenario, const RunResult& run);
 /// The file text of the log: the keys above in that order, one step record
 /// and one trajectory row per line, newline-terminated.
 std::string run_log_text(const Scenario& scenario, const RunResult& run);
+
+/// The first difference between two replan records apart from their timing members — which
+/// measure the machine, not the plan: solver.solve_ms, setup_ms, replan_ms, derivative_ms,
+/// function_ms, linear_solver_ms, and an SSE event's emitted_unix_ms — as "<JSON pointer>: <a>
+/// vs <b>" (a member only one has: "<pointer>: missing in a" or "... in b"); "" when identical.
+std::string replan_record_difference(const nlohmann::json& a, const nlohmann::json& b);
 
 }  // namespace dtmpc

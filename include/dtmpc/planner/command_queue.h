@@ -28,6 +28,10 @@ class CommandQueue {
   /// outlive the queue; k = the planner's pinned steps.
   explicit CommandQueue(const Planner& planner);
 
+  /// Uses `planner`'s helpers from now on, keeping the committed inputs (a planner rebuilt for an
+  /// edited scenario with the same t_s and k: sim/scenario_edit.h). Throws std::invalid_argument
+  /// if its k differs.
+  void rebind(const Planner& planner);
   /// Replaces the contents with k steady inputs holding MPCC state x (as if a previous plan had
   /// pinned them: the state before the first replan).
   void hold(const std::vector<double>& x);
@@ -49,7 +53,7 @@ class CommandQueue {
   int size() const { return static_cast<int>(inputs_.size()); }
 
  private:
-  const Planner& planner_;
+  const Planner* planner_;
   int k_ = 0;
   std::deque<Command> inputs_;
 };

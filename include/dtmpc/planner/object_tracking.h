@@ -26,6 +26,10 @@ class ObjectTracker {
   /// the last second, `speed_mps` at `time_s` included; 0 until three
   /// measurements are in the window.
   double acceleration(const std::string& id, double time_s, double speed_mps);
+  /// Drops the filters of object `id`: its next measurement starts them anew,
+  /// as a new detection's does (an object moved by a scenario edit must not
+  /// be smoothed towards where it was).
+  void forget(const std::string& id);
 
  private:
   /// Speed history (time [s], speed [m/s]) per object id.

@@ -69,6 +69,21 @@ struct PlannerStep {
   bool deadline_missed = false;
 };
 
+/// What a planner carries from one replan to the next (its receding-horizon memory): the last
+/// accepted plan, the warm start of the next solve with its multipliers and age, whether a solve
+/// has been attempted (the first one's budget), the intersections it has learnt of and its object
+/// filters. A planner rebuilt for an edited scenario in the middle of a run continues from the
+/// previous planner's memory (Planner::adopt_memory).
+struct PlannerMemory {
+  std::optional<Plan> last_plan;
+  std::optional<Plan> warm_plan;
+  std::optional<DualWarmStart> warm_duals;
+  int warm_age = 0;
+  bool replanned = false;
+  std::vector<bool> intersection_known;
+  ObjectTracker tracker;
+};
+
 class Planner {
  public:
   /// Keeps a reference to `scenario` (routes, intersections, configuration).
@@ -91,6 +106,23 @@ class Planner {
 
   /// The last accepted plan, if any.
   const std::optional<Plan>& last_plan() const { return last_plan_; }
+  /// Whether the next solve starts from a warm start (a previous plan or iterate).
+  bool has_warm_start() const { return warm_plan_.has_value(); }
+
+  /// Moves the planner's memory out; the planner is then as if newly made.
+  PlannerMemory release_memory();
+  /// Continues from `memory`, released by a planner of the same run for the scenario before an
+  /// edit (sim/scenario_edit.h decides what stays valid):
+  ///  - keep_warm_start false: the warm start and its multipliers are dropped, so the next solve
+  ///    starts cold from the route-following rollout (cold_guess), and, a cold start needing
+  ///    several times the iterations of a warm replan, it gets the first solve's budget
+  ///    (loop.initial_time_budget_s, next_time_budget_s) as a run's first solve does;
+  ///  - keep_multipliers false (with the warm start kept): only the multipliers are dropped;
+  ///  - the objects named in `forget_objects` (moved by the edit) lose their filters
+  ///    (ObjectTracker::forget): their next measurement starts them, as a new detection's does.
+  /// The last accepted plan and the intersections learnt of are kept (the map cannot change).
+  void adopt_memory(PlannerMemory memory, bool keep_warm_start, bool keep_multipliers,
+                    const std::vector<std::string>& forget_objects);
   /// Budget [s] of the next solve: loop.initial_time_budget_s for the first
   /// one (before the ego engages), solver.time_budget_s afterwards; a zero
   /// solver budget stays zero (fallback tests).

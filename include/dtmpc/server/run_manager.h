@@ -6,6 +6,14 @@
 // clock at serialization) spliced in front. Runs share the planner lanes
 // (planner_lanes.h) replan by replan.
 //
+// Edits from the current instant (sim/scenario_edit.h): an edit of an active run is checked on
+// the request thread against the scenario after the edits accepted before it, queued, and applied
+// by the run's thread at its next replan boundary, which it reaches at once when it is waiting
+// between replans or paused (a paused run makes that one replan and stays paused); during a solve,
+// after that replan's ticks. It is published as an `edit` event (io/run_log.h edit_to_json) before
+// the replan it precedes, and recorded in the run log. An edit accepted for a run that ends
+// before its next replan is not applied (the log holds the applied ones only).
+//
 // Life of a run: running -> (paused <-> running) -> finished | stopped |
 // failed. Pause, resume and stop act at the next replan boundary (a solve in
 // progress is never interrupted; it ends within its time budget). A failing
@@ -22,10 +30,12 @@
 #include <atomic>
 #include <condition_variable>
 #include <cstddef>
+#include <functional>
 #include <map>
 #include <memory>
 #include <mutex>
 #include <optional>
+#include <stdexcept>
 #include <string>
 #include <thread>
 #include <vector>
@@ -35,6 +45,7 @@
 #include "dtmpc/scenario/scenario.h"
 #include "dtmpc/server/planner_lanes.h"
 #include "dtmpc/server/sse_broadcaster.h"
+#include "dtmpc/sim/scenario_edit.h"
 
 namespace dtmpc::server {
 
@@ -83,6 +94,37 @@ class RunManager {
   /// replan waits for that lane — one lane, because MUMPS (Ipopt's linear
   /// solver) is not thread-safe and solves never overlap.
   Started start(std::vector<RunSpec> specs, std::optional<int> replaces = std::nullopt);
+
+  /// An edit of a run's scenario from the current instant: exactly one of a patch (RFC 6902, of
+  /// the document edit_document() returns), a whole edited scenario (loaded by the caller), or an
+  /// undo of the last edit not yet undone.
+  struct EditRequest {
+    std::optional<nlohmann::json> patch;
+    std::shared_ptr<const Scenario> edited;
+    bool undo = false;
+  };
+  struct EditAccepted {
+    int edit = 0;          ///< the index its `edit` event and log entry will have
+    nlohmann::json patch;  ///< the patch that will be applied (canonical for `edited`)
+    std::optional<int> undo_of;
+    ReplanContinuity continuity;
+  };
+  /// A refused edit: 404 unknown run, 409 ended run or nothing to undo. ScenarioError (422) for
+  /// an edit that does not load or cannot apply from the current instant (prepare_edit).
+  struct EditRefused : std::runtime_error {
+    EditRefused(int status_in, const std::string& what)
+        : std::runtime_error(what), status(status_in) {}
+    int status;
+  };
+  /// Accepts an edit of active run `id` (see the file comment). `check`, when given, is called
+  /// with the edited scenario before it is queued and may throw (the dashboard's run limits).
+  /// Nothing changes when it throws.
+  EditAccepted edit(int id, EditRequest request,
+                    const std::function<void(const Scenario&)>& check = {});
+  /// The scenario document of run `id` after every edit accepted so far (the base of the next
+  /// patch), the number of edits accepted and of those an undo can still take back; nullopt for
+  /// an unknown id.
+  std::optional<nlohmann::json> edit_document(int id) const;
 
   enum class Control { kPause, kResume, kStop };
   /// kEnded: pause/resume of a run that has ended (refused); kAlreadyEnded:

@@ -27,6 +27,7 @@
 #include "dtmpc/planner/planner.h"
 #include "dtmpc/scenario/scenario.h"
 #include "dtmpc/sim/loop_hooks.h"
+#include "dtmpc/sim/scenario_edit.h"
 
 namespace dtmpc {
 
@@ -109,9 +110,20 @@ struct ReplanContext {
   int num_ticks = 0;                  ///< ticks executed after this replan (k, fewer at the end)
 };
 
+/// An edit applied from the current instant (sim/scenario_edit.h), as the run records it.
+struct AppliedEdit {
+  int index = 0;               ///< 0-based number of the edit in its run
+  int before_replan = 0;       ///< applied at the boundary before replan `before_replan`
+  double time_s = 0.0;         ///< simulated time of that boundary [s]
+  nlohmann::json patch;        ///< RFC 6902 patch of the scenario document in force before it
+  std::optional<int> undo_of;  ///< the edit it undoes, if it is an undo
+  ReplanContinuity continuity;
+  std::shared_ptr<const Scenario> scenario;  ///< the scenario in force from then on
+};
+
 struct RunResult {
   std::string scenario;
-  RunConfig config;
+  RunConfig config;                 ///< the configuration the run started with (see config_at)
   std::vector<double> initial_ego;  ///< true ego state at t = 0 (layout of Tick::ego)
   std::vector<PlannerStep> steps;
   std::vector<ReplanContext> contexts;  ///< one per step, same index
@@ -120,6 +132,14 @@ struct RunResult {
   /// The run ended before config.loop.duration_s because a ReplanCallback
   /// returned false.
   bool stopped_early = false;
+  /// The scenario document the run started from (scenario_to_json), which the first edit
+  /// patches; null for a run without edits (a log then writes its scenario's document).
+  nlohmann::json document;
+  /// The edits applied from the current instant, in order.
+  std::vector<AppliedEdit> edits;
+  /// The configuration replan `index` (or the ticks it commanded) ran with: config, or that of
+  /// the last edit applied before it.
+  const RunConfig& config_at(int index) const;
 };
 
 /// The simulated side of the closed loop, shared by the in-process loop (run_closed_loop) and the
@@ -163,9 +183,23 @@ class LoopSimulation {
   /// The finished run with its summary.
   RunResult result();
 
+  /// Continues with `scenario`, an edit of the current one, and `helpers`, a planner of it (both
+  /// must outlive the simulation or the next rebind), between replans (sim/scenario_edit.h): the
+  /// world and the sensor continue (World's and Sensor's edited-world constructors), the ego
+  /// keeps its true state (converted when the simulated model changes: to the dynamic bicycle
+  /// without side slip at the yaw rate of the route's curvature, from it by dropping v_y and r),
+  /// time goes on, the run's end follows the new duration. The committed inputs stay when
+  /// `keep_pinned_inputs` (same t_s and k), else k steady inputs hold the current speed along the
+  /// route. Returns the ids of the agents the edit placed, moved or restarted.
+  std::vector<std::string> rebind(const Scenario& scenario, const Planner& helpers,
+                                  bool keep_pinned_inputs);
+  /// Records an applied edit in the run (RunResult::edits); `initial_document` is the document
+  /// the run started from, kept with the first edit (RunResult::document).
+  void record_edit(AppliedEdit edit, const nlohmann::json& initial_document);
+
  private:
-  const Scenario& scenario_;
-  const Planner& planner_;
+  const Scenario* scenario_;
+  const Planner* planner_;
   LoopHooks hooks_;
   struct State;
   std::unique_ptr<State> state_;
@@ -173,6 +207,9 @@ class LoopSimulation {
   Request request_;
   int tick_ = 0;
   int total_ticks_ = 0;
+  /// Time is time_base_s_ + (tick_ - tick_base_) t_s: an edit that changes t_s starts a new base.
+  double time_base_s_ = 0.0;
+  int tick_base_ = 0;
   bool goal_reached_ = false;
   bool reaches_goal(double t_s, const std::vector<double>& ego) const;
 };

@@ -25,6 +25,10 @@ struct EgoTruth {
 class Sensor {
  public:
   Sensor(const Scenario& scenario, const SensorConfig& config);
+  /// The sensor of an edited scenario continuing `previous` (sim/scenario_edit.h): the noise goes
+  /// on with the previous generator's state, unless the edit changed the seed, which starts it
+  /// anew from the new seed.
+  Sensor(const Scenario& scenario, const SensorConfig& config, const Sensor& previous);
 
   /// Measures the world at its current time; `ego_s_m` is the ego's
   /// projected position on the ego route (where the visible distance starts).

@@ -3,6 +3,7 @@
 // routes, the standing ones, and those replaying a recorded trajectory. The
 // ego is simulated by the closed loop (sim/closed_loop.h).
 
+#include <string>
 #include <vector>
 
 #include <Eigen/Core>
@@ -51,6 +52,26 @@ class World {
  public:
   /// Keeps a reference to `scenario`, which must outlive the world.
   explicit World(const Scenario& scenario);
+  /// The world of `next`, an edited scenario, continuing `previous` from its time (an edit applied
+  /// from the current instant, sim/scenario_edit.h). Keeps a reference to `next`. Agents are
+  /// matched by id:
+  ///  - an agent `previous` did not have appears now as a scenario's agents do at t = 0: at its
+  ///    s_m with its speed_mps (standing if static; a recorded trajectory at its pose of now);
+  ///  - an agent `previous` had keeps its state — position along its route, speed, the progress
+  ///    of its script (braking, stopped, resumed) — except where the edit changed its motion:
+  ///      route:      it is placed at s_m on the new route;
+  ///      s_m:        its position moves by the same amount, s <- s + (s_m' - s_m): a static agent
+  ///                  stands at its new s_m, a moving one is that much ahead of where it was, and
+  ///                  undoing the edit moves it back;
+  ///      speed_mps:  it drives on at the new speed (a static one stands; a script that holds it,
+  ///                  a stop reached, still does);
+  ///      behavior:   its script starts anew from its current position and speed (a recorded
+  ///                  trajectory: its recorded pose of now);
+  ///    d_m, length, width, real, existence probability, resolution time and group take effect at
+  ///    once (they are read from the scenario);
+  ///  - an agent `next` lacks is gone.
+  /// `moved`, when given, receives the ids of the agents placed anew, moved or restarted.
+  World(const Scenario& next, const World& previous, std::vector<std::string>* moved = nullptr);
 
   const Scenario& scenario() const { return scenario_; }
   double time_s() const { return time_s_; }

@@ -15,6 +15,15 @@
 //   'drag'    a handle moves in the scene (redraw only; `version` bumped)
 //   'drop'    a handle was released (rebuild the form, validate)
 //   'valid'   `doc` became the draft (the server accepted it)
+//   'live'    the run the edits apply to from its current instant changed (`live`)
+//
+// Edits from the current instant: `live` names the active run the editor's edits
+// apply to (server: POST /api/runs/{id}/edit), or null when an edit restarts the
+// run from t = 0. The scene's handles then stand where the agents are now — the
+// truth of that run's newest replan — shifted by what the working document moved
+// them (s_m' - s_m of the last valid document: the server moves an agent by the
+// same amount, sim/world.h), and a drop sets s_m so that the agent lands where it
+// was dropped.
 import { getPointer, setPointer } from './pointer.js';
 import { readWorld } from './schema.js';
 import { Polyline } from './route.js';
@@ -31,6 +40,7 @@ export class ScenarioDraft {
     this.effective = {};
     this.world = null;
     this.lines = new Map();
+    this.live = null; // run id the edits apply to from its current instant, or null
     this.version = 0; // bumped on every change (views key their drawing on it)
     this.listeners = new Set();
   }
@@ -59,6 +69,22 @@ export class ScenarioDraft {
   /** True when the last valid document differs from the loaded one. */
   get edited() {
     return JSON.stringify(this.doc) !== JSON.stringify(this.loaded ?? null);
+  }
+
+  /** Edits apply from the current instant of run `runId` (null: they restart from t = 0). */
+  setLive(runId) {
+    const id = runId === null || runId === undefined ? null : String(runId);
+    if (id === this.live) return;
+    this.live = id;
+    this._changed({ kind: 'live' });
+  }
+
+  /** Back to `doc` (an undo): the working and the last valid document become it. */
+  restore(doc) {
+    this.doc = clone(doc);
+    this.working = clone(doc);
+    this._rebuildWorld();
+    this._changed({ kind: 'loaded' });
   }
 
   /** The server accepted `doc` (a copy of the draft taken when it was sent). */
@@ -112,14 +138,16 @@ export class ScenarioDraft {
     this._changed({ kind: 'list', pointer: `/${list}/${i}` });
   }
 
-  /** A standing agent 30 m ahead of the ego on the ego's route. */
-  addAgent() {
+  /** A standing agent 30 m ahead of the ego on the ego's route: of its start, or
+   *  of `egoNowS` (the ego's position now, for an edit from the current instant). */
+  addAgent(egoNowS) {
     const route = this.world.routes[0];
     if (!route) return;
     const ego = this.working.ego || {};
     const n = (this.working.agents || []).length + 1;
+    const from = Number.isFinite(egoNowS) ? egoNowS : ego.s_m || 0;
     this.working.agents = this.working.agents || [];
-    this.working.agents.push({ id: `agent${n}`, route: ego.route || route.id, s_m: (ego.s_m || 0) + 30, speed_mps: 0 });
+    this.working.agents.push({ id: `agent${n}`, route: ego.route || route.id, s_m: Math.round((from + 30) * 10) / 10, speed_mps: 0 });
     this._changed({ kind: 'list', pointer: `/agents/${n - 1}` });
   }
 
@@ -138,21 +166,36 @@ export class ScenarioDraft {
     this._changed({ kind: 'list', pointer: `/occluders/${n - 1}` });
   }
 
-  /** Draggable handles of the scene's edit mode (world coordinates). */
-  handles() {
+  /**
+   * Draggable handles of the scene's edit mode (world coordinates). `now`: the
+   * truth agents ([{id, s_m}], s along their routes) of the live run's newest
+   * replan — agents stand where they are now, plus what the working document
+   * moved them, and the ego's start is not a handle; without it, at their s_m
+   * (the start of a run).
+   */
+  handles(now = null) {
     if (!this.working || !this.world) return [];
     const out = [];
     const egoSpec = this.working.ego || {};
     const egoLine = this.lines.get(egoSpec.route);
-    if (egoLine && Number.isFinite(egoSpec.s_m)) {
+    // the ego's start: not shown while editing from the current instant (it cannot change then)
+    if (!now && egoLine && Number.isFinite(egoSpec.s_m)) {
       const p = egoLine.toCartesian(egoSpec.s_m, egoSpec.d_m || 0);
       out.push({ kind: 'ego', x: p.x, y: p.y, box: boxCorners(p.x, p.y, p.psi, this.world.ego.length, this.world.ego.width) });
     }
+    const truth = new Map((now || []).map((t) => [t.id, t]));
+    const valid = new Map(((this.doc && this.doc.agents) || []).map((a) => [a.id, a]));
     (this.working.agents || []).forEach((a, i) => {
       const line = this.lines.get(a.route);
       if (!line || !Number.isFinite(a.s_m)) return;
-      const p = line.toCartesian(a.s_m, a.d_m || 0);
-      out.push({ kind: 'agent', index: i, x: p.x, y: p.y, label: a.id, real: a.real !== false,
+      // shift: s_m minus where the agent is shown (0 at the start of a run)
+      let shift = 0;
+      const t = truth.get(a.id);
+      const v = valid.get(a.id);
+      if (t && v && v.route === a.route && Number.isFinite(t.s_m) && Number.isFinite(v.s_m)) shift = v.s_m - t.s_m;
+      const s = a.s_m - shift;
+      const p = line.toCartesian(s, a.d_m || 0);
+      out.push({ kind: 'agent', index: i, id: a.id, x: p.x, y: p.y, s, shift, label: a.id, real: a.real !== false,
         box: boxCorners(p.x, p.y, p.psi, a.length_m || 4.5, a.width_m || 1.8) });
     });
     (this.working.occluders || []).forEach((o, i) => {
@@ -171,7 +214,7 @@ export class ScenarioDraft {
       const a = this.working.agents[h.index];
       const line = this.lines.get(a.route);
       const f = line.toFrenet(wx, wy);
-      a.s_m = r1(Math.max(0, f.s));
+      a.s_m = r1(Math.max(0, f.s + (h.shift || 0))); // lands at f.s now (handles())
       if (Math.abs(f.d) > 0.05 || a.d_m !== undefined) a.d_m = r1(f.d);
       pointer = `/agents/${h.index}`;
     } else if (h.kind === 'vertex') {

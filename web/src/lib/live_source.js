@@ -215,6 +215,9 @@ export function routeEvent(hub, type, data, receivedMs) {
     const id = data.run_id;
     if (id === undefined) throw new Error('replan event without run_id');
     hub.addReplan(id, data, receivedMs);
+  } else if (type === 'edit') {
+    if (data.run_id === undefined) throw new Error('edit event without run_id');
+    hub.addEdit(data.run_id, data);
   } else if (type === 'run_state') {
     hub.setState(data.run_id, data.state, data.summary);
   }

@@ -32,10 +32,12 @@ export class Player {
     return run && run.count > 0 ? run.records[Math.min(this.index, run.count - 1)] : null;
   }
 
-  /** What a view needs to draw one instant. */
+  /** What a view needs to draw one instant (world: the one that replan was
+   *  planned in — an edit from the current instant may have changed it). */
   frame() {
     const run = this.run;
-    return { run, index: this.index, record: this.record, player: this };
+    const record = this.record;
+    return { run, index: this.index, record, world: record ? record.world : run ? run.world : null, player: this };
   }
 
   on(fn) {
@@ -169,6 +171,7 @@ export function loadRecordedRun(hub, log, { id, label } = {}) {
     world: raw.world, config: raw.config,
   });
   run.log = raw;
+  for (const e of raw.edits || []) hub.addEdit(run.id, e); // before the replans they precede
   raw.steps.forEach((s, i) => hub.addReplan(run.id, { index: i, ...s }, NaN));
   run.setTrajectory(raw.trajectory || []);
   hub.setState(run.id, 'finished', raw.summary);

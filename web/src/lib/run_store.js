@@ -53,6 +53,50 @@ export class Run {
     this.marginCols = new Map(); // constraint label -> Column
     this.ticks = []; // executed history, in time order
     this.lastTickT = -Infinity;
+    this.edits = []; // edits applied from the current instant (addEdit), in order
+  }
+
+  /**
+   * Appends an edit applied from the current instant (the `edit` event, a log's
+   * "edits" entry: index, before_replan, t_s, patch, undo_of, warm_start,
+   * pinned_inputs, world, config). Replans from before_replan on are read with
+   * its world. An edit whose index is already present is a duplicate (dropped).
+   */
+  addEdit(raw) {
+    const index = Number.isInteger(raw.index) ? raw.index : this.edits.length;
+    if (index < this.edits.length) {
+      this.duplicates += 1;
+      return false;
+    }
+    const before = Number.isInteger(raw.before_replan) ? raw.before_replan : this.records.length;
+    this.edits.push({
+      index,
+      beforeReplan: before,
+      t: typeof raw.t_s === 'number' ? raw.t_s : NaN,
+      patch: Array.isArray(raw.patch) ? raw.patch : [],
+      undoOf: Number.isInteger(raw.undo_of) ? raw.undo_of : null,
+      warmStart: raw.warm_start || null,
+      pinnedInputs: raw.pinned_inputs || null,
+      world: raw.world ? readWorld(raw.world, raw.config) : this.worldFor(before),
+      config: raw.config || null,
+      emittedMs: typeof raw.emitted_unix_ms === 'number' ? raw.emitted_unix_ms : NaN,
+    });
+    this.version += 1;
+    return true;
+  }
+
+  /** The world replan `index` was planned in: the run's, or that of the last edit before it. */
+  worldFor(index) {
+    let w = this.world;
+    for (const e of this.edits) if (e.beforeReplan <= index) w = e.world;
+    return w;
+  }
+
+  /** The edit applied just before replan `index` (the last one, if several), or null. */
+  editBefore(index) {
+    let found = null;
+    for (const e of this.edits) if (e.beforeReplan === index) found = e;
+    return found;
   }
 
   /** Still producing replans (running or paused on the server). */
@@ -92,7 +136,9 @@ export class Run {
     if (idx > this.records.length) {
       throw new Error(`run ${this.id}: replan ${idx} arrived after ${this.records.length - 1} (a gap)`);
     }
-    const r = readRecord(raw, this.world, idx);
+    const world = this.worldFor(idx);
+    const r = readRecord(raw, world, idx);
+    r.world = world;
     // new maneuvers / constraint labels get a column back-filled for earlier replans
     for (const name of Object.keys(r.weights)) this._column(this.weightCols, name);
     for (const label of Object.keys(r.margins)) this._column(this.marginCols, label);
@@ -194,6 +240,12 @@ export class RunHub {
       this.replansReceived += 1;
       this._emit('replan', run);
     }
+    return added;
+  }
+  addEdit(runId, raw) {
+    const run = this.runs.get(String(runId)) || this.ensure({ id: runId });
+    const added = run.addEdit(raw);
+    if (added) this._emit('edit', run);
     return added;
   }
   setState(runId, state, summary) {

@@ -1,10 +1,14 @@
 // Scenario editor: pick a scenario, edit agents, occluders and configuration in
 // this panel or by dragging in the scene (edit mode); both edit the RunHub's
 // scenario draft (lib/draft.js), and this panel reacts to its changes. Every edit
-// is validated by the server's strict loader (POST /api/runs with replan live on,
-// else POST /api/validate) and an invalid one is refused with the loader's
-// message next to the field its JSON pointer names. A valid edit restarts the run from
-// t = 0 with the edited scenario (live replan).
+// is validated by the server's strict loader and an invalid one is refused with
+// the loader's message next to the field its JSON pointer names. With replan live
+// on, a valid edit applies from the current instant of the editor's run while it
+// is active (POST /api/runs/{id}/edit: same run, t goes on, the warm start kept
+// or said to be invalidated), and undo takes the last edit back; otherwise — the
+// run has ended, or "every edit restarts" is chosen — it restarts the run from
+// t = 0 (POST /api/runs), as the restart button does. Replan live off: validation
+// only (POST /api/validate).
 // CommonRoad scenarios (.xml) are in the picker too: the server converts them
 // with the CommonRoad importer (as `dtmpc run FILE.xml`), and the editor edits
 // that converted JSON scenario; saving writes JSON (the panel says so).
@@ -37,6 +41,7 @@ export class EditorView extends View {
     this.draft = app.hub.draft; // the shared scenario draft (draft.js): this panel is its form
     this.fields = new Map(); // pointer -> {box, errorEl}
     this.runId = null; // the run this editor started last
+    this.undoDocs = []; // the last valid document before each edit of that run an undo can take back
     this.validateTimer = null;
     this.validating = 0;
     this.info = null;
@@ -44,6 +49,9 @@ export class EditorView extends View {
     this.select = el('select', { 'data-testid': 'scenario-select',
       onchange: () => this.load(this.select.value, { start: this.liveBox.checked }) });
     this.liveBox = el('input', { type: 'checkbox', checked: true, 'data-testid': 'live-replan' });
+    this.restartBox = el('input', { type: 'checkbox', 'data-testid': 'restart-each-edit',
+      onchange: () => this.draft.setLive(this.restartBox.checked ? null : this.liveTarget() && this.runId) });
+    this.undoBtn = el('button', { type: 'button', 'data-testid': 'undo-edit', disabled: true, onclick: () => this.undo() }, 'undo last edit');
     this.status = el('div', { class: 'muted', 'data-testid': 'editor-status' });
     this.origin = el('div', { class: 'note', 'data-testid': 'scenario-origin', hidden: true });
     this.form = el('div');
@@ -52,10 +60,13 @@ export class EditorView extends View {
       el('div', { class: 'row' }, 'scenario', this.select,
         el('button', { type: 'button', onclick: () => this.load(this.draft.name) }, 'reload')),
       el('div', { class: 'note' }, el('label', {}, this.liveBox, ' replan live: '),
-        'every valid edit restarts the run from t = 0 with the edited scenario (the running run is stopped).'),
+        'a valid edit applies from the current instant: the run goes on from the ego\'s state and time with the edited world ' +
+        '(once it has ended, an edit restarts it from t = 0). ',
+        el('label', {}, this.restartBox, ' every edit restarts from t = 0')),
       el('div', { class: 'row' },
-        el('button', { type: 'button', 'data-testid': 'run-edited', onclick: () => this.startRun() }, 'run from t = 0'),
-        el('button', { type: 'button', onclick: () => this.draft.addAgent() }, '+ agent'),
+        el('button', { type: 'button', 'data-testid': 'run-edited', onclick: () => this.startRun() }, 'restart from t = 0'),
+        this.undoBtn,
+        el('button', { type: 'button', onclick: () => this.draft.addAgent(this.egoNowS()) }, '+ agent'),
         el('button', { type: 'button', onclick: () => this.draft.addOccluder() }, '+ occluder')),
       this.origin, this.status, this.form,
       el('fieldset', {}, el('legend', {}, 'save'),
@@ -70,6 +81,16 @@ export class EditorView extends View {
       else if (c.kind === 'field') this.scheduleValidate();
       else if (c.kind === 'list') { this.rebuild(); this.scheduleValidate(); }
       else if (c.kind === 'drop') { this.rebuild(); this.scheduleValidate(100); } // drags are coalesced
+    });
+    // the editor's run: its edits as they are applied, its end
+    app.hub.on((kind, run) => {
+      if (!run || run.id !== this.runId) return;
+      if (kind === 'edit') this.showApplied(run, run.edits[run.edits.length - 1]);
+      else if (kind === 'state' && !run.active) {
+        this.draft.setLive(null);
+        this.undoDocs = [];
+        this.undoBtn.disabled = true;
+      }
     });
   }
 
@@ -242,11 +263,19 @@ export class EditorView extends View {
    */
   async validate() {
     const draft = this.draft.snapshot();
+    const before = this.draft.doc;
     this.validating += 1;
     this.status.textContent = 'validating…';
+    const live = this.liveBox.checked;
+    const target = live && !this.restartBox.checked ? this.liveTarget() : null;
     let r;
     try {
-      r = this.liveBox.checked ? await this.postRun(draft) : await postJson('/api/validate', draft);
+      if (!live) r = await postJson('/api/validate', draft);
+      else if (target) {
+        r = await this.postEdit(target, { document: draft });
+        // the run ended meanwhile: the edit restarts it from t = 0
+        if (r.status === 409) r = await this.postRun(draft);
+      } else r = await this.postRun(draft);
     } catch (e) {
       this.validating -= 1;
       this.error(`validate: ${e.message}`);
@@ -258,7 +287,8 @@ export class EditorView extends View {
       this.draft.accept(draft);
       this.status.dataset.state = 'valid';
       this.error('');
-      if (this.liveBox.checked) this.started(r);
+      if (r.status === 202) this.edited(target, r, before);
+      else if (live) this.started(r);
       else this.status.textContent = 'valid';
       return true;
     }
@@ -317,12 +347,79 @@ export class EditorView extends View {
   }
 
   /** A run of the editor's document was started (201, the previous one stopped
-   *  by the server): follow it. */
+   *  by the server): follow it; the next edits apply from its current instant. */
   started(r) {
     this.runId = String(r.body.run_id);
+    this.undoDocs = [];
+    this.undoBtn.disabled = true;
     this.status.textContent = `valid: run ${this.runId} started from t = 0 with this scenario`;
+    this.status.dataset.edit = '';
+    this.draft.setLive(this.restartBox.checked ? null : this.runId);
     this.app.follow(this.runId);
     return this.runId;
+  }
+
+  /** The editor's run while it is active on the server (edits apply from its current instant). */
+  liveTarget() {
+    const run = this.runId && this.app.hub.get(this.runId);
+    return run && run.active && !run.log && /^\d+$/.test(run.id) ? run : null;
+  }
+
+  /** The ego's position now along its route (the live run's newest replan), or undefined. */
+  egoNowS() {
+    const run = !this.restartBox.checked && this.liveTarget();
+    return run && run.last ? run.last.ego.s : undefined;
+  }
+
+  postEdit(run, body) {
+    return postJson(`/api/runs/${encodeURIComponent(run.id)}/edit`, body);
+  }
+
+  /** What an edit keeps, in words: "warm start kept · pinned inputs kept" or why not. */
+  static continuity(e) {
+    const w = e.warm_start || e.warmStart || {};
+    const p = e.pinned_inputs || e.pinnedInputs || {};
+    const ws = w.kept ? (w.multipliers_kept === false ? 'warm start kept (multipliers dropped)' : 'warm start kept')
+      : `warm start invalidated (${w.reason || '?'})`;
+    const pi = p.kept ? 'pinned inputs kept' : `pinned inputs replaced (${p.reason || '?'})`;
+    return `${ws} · ${pi}`;
+  }
+
+  /** An edit (202) was accepted for `run`: it applies at the run's next replan boundary. */
+  edited(run, r, before) {
+    const e = r.body;
+    if (e.undo_of === null || e.undo_of === undefined) this.undoDocs.push(before);
+    this.undoBtn.disabled = this.undoDocs.length === 0;
+    this.status.dataset.state = 'valid';
+    this.status.dataset.edit = String(e.edit);
+    this.status.dataset.warmStart = e.warm_start && e.warm_start.kept ? 'kept' : 'invalidated';
+    this.status.textContent = `${e.undo_of !== null && e.undo_of !== undefined ? `undo of edit ${e.undo_of}` : `edit ${e.edit}`} ` +
+      `of run ${run.id} accepted: it applies at the next replan, the run goes on · ${EditorView.continuity(e)}`;
+    // its `edit` event may have come before this answer
+    const applied = run.edits.find((x) => x.index === e.edit);
+    if (applied) this.showApplied(run, applied);
+  }
+
+  /** The server applied edit `e` of the editor's run (its `edit` event). */
+  showApplied(run, e) {
+    if (!e) return;
+    this.status.dataset.applied = String(e.index);
+    this.status.textContent = `edit ${e.index}${e.undoOf !== null ? ` (undo of edit ${e.undoOf})` : ''} applied at ` +
+      `t = ${e.t.toFixed(2)} s, before replan ${e.beforeReplan + 1} of run ${run.id} (same run, t goes on) · ${EditorView.continuity(e)}`;
+  }
+
+  /** Takes the last edit of the editor's run back (the server applies its inverse from now). */
+  async undo() {
+    const run = this.liveTarget();
+    if (!run || this.undoDocs.length === 0) return;
+    const r = await this.postEdit(run, { undo: true });
+    if (r.status !== 202) {
+      this.error(`undo: ${errorList(r.body).map((e) => e.message).join('; ')}`);
+      return;
+    }
+    this.error('');
+    this.draft.restore(this.undoDocs.pop());
+    this.edited(run, r, null);
   }
 
   /** Starts the (last valid) document from t = 0; stops the editor's previous run. */

@@ -1,6 +1,9 @@
 // Playback: play / pause / step / scrub any replan of the selected run (running
 // or finished), at real time, faster, or at the solver's own pace; keyboard:
 // space (play/pause), left/right (step), shift+arrows (10 steps), Home/End, L (live).
+// Edits applied from the current instant are marked on the timeline (the slider)
+// at the replan they preceded; a mark's title says what it changed and whether the
+// warm start was kept, and a click seeks to that replan.
 import { View, el } from './view.js';
 import { RATES } from '../lib/player.js';
 import { fmt } from '../lib/format.js';
@@ -23,15 +26,18 @@ export class PlaybackView extends View {
     this.runPause = el('button', { type: 'button', 'data-testid': 'run-pause', onclick: () => this.control(this.app.player.run.state === 'paused' ? 'resume' : 'pause') }, 'pause run');
     this.runStop = el('button', { type: 'button', 'data-testid': 'run-stop', onclick: () => this.control('stop') }, 'stop run');
     this.numbers = el('div', { class: 'muted', 'data-testid': 'replan-numbers' });
+    this.marks = el('div', { class: 'edit-marks', 'data-testid': 'edit-marks' });
+    this.editNote = el('div', { class: 'muted', 'data-testid': 'edit-note' });
+    this.marksKey = null;
     root.append(
       el('div', { class: 'row' },
         el('button', { type: 'button', title: 'first (Home)', onclick: () => p.seek(0) }, '|◀'),
         el('button', { type: 'button', title: 'step back (←)', 'data-testid': 'step-back', onclick: () => p.step(-1) }, '◀'),
         this.playBtn,
         el('button', { type: 'button', title: 'step (→)', 'data-testid': 'step-fwd', onclick: () => p.step(1) }, '▶|'),
-        this.slider, this.rate, this.liveBtn),
+        el('div', { class: 'track' }, this.slider, this.marks), this.rate, this.liveBtn),
       el('div', { class: 'row' }, this.info, el('span', { class: 'spacer' }), this.runPause, this.runStop),
-      this.numbers);
+      this.numbers, this.editNote);
     document.addEventListener('keydown', (ev) => this.key_(ev));
   }
 
@@ -70,6 +76,7 @@ export class PlaybackView extends View {
     this.playBtn.textContent = player.playing ? '⏸ pause' : '▶ play';
     this.liveBtn.disabled = !run || !run.active;
     this.liveBtn.classList.toggle('active', player.followLive);
+    this.drawMarks(run, n);
     if (!record) {
       this.info.textContent = run ? `${run.label}: waiting for the first replan` : 'no run selected';
       this.numbers.textContent = '';
@@ -83,5 +90,33 @@ export class PlaybackView extends View {
     this.numbers.textContent = `v = ${fmt(record.ego.v, 3, 'm/s')} · s = ${fmt(record.ego.s, 2, 'm')} · weights ${w || '—'} · ` +
       `${s.name || ''} ${s.status || ''} ${fmt(s.solveMs, 1, 'ms')}, ${s.iterations ?? '—'} it` +
       `${record.accepted ? '' : ` · REJECTED (${record.note}), fallback`}`;
+    const e = run.editBefore(record.index);
+    this.editNote.textContent = e ? `the first replan after edit ${e.index} (t = ${fmt(e.t, 2, 's')}): ${markText(e)}` : '';
   }
+
+  /** One mark per edit of `run` over the slider of `n` replans, at the replan it preceded. */
+  drawMarks(run, n) {
+    const edits = run ? run.edits : [];
+    const key = `${run ? run.id : '-'}|${edits.length}|${n}`;
+    if (key === this.marksKey) return;
+    this.marksKey = key;
+    this.marks.replaceChildren(...edits.map((e) => {
+      const f = n > 1 ? Math.min(1, e.beforeReplan / (n - 1)) : 0;
+      const kept = e.warmStart && e.warmStart.kept;
+      const mark = el('button', { type: 'button', class: `edit-mark${kept ? '' : ' cold'}`, 'data-edit': e.index,
+        'data-replan': e.beforeReplan, title: `edit ${e.index} at t = ${fmt(e.t, 2, 's')} (before replan ${e.beforeReplan + 1}): ${markText(e)}`,
+        onclick: () => this.app.player.seek(e.beforeReplan) });
+      mark.style.left = `calc(8px + (100% - 16px) * ${f})`; // CSSOM: the page's CSP refuses style attributes
+      return mark;
+    }));
+  }
+}
+
+/** What an edit changed and kept, in words (the marks' titles and the edit note). */
+function markText(e) {
+  const ops = e.patch.map((op) => `${op.op} ${op.path}${'value' in op && typeof op.value !== 'object' ? ` = ${op.value}` : ''}`);
+  const shown = ops.slice(0, 3).join(', ') + (ops.length > 3 ? `, … (${ops.length} operations)` : '');
+  const ws = e.warmStart ? (e.warmStart.kept ? 'warm start kept' : `warm start invalidated: ${e.warmStart.reason}`) : '';
+  const pi = e.pinnedInputs && !e.pinnedInputs.kept ? ` · pinned inputs replaced: ${e.pinnedInputs.reason}` : '';
+  return `${e.undoOf !== null ? `undo of edit ${e.undoOf}: ` : ''}${shown || 'no change'} · ${ws}${pi}`;
 }

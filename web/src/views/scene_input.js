@@ -19,7 +19,7 @@ export function bindSceneInput(view) {
     const [wx, wy] = view.tf.toWorld(x, y);
     let handle = null;
     if (view.editMode.checked) {
-      handle = view.app.hub.draft.handles().find((h) => {
+      handle = view.editHandles().find((h) => {
         const [hx, hy] = view.tf.toScreen(h.x, h.y);
         return h.kind !== 'ego' && Math.hypot(hx - x, hy - y) < 10;
       });

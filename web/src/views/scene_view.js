@@ -108,7 +108,10 @@ export class SceneView extends View {
     const errors = [];
     const draft = this.app.hub.draft;
     const editing = this.editMode.checked;
-    const world = editing && draft.world ? draft.world : run ? run.world : null;
+    // Editing from the current instant (draft.live): the run goes on drawing, with the
+    // handles where the agents are now; editing a start (restart from t = 0): the draft's world.
+    const editingStart = editing && !this.liveEdit();
+    const world = editingStart && draft.world ? draft.world : frame.world || (run ? run.world : null);
     if (!world) {
       g.fillStyle = '#68717d';
       g.fillText('no run yet: start one in the scenario editor, or open a run log', 12, 20);
@@ -124,7 +127,7 @@ export class SceneView extends View {
     }
     this.drawRoutes(g, world);
     this.drawOccluders(g, world);
-    if (record && !editing) {
+    if (record && !editingStart) {
       if (world.routes.length === 0) errors.push('world has no routes: lanes not drawn');
       this.drawVisible(g, world, record);
       this.drawTruth(g, world, record);
@@ -135,7 +138,7 @@ export class SceneView extends View {
       this.drawEgo(g, world, record);
       this.drawOverlayRuns(g, world, run, record);
     }
-    this.showStatus(record && !editing ? record : null);
+    this.showStatus(record && !editingStart ? record : null);
     if (editing) this.drawEditHandles(g);
     this.drawScaleBar(g, w, h);
     this.error(errors.join('; '));
@@ -522,8 +525,22 @@ export class SceneView extends View {
     }
   }
 
+  /** The run the draft's edits apply to from its current instant, if the player shows it. */
+  liveEdit() {
+    const draft = this.app.hub.draft;
+    const run = draft.live && this.app.hub.get(draft.live);
+    return run && run.active && this.app.player.runId === run.id ? run : null;
+  }
+
+  /** The edit handles: where the agents are now when editing from the current instant. */
+  editHandles() {
+    const run = this.liveEdit();
+    const now = run && run.last ? (run.last.raw.truth || {}).agents || [] : null;
+    return this.app.hub.draft.handles(now);
+  }
+
   drawEditHandles(g) {
-    for (const h of this.app.hub.draft.handles()) {
+    for (const h of this.editHandles()) {
       const [px, py] = this.tf.toScreen(h.x, h.y);
       g.beginPath();
       if (h.kind === 'agent') {

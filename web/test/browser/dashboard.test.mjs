@@ -5,6 +5,7 @@
 import test from 'node:test';
 import assert from 'node:assert/strict';
 import fs from 'node:fs';
+import os from 'node:os';
 import path from 'node:path';
 import { execFileSync } from 'node:child_process';
 import { launch, newPage } from '../support/browser.mjs';
@@ -232,7 +233,10 @@ test('an invalid edit (negative sigma) shows the loader\'s message at that field
 });
 
 test('moving the phantom 5 m closer changes the next plan', async () => {
-  // the restored (valid) edit above restarted the run: that is the baseline
+  // the restart path: every edit restarts the run from t = 0 (the box is left checked for
+  // the following tests, which start runs of their own)
+  await page.locator('[data-testid=restart-each-edit]').check();
+  // the restored (valid) edit above restarted the run or edited it: that is the baseline
   await waitFor(() => { const e = window.dtmpc.views.editor; const r = e.runId && window.dtmpc.hub.get(e.runId); return r && r.count >= 1; }, null, 'the baseline run');
   const base = await app(() => window.dtmpc.views.editor.runId);
   const s0 = await app(() => window.dtmpc.views.editor.doc.agents.find((a) => a.id === 'phantom').s_m);
@@ -390,6 +394,136 @@ test('the scenario picker lists the CommonRoad .xml scenarios; picking one plans
   const file = path.join(server.scenarioDir, `${saveAs}.json`);
   assert.deepEqual(JSON.parse(fs.readFileSync(file, 'utf8')), converted);
   assert.ok(!fs.existsSync(path.join(server.scenarioDir, `${saveAs}.xml`)));
+});
+
+test('an obstacle dragged in front of the ego mid-run: the next replan (same run, t goes on) plans around it, and the log replays', async () => {
+  await page.locator('#tabs button[data-tab=editor]').click();
+  await page.locator('[data-testid=restart-each-edit]').uncheck();
+  // s_shape_free with a 1 m box parked beyond the sensor's range, in the iterations budget
+  const doc = JSON.parse(fs.readFileSync(path.join(REPO, 'scenarios/s_shape_free.json'), 'utf8'));
+  doc.name = `webtest_box_${process.pid}`;
+  doc.duration_s = 6;
+  doc.config.solver = { budget_mode: 'iterations', time_budget_s: 2.0 };
+  doc.agents = [{ id: 'box', route: 's_road', s_m: 150, d_m: 0.8, speed_mps: 0, length_m: 1, width_m: 1, behavior: { type: 'static' } }];
+  const saved = await api(server.url, 'POST', `/api/scenarios/${doc.name}`, { document: doc });
+  assert.equal(saved.status, 201, saved.text);
+  await app((name) => window.dtmpc.views.editor.load(name, { start: true }), doc.name);
+  await waitFor((name) => { const a = window.dtmpc; const r = a.hub.draft.name === name && a.views.editor.runId && a.hub.get(a.views.editor.runId);
+    return r && r.count >= 3 && a.player.runId === r.id; }, doc.name, 'three replans of the box run');
+  const id = await app(() => window.dtmpc.views.editor.runId);
+  // paused (the server runs as fast as it solves): an edit applies at once, as one replan
+  const paused = await api(server.url, 'POST', `/api/runs/${id}/pause`, {});
+  assert.equal(paused.status, 200, paused.text);
+  await waitFor((id) => window.dtmpc.hub.get(id).state === 'paused', id, 'the run to pause');
+  const before = await app((id) => window.dtmpc.hub.get(id).count, id);
+  // the counterfactual: the same document without the edit (the iterations budget: the same
+  // run up to the edit); its plan of replan `before`, where the box will be
+  const baseRun = await api(server.url, 'POST', '/api/runs', { document: doc, label: 'box, not edited', realtime_factor: 0 });
+  assert.equal(baseRun.status, 201, baseRun.text);
+  await waitFinished(String(baseRun.json.run_id));
+  const base = await runLog(baseRun.json.run_id);
+  // edit mode, the whole road in view; the box is dragged to 15 m in front of the ego, 0.8 m
+  // to the side where the unedited plan passes there (so the ego must change its line)
+  await page.locator('#follow-ego').uncheck();
+  await page.locator('#fit-scene').click();
+  await page.locator('#edit-mode').check();
+  const drag = await app(([id, plan]) => {
+    const a = window.dtmpc;
+    const scene = a.views.scene;
+    const run = a.hub.get(id);
+    const line = a.hub.draft.lines.get('s_road');
+    const s = run.last.ego.s + 15;
+    const states = plan.branches[0].states;
+    let j = 0;
+    for (let i = 1; i < states.length; ++i) if (Math.abs(states[i][4] - s) < Math.abs(states[j][4] - s)) j = i;
+    const baseD = line.toFrenet(states[j][0], states[j][1]).d;
+    const side = baseD < 0 ? -1 : 1;
+    const h = scene.editHandles().find((x) => x.kind === 'agent' && x.id === 'box');
+    const target = line.toCartesian(s, 0.8 * side);
+    const r = scene.canvas.getBoundingClientRect();
+    const [fx, fy] = scene.tf.toScreen(h.x, h.y);
+    const [tx, ty] = scene.tf.toScreen(target.x, target.y);
+    return { from: [r.left + fx, r.top + fy], to: [r.left + tx, r.top + ty], egoS: run.last.ego.s, side, baseD };
+  }, [id, base.steps[before].plan]);
+  await page.mouse.move(...drag.from);
+  await page.mouse.down();
+  await page.mouse.move((drag.from[0] + drag.to[0]) / 2, (drag.from[1] + drag.to[1]) / 2, { steps: 4 });
+  await page.mouse.move(...drag.to, { steps: 4 });
+  await page.mouse.up();
+  await waitFor(([id, n]) => { const r = window.dtmpc.hub.get(id); return r.edits.length === 1 && r.count > n; }, [id, before], 'the replan after the edit');
+  const got = await app(([id, basePlan]) => {
+    const a = window.dtmpc;
+    const run = a.hub.get(id);
+    const e = run.edits[0];
+    const rec = run.records[e.beforeReplan];
+    const prev = run.records[e.beforeReplan - 1];
+    const line = a.hub.draft.lines.get('s_road');
+    const box = (rec.raw.truth.agents || []).find((x) => x.id === 'box');
+    // a plan's lateral offset where it passes the box (the support point whose s is nearest)
+    const at = (states) => {
+      let j = 0;
+      for (let i = 1; i < states.length; ++i) if (Math.abs(states[i][4] - box.s_m) < Math.abs(states[j][4] - box.s_m)) j = i;
+      return { d: line.toFrenet(states[j][0], states[j][1]).d, ds: states[j][4] - box.s_m };
+    };
+    const boxD = line.toFrenet(box.x_m, box.y_m).d;
+    return { editorRun: a.views.editor.runId, playerRun: a.player.runId, edit: { before: e.beforeReplan, t: e.t, warm: e.warmStart.kept, patch: e.patch },
+      rec: { index: rec.index, t: rec.t, accepted: rec.accepted, passes: rec.raw.plan.branches.map((b) => at(b.states)), seen: rec.objects.map((o) => o.id) },
+      prev: { t: prev.t }, base: basePlan.branches.map((b) => at(b.states)), box: { s: box.s_m, d: boxD },
+      marks: [...document.querySelectorAll('[data-testid=edit-marks] .edit-mark')].map((m) => m.dataset.replan),
+      status: document.querySelector('[data-testid=editor-status]').textContent };
+  }, [id, base.steps[before].plan]);
+  assert.equal(got.editorRun, id, 'the same run: no restart');
+  assert.equal(got.playerRun, id);
+  const paths = got.edit.patch.map((op) => op.path);
+  assert.ok(paths.includes('/agents/0/s_m') && paths.every((p) => ['/agents/0/s_m', '/agents/0/d_m'].includes(p)), `the patch: ${paths}`);
+  assert.equal(got.edit.warm, true, 'the warm start is kept');
+  assert.equal(got.edit.before, before, 'applied at once: the run was paused between replans');
+  assert.ok(Math.abs(got.rec.t - got.edit.t) < 1e-9 && got.rec.t > got.prev.t && got.rec.t > 0, `t goes on: ${got.prev.t} -> ${got.rec.t}`);
+  assert.ok(Math.abs(got.box.s - (drag.egoS + 15)) < 1.5, `the box at s = ${got.box.s} m, the ego was at ${drag.egoS} m`);
+  assert.deepEqual(got.rec.seen, ['box'], 'the box is perceived');
+  assert.equal(got.rec.accepted, true);
+  // the 1 m box stands on the unedited plan's side (its centre at |d| ~ 0.8 m): the edited plan
+  // passes it on the other side, its centre more than 0.5 + 0.9 m (the box's and the ego's half
+  // widths) from the box's, where the unedited plan went through it
+  const side = drag.side;
+  assert.ok(side * got.box.d > 0.5, `the box at d = ${got.box.d} m`);
+  for (const [m, p] of got.rec.passes.entries()) {
+    assert.ok(Math.abs(p.ds) < 1, `branch ${m} reaches the box: its nearest support point is ${p.ds} m from it`);
+    assert.ok(side * (got.box.d - p.d) > 1.4, `branch ${m} passes the box (d = ${got.box.d} m) at d = ${p.d} m`);
+  }
+  for (const p of got.base) assert.ok(side * (got.box.d - p.d) < 1.4, `the unedited plan passes at d = ${p.d} m: the box would not be in its way`);
+  console.log(`# the box dragged to s = ${got.box.s.toFixed(1)} m, d = ${got.box.d.toFixed(2)} m before replan ${before} ` +
+    `(t = ${got.rec.t.toFixed(2)} s): the edited plan passes it at d = ${got.rec.passes.map((p) => p.d.toFixed(2))} m, the unedited at ${got.base.map((p) => p.d.toFixed(2))} m`);
+  assert.deepEqual(got.marks, [String(got.edit.before)], 'the edit is marked on the timeline');
+  assert.match(got.status, /^edit 0 applied at t = .* \(same run, t goes on\) · warm start kept · pinned inputs kept/);
+  // undo: the box goes back (edit 1, the undo of edit 0); then the run finishes
+  await page.locator('[data-testid=undo-edit]').click();
+  await waitFor((id) => window.dtmpc.hub.get(id).edits.length === 2, id, 'the undo to apply');
+  assert.equal(await app((id) => window.dtmpc.hub.get(id).edits[1].undoOf, id), 0);
+  assert.equal(await app(() => window.dtmpc.hub.draft.doc.agents[0].s_m), 150, 'the editor shows the document before the edit');
+  assert.equal((await api(server.url, 'POST', `/api/runs/${id}/resume`, {})).status, 200);
+  await page.locator('#edit-mode').uncheck();
+  await waitFinished(id);
+  // the run's log replays exactly (`dtmpc run --replay`), and its replans' plans are the log's
+  const log = await runLog(id);
+  assert.equal(log.edits.length, 2);
+  const dir = fs.mkdtempSync(path.join(os.tmpdir(), 'dtmpc-replay-'));
+  try {
+    const file = path.join(dir, 'edited.json');
+    const out = path.join(dir, 'replayed.json');
+    fs.writeFileSync(file, JSON.stringify(log));
+    const text = execFileSync(server.bin, ['run', '--replay', file, '--out', out], { encoding: 'utf8', timeout: T });
+    assert.match(text, /replay reproduces the log: \d+ replan records identical apart from their timing fields/);
+    const replayed = JSON.parse(fs.readFileSync(out, 'utf8'));
+    assert.equal(replayed.steps.length, log.steps.length);
+    for (const [i, s] of log.steps.entries()) {
+      assert.deepEqual(replayed.steps[i].plan, s.plan, `replan ${i}: the replay's plan is the log's`);
+      assert.deepEqual(replayed.steps[i].truth, s.truth, `replan ${i}: the replay's world is the log's`);
+    }
+    assert.deepEqual(replayed.edits.map((e) => [e.before_replan, e.patch]), log.edits.map((e) => [e.before_replan, e.patch]));
+  } finally {
+    fs.rmSync(dir, { recursive: true, force: true });
+  }
 });
 
 test('no console error or uncaught exception during the session', () => {

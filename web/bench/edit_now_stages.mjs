@@ -1,0 +1,131 @@
+// Edit-from-the-current-instant benchmark phase (render_bench.mjs --only now): a run of
+// `scenario` streams live at real time (realtime_factor 1) and is the editor's run, so
+// each edit applies from its current instant (POST /api/runs/{id}/edit: same run, the
+// warm start kept). Obstacle `agent` is moved in the editor's s field, alternately
+// `shiftM` closer and back, `count` times, each after a pause that falls at a different
+// point of the replan period (the run may be waiting between replans or inside a solve
+// when the edit arrives). Each edit is timed from its `change` event to the end of the
+// animation frame that drew the replan it preceded (page clock, performance.now() ms;
+// the server's emitted_unix_ms stamps converted with performance.timeOrigin):
+//   to_post     change event -> fetch(POST .../edit) called
+//   post        the POST's round trip (the strict loader, the patch, queued; 202 written)
+//   to_applied  POST sent -> the edit applied by the run's thread (its `edit` event
+//               serialized): at once when the run waits between replans, after the
+//               solve in progress otherwise; includes rebuilding world, sensor, planner
+//   replan      setup_ms + solve_ms of the replan after the edit (warm-started)
+//   to_emitted  edit applied -> that replan's record serialized, minus `replan`
+//               (perception, serialization)
+//   to_worker   emitted -> parsed by the page's event worker
+//   to_main     worker -> the RunHub on the main thread
+//   to_drawn    RunHub -> end of the scene's drawing of it
+//   to_painted  the rest of that frame (a message posted from it runs once it is painted)
+// ms (the total) ends when that frame is painted; server_ms = that replan serialized
+// minus the POST sent (what the server does: validate, queue, wait for the boundary,
+// apply, replan); page_ms = ms - server_ms.
+export async function editNowStages(page, apiPost, count, { scenario = 's_shape_two_groups', agent = 'b2', shiftM = 3, settleMs = 600 } = {}) {
+  const setup = await page.evaluate(async ([name, agentId]) => {
+    const app = window.dtmpc;
+    const ed = app.views.editor;
+    await ed.load(name);
+    const restart = document.querySelector('[data-testid=restart-each-edit]');
+    if (restart.checked) restart.click();
+    const index = app.hub.draft.doc.agents.findIndex((a) => a.id === agentId);
+    return { doc: app.hub.draft.doc, index, s0: app.hub.draft.doc.agents[index].s_m };
+  }, [scenario, agent]);
+  if (setup.index < 0) throw new Error(`${scenario} has no agent ${agent}`);
+  // the editor's run, at real time (the bench's server runs others as fast as they solve)
+  const started = await apiPost('/api/runs', { document: setup.doc, realtime_factor: 1, label: 'bench (edit from now)' });
+  if (started.status !== 201) throw new Error(`POST /api/runs: ${started.status} ${started.text}`);
+  const runId = String(started.json.run_id);
+  await page.evaluate(async (id) => {
+    const app = window.dtmpc;
+    app.views.editor.started({ body: { run_id: id } });
+    await new Promise((resolve) => {
+      const f = () => { const r = app.hub.get(id); if (r && r.count >= 3 && app.player.runId === id) resolve(); else setTimeout(f, 20); };
+      f();
+    });
+    // stamps, keyed by the replan index of the run; the hooks only record times
+    const marks = new Map();
+    const mark = (i, key) => {
+      const m = marks.get(i) || {};
+      if (m[key] === undefined) m[key] = performance.now();
+      marks.set(i, m);
+    };
+    app.hub.on((kind, run) => { if (kind === 'replan' && run.id === id) mark(run.count - 1, 'main'); });
+    const scene = app.views.scene;
+    const render = scene.render.bind(scene);
+    scene.render = (frame) => {
+      render(frame);
+      if (!frame.run || frame.run.id !== id || !frame.record) return;
+      const i = frame.record.index;
+      if ((marks.get(i) || {}).drawn !== undefined) return;
+      mark(i, 'drawn');
+      const ch = new MessageChannel();
+      ch.port1.onmessage = () => mark(i, 'painted');
+      ch.port2.postMessage(0);
+    };
+    app.nowHooks = { marks };
+  }, runId);
+  const rows = [];
+  for (let i = 0; i < count; ++i) {
+    // a pause that lands at a different phase of the 0.2 s replan period each time
+    await page.waitForTimeout(settleMs + ((i * 73) % 200));
+    const row = await page.evaluate(async ([id, index, value, i]) => {
+      const app = window.dtmpc;
+      const run = app.hub.get(id);
+      if (!run.active) return { error: `the run ended before edit ${i}` };
+      const edits = run.edits.length;
+      performance.clearResourceTimings();
+      const input = document.querySelector(`[data-field="/agents/${index}/s_m"]`);
+      input.value = String(value);
+      const t0 = performance.now();
+      input.dispatchEvent(new Event('change'));
+      const e = await new Promise((resolve, reject) => {
+        const until = performance.now() + 20000;
+        const f = () => {
+          const r = app.hub.get(id);
+          const ed = r.edits[edits];
+          const m = ed && app.nowHooks.marks.get(ed.beforeReplan);
+          if (m && m.painted !== undefined) resolve(ed);
+          else if (performance.now() > until) reject(new Error(`edit ${i}: no replan drawn after it`));
+          else setTimeout(f, 5);
+        };
+        f();
+      });
+      const m = app.nowHooks.marks.get(e.beforeReplan);
+      const r = run.records[e.beforeReplan];
+      const post = performance.getEntriesByType('resource').find((x) => x.name.endsWith(`/api/runs/${id}/edit`) && x.startTime >= t0);
+      const at = (wallMs) => wallMs - performance.timeOrigin;
+      const replan = r.raw.solver.setup_ms + r.raw.solver.solve_ms;
+      const applied = at(e.emittedMs);
+      const emitted = at(r.emittedMs);
+      const worker = at(r.emittedMs + run.cols.latencyMs.view()[e.beforeReplan]);
+      const postStart = post ? post.startTime : NaN;
+      return {
+        edit: e.index,
+        before_replan: e.beforeReplan,
+        warm_start_kept: Boolean(e.warmStart && e.warmStart.kept),
+        iterations: r.raw.solver.iterations,
+        ms: m.painted - t0,
+        server_ms: emitted - postStart,
+        replan_ms: replan,
+        stages: {
+          to_post: postStart - t0,
+          post: post ? post.responseEnd - post.startTime : NaN,
+          to_applied: applied - postStart,
+          replan,
+          to_emitted: emitted - applied - replan,
+          to_worker: worker - emitted,
+          to_main: m.main - worker,
+          to_drawn: m.drawn - m.main,
+          to_painted: m.painted - m.drawn,
+        },
+      };
+    }, [runId, setup.index, i % 2 === 0 ? setup.s0 - shiftM : setup.s0, i]);
+    if (row.error) throw new Error(row.error);
+    row.page_ms = row.ms - row.server_ms;
+    rows.push(row);
+  }
+  await apiPost(`/api/runs/${runId}/stop`, {});
+  return rows;
+}
