@@ -124,6 +124,28 @@ TEST(MidRunEdit, AnObstacleMovedInFrontOfTheEgoIsAvoidedByTheNextReplan) {
   EXPECT_EQ(base.summary.collisions, 0);
 }
 
+TEST(MidRunEdit, AMovedObjectIsPlannedWhereItIsNotSmoothedFromWhereItWas) {
+  // The box in view from the start (60 m ahead), then moved 10 m: the planner's filter of it
+  // restarts, so the next replan predicts it from its measured position, as a new detection;
+  // smoothed from where it was (gain 0.3), it would lag by about 7 m.
+  const auto scenario = box_scenario();
+  ClosedLoopRun loop(scenario);
+  loop.apply(
+      prepare_edit(loop.scenario(), loop.document(),
+                   json::parse(R"([{"op": "replace", "path": "/agents/0/s_m", "value": 65}])")));
+  for (int i = 0; i < 4; ++i) loop.replan();
+  ASSERT_EQ(loop.run().contexts.back().perception.objects.size(), 1u);
+  loop.apply(
+      prepare_edit(loop.scenario(), loop.document(),
+                   json::parse(R"([{"op": "replace", "path": "/agents/0/s_m", "value": 75}])")));
+  const PlannerStep& step = loop.replan();
+  const PerceivedObject& measured = loop.run().contexts.back().perception.objects.at(0);
+  ASSERT_EQ(step.scene.objects.size(), 1u);
+  const ObjectPrediction::Sample& planned = step.scene.objects[0].samples.at(0);
+  EXPECT_DOUBLE_EQ(planned.x_m, measured.x_m);
+  EXPECT_DOUBLE_EQ(planned.y_m, measured.y_m);
+}
+
 TEST(MidRunEdit, ContinuityFollowsTheChangedKeys) {
   const RunConfig base = box_scenario()->config;
   auto with = [&](auto change) {
