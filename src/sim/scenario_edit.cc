@@ -10,8 +10,8 @@ namespace {
 
 using json = nlohmann::json;
 
-/// Dotted key and compact value text of every leaf of config_to_json(c) under one of `prefixes`
-/// ("/horizon/num_steps" -> "horizon.num_steps").
+/// "key before -> after" of every leaf that differs between two configuration documents
+/// (config_to_json) under one of `prefixes`, dotted ("/horizon/num_steps" -> "horizon.num_steps").
 std::string changed_keys(const json& before, const json& after,
                          const std::vector<std::string>& prefixes) {
   const json a = before.flatten(), b = after.flatten();
