@@ -1,5 +1,6 @@
 // Edit-from-the-current-instant benchmark phase (render_bench.mjs --only now): a run of
-// `scenario` streams live at real time (realtime_factor 1) and is the editor's run, so
+// `scenario` streams live (realtime_factor 0.5: its 16 s last long enough for the edits) and
+// is the editor's run, so
 // each edit applies from its current instant (POST /api/runs/{id}/edit: same run, the
 // warm start kept). Obstacle `agent` is moved in the editor's s field, alternately
 // `shiftM` closer and back, `count` times, each after a pause that falls at a different
@@ -17,12 +18,14 @@
 //               (perception, serialization)
 //   to_worker   emitted -> parsed by the page's event worker
 //   to_main     worker -> the RunHub on the main thread
-//   to_drawn    RunHub -> end of the scene's drawing of it
+//   to_drawn    RunHub -> end of the scene's drawing of it (or of a later replan: the first
+//               frame that shows the edit's effect, when frames skipped a replan)
 //   to_painted  the rest of that frame (a message posted from it runs once it is painted)
 // ms (the total) ends when that frame is painted; server_ms = that replan serialized
 // minus the POST sent (what the server does: validate, queue, wait for the boundary,
 // apply, replan); page_ms = ms - server_ms.
-export async function editNowStages(page, apiPost, count, { scenario = 's_shape_two_groups', agent = 'b2', shiftM = 3, settleMs = 600 } = {}) {
+export async function editNowStages(page, apiPost, count, { scenario = 's_shape_two_groups', agent = 'b2', shiftM = 3, settleMs = 600,
+  realtimeFactor = 0.5 } = {}) {
   const setup = await page.evaluate(async ([name, agentId]) => {
     const app = window.dtmpc;
     const ed = app.views.editor;
@@ -34,47 +37,57 @@ export async function editNowStages(page, apiPost, count, { scenario = 's_shape_
   }, [scenario, agent]);
   if (setup.index < 0) throw new Error(`${scenario} has no agent ${agent}`);
   // the editor's run, at real time (the bench's server runs others as fast as they solve)
-  const started = await apiPost('/api/runs', { document: setup.doc, realtime_factor: 1, label: 'bench (edit from now)' });
+  const started = await apiPost('/api/runs', { document: setup.doc, realtime_factor: realtimeFactor, label: 'bench (edit from now)' });
   if (started.status !== 201) throw new Error(`POST /api/runs: ${started.status} ${started.text}`);
   const runId = String(started.json.run_id);
-  await page.evaluate(async (id) => {
+  const periodMs = await page.evaluate(async ([id, factor]) => {
     const app = window.dtmpc;
     app.views.editor.started({ body: { run_id: id } });
     await new Promise((resolve) => {
       const f = () => { const r = app.hub.get(id); if (r && r.count >= 3 && app.player.runId === id) resolve(); else setTimeout(f, 20); };
       f();
     });
-    // stamps, keyed by the replan index of the run; the hooks only record times
-    const marks = new Map();
-    const mark = (i, key) => {
-      const m = marks.get(i) || {};
-      if (m[key] === undefined) m[key] = performance.now();
-      marks.set(i, m);
-    };
-    app.hub.on((kind, run) => { if (kind === 'replan' && run.id === id) mark(run.count - 1, 'main'); });
+    // the stamps of the edit in flight (`watch`: the replan index it precedes, once its `edit`
+    // event has come); the hooks only record times. "drawn" is the first frame that shows that
+    // replan or a later one (a frame may skip replans when the run catches up).
+    const hooks = { watch: null, marks: {} };
+    const mark = (key) => { if (hooks.marks[key] === undefined) hooks.marks[key] = performance.now(); };
+    app.hub.on((kind, run) => {
+      if (kind === 'replan' && run.id === id && hooks.watch !== null && run.count - 1 >= hooks.watch) mark('main');
+    });
     const scene = app.views.scene;
     const render = scene.render.bind(scene);
     scene.render = (frame) => {
       render(frame);
-      if (!frame.run || frame.run.id !== id || !frame.record) return;
-      const i = frame.record.index;
-      if ((marks.get(i) || {}).drawn !== undefined) return;
-      mark(i, 'drawn');
+      if (!frame.run || frame.run.id !== id || !frame.record || hooks.watch === null) return;
+      if (frame.record.index < hooks.watch || hooks.marks.drawn !== undefined) return;
+      mark('drawn');
+      hooks.marks.drawnIndex = frame.record.index;
       const ch = new MessageChannel();
-      ch.port1.onmessage = () => mark(i, 'painted');
+      ch.port1.onmessage = () => mark('painted');
       ch.port2.postMessage(0);
     };
-    app.nowHooks = { marks };
-  }, runId);
+    app.hub.on((kind, run) => {
+      if (kind === 'edit' && run.id === id) hooks.watch = run.edits[run.edits.length - 1].beforeReplan;
+    });
+    app.nowHooks = hooks;
+    const w = app.hub.get(id).world;
+    return (1000 * w.k * w.ts) / factor; // wall-clock ms between paced replans
+  }, [runId, realtimeFactor]);
   const rows = [];
   for (let i = 0; i < count; ++i) {
-    // a pause that lands at a different phase of the 0.2 s replan period each time
-    await page.waitForTimeout(settleMs + ((i * 73) % 200));
+    // a pause that lands at a different phase of the replan period each time
+    await page.waitForTimeout(settleMs + Math.round(((i * 0.37) % 1) * periodMs));
     const row = await page.evaluate(async ([id, index, value, i]) => {
       const app = window.dtmpc;
       const run = app.hub.get(id);
-      if (!run.active) return { error: `the run ended before edit ${i}` };
+      if (!run.active) {
+        return { error: `run ${id} ended (${run.state}, ${run.count} replans, t = ${run.last && run.last.t} s) before edit ${i}; ` +
+          `the editor: ${document.querySelector('[data-testid=editor-status]').textContent}` };
+      }
       const edits = run.edits.length;
+      app.nowHooks.watch = null;
+      app.nowHooks.marks = {};
       performance.clearResourceTimings();
       const input = document.querySelector(`[data-field="/agents/${index}/s_m"]`);
       input.value = String(value);
@@ -85,14 +98,18 @@ export async function editNowStages(page, apiPost, count, { scenario = 's_shape_
         const f = () => {
           const r = app.hub.get(id);
           const ed = r.edits[edits];
-          const m = ed && app.nowHooks.marks.get(ed.beforeReplan);
-          if (m && m.painted !== undefined) resolve(ed);
-          else if (performance.now() > until) reject(new Error(`edit ${i}: no replan drawn after it`));
+          const m = app.nowHooks.marks;
+          if (ed && m.painted !== undefined) resolve(ed);
+          else if (performance.now() > until) {
+            reject(new Error(`edit ${i}: no replan drawn after it (run ${r.state}, ${r.edits.length} edits, ${r.count} replans, ` +
+              `marks ${JSON.stringify(app.nowHooks.marks)}, player ${app.player.runId}/${app.player.index}); ` +
+              `the editor: ${document.querySelector('[data-testid=editor-status]').textContent}`));
+          }
           else setTimeout(f, 5);
         };
         f();
       });
-      const m = app.nowHooks.marks.get(e.beforeReplan);
+      const m = app.nowHooks.marks;
       const r = run.records[e.beforeReplan];
       const post = performance.getEntriesByType('resource').find((x) => x.name.endsWith(`/api/runs/${id}/edit`) && x.startTime >= t0);
       const at = (wallMs) => wallMs - performance.timeOrigin;
@@ -106,6 +123,7 @@ export async function editNowStages(page, apiPost, count, { scenario = 's_shape_
         before_replan: e.beforeReplan,
         warm_start_kept: Boolean(e.warmStart && e.warmStart.kept),
         iterations: r.raw.solver.iterations,
+        drawn_replan: m.drawnIndex, // the replan the frame showed (a later one when frames skipped)
         ms: m.painted - t0,
         server_ms: emitted - postStart,
         replan_ms: replan,
