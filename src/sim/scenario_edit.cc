@@ -10,11 +10,10 @@ namespace {
 
 using json = nlohmann::json;
 
-/// "key before -> after" of every leaf that differs between two configuration documents
-/// (config_to_json) under one of `prefixes`, dotted ("/horizon/num_steps" -> "horizon.num_steps").
-std::string changed_keys(const json& before, const json& after,
-                         const std::vector<std::string>& prefixes) {
-  const json a = before.flatten(), b = after.flatten();
+/// "key before -> after" of every leaf that differs between two flattened configuration
+/// documents (config_to_json(...).flatten()) under one of `prefixes`, dotted
+/// ("/horizon/num_steps" -> "horizon.num_steps").
+std::string changed_keys(const json& a, const json& b, const std::vector<std::string>& prefixes) {
   std::set<std::string> keys;
   for (const auto& [k, v] : a.items()) keys.insert(k);
   for (const auto& [k, v] : b.items()) keys.insert(k);
@@ -130,7 +129,7 @@ std::string patch_pointer_of(const nlohmann::json& patch, const std::string& poi
 }
 
 ReplanContinuity replan_continuity(const RunConfig& before, const RunConfig& after) {
-  const json a = config_to_json(before), b = config_to_json(after);
+  const json a = config_to_json(before).flatten(), b = config_to_json(after).flatten();
   ReplanContinuity c;
   const std::string shape = changed_keys(
       a, b,
