@@ -1,5 +1,5 @@
 // Edit-from-the-current-instant benchmark phase (render_bench.mjs --only now): a run of
-// `scenario` streams live (realtime_factor 0.5: its 16 s last long enough for the edits) and
+// `scenario` streams live (realtime_factor 0.25: its 16 s last long enough for 20 edits) and
 // is the editor's run, so
 // each edit applies from its current instant (POST /api/runs/{id}/edit: same run, the
 // warm start kept). Obstacle `agent` is moved in the editor's s field, alternately
@@ -25,7 +25,7 @@
 // minus the POST sent (what the server does: validate, queue, wait for the boundary,
 // apply, replan); page_ms = ms - server_ms.
 export async function editNowStages(page, apiPost, count, { scenario = 's_shape_two_groups', agent = 'b2', shiftM = 3, settleMs = 600,
-  realtimeFactor = 0.5 } = {}) {
+  realtimeFactor = 0.25 } = {}) {
   const setup = await page.evaluate(async ([name, agentId]) => {
     const app = window.dtmpc;
     const ed = app.views.editor;

@@ -50,7 +50,7 @@ export class EditorView extends View {
       onchange: () => this.load(this.select.value, { start: this.liveBox.checked }) });
     this.liveBox = el('input', { type: 'checkbox', checked: true, 'data-testid': 'live-replan' });
     this.restartBox = el('input', { type: 'checkbox', 'data-testid': 'restart-each-edit',
-      onchange: () => this.draft.setLive(this.restartBox.checked ? null : this.liveTarget() && this.runId) });
+      onchange: () => this.bindLive() });
     this.undoBtn = el('button', { type: 'button', 'data-testid': 'undo-edit', disabled: true, onclick: () => this.undo() }, 'undo last edit');
     this.status = el('div', { class: 'muted', 'data-testid': 'editor-status' });
     this.origin = el('div', { class: 'note', 'data-testid': 'scenario-origin', hidden: true });
@@ -133,6 +133,7 @@ export class EditorView extends View {
     this.showOrigin(r.body);
     this.error('');
     this.draft.load(name, r.body); // rebuilds the form (listener above)
+    this.bindLive(); // another scenario: its edits do not apply to the run of the previous one
     if (start) await this.startRun();
   }
 
@@ -267,7 +268,7 @@ export class EditorView extends View {
     this.validating += 1;
     this.status.textContent = 'validating…';
     const live = this.liveBox.checked;
-    const target = live && !this.restartBox.checked ? this.liveTarget() : null;
+    const target = live ? this.liveTarget() : null;
     let r;
     try {
       if (!live) r = await postJson('/api/validate', draft);
@@ -350,24 +351,32 @@ export class EditorView extends View {
    *  by the server): follow it; the next edits apply from its current instant. */
   started(r) {
     this.runId = String(r.body.run_id);
+    this.runScenario = this.draft.name;
     this.undoDocs = [];
     this.undoBtn.disabled = true;
     this.status.textContent = `valid: run ${this.runId} started from t = 0 with this scenario`;
     this.status.dataset.edit = '';
-    this.draft.setLive(this.restartBox.checked ? null : this.runId);
+    this.bindLive();
     this.app.follow(this.runId);
     return this.runId;
   }
 
-  /** The editor's run while it is active on the server (edits apply from its current instant). */
+  /** Edits apply from the current instant of the editor's run when it runs the draft's
+   *  scenario and "every edit restarts" is off (draft.live); else they restart from t = 0. */
+  bindLive() {
+    const own = this.runId && this.runScenario === this.draft.name && !this.restartBox.checked;
+    this.draft.setLive(own ? this.runId : null);
+  }
+
+  /** The run the draft's edits apply to while it is active on the server, or null. */
   liveTarget() {
-    const run = this.runId && this.app.hub.get(this.runId);
+    const run = this.draft.live && this.app.hub.get(this.draft.live);
     return run && run.active && !run.log && /^\d+$/.test(run.id) ? run : null;
   }
 
   /** The ego's position now along its route (the live run's newest replan), or undefined. */
   egoNowS() {
-    const run = !this.restartBox.checked && this.liveTarget();
+    const run = this.liveTarget();
     return run && run.last ? run.last.ego.s : undefined;
   }
 

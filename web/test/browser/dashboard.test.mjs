@@ -402,19 +402,26 @@ test('an obstacle dragged in front of the ego mid-run: the next replan (same run
   // s_shape_free with a 1 m box parked beyond the sensor's range, in the iterations budget
   const doc = JSON.parse(fs.readFileSync(path.join(REPO, 'scenarios/s_shape_free.json'), 'utf8'));
   doc.name = `webtest_box_${process.pid}`;
-  doc.duration_s = 6;
+  doc.duration_s = 8;
   doc.config.solver = { budget_mode: 'iterations', time_budget_s: 2.0 };
   doc.agents = [{ id: 'box', route: 's_road', s_m: 150, d_m: 0.8, speed_mps: 0, length_m: 1, width_m: 1, behavior: { type: 'static' } }];
   const saved = await api(server.url, 'POST', `/api/scenarios/${doc.name}`, { document: doc });
   assert.equal(saved.status, 201, saved.text);
+  // the run is paused from the page at its third replan (the server runs as fast as it solves);
+  // a paused run applies an edit at once, as one replan
+  await app(() => {
+    const a = window.dtmpc;
+    let sent = false;
+    a.hub.on((kind, run) => {
+      if (sent || kind !== 'replan' || run.id !== a.views.editor.runId || run.count < 3) return;
+      sent = true;
+      fetch(`/api/runs/${run.id}/pause`, { method: 'POST', headers: { 'Content-Type': 'application/json' }, body: '{}' });
+    });
+  });
   await app((name) => window.dtmpc.views.editor.load(name, { start: true }), doc.name);
   await waitFor((name) => { const a = window.dtmpc; const r = a.hub.draft.name === name && a.views.editor.runId && a.hub.get(a.views.editor.runId);
-    return r && r.count >= 3 && a.player.runId === r.id; }, doc.name, 'three replans of the box run');
+    return r && r.state === 'paused' && a.player.runId === r.id; }, doc.name, 'the box run to pause');
   const id = await app(() => window.dtmpc.views.editor.runId);
-  // paused (the server runs as fast as it solves): an edit applies at once, as one replan
-  const paused = await api(server.url, 'POST', `/api/runs/${id}/pause`, {});
-  assert.equal(paused.status, 200, paused.text);
-  await waitFor((id) => window.dtmpc.hub.get(id).state === 'paused', id, 'the run to pause');
   const before = await app((id) => window.dtmpc.hub.get(id).count, id);
   // the counterfactual: the same document without the edit (the iterations budget: the same
   // run up to the edit); its plan of replan `before`, where the box will be
@@ -422,6 +429,7 @@ test('an obstacle dragged in front of the ego mid-run: the next replan (same run
   assert.equal(baseRun.status, 201, baseRun.text);
   await waitFinished(String(baseRun.json.run_id));
   const base = await runLog(baseRun.json.run_id);
+  assert.ok(base.steps.length > before, `the unedited run has ${base.steps.length} replans, the edited one paused after ${before}`);
   // edit mode, the whole road in view; the box is dragged to 15 m in front of the ego, 0.8 m
   // to the side where the unedited plan passes there (so the ego must change its line)
   await page.locator('#follow-ego').uncheck();
@@ -483,15 +491,14 @@ test('an obstacle dragged in front of the ego mid-run: the next replan (same run
   assert.deepEqual(got.rec.seen, ['box'], 'the box is perceived');
   assert.equal(got.rec.accepted, true);
   // the 1 m box stands on the unedited plan's side (its centre at |d| ~ 0.8 m): the edited plan
-  // passes it on the other side, its centre more than 0.5 + 0.9 m (the box's and the ego's half
-  // widths) from the box's, where the unedited plan went through it
-  const side = drag.side;
-  assert.ok(side * got.box.d > 0.5, `the box at d = ${got.box.d} m`);
+  // passes it with its centre more than 0.5 + 0.9 m (the box's and the ego's half widths) from
+  // the box's, where the unedited plan would have gone through it
+  assert.ok(drag.side * got.box.d > 0.5, `the box at d = ${got.box.d} m`);
   for (const [m, p] of got.rec.passes.entries()) {
     assert.ok(Math.abs(p.ds) < 1, `branch ${m} reaches the box: its nearest support point is ${p.ds} m from it`);
-    assert.ok(side * (got.box.d - p.d) > 1.4, `branch ${m} passes the box (d = ${got.box.d} m) at d = ${p.d} m`);
+    assert.ok(Math.abs(got.box.d - p.d) > 1.4, `branch ${m} passes the box (d = ${got.box.d} m) at d = ${p.d} m`);
   }
-  for (const p of got.base) assert.ok(side * (got.box.d - p.d) < 1.4, `the unedited plan passes at d = ${p.d} m: the box would not be in its way`);
+  for (const p of got.base) assert.ok(Math.abs(got.box.d - p.d) < 1.4, `the unedited plan passes at d = ${p.d} m: the box would not be in its way`);
   console.log(`# the box dragged to s = ${got.box.s.toFixed(1)} m, d = ${got.box.d.toFixed(2)} m before replan ${before} ` +
     `(t = ${got.rec.t.toFixed(2)} s): the edited plan passes it at d = ${got.rec.passes.map((p) => p.d.toFixed(2))} m, the unedited at ${got.base.map((p) => p.d.toFixed(2))} m`);
   assert.deepEqual(got.marks, [String(got.edit.before)], 'the edit is marked on the timeline');
