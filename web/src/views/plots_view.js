@@ -226,6 +226,13 @@ export class PlotsView extends View {
       return;
     }
     this.deferredRun = null;
+    // the first replan after an edit from the current instant: likewise, the scene first
+    const afterEdit = run.editBefore(frame.index) ? `${run.id}:${frame.index}` : null;
+    if (afterEdit && this.deferredEdit !== afterEdit && this.lastIndex !== frame.index) {
+      this.deferredEdit = afterEdit;
+      requestAnimationFrame(() => this.invalidate());
+      return;
+    }
     const runChanged = run.id !== this.lastRunId || run.version !== this.lastRunVersion;
     const indexChanged = frame.index !== this.lastIndex || run.id !== this.lastRunId;
     const errors = [];
