@@ -220,6 +220,8 @@ export function routeEvent(hub, type, data, receivedMs) {
     hub.addEdit(data.run_id, data);
   } else if (type === 'run_state') {
     hub.setState(data.run_id, data.state, data.summary);
+  } else if (type === 'race') {
+    hub.addRace(data.run_id, data);
   }
 }
 
@@ -235,5 +237,6 @@ export function runMeta(d) {
     world: d.world || null,
     config: d.config || null,
     group: d.group ?? null,
+    raceBackends: Array.isArray(d.race_backends) ? d.race_backends : null,
   };
 }
