@@ -85,6 +85,7 @@ if(TARGET fastrtps AND TARGET fastcdr AND DTMPC_FASTDDSGEN AND DTMPC_JAVA)
 
   dtmpc_dds_process_test(dds_fastdds_interop_test fastdds_interop_test.cc)
   add_dependencies(dds_fastdds_interop_test dds_fastdds_peer)
+  target_link_libraries(dds_fastdds_interop_test PRIVATE dtmpc_runlog)  # reads the sim's run log
   target_compile_definitions(dds_fastdds_interop_test
     PRIVATE DTMPC_FASTDDS_PEER="$<TARGET_FILE:dds_fastdds_peer>"
             DTMPC_FASTDDS_PROFILE="${CMAKE_CURRENT_SOURCE_DIR}/fastdds/fastdds-loopback.xml")

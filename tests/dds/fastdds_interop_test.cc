@@ -35,7 +35,7 @@
 #include <nlohmann/json.hpp>
 
 #include "dtmpc/dds/entities.h"
-#include "dtmpc/io/run_log.h"
+#include "dtmpc/runlog/run_log.h"
 #include "dtmpc/planner/command_queue.h"
 #include "dtmpc/planner/decision.h"
 #include "dtmpc/planner/planner.h"

@@ -10,3 +10,5 @@ dtmpc_test(sim_budget_test budget_test.cc)
 target_link_libraries(sim_budget_test PRIVATE dtmpc_runlog)  # the run log of a budget run
 dtmpc_test(sim_standstill_test standstill_test.cc)
 dtmpc_test(sim_fault_injection_test fault_injection_test.cc)
+dtmpc_test(sim_mid_run_edit_test mid_run_edit_test.cc)
+target_link_libraries(sim_mid_run_edit_test PRIVATE dtmpc_runlog)  # edit records in the run log
