@@ -1,5 +1,5 @@
 #!/usr/bin/env bash
-# The acceptance audits of issue 11 (docs/campaigns.md, "Measured"): 2,000 randomized episodes
+# The acceptance audits of the risk campaigns (docs/campaigns.md, "Measured"): 2,000 randomized episodes
 # each of phantom_cleared, phantom_persistent and limited_fov_intersection, run one campaign after
 # the other with local worker processes at the lowest CPU priority (nice 19: the machine may be
 # shared). Resumable: run the same command again after an interruption and only the missing

@@ -1,5 +1,5 @@
 #!/usr/bin/env bash
-# The DDS loop's added latency over the in-process loop (issue 10's target: p99 <= 2 ms per
+# The DDS loop's added latency over the in-process loop (the target: p99 <= 2 ms per
 # replan on loopback), pooled over RUNS lockstep runs of `dtmpc node` + `dtmpc sim --dds` so the
 # p99 rests on hundreds of replans (docs/ros2.md, "Measured").
 #

@@ -55,15 +55,19 @@ int report_command(int argc, char** argv, int first) {
   if (o.skip_bench && !o.bench_json.empty()) {
     throw UsageError("--skip-bench and --bench-json exclude each other");
   }
-  // The command as the generated document states it: absolute paths relative to the working
-  // directory (the repository root when run as documented), so no machine's path is committed.
+  // The command as the generated document states it: paths relative to the working directory
+  // (the repository root when run as documented), and a file outside it by its name only, so no
+  // machine's path and no file a clone lacks is committed.
   o.command_line = "dtmpc report";
   for (int i = first; i < argc; ++i) {
     std::string arg = argv[i];
-    if (!arg.empty() && arg.front() == '/') {
-      std::error_code ec;
+    std::error_code ec;
+    if (!arg.empty() && arg.front() != '-' && std::filesystem::exists(arg, ec)) {
       const std::filesystem::path rel = std::filesystem::proximate(arg, ec);
-      if (!ec) arg = rel.generic_string();
+      if (!ec) {
+        const bool outside = !rel.empty() && *rel.begin() == "..";
+        arg = outside ? rel.filename().generic_string() : rel.generic_string();
+      }
     }
     o.command_line += " " + arg;
   }

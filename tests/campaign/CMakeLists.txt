@@ -1,4 +1,4 @@
-# Risk campaigns (issue 11): statistics, the episode audit, the spec, and the
+# Risk campaigns: statistics, the episode audit, the spec, and the
 # dtmpc campaign command end to end (local workers and a real Slurm cluster).
 dtmpc_test(campaign_test statistics_test.cc audit_test.cc spec_test.cc worker_pool_test.cc)
 target_compile_definitions(campaign_test PRIVATE DTMPC_TEST_SOURCE_DIR="${PROJECT_SOURCE_DIR}")

@@ -5,7 +5,9 @@
                                                                dynamic-model run made here)
   run_log_schema_test.py sim-dds DTMPC SCHEMA OUT_DIR CONFIG.xml DOMAIN
                                                                dtmpc node + dtmpc sim --dds --out
-  run_log_schema_test.py sse     DTMPC SCHEMA OUT_DIR          the data of dtmpc serve's replan events
+  run_log_schema_test.py sse     DTMPC SCHEMA OUT_DIR          the data of dtmpc serve's replan and
+                                                               edit events, and the log of the run
+                                                               that was edited
 
 Every check validates with scripts/validate-json.py (python3-jsonschema), then renames one field
 of the checked output and expects the schema to refuse it: the schema names every field, so a
@@ -78,6 +80,13 @@ def mode_run(exe, schema, out_dir, logs):
     check_log(schema, path, out_dir)
 
 
+def post(url, body):
+    req = urllib.request.Request(url, data=body, method="POST",
+                                 headers={"Content-Type": "application/json"})
+    with urllib.request.urlopen(req, timeout=60) as r:
+        return json.load(r)
+
+
 def stop(p):
     if p.poll() is None:
         os.kill(p.pid, signal.SIGTERM)
@@ -134,14 +143,12 @@ def mode_sse(exe, schema, out_dir):
             sys.exit("FAIL: dtmpc serve printed no address")
         base = f"http://127.0.0.1:{port}"
         events = urllib.request.urlopen(base + "/api/events", timeout=TIMEOUT_S)
-        body = json.dumps({"scenario": "phantom_cleared", "realtime_factor": 0,
-                           "overrides": {"loop.duration_s": 0.6,
+        # At real time, so that the edit posted after the first replan applies before the end.
+        body = json.dumps({"scenario": "phantom_cleared", "realtime_factor": 1,
+                           "overrides": {"loop.duration_s": 2.0,
                                          "solver.budget_mode": "iterations"}}).encode()
-        req = urllib.request.Request(base + "/api/runs", data=body, method="POST",
-                                     headers={"Content-Type": "application/json"})
-        with urllib.request.urlopen(req, timeout=60) as r:
-            run_id = json.load(r)["run_id"]
-        data, event = [], None
+        run_id = post(base + "/api/runs", body)["run_id"]
+        data, edits, event = [], [], None
         deadline = time.monotonic() + TIMEOUT_S
         while time.monotonic() < deadline:
             line = events.readline().decode()
@@ -154,6 +161,14 @@ def mode_sse(exe, schema, out_dir):
                 record = json.loads(line[5:])
                 if record.get("run_id") == run_id:
                     data.append(line[5:].strip())
+                    if len(data) == 1:  # an edit from the current instant
+                        patch = [{"op": "replace", "path": "/agents/0/existence_probability",
+                                  "value": 0.5}]
+                        post(f"{base}/api/runs/{run_id}/edit", json.dumps({"patch": patch}).encode())
+            elif line.startswith("data:") and event == "edit":
+                record = json.loads(line[5:])
+                if record.get("run_id") == run_id:
+                    edits.append(line[5:].strip())
             elif line.startswith("data:") and event == "run_state":
                 state = json.loads(line[5:])
                 if state.get("run_id") == run_id and state.get("state") not in ("running", "paused"):
@@ -162,8 +177,28 @@ def mode_sse(exe, schema, out_dir):
                 event = None
         if not data:
             sys.exit("FAIL: no replan event of the run arrived")
+        if not edits:
+            sys.exit("FAIL: no edit event of the run arrived")
+        log_path = os.path.join(out_dir, "schema_sse_edited_run.json")
+        with urllib.request.urlopen(f"{base}/api/runs/{run_id}/log", timeout=60) as r:
+            with open(log_path, "wb") as f:
+                f.write(r.read())
     finally:
         stop(serve)
+    check_log(schema, log_path, out_dir)
+    with open(log_path) as f:
+        if len(json.load(f)["edits"]) != len(edits):
+            sys.exit(f"FAIL: {log_path} does not record the {len(edits)} edit(s) of the run")
+    path = os.path.join(out_dir, "schema_sse_edit.jsonl")
+    with open(path, "w") as f:
+        f.write("\n".join(edits) + "\n")
+    validate(schema, [path], definition="edit_event", lines=True)
+    renamed = os.path.join(out_dir, "renamed_schema_sse_edit.jsonl")
+    edit = json.loads(edits[0])
+    edit["before"] = edit.pop("before_replan")
+    with open(renamed, "w") as f:
+        f.write(json.dumps(edit) + "\n")
+    validate(schema, [renamed], definition="edit_event", lines=True, expect_ok=False)
     path = os.path.join(out_dir, "schema_sse_replan.jsonl")
     with open(path, "w") as f:
         f.write("\n".join(data) + "\n")

@@ -1,4 +1,4 @@
-// Benchmarks of the dashboard server's targets (issue 9; docs/dashboard.md,
+// Benchmarks of the dashboard server's targets (docs/dashboard.md,
 // "Server targets"). Not a test: it measures and reports, it asserts nothing.
 //
 //   build/ci/tests/server/server_bench [--trials N] [--json FILE] [--only PART]

@@ -1,4 +1,4 @@
-// Fault injection in the closed loop (issue 11): NaN/Inf measurements, an
+// Fault injection in the closed loop: NaN/Inf measurements, an
 // object inside the ego, an indefinite covariance, a dropped frame, an
 // exhausted time budget, a backend that throws or returns garbage. Every run
 // must go on to its end, and every executed tick must either follow an
