@@ -61,6 +61,13 @@ class SimTransport {
     check(dds_waitset_attach(waitset_.get(), cond, 0), "dds_waitset_attach");
   }
 
+  /// Before the participant goes: the graph to readers that matched since the last replan, and
+  /// acknowledged by every matched reader (bounded by kGraphLinger).
+  void leave() {
+    graph_->publish_to_new_readers();
+    graph_->wait_for_acks(kGraphLinger);
+  }
+
   void publish_routes(const Scenario& scenario) {
     OwnedSample<msg::RouteArray> m;
     encode(scenario.routes, 0.0, frame_id_, m.get());
@@ -78,6 +85,7 @@ class SimTransport {
 
   /// Objects and visibility first, the ego state (the node's trigger) last.
   void publish(const LoopSimulation::Request& r, const Scenario& scenario) {
+    graph_->publish_to_new_readers();
     {
       OwnedSample<msg::ObjectList> m;
       encode(ObjectsMeasurement{r.time_s, r.perception.objects}, frame_id_, m.get());
@@ -156,6 +164,7 @@ class SimTransport {
 
  private:
   static constexpr Clock::duration kMatchPoll = std::chrono::milliseconds(50);
+  static constexpr std::chrono::milliseconds kGraphLinger{2000};
 
   std::string frame_id_;
   Entity participant_;
@@ -283,6 +292,7 @@ RunResult run_dds_simulation(const Scenario& scenario, dds_domainid_t domain,
     if (progress) progress(sim.time_s(), cfg.loop.duration_s);
   }
   if (latency != nullptr) latency->decode_ms = dds.decode_ms;
+  dds.leave();
   return sim.result();
 }
 

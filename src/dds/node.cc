@@ -227,6 +227,7 @@ void PlannerNode::Impl::run() {
         wake > now ? std::chrono::duration_cast<std::chrono::nanoseconds>(wake - now).count() : 0;
     check(dds_waitset_wait(waitset.get(), nullptr, 0, timeout), "dds_waitset_wait");
     if (stop.load() || Clock::now() >= end) break;
+    graph->publish_to_new_readers();
     drain();
     if (ego_pending) {
       const bool synced = objects && visibility && objects->time_s >= ego->time_s - 1e-9 &&

@@ -155,7 +155,25 @@ RosGraphNode::RosGraphNode(dds_entity_t participant, const RosNodeIdentity& iden
 void RosGraphNode::add_reader(dds_entity_t entity) { readers_.push_back(guid_of(entity)); }
 void RosGraphNode::add_writer(dds_entity_t entity) { writers_.push_back(guid_of(entity)); }
 
+namespace {
+
+uint32_t matched_readers_ever(dds_entity_t writer) {
+  dds_publication_matched_status_t st{};
+  check(dds_get_publication_matched_status(writer, &st),
+        "dds_get_publication_matched_status(ros_discovery_info)");
+  return st.total_count;
+}
+
+}  // namespace
+
+bool RosGraphNode::publish_to_new_readers() {
+  if (matched_readers_ever(writer_.get()) == readers_published_to_) return false;
+  publish();
+  return true;
+}
+
 void RosGraphNode::publish() {
+  readers_published_to_ = matched_readers_ever(writer_.get());
   const dds_guid_t gid = guid_of(participant_);
   if (layout_ == RosGraphLayout::kHumble) {
     write_info<HumbleInfo>(writer_.get(), humble_descriptor(), gid, name_, ns_, readers_, writers_);
@@ -163,6 +181,10 @@ void RosGraphNode::publish() {
     write_info<JazzyInfo>(writer_.get(), participant_entities_info_descriptor(layout_), gid, name_,
                           ns_, readers_, writers_);
   }
+}
+
+bool RosGraphNode::wait_for_acks(std::chrono::milliseconds timeout) {
+  return dds_wait_for_acks(writer_.get(), DDS_MSECS(timeout.count())) == DDS_RETCODE_OK;
 }
 
 std::vector<uint8_t> RosGraphNode::gid(dds_entity_t entity, RosGraphLayout layout) {

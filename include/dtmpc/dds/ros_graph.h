@@ -15,6 +15,7 @@
 // Humble, 16 from Iron on. The type name is the same and no type information travels, so each
 // side decodes the other's samples wrongly: publish the layout of the distribution on the domain.
 
+#include <chrono>
 #include <cstdint>
 #include <string>
 #include <vector>
@@ -73,6 +74,18 @@ class RosGraphNode {
   /// Call once the endpoints exist, and again after adding more.
   void publish();
 
+  /// Publishes again when a reader of ros_discovery_info has matched since the last publication
+  /// (a ROS 2 tool started after this process); returns whether it did. Such a reader is owed the
+  /// last sample as transient-local history, which Fast DDS 2.9 readers do not always receive
+  /// from a Cyclone writer; a live sample they do. Cheap: one status read. Call it from the
+  /// process's loop.
+  bool publish_to_new_readers();
+
+  /// Waits up to `timeout` until every reader matched so far has acknowledged the published
+  /// graph (dds_wait_for_acks); false when one has not. A short-lived process (dtmpc sim --dds)
+  /// calls it before it leaves, so a ROS 2 tool that matched it has learnt its node by then.
+  bool wait_for_acks(std::chrono::milliseconds timeout);
+
   /// The gid of `entity` as rmw puts it on the wire in `layout` (the DDS GUID, zero-padded).
   static std::vector<uint8_t> gid(dds_entity_t entity, RosGraphLayout layout);
 
@@ -82,6 +95,7 @@ class RosGraphNode {
   RosGraphLayout layout_;
   std::vector<dds_guid_t> readers_, writers_;
   Entity topic_, writer_;
+  uint32_t readers_published_to_ = 0;  ///< total_count of matched readers at the last publish()
 };
 
 }  // namespace dtmpc::dds

@@ -31,6 +31,15 @@
           </locator>
         </defaultUnicastLocatorList>
         <builtin>
+          <!-- Announced every 0.2 s (the default is 3 s): a participant that joins after the
+               first announcements, such as the short-lived dtmpc sim, learns this one within
+               its life. -->
+          <discovery_config>
+            <leaseAnnouncement>
+              <sec>0</sec>
+              <nanosec>200000000</nanosec>
+            </leaseAnnouncement>
+          </discovery_config>
           <metatrafficUnicastLocatorList>
             <locator>
               <udpv4>

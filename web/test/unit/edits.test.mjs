@@ -60,7 +60,7 @@ test('the draft\'s handles stand where the agents are now, and a drop lands the 
   const d = new ScenarioDraft();
   d.load('straight', {
     document: { ego: { route: 'road', s_m: 10 }, agents: [{ id: 'car', route: 'road', s_m: 40, speed_mps: 5 }, { id: 'box', route: 'road', s_m: 90 }] },
-    effective: { world: { routes: [{ id: 'road', centerline: [[0, 0], [200, 0]] }] } },
+    effective: { world: { routes: [{ id: 'road', centerline_m: [[0, 0], [200, 0]] }] } },
   });
   const kinds = [];
   d.on((c) => kinds.push(c.kind));
