@@ -1,5 +1,5 @@
-// CommonRoad -> dtmpc scenario (commonroad/import.h): the mapping of the
-// issue on the samples and on small documents.
+// CommonRoad -> dtmpc scenario (commonroad/import.h): the mapping of
+// docs/commonroad.md on the samples and on small documents.
 
 #include "dtmpc/commonroad/import.h"
 

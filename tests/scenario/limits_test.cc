@@ -86,7 +86,7 @@ TEST_F(Limits, ConfigValuesBeyondALimitAreRefusedWithTheLimitAndItsReason) {
   }
 }
 
-TEST_F(Limits, TheIssueExamplesAreRefused) {
+TEST_F(Limits, AHugeDurationAndHorizonAreRefusedWithTheirLimit) {
   json doc = minimal_scenario();
   doc["duration_s"] = 1e12;
   const ScenarioError d = override_error("sensor.seed=1", doc);

@@ -680,8 +680,8 @@ TEST_F(ReadJsonFile, SyntaxErrorsGiveLineAndColumn) {
 }
 
 TEST_F(ReadJsonFile, BinaryFilesAreNamedAsNotText) {
-  // Binary garbage starting with a NUL byte used to be reported as
-  // "unexpected end of input" at line 1, column 1.
+  // Binary garbage starting with a NUL byte is named as not text, not
+  // reported as "unexpected end of input" at line 1, column 1.
   const std::string garbage(
       "\0\x7f"
       "ELF\x02\x01\xff\xfe",
@@ -749,7 +749,7 @@ TEST_F(LoadScenario, ByPathWithTheDefaultsNextToIt) {
 }
 
 TEST_F(LoadScenario, WithoutDefaultsBesideItTheBuiltInDefaultsApply) {
-  // A scenario in a user's own folder used to need a defaults.json beside it.
+  // A scenario in a user's own folder needs no defaults.json beside it.
   std::filesystem::remove(path("defaults.json"));
   json doc = minimal_scenario();
   doc["config"] = {{"costs", {{"drive", {{"weight", 2.5}}}}}};

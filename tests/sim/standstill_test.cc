@@ -102,7 +102,7 @@ TEST(Standstill, TheCorridorWidensOnlyToContainTheBrakingRollout) {
 }
 
 TEST(Standstill, FollowDriveSeedsThatParkedOutsideTheCorridorReplanFeasibly) {
-  // The seeds, one at a time, with a budget large enough for Ipopt
+  // Seeds 11, 12 and 13, one at a time, with a budget large enough for Ipopt
   // to decide (in the deterministic mode: 2 s stand for max_iterations).
   for (const char* seed : {"11", "12", "13"}) {
     SCOPED_TRACE(std::string("sensor.seed=") + seed);

@@ -1,7 +1,7 @@
 // The visible free distance of the simulated sensor (sim/sensor.h): its
 // walk is bounded by the route it walks, not by the sensor range, so any
-// finite range ends quickly (1e308 used to hang inside visible_distance; the
-// loader now also caps sensor.range_m at 10000 m, but the walk itself must
+// finite range ends quickly (a walk bounded by the range would hang at 1e308;
+// the loader also caps sensor.range_m at 10000 m, but the walk itself must
 // not depend on that).
 
 #include <gtest/gtest.h>

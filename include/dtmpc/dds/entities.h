@@ -3,8 +3,8 @@
 // return code checked (a failure throws DdsError carrying dds_strretcode's text). Deleting an
 // entity deletes its children (dds_delete), so a Participant owns everything created in it.
 //
-// Topic names follow ROS 2 (shared/ROS2-INTEROP.md): the ROS topic "/dtmpc/plan" is the DDS topic
-// "rt/dtmpc/plan" (ros_topic()); type names come from the idlc descriptors
+// Topic names follow ROS 2 (docs/ros2.md, "Topics and types"): the ROS topic "/dtmpc/plan" is
+// the DDS topic "rt/dtmpc/plan" (ros_topic()); type names come from the idlc descriptors
 // ("dtmpc_msgs::msg::dds_::Plan_"), and every endpoint carries its type's hash as rmw does.
 
 #include <cstdint>

@@ -1,6 +1,6 @@
 #pragma once
 // ROS 2 message definitions (.msg) to DDS IDL, the way rmw_cyclonedds_cpp puts them on the wire
-// (shared/ROS2-INTEROP.md): the type pkg/msg/Name becomes the struct pkg::msg::dds_::Name_, every
+// (docs/ros2.md): the type pkg/msg/Name becomes the struct pkg::msg::dds_::Name_, every
 // field keeps its order and maps to the IDL type of the same size, constants go into a module
 // Name_Constants beside the struct. dtmpc's build generates its IDL from the .msg files with this
 // (dtmpc_msg2idl), so the ROS 2 package src/dds/dtmpc_msgs and the types dtmpc compiles cannot

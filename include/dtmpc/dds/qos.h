@@ -1,7 +1,7 @@
 #pragma once
 // The QoS of dtmpc's endpoints, in one place (docs/ros2.md lists them per topic). Mirrored
-// explicitly from rclcpp so that ROS 2 publishers and subscribers match dtmpc's
-// (shared/ROS2-INTEROP.md), every one with data representation XCDR1 (what rmw_cyclonedds_cpp
+// explicitly from rclcpp so that ROS 2 publishers and subscribers match dtmpc's,
+// every one with data representation XCDR1 (what rmw_cyclonedds_cpp
 // and rmw_fastrtps_cpp put on the wire):
 //   - ros_qos(): rclcpp's default, RELIABLE, VOLATILE, KEEP_LAST 10 — the outputs, and the inputs
 //     that are commands rather than measurements (weights override);

@@ -1,5 +1,5 @@
-// The paper's equations behind every drawn element (labels of
-// decision-theoretic-mpc.tex; the code side is the equation map in
+// The paper's equations behind every drawn element (labels of the paper's
+// LaTeX source; the code side is the equation map in
 // docs/results.md section 6). Teaching mode shows `label`, `name` and `formula`
 // with the element's value.
 export const EQUATIONS = {
