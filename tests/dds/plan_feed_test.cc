@@ -229,7 +229,7 @@ TEST(PlanFeed, AFeedThatJoinsAfterAReplansInputsStillShowsItsPerception) {
            visibility.matched_reliable() == 1;
   }));
   OwnedSample<msg::Plan> m;
-  encode(run.steps[0], 0, nx, run.config, kDefaultFrameId, m.get());
+  encode(run.steps[0], run.records[0], nx, kDefaultFrameId, m.get());
   writer.write(*m);
   ASSERT_TRUE(testing::wait_for([&] {
     std::lock_guard<std::mutex> lock(mutex);
