@@ -35,11 +35,12 @@
 #include <nlohmann/json.hpp>
 
 #include "dtmpc/dds/entities.h"
-#include "dtmpc/runlog/run_log.h"
 #include "dtmpc/planner/command_queue.h"
 #include "dtmpc/planner/decision.h"
 #include "dtmpc/planner/planner.h"
+#include "dtmpc/planner/replan_record.h"
 #include "dtmpc/planner/weight_override.h"
+#include "dtmpc/runlog/run_log.h"
 #include "dtmpc/scenario/scenario_loader.h"
 #include "dtmpc/sim/sensor.h"
 #include "dtmpc/sim/world.h"
@@ -529,7 +530,8 @@ TEST(FastDdsInterop, PlansPathsMarkersDiagnosticsAndGraphToFastDdsAndOdometryObj
   EXPECT_NEAR(p0["ego_measured"][2].get<double>(), e0["psi_rad"].get<double>(), 1e-12);
   EXPECT_EQ(p0["ego_measured"][3], e0["v_mps"]);
   const PlannerStep reference = fresh_replan(scenario, perception0);
-  const json ref = plan_record_to_json(reference, 0, scenario.config);
+  const json ref = plan_record_to_json(reference, make_replan_record(reference, 0, scenario.config),
+                                       scenario.config);
   for (const char* key : {"accepted", "ego_measured", "pinned_inputs", "weights", "decision"}) {
     expect_close(p0[key], ref[key], key);
   }
