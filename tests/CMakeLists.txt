@@ -34,7 +34,7 @@ add_custom_target(dtmpc_sample_run ALL DEPENDS ${DTMPC_SAMPLE_RUN})
 find_program(DTMPC_PYTHON3 python3 PATHS /usr/bin NO_DEFAULT_PATH REQUIRED)
 
 # One directory per area, mirroring include/dtmpc/<area>/.
-foreach(area IN ITEMS deps uncertainty safety costs route vehicle ocp solvers environment planner sim scenario commonroad campaign eval io runlog cli plot results dds layering server)
+foreach(area IN ITEMS deps core uncertainty safety costs route vehicle ocp solvers environment planner sim scenario commonroad campaign eval io runlog cli plot results dds layering server style)
   if(EXISTS ${CMAKE_CURRENT_SOURCE_DIR}/${area}/CMakeLists.txt)
     add_subdirectory(${area})
   endif()

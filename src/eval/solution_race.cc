@@ -6,10 +6,10 @@
 #include <stdexcept>
 
 #include "dtmpc/core/percentile.h"
-#include "dtmpc/runlog/run_log.h"
 #include "dtmpc/ocp/plan_distance.h"
 #include "dtmpc/planner/replan_deadline.h"
 #include "dtmpc/planner/replan_record.h"
+#include "dtmpc/runlog/run_log.h"
 #include "dtmpc/solvers/backend_registry.h"
 
 namespace dtmpc {

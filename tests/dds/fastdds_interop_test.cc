@@ -35,11 +35,11 @@
 #include <nlohmann/json.hpp>
 
 #include "dtmpc/dds/entities.h"
-#include "dtmpc/runlog/run_log.h"
 #include "dtmpc/planner/command_queue.h"
 #include "dtmpc/planner/decision.h"
 #include "dtmpc/planner/planner.h"
 #include "dtmpc/planner/weight_override.h"
+#include "dtmpc/runlog/run_log.h"
 #include "dtmpc/scenario/scenario_loader.h"
 #include "dtmpc/sim/sensor.h"
 #include "dtmpc/sim/world.h"

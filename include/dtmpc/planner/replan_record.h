@@ -1,7 +1,7 @@
 #pragma once
 // The replan record: what every serialized form of one replan — the run log's step record and
-// the dashboard's SSE `replan` event (runlog/run_log.h), dtmpc_msgs/Plan (dds/adapter.h) and the ROS
-// views (dds/ros_views.h) — derives from a PlannerStep, computed once by make_replan_record():
+// the dashboard's SSE `replan` event (runlog/run_log.h), dtmpc_msgs/Plan (dds/adapter.h) and the
+// ROS views (dds/ros_views.h) — derives from a PlannerStep, computed once by make_replan_record():
 // the verdict of the shared evaluator, the predicted objects' projected standard deviations and
 // occupancy ellipses, and g_crc per support point. The serializers write these fields and the
 // PlannerStep's own fields as they are; a receiver of a Plan reads them from the wire (they
