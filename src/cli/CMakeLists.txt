@@ -8,10 +8,7 @@ dtmpc_area_library(cli
   campaign.cc
   commonroad_benchmark.cc
   compare.cc
-  compare_json.cc
   compare_request.cc
-  compare_run.cc
-  compare_tables.cc
   dds_options.cc
   import_commonroad.cc
   node.cc
@@ -25,9 +22,9 @@ dtmpc_area_library(cli
   sweep.cc
 )
 target_link_libraries(dtmpc_cli
-  PRIVATE dtmpc_campaign dtmpc_commonroad dtmpc_core dtmpc_dds dtmpc_environment dtmpc_eval
-          dtmpc_io dtmpc_ocp dtmpc_planner dtmpc_plot dtmpc_results dtmpc_route dtmpc_runlog
-          dtmpc_scenario dtmpc_server dtmpc_sim dtmpc_solvers CycloneDDS::ddsc)
+  PRIVATE dtmpc_campaign dtmpc_commonroad dtmpc_core dtmpc_dds dtmpc_eval dtmpc_io dtmpc_plot
+          dtmpc_results dtmpc_runlog dtmpc_scenario dtmpc_server dtmpc_sim dtmpc_solvers
+          CycloneDDS::ddsc)
 # The built page that `dtmpc serve` offers unless --web-dir says otherwise.
 set(DTMPC_WEB_DIST_DIR "${PROJECT_SOURCE_DIR}/web/dist" CACHE PATH
     "Directory of the built dashboard page served by dtmpc serve")

@@ -1,18 +1,19 @@
-// dtmpc compare — the solver backends on one scenario, in four steps:
-// read the command line (compare_request.h), solve single instances of the
-// first replan and closed loops (compare_run.h), print Markdown tables
-// (compare_tables.h) and write the JSON record (compare_json.h).
+// dtmpc compare — the solver backends on one scenario (dtmpc/eval/compare.h): read the command
+// line (compare_request.h), run the comparison, print its Markdown tables and write its JSON
+// record.
+
+#include "dtmpc/eval/compare.h"
 
 #include <iostream>
 
+#include "dtmpc/eval/compare_json.h"
+#include "dtmpc/eval/compare_tables.h"
 #include "dtmpc/io/atomic_file.h"
 
 #include "args.h"
+#include "build_info.h"
 #include "commands.h"
-#include "compare_json.h"
 #include "compare_request.h"
-#include "compare_run.h"
-#include "compare_tables.h"
 
 namespace dtmpc::cli {
 
@@ -38,7 +39,8 @@ int compare_command(int argc, char** argv, int first) {
   std::cout << compare_tables_markdown(request, results);
 
   if (request.json_path) {
-    write_file_atomically(*request.json_path, compare_to_json(request, results).dump(1) + "\n");
+    write_file_atomically(*request.json_path,
+                          compare_to_json(request, results, program_build_info()).dump(1) + "\n");
     std::cout << "\nresults written to " << *request.json_path << "\n";
   }
   return 0;

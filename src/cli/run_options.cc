@@ -28,12 +28,17 @@ void add_run_options(ArgParser& p) {
              "scenarios/defaults.json)");
 }
 
-Scenario load_configured_scenario(const ArgParser& p, const std::string& fallback) {
+std::vector<std::string> run_option_overrides(const ArgParser& p) {
   std::vector<std::string> overrides = p.all("set");
   if (auto v = p.maybe("planner")) overrides.push_back("loop.planner=\"" + *v + "\"");
   if (auto v = p.maybe("model")) overrides.push_back("loop.planner_model=\"" + *v + "\"");
   if (auto v = p.maybe("sim-model")) overrides.push_back("loop.sim_model=\"" + *v + "\"");
   if (auto v = p.maybe("solver")) overrides.push_back("loop.solver=\"" + *v + "\"");
+  return overrides;
+}
+
+Scenario load_configured_scenario(const ArgParser& p, const std::string& fallback) {
+  const std::vector<std::string> overrides = run_option_overrides(p);
   const std::string name = p.maybe("SCENARIO").value_or(fallback);
   // The CommonRoad options are read (and checked) only for a CommonRoad file.
   if (!commonroad::is_commonroad_file(name)) return commonroad::load_any_scenario(name, overrides);

@@ -4,6 +4,7 @@
 
 #include <ostream>
 #include <string>
+#include <vector>
 
 #include "dtmpc/commonroad/import.h"
 #include "dtmpc/scenario/scenario.h"
@@ -18,6 +19,9 @@ void add_run_options(ArgParser& p);
 /// CommonRoad file is imported (commonroad::ImportOptions).
 void add_commonroad_options(ArgParser& p);
 commonroad::ImportOptions commonroad_import_options(const ArgParser& p);
+/// The --set overrides, then the --planner/--model/--sim-model/--solver shortcuts as overrides
+/// (later ones win).
+std::vector<std::string> run_option_overrides(const ArgParser& p);
 /// Loads the scenario named by the positional SCENARIO (or `fallback`) with
 /// --set overrides and the --planner/--model/--solver shortcuts applied. A
 /// CommonRoad file (.xml) is imported with the options of

@@ -57,7 +57,9 @@ nlohmann::json parse_body(const httplib::Request& req);
 
 /// 422 naming `pointer` (a JSON pointer into the request body).
 ApiError field_error(const std::string& pointer, const std::string& message);
-/// Throws field_error unless `body` is an object whose keys are all in `accepted`.
+/// Throws field_error unless `body` is an object whose keys are all in `accepted` (or
+/// "$comment"): the strict JSON key check of io/strict_json.h (internal::check_keys), with the
+/// pointer of the first unknown key, the closest accepted key and the accepted ones.
 void check_body_keys(const nlohmann::json& body, const std::vector<std::string>& accepted);
 
 /// Registers every /api/ route, then the static file catch-all.

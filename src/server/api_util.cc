@@ -1,4 +1,4 @@
-#include <algorithm>
+#include "dtmpc/io/strict_json.h"
 
 #include "api.h"
 
@@ -32,13 +32,10 @@ ApiError field_error(const std::string& pointer, const std::string& message) {
 }
 
 void check_body_keys(const nlohmann::json& body, const std::vector<std::string>& accepted) {
-  if (!body.is_object()) throw field_error("", "expected a JSON object");
-  for (const auto& [key, value] : body.items()) {
-    if (std::find(accepted.begin(), accepted.end(), key) == accepted.end()) {
-      std::string list;
-      for (const std::string& a : accepted) list += (list.empty() ? "" : ", ") + a;
-      throw field_error("/" + key, "unknown key (accepted keys: " + list + ")");
-    }
+  try {
+    dtmpc::internal::check_keys(body, "request body", "", accepted);
+  } catch (const JsonError& e) {
+    throw field_error(e.path, e.reason);
   }
 }
 

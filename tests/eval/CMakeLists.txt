@@ -12,3 +12,9 @@ add_dependencies(commonroad_benchmark_test dtmpc)
 
 # The backend race (eval/solution_race.h): closed loops on scenarios/, seconds each.
 dtmpc_test(eval_solution_race_test solution_race_test.cc)
+
+# The seed sweep, the sensitivity study and the backend comparison (eval/sweep.h,
+# eval/sensitivity.h, eval/compare.h): their numbers on made-up runs, and short closed loops on
+# scenarios/ in the iterations budget mode, seconds each.
+dtmpc_test(eval_studies_test compare_test.cc sensitivity_test.cc sweep_test.cc)
+target_link_libraries(eval_studies_test PRIVATE dtmpc_io dtmpc_ocp dtmpc_route)

@@ -360,6 +360,12 @@ TEST_F(ServerApiTest, AnEditAppliesFromTheCurrentInstantAndABadOneChangesNothing
   EXPECT_EQ(error_at(r).at("pointer"), "/document/agents/0/width_m");
   r = edit({{"document", box_document()}, {"undo", true}});
   EXPECT_EQ(r->status, 422) << r->body;
+  // A misspelt key of the request body: the strict JSON key check, naming and correcting it.
+  r = edit({{"patc", nlohmann::json::array()}});
+  ASSERT_EQ(r->status, 422) << r->body;
+  EXPECT_EQ(error_at(r).at("pointer"), "/patc");
+  EXPECT_EQ(error_at(r).at("message"),
+            "unknown key \"patc\" (did you mean \"patch\"?); accepted keys: document, patch, undo");
   r = edit({{"undo", true}});
   EXPECT_EQ(r->status, 409) << r->body;
   EXPECT_EQ(post_json(*server_, "/api/runs/99999/edit", {{"undo", true}})->status, 404);

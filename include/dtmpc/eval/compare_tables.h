@@ -1,13 +1,12 @@
 #pragma once
-// dtmpc compare, step 3: the results as Markdown tables (plot::Table) for
-// stdout and docs/solvers.md. Non-finite numbers print "n/a".
+// The backend comparison's results (eval/compare.h) as Markdown tables (plot::Table), for
+// `dtmpc compare` and docs/solvers.md. Non-finite numbers print "n/a".
 
 #include <string>
 
-#include "compare_request.h"
-#include "compare_run.h"
+#include "dtmpc/eval/compare.h"
 
-namespace dtmpc::cli {
+namespace dtmpc {
 
 /// Single instances: one row per (N, backend) with the backend's status,
 /// time and iterations and the evaluator's cost, violation, chance margin
@@ -22,4 +21,4 @@ std::string loop_table(const CompareRequest& request, const CompareResults& resu
 /// The three tables, each under a one-line caption.
 std::string compare_tables_markdown(const CompareRequest& request, const CompareResults& results);
 
-}  // namespace dtmpc::cli
+}  // namespace dtmpc

@@ -1,6 +1,6 @@
-// dtmpc compare: Markdown tables of the results (compare_tables.h).
+// The backend comparison's Markdown tables (dtmpc/eval/compare_tables.h).
 
-#include "compare_tables.h"
+#include "dtmpc/eval/compare_tables.h"
 
 #include <cmath>
 #include <iomanip>
@@ -9,7 +9,7 @@
 #include "dtmpc/plot/format.h"
 #include "dtmpc/plot/table.h"
 
-namespace dtmpc::cli {
+namespace dtmpc {
 namespace {
 
 std::string fmt(double v, int decimals) {
@@ -112,4 +112,4 @@ std::string compare_tables_markdown(const CompareRequest& request, const Compare
   return out;
 }
 
-}  // namespace dtmpc::cli
+}  // namespace dtmpc

@@ -1,29 +1,23 @@
-// dtmpc compare: the single-instance and closed-loop solves (compare_run.h).
+// The backend comparison: the single-instance and closed-loop solves (dtmpc/eval/compare.h).
 
-#include "compare_run.h"
+#include "dtmpc/eval/compare.h"
 
 #include <algorithm>
 #include <chrono>
 #include <cmath>
 #include <cstdio>
 
+#include "dtmpc/core/percentile.h"
 #include "dtmpc/environment/perception.h"
 #include "dtmpc/sim/closed_loop.h"
 #include "dtmpc/sim/sensor.h"
 #include "dtmpc/sim/world.h"
 #include "dtmpc/solvers/backend_registry.h"
 
-namespace dtmpc::cli {
+namespace dtmpc {
 namespace {
 
 constexpr double kInf = std::numeric_limits<double>::infinity();
-
-double median(std::vector<double> v) {
-  if (v.empty()) return 0.0;
-  std::sort(v.begin(), v.end());
-  const size_t n = v.size();
-  return n % 2 ? v[n / 2] : 0.5 * (v[n / 2 - 1] + v[n / 2]);
-}
 
 /// log(b / a) / log(N_b / N_a), or inf when it is undefined.
 double exponent(double a, double b, int na, int nb) {
@@ -159,4 +153,4 @@ CompareResults run_comparison(const CompareRequest& request) {
   return results;
 }
 
-}  // namespace dtmpc::cli
+}  // namespace dtmpc

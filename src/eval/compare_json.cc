@@ -1,13 +1,11 @@
-// dtmpc compare: the JSON record of a comparison (compare_json.h).
+// The backend comparison's JSON record (dtmpc/eval/compare_json.h).
 
-#include "compare_json.h"
+#include "dtmpc/eval/compare_json.h"
 
 #include <cmath>
 #include <string>
 
-#include "build_info.h"
-
-namespace dtmpc::cli {
+namespace dtmpc {
 namespace {
 
 using nlohmann::json;
@@ -109,7 +107,8 @@ json array_of(const std::vector<T>& items, F to_json) {
 
 }  // namespace
 
-json compare_to_json(const CompareRequest& request, const CompareResults& results) {
+json compare_to_json(const CompareRequest& request, const CompareResults& results,
+                     const std::string& build) {
   const RunConfig& cfg = request.scenario.config;
   json doc;
   doc["command"] = request.command_line;
@@ -120,11 +119,11 @@ json compare_to_json(const CompareRequest& request, const CompareResults& result
   doc["time_budget_s"] = cfg.solver.time_budget_s;
   doc["instance_budget_s"] = request.instance_budget_s;
   doc["tolerance"] = request.tolerance;
-  doc["build"] = program_build_info();
+  doc["build"] = build;
   doc["instances"] = array_of(results.instances, instance_json);
   doc["growth"] = array_of(results.growth, growth_json);
   doc["closed_loop"] = array_of(results.loops, loop_json);
   return doc;
 }
 
-}  // namespace dtmpc::cli
+}  // namespace dtmpc

@@ -1,20 +1,44 @@
 #pragma once
-// dtmpc compare, step 2: the solves. Single instances of the first replan
-// (the same OcpProblem and cold initial guess for every backend) and
-// closed-loop runs, every answer judged by the shared evaluator
-// (evaluate_plan), never by a backend's own report. Progress goes to stderr:
-// a full comparison takes minutes.
+// The backend comparison (`dtmpc compare`): the solver backends on one scenario. Single
+// instances of the first replan (the same OcpProblem and cold initial guess for every backend,
+// also for several horizons N, with a generous time budget) and closed-loop runs with the
+// configured budget, every answer judged by the shared evaluator (evaluate_plan), never by a
+// backend's own report. A run is safe when it has no collision and every accepted plan violates
+// no constraint by more than the tolerance. Progress goes to stderr: a full comparison takes
+// minutes. The results as tables: eval/compare_tables.h; as JSON: eval/compare_json.h.
 
 #include <limits>
+#include <optional>
 #include <string>
 #include <vector>
 
 #include "dtmpc/planner/planner.h"
+#include "dtmpc/scenario/scenario.h"
 #include "dtmpc/sim/closed_loop.h"
 
-#include "compare_request.h"
+namespace dtmpc {
 
-namespace dtmpc::cli {
+/// What a comparison solves (read from the command line by `dtmpc compare`, which checks every
+/// field before minutes of solving).
+struct CompareRequest {
+  /// The configured scenario (overrides applied, the closed-loop duration as
+  /// loop.duration_s).
+  Scenario scenario;
+  /// Registered and available backends (solvers/backend_registry.h), in the
+  /// order given.
+  std::vector<std::string> backends;
+  /// Single-instance horizons N, ascending and distinct, each a valid
+  /// ocp.num_steps.
+  std::vector<int> horizons;
+  double instance_budget_s = 10.0;  ///< time budget of each single-instance solve [s]
+  /// Violation above which an accepted closed-loop plan makes the run unsafe
+  /// (evaluator units, as solver.constraint_tolerance).
+  double tolerance = 0.0;
+  bool closed_loop = true;
+  /// Where the JSON record goes (its directory exists), if anywhere.
+  std::optional<std::string> json_path;
+  std::string command_line;  ///< argv joined by spaces, for the JSON record
+};
 
 /// One backend's solve of the first replan at one horizon.
 struct InstanceResult {
@@ -82,4 +106,4 @@ LoopResult run_compare_loop(const Scenario& scenario, const std::string& backend
 /// Every solve of `request`, with progress on stderr.
 CompareResults run_comparison(const CompareRequest& request);
 
-}  // namespace dtmpc::cli
+}  // namespace dtmpc

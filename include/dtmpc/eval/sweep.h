@@ -1,0 +1,76 @@
+#pragma once
+// The seed sweep (`dtmpc sweep`): the same scenarios over many measurement-noise seeds
+// (sensor.seed), one closed-loop run at a time, with counts of the replans that failed and why
+// (infeasible, at or near standstill, stopped at the budget, too late, otherwise) and a check
+// that the plans of the moving vehicle meet the configured contouring bounds on the hard rows.
+
+#include <functional>
+#include <string>
+#include <vector>
+
+#include <nlohmann/json.hpp>
+
+#include "dtmpc/scenario/scenario.h"
+#include "dtmpc/sim/closed_loop.h"
+
+namespace dtmpc {
+
+/// Hard contouring rows start after support point 2k + this (the soft rows right after the
+/// safety rows: internal::kSoftContouringStagesAfterSafety of src/ocp/ocp_builder_impl.h).
+inline constexpr int kSweepSoftContouringStagesAfterSafety = 5;
+
+/// What the sweep counts, for one run or summed over runs (add()).
+struct SweepCounts {
+  int runs = 0;
+  int replans = 0;
+  int infeasible = 0;                  ///< status infeasible
+  int infeasible_near_standstill = 0;  ///< of them at a measured speed < kNearStandstillMps
+  int time_limit = 0;                  ///< stopped at the budget
+  int late = 0;                        ///< finished after the deadline (wall-clock mode)
+  int other_failures = 0;              ///< not accepted for any other reason
+  int collisions = 0;
+  int moving_replans = 0;        ///< accepted replans at >= kNearStandstillMps
+  int moving_widened = 0;        ///< of them, those whose hard g_cnt bounds were widened
+  double moving_excess_m = 0.0;  ///< largest excess over the configured bounds, hard rows [m]
+
+  /// Sums the counts; moving_excess_m is the larger of the two.
+  void add(const SweepCounts& c);
+  int deadline_misses() const { return time_limit + late; }
+};
+
+/// Seeds from a list of seeds and ranges ("1-20", "3,5,11-13"): each seed >= 0, a range lo-hi
+/// with lo <= hi and at most 10000 apart, in the order given (duplicates kept). Throws
+/// std::invalid_argument (the message quotes `text`) on anything else or an empty list.
+std::vector<int> parse_seed_list(const std::string& text);
+
+/// The counts of one closed-loop run of `scenario` (its route gives the contouring errors).
+SweepCounts count_sweep_run(const RunResult& run, const Scenario& scenario);
+
+/// {runs, replans, infeasible, infeasible_near_standstill, time_limit, late, deadline_misses,
+///  other_failures, collisions, moving_replans, moving_widened, moving_max_excess_m}.
+nlohmann::json sweep_counts_json(const SweepCounts& c);
+
+/// The Markdown table of `dtmpc sweep`: a header, one row per scenario, the row "all" with
+/// `total`, and the legend paragraph after a blank line.
+std::string sweep_table_markdown(const std::vector<std::string>& scenarios,
+                                 const std::vector<SweepCounts>& per_scenario,
+                                 const SweepCounts& total);
+
+struct SweepResult {
+  std::vector<SweepCounts> per_scenario;  ///< in the order of the scenarios
+  SweepCounts total;
+  /// {seeds, overrides, runs: [counts + scenario + seed], totals: {<scenario>: counts, all}}.
+  nlohmann::json json;
+};
+
+/// After each run: runs done of all, the scenario, the seed and its counts.
+using SweepProgress = std::function<void(int done, int total, const std::string& scenario, int seed,
+                                         const SweepCounts& counts)>;
+
+/// Runs every scenario (name or path, commonroad::load_any_scenario) with every seed: the
+/// overrides, then sensor.seed=<seed>. Throws the loader's error for a scenario or override.
+SweepResult run_sweep(const std::vector<std::string>& scenarios, const std::vector<int>& seeds,
+                      const std::vector<std::string>& overrides,
+                      const SweepProgress& progress = {});
+
+}  // namespace dtmpc

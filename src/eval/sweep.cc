@@ -1,0 +1,186 @@
+// The seed sweep (dtmpc/eval/sweep.h).
+
+#include "dtmpc/eval/sweep.h"
+
+#include <algorithm>
+#include <cmath>
+#include <cstdio>
+#include <sstream>
+#include <stdexcept>
+
+#include "dtmpc/commonroad/import.h"
+#include "dtmpc/ocp/ocp_problem.h"
+#include "dtmpc/ocp/scene.h"
+#include "dtmpc/planner/braking_reference.h"
+#include "dtmpc/route/mpcc.h"
+
+namespace dtmpc {
+namespace {
+
+std::string row(const std::string& name, const SweepCounts& c) {
+  char line[256];
+  std::snprintf(
+      line, sizeof line,
+      "| %-30s | %4d | %7d | %10d | %12d | %10d | %4d | %14d | %10d | %10d | %11d | %9.3f |\n",
+      name.c_str(), c.runs, c.replans, c.infeasible, c.infeasible_near_standstill, c.time_limit,
+      c.late, c.deadline_misses(), c.other_failures, c.collisions, c.moving_widened,
+      c.moving_excess_m);
+  return line;
+}
+
+}  // namespace
+
+void SweepCounts::add(const SweepCounts& c) {
+  runs += c.runs;
+  replans += c.replans;
+  infeasible += c.infeasible;
+  infeasible_near_standstill += c.infeasible_near_standstill;
+  time_limit += c.time_limit;
+  late += c.late;
+  other_failures += c.other_failures;
+  collisions += c.collisions;
+  moving_replans += c.moving_replans;
+  moving_widened += c.moving_widened;
+  moving_excess_m = std::max(moving_excess_m, c.moving_excess_m);
+}
+
+std::vector<int> parse_seed_list(const std::string& text) {
+  std::vector<int> seeds;
+  std::stringstream list(text);
+  for (std::string item; std::getline(list, item, ',');) {
+    const std::size_t dash = item.find('-');
+    try {
+      const int lo = std::stoi(item.substr(0, dash));
+      const int hi = dash == std::string::npos ? lo : std::stoi(item.substr(dash + 1));
+      if (lo < 0 || hi < lo || hi - lo > 10000) throw std::invalid_argument("range");
+      for (int s = lo; s <= hi; ++s) seeds.push_back(s);
+    } catch (const std::exception&) {
+      throw std::invalid_argument("expected a list of seeds and ranges like 1-20,31, got \"" +
+                                  text + "\"");
+    }
+  }
+  if (seeds.empty()) throw std::invalid_argument("no seed given");
+  return seeds;
+}
+
+SweepCounts count_sweep_run(const RunResult& run, const Scenario& scenario) {
+  const OcpOptions& o = run.config.ocp;
+  const Route& route = *scenario.route(scenario.ego.route).route;
+  const int nx = mpcc_state_dim(run.config.loop.planner_model);
+  const int first_hard = 2 * o.pinned_steps + kSweepSoftContouringStagesAfterSafety + 1;
+  SweepCounts c;
+  c.runs = 1;
+  c.replans = run.summary.replans;
+  c.collisions = run.summary.collisions;
+  for (const PlannerStep& s : run.steps) {
+    const bool near_standstill = s.x0[StateIndex::kV] < kNearStandstillMps;
+    if (s.summary.status == SolveStatus::kInfeasible) {
+      ++c.infeasible;
+      if (near_standstill) ++c.infeasible_near_standstill;
+    }
+    if (s.summary.status == SolveStatus::kTimeLimit) {
+      ++c.time_limit;
+    } else if (s.deadline_missed) {
+      ++c.late;
+    } else if (!s.solved && s.summary.status != SolveStatus::kInfeasible) {
+      ++c.other_failures;
+    }
+    if (near_standstill || !s.solved) continue;
+    ++c.moving_replans;
+    bool widened = false;
+    for (int i = first_hard; i < static_cast<int>(s.scene.reference_contouring.size()); ++i) {
+      const auto& e = s.scene.reference_contouring[i];
+      widened =
+          widened ||
+          widened_contouring_bounds(o.corridor_half_width_m, e[0])[1] != o.corridor_half_width_m ||
+          widened_contouring_bounds(o.corridor_half_width_m, e[0])[0] != -o.corridor_half_width_m ||
+          widened_contouring_bounds(o.max_lag_m, e[1])[1] != o.max_lag_m ||
+          widened_contouring_bounds(o.max_lag_m, e[1])[0] != -o.max_lag_m;
+    }
+    if (widened) ++c.moving_widened;
+    for (int m = 0; m < s.plan.num_branches(); ++m) {
+      for (int i = first_hard; i <= s.plan.layout.num_steps; ++i) {
+        const double* x = s.plan.state(m, i);
+        const ContouringErrors<double> e = mpcc_errors(x[StateIndex::kX], x[StateIndex::kY],
+                                                       route.reference_point(x[StateIndex::s(nx)]));
+        c.moving_excess_m =
+            std::max({c.moving_excess_m, std::abs(e.e_lon) - o.corridor_half_width_m,
+                      std::abs(e.e_lat) - o.max_lag_m});
+      }
+    }
+  }
+  return c;
+}
+
+nlohmann::json sweep_counts_json(const SweepCounts& c) {
+  return {{"runs", c.runs},
+          {"replans", c.replans},
+          {"infeasible", c.infeasible},
+          {"infeasible_near_standstill", c.infeasible_near_standstill},
+          {"time_limit", c.time_limit},
+          {"late", c.late},
+          {"deadline_misses", c.deadline_misses()},
+          {"other_failures", c.other_failures},
+          {"collisions", c.collisions},
+          {"moving_replans", c.moving_replans},
+          {"moving_widened", c.moving_widened},
+          {"moving_max_excess_m", c.moving_excess_m}};
+}
+
+std::string sweep_table_markdown(const std::vector<std::string>& scenarios,
+                                 const std::vector<SweepCounts>& per_scenario,
+                                 const SweepCounts& total) {
+  if (scenarios.size() != per_scenario.size()) {
+    throw std::invalid_argument("sweep_table_markdown: one count per scenario expected");
+  }
+  std::string out =
+      "| scenario                       | runs | replans | infeasible | infeasible v<1 | time "
+      "limit | late | deadline misses | other fail | collisions | moving wide | excess m |\n"
+      "| :----------------------------- | ---: | ------: | ---------: | -----------: | "
+      "---------: | ---: | -------------: | ---------: | ---------: | ----------: | -------: |\n";
+  for (size_t k = 0; k < scenarios.size(); ++k) out += row(scenarios[k], per_scenario[k]);
+  out += row("all", total);
+  out +=
+      "\ninfeasible v<1: of them with a measured speed below 1 m/s; deadline misses = time "
+      "limit + late; moving wide: accepted replans at >= 1 m/s whose hard contouring bounds "
+      "were widened; excess m: the largest amount by which a planned state of those replans "
+      "exceeds the configured contouring bounds on the hard rows (0: within).\n";
+  return out;
+}
+
+SweepResult run_sweep(const std::vector<std::string>& scenarios, const std::vector<int>& seeds,
+                      const std::vector<std::string>& overrides, const SweepProgress& progress) {
+  // Every scenario loads before the first run starts: a typo fails at once.
+  for (const std::string& name : scenarios) commonroad::load_any_scenario(name, overrides);
+  SweepResult out;
+  out.json = {{"seeds", seeds}, {"overrides", overrides}, {"runs", nlohmann::json::array()}};
+  out.per_scenario.resize(scenarios.size());
+  const int n_runs = static_cast<int>(scenarios.size() * seeds.size());
+  int done = 0;
+  for (size_t k = 0; k < scenarios.size(); ++k) {
+    for (const int seed : seeds) {
+      std::vector<std::string> o = overrides;
+      o.push_back("sensor.seed=" + std::to_string(seed));
+      const Scenario scenario = commonroad::load_any_scenario(scenarios[k], o);
+      const RunResult run = run_closed_loop(scenario);
+      const SweepCounts c = count_sweep_run(run, scenario);
+      out.per_scenario[k].add(c);
+      nlohmann::json r = sweep_counts_json(c);
+      r["scenario"] = scenarios[k];
+      r["seed"] = seed;
+      out.json["runs"].push_back(r);
+      ++done;
+      if (progress) progress(done, n_runs, scenarios[k], seed, c);
+    }
+    out.total.add(out.per_scenario[k]);
+  }
+  nlohmann::json totals = nlohmann::json::object();
+  for (size_t k = 0; k < scenarios.size(); ++k) {
+    totals[scenarios[k]] = sweep_counts_json(out.per_scenario[k]);
+  }
+  totals["all"] = sweep_counts_json(out.total);
+  out.json["totals"] = totals;
+  return out;
+}
+
+}  // namespace dtmpc
