@@ -1,7 +1,7 @@
 #!/usr/bin/env bash
-# Proves the Docker recipe without a Docker engine: builds docker/Dockerfile,
-# unchanged, with Debian's podman and runs the main job and the test command
-# inside the built image. Slow (a full build and test run inside the image,
+# Proves the Docker recipe without a Docker engine: builds both stages of
+# docker/Dockerfile, unchanged, with Debian's podman, runs the main job in the
+# runtime image (the default target) and the test command in the build image. Slow (a full build and test run inside the image,
 # without ccache); not part of CI. From the repository root, as root:
 #
 #   bash docker/verify.sh              # everything, with wall times
@@ -13,14 +13,16 @@
 # `buildah run --isolation chroot` work where a plain `podman run` cannot
 # (machines that refuse setrlimit).
 #
-# With Docker instead: docker build -f docker/Dockerfile -t dtmpc . &&
-#   docker run --rm dtmpc dtmpc run && docker run --rm dtmpc bash scripts/test.sh
+# With Docker instead: docker build -f docker/Dockerfile --target build -t dtmpc:build . &&
+#   docker build -f docker/Dockerfile -t dtmpc . && docker run --rm dtmpc dtmpc run &&
+#   docker run --rm dtmpc:build bash scripts/test.sh
 set -euo pipefail
 cd "$(dirname "$0")/.."
 
 base_only=0
 [[ ${1:-} == --base-only ]] && base_only=1
-image=localhost/dtmpc:verify
+image=localhost/dtmpc:verify-build
+runtime_image=localhost/dtmpc:verify
 base=docker.io/library/debian:bookworm
 work=${DTMPC_VERIFY_DIR:-/var/tmp/dtmpc-verify}
 
@@ -62,18 +64,25 @@ mounts=()
 [[ -d $local_ca ]] && mounts=(--volume "$local_ca:$local_ca:ro")
 
 t1=$(seconds)
-podman build --isolation chroot "${mounts[@]}" -f docker/Dockerfile -t "$image" .
-report "podman build docker/Dockerfile" "ok" $(($(seconds) - t1))
-size=$(podman image inspect --format '{{.Size}}' "$image")
-report "image $image" "$((size / 1000000)) MB" 0
+podman build --isolation chroot "${mounts[@]}" -f docker/Dockerfile --target build -t "$image" .
+report "podman build --target build" "ok" $(($(seconds) - t1))
+t1=$(seconds)
+# The default target; its build stage is the one just built (the layer cache).
+podman build --isolation chroot "${mounts[@]}" -f docker/Dockerfile -t "$runtime_image" .
+report "podman build (runtime, default)" "ok" $(($(seconds) - t1))
+for i in "$image" "$runtime_image"; do
+  size=$(podman image inspect --format '{{.Size}}' "$i")
+  report "image $i" "$((size / 1000000)) MB" 0
+done
 
+runtime=$(buildah from "$runtime_image")
 container=$(buildah from "$image")
-trap 'buildah rm "$container" >/dev/null' EXIT
+trap 'buildah rm "$runtime" "$container" >/dev/null' EXIT
 t2=$(seconds)
-# The main job, headless: the closed-loop run of the default scenario. (The image's
-# default command serves the dashboard instead and runs until stopped.)
-buildah run --isolation chroot "${mounts[@]}" "$container" -- dtmpc run
-report "main job (dtmpc run)" "ok" $(($(seconds) - t2))
+# The main job, headless, in the runtime image: the closed-loop run of the default scenario.
+# (The image's default command serves the dashboard instead and runs until stopped.)
+buildah run --isolation chroot "${mounts[@]}" "$runtime" -- dtmpc run
+report "main job (dtmpc run, runtime)" "ok" $(($(seconds) - t2))
 
 t3=$(seconds)
 buildah run --isolation chroot "${mounts[@]}" "$container" -- bash scripts/test.sh

@@ -5,9 +5,20 @@
 #
 #   scripts/install-deps.sh            # build + test dependencies
 #   DTMPC_SKIP_BROWSER=1 scripts/...   # skip chromium (browser tests only)
+#   scripts/install-deps.sh --runtime  # only the shared libraries the dtmpc program loads (the
+#                                      # runtime stage of docker/Dockerfile)
 # The dashboard's npm packages (web/package-lock.json) are installed by the build
 # (`npm ci` in the CMake target dtmpc_web), not here.
 set -euo pipefail
+
+# The shared libraries of the built `dtmpc` program (readelf -d: its NEEDED entries) and nothing
+# else; apt adds what they depend on. Ceres is linked statically; its SuiteSparse and BLAS/LAPACK
+# (ATLAS, as libceres-dev pulls it in) are loaded at run time. The runtime stage of
+# docker/Dockerfile checks with ldd that nothing is missing.
+runtime_packages=(
+  coinor-libipopt1v5 libnlopt-cxx0 libcholmod3 libcxsparse3 libatlas3-base libgoogle-glog0v6
+  libddsc0debian libcpp-httplib0.11 libtinyxml2-9 libstdc++6
+)
 
 packages=(
   build-essential g++ cmake pkg-config git ca-certificates
@@ -32,6 +43,8 @@ packages=(
   # clang 14 with its sanitizer and libFuzzer runtimes (only a recommendation of clang, hence
   # named): the sanitize preset, scripts/sanitize.sh and scripts/fuzz.sh (docs/robustness.md).
   clang libclang-rt-14-dev
+  clang-format           # the style test of CTest (tests/style): clang-format --dry-run -Werror
+  clang-tidy             # scripts/tidy.sh (.clang-tidy)
 )
 # Dashboard front end (web/): Node.js >= 18 with npm runs `npm ci` and the web
 # build. A node/npm already on PATH (e.g. NodeSource's nodejs, which bundles npm)
@@ -43,6 +56,11 @@ command -v npm >/dev/null 2>&1 || packages+=(npm)
 if [ -z "${DTMPC_SKIP_BROWSER:-}" ]; then
   packages+=(chromium)
 fi
+case "${1:-}" in
+  "") ;;
+  --runtime) packages=("${runtime_packages[@]}") ;;
+  *) echo "usage: $0 [--runtime]" >&2; exit 2 ;;
+esac
 
 missing=()
 for p in "${packages[@]}"; do
