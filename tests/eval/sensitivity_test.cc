@@ -201,7 +201,8 @@ TEST(Sensitivity, ReportsTheCellsDoneSoFar) {
   EXPECT_EQ(j.at("runs")[1].at("seed"), 2);
   EXPECT_EQ(j.at("runs")[1].at("conventional").at("collisions"), 1);
   EXPECT_EQ(j.at("runs")[1].at("dt").at("max_decel_mps2"), 2.0);
-  EXPECT_EQ(partial.svg.rfind("<svg", 0), 0u);
+  EXPECT_NE(partial.svg.find("<svg"), std::string::npos);
+  EXPECT_NE(partial.svg.find("no difference"), std::string::npos);  // the zero line's label
 
   const SensitivityReport full = sensitivity_report(spec.scenarios[0], spec, {cell, cell}, "c");
   EXPECT_EQ(full.markdown.find("Partial"), std::string::npos);
