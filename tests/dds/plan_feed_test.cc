@@ -8,6 +8,7 @@
 #include "dtmpc/dds/plan_feed.h"
 
 #include <chrono>
+#include <cmath>
 #include <mutex>
 #include <thread>
 #include <vector>
@@ -132,8 +133,23 @@ TEST(PlanFeed, ForwardsTheInProcessRecordOfEveryPlanAndReportsForeignLayouts) {
     EXPECT_NE(records[i].second.publication, 0u);
     for (const auto& [key, value] : expected[i].items()) {
       ASSERT_TRUE(r.contains(key)) << "replan " << i << " lacks \"" << key << "\"";
+      if (key == "solver") continue;
       EXPECT_EQ(r[key], value) << "replan " << i << ", \"" << key << "\"";
     }
+    // The solver's members exactly, but its times: the wire carries seconds, so a time in ms
+    // computed again from them may round the other way in its last logged digit.
+    const nlohmann::json& solver = expected[i]["solver"];
+    for (const auto& [key, value] : solver.items()) {
+      ASSERT_TRUE(r["solver"].contains(key)) << "replan " << i << " lacks solver." << key;
+      const bool time = key.size() > 3 && key.compare(key.size() - 3, 3, "_ms") == 0;
+      if (time && value.is_number() && r["solver"][key].is_number()) {
+        const double a = value.get<double>(), b = r["solver"][key].get<double>();
+        EXPECT_NEAR(b, a, 1e-5 * std::abs(a) + 1e-9) << "replan " << i << ", solver." << key;
+      } else {
+        EXPECT_EQ(r["solver"][key], value) << "replan " << i << ", solver." << key;
+      }
+    }
+    EXPECT_EQ(r["solver"].size(), solver.size()) << "replan " << i;
     for (const auto& [key, value] : r.items()) {
       EXPECT_TRUE(expected[i].contains(key)) << "replan " << i << " has extra \"" << key << "\"";
     }
