@@ -51,6 +51,13 @@ add_library(dtmpc_lib
   solvers/ipopt_solver.cc
   solvers/mumps_interposer.cc
   solvers/nlopt_solver.cc
+  solvers/riccati_ipm/interior_point.cc
+  solvers/riccati_ipm/nlp_tree_view.cc
+  solvers/riccati_ipm/ocp_tree.cc
+  solvers/riccati_ipm/ocp_tree_view.cc
+  solvers/riccati_ipm/riccati_ipm_solver.cc
+  solvers/riccati_ipm/tree_qp.cc
+  solvers/riccati_ipm/tree_riccati.cc
   solvers/solver.cc
   solver_options/solver_options.cc
   plot/axis.cc

@@ -55,6 +55,7 @@ const std::vector<std::string> kMuStrategies = {"monotone", "adaptive"};
 const std::vector<std::string> kScalingMethods = {"gradient-based", "equilibration-based",
                                                   "user-scaling", "none"};
 const std::vector<std::string> kCeresLinearSolvers = {"auto", "dense_qr", "sparse_normal_cholesky"};
+const std::vector<std::string> kRiccatiScalingMethods = {"gradient-based", "none"};
 
 /// > 1.
 Check greater_than_one() {
@@ -203,6 +204,20 @@ void visit_config(V& v, C& c) {
     v.number("function_tolerance", p.function_tolerance, positive());
     v.number("gradient_tolerance", p.gradient_tolerance, positive());
     v.number("parameter_tolerance", p.parameter_tolerance, positive());
+  });
+  v.object("riccati_ipm", [&] {
+    auto& p = c.riccati_ipm;
+    v.number("cold_mu_init", p.cold_mu_init, positive());
+    v.number("warm_mu_init", p.warm_mu_init, positive());
+    v.boolean("warm_start", p.warm_start);
+    v.number("warm_bound_push", p.warm_bound_push, positive());
+    v.number("acceptable_tolerance", p.acceptable_tolerance, positive());
+    v.integer("acceptable_iterations", p.acceptable_iterations, at_least(0));
+    v.number("acceptable_constraint_tolerance", p.acceptable_constraint_tolerance, positive());
+    v.number("complementarity_tolerance", p.complementarity_tolerance, positive());
+    v.choice("nlp_scaling_method", p.nlp_scaling_method, kRiccatiScalingMethods);
+    v.integer("max_soc", p.max_soc, at_least(0));
+    v.integer("max_refinement_steps", p.max_refinement_steps, at_least(0));
   });
   v.object("sensor", [&] {
     auto& s = c.sensor;

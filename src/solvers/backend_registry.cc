@@ -37,6 +37,11 @@ const std::vector<Entry>& entries() {
                   "augmented-Lagrangian outer loop",
                   "ceres", true, ""},
                  [](const BackendOptions& o) { return make_ceres_solver(o.ceres); }});
+    e.push_back({{"riccati_ipm",
+                  "interior point (Ipopt's algorithm) with a Riccati recursion over the maneuver "
+                  "tree, exact Hessian, on the sparse multiple-shooting NLP",
+                  "riccati_ipm", true, ""},
+                 [](const BackendOptions& o) { return make_riccati_ipm_solver(o.riccati_ipm); }});
     return e;
   }();
   return kEntries;

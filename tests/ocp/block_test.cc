@@ -217,6 +217,26 @@ void ExpectBlockMatchesFunctor(const F& f, const std::array<double, F::kNumVars>
             << "sum_r w_r d^2 out_r / dz_" << ia << " dz_" << ib << " vs nested Jets";
       }
     }
+    // evaluate(): value, Jacobian and Hessian of one pass equal the three calls.
+    std::array<double, R> all_value{};
+    std::array<double, R * K> all_jac{};
+    std::array<double, KNL * KNL> all_hess{};
+    block.evaluate(z.data(), w.data(), all_value.data(), all_jac.data(), all_hess.data());
+    for (int r = 0; r < R; ++r) {
+      EXPECT_NEAR(all_value[r], expected[r], 1e-12 * (1.0 + std::abs(expected[r]))) << r;
+      for (int c = 0; c < K; ++c) {
+        EXPECT_NEAR(all_jac[r * K + c], jac[r * K + c], 1e-12 * (1.0 + std::abs(jac[r * K + c])))
+            << "evaluate: d out_" << r << " / d z_" << c;
+      }
+    }
+    for (int e = 0; e < KNL * KNL; ++e) {
+      EXPECT_NEAR(all_hess[e], hess[e], 1e-12 * (1.0 + std::abs(hess[e]))) << "evaluate: " << e;
+    }
+  } else {
+    std::array<double, R> all_value{};
+    std::array<double, R * K> all_jac{};
+    block.evaluate(z.data(), nullptr, all_value.data(), all_jac.data(), nullptr);
+    for (int e = 0; e < R * K; ++e) EXPECT_EQ(all_jac[e], jac[e]) << "evaluate: " << e;
   }
 }
 

@@ -114,7 +114,8 @@ TEST(ConfigJson, UnknownKeyNamesItsPathAndTheAcceptedKeys) {
   const ScenarioError top = config_error(json::parse(R"({"horizon": {}, "planner": "dt"})"));
   EXPECT_EQ(top.path, "/config/planner");
   EXPECT_NE(top.reason.find("accepted keys: ceres, costs, decision, horizon, integrator, ipopt, "
-                            "limits, loop, prediction, safety, sensor, slsqp, solver, vehicle"),
+                            "limits, loop, prediction, riccati_ipm, safety, sensor, slsqp, solver, "
+                            "vehicle"),
             std::string::npos)
       << top.reason;
   // The raw Ipopt option maps are not part of the file.

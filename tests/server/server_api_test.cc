@@ -55,7 +55,7 @@ TEST_F(ServerApiTest, InfoListsBackendsPlannersAndModels) {
     names.insert(b.at("name").get<std::string>());
     EXPECT_TRUE(b.contains("available") && b.contains("reason") && b.contains("description"));
   }
-  EXPECT_EQ(names, (std::set<std::string>{"ipopt", "slsqp", "ceres"}));
+  EXPECT_EQ(names, (std::set<std::string>{"ipopt", "slsqp", "ceres", "riccati_ipm"}));
   EXPECT_EQ(info.at("planners"), (nlohmann::json{"dt", "conventional"}));
   EXPECT_EQ(info.at("user_scenario_dir"), user_->str());
   const nlohmann::json names_list = get_json(*server_, "/api/scenarios");

@@ -1,2 +1,7 @@
 dtmpc_test(solvers_backend_test backend_test.cc)
 dtmpc_test(solvers_backend_registry_test backend_registry_test.cc)
+dtmpc_test(solvers_tree_riccati_test riccati_ipm/tree_riccati_test.cc)
+dtmpc_test(solvers_riccati_ipm_harvest_test riccati_ipm/harvest_test.cc)
+dtmpc_test(solvers_riccati_ipm_allocation_test riccati_ipm/allocation_test.cc)
+dtmpc_test(solvers_riccati_ipm_closed_loop_test riccati_ipm/closed_loop_test.cc)
+dtmpc_test(solvers_ocp_tree_view_test riccati_ipm/ocp_tree_view_test.cc)

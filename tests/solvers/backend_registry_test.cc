@@ -21,8 +21,9 @@ namespace {
 
 // The one place the tests spell the list out: everything else iterates it.
 TEST(BackendRegistry, ListsTheShippedBackendsInOrder) {
-  EXPECT_EQ(solver_backend_names(), (std::vector<std::string>{"ipopt", "slsqp", "ceres"}));
-  ASSERT_EQ(solver_backends().size(), 3u);
+  EXPECT_EQ(solver_backend_names(),
+            (std::vector<std::string>{"ipopt", "slsqp", "ceres", "riccati_ipm"}));
+  ASSERT_EQ(solver_backends().size(), 4u);
   EXPECT_EQ(solver_backends().front().name, RunConfig{}.loop.solver) << "the default comes first";
 }
 
@@ -61,7 +62,8 @@ TEST(BackendRegistry, UnknownBackendIsAnErrorListingTheRegisteredOnes) {
     make_solver("osqp");
     FAIL() << "expected std::invalid_argument";
   } catch (const std::invalid_argument& e) {
-    EXPECT_STREQ(e.what(), "unknown solver backend 'osqp' (registered: ipopt, slsqp, ceres)");
+    EXPECT_STREQ(e.what(),
+                 "unknown solver backend 'osqp' (registered: ipopt, slsqp, ceres, riccati_ipm)");
   }
 }
 

@@ -36,15 +36,16 @@ struct Backend {
 
 /// Every registered backend, with its tolerances (a backend added to the
 /// registry needs a row here: BackendTolerances.CoverEveryRegisteredBackend).
-const std::vector<Backend> kBackends = {Backend{"ipopt", 1e-6, 1e-4, 1e-6},
-                                        Backend{"slsqp", 1e-5, 2e-3, 1e-2},
-                                        Backend{"ceres", 1e-4, 5e-3, 1e-2}};
+const std::vector<Backend> kBackends = {
+    Backend{"ipopt", 1e-6, 1e-4, 1e-6}, Backend{"slsqp", 1e-5, 2e-3, 1e-2},
+    Backend{"ceres", 1e-4, 5e-3, 1e-2}, Backend{"riccati_ipm", 1e-6, 1e-4, 1e-6}};
 
 std::unique_ptr<Solver> make(const std::string& name) {
   // These problems check accuracy against known optima: ask Ipopt for a tight
   // complementarity (the default 1e-2 is in cost units of dtmpc's OCP).
   BackendOptions options;
   options.ipopt.complementarity_tolerance = 1e-8;
+  options.riccati_ipm.complementarity_tolerance = 1e-8;
   return make_solver(name, options);
 }
 

@@ -80,6 +80,13 @@ class Block {
   virtual void jacobian(const double* z, double* out, double* jac) const = 0;
   /// hess[KNL * KNL] (row-major, symmetric) = sum_r w[r] d^2 f_r / dz_nl^2.
   virtual void hessian(const double* z, const double* w, double* hess) const = 0;
+  /// value(), jacobian() and hessian() together, in one nested-Jet pass over
+  /// the KNL nonlinear locals (the columns of the other locals come from the
+  /// cache of jacobian(), filled on the first call): out[R], jac[R * K]
+  /// (row-major), hess[KNL * KNL] = sum_r w[r] d^2 f_r / dz_nl^2. Equal to the
+  /// three calls up to rounding; about the cost of hessian() alone.
+  virtual void evaluate(const double* z, const double* w, double* out, double* jac,
+                        double* hess) const = 0;
 
  private:
   template <class F>
@@ -154,6 +161,44 @@ class FunctorBlock final : public Block {
       // are overwritten on every later call.
       std::copy(jac, jac + R * K, constant_jacobian_.begin());
       have_constant_columns_ = true;
+    }
+  }
+
+  [[gnu::flatten]] void evaluate(const double* z, const double* w, double* out, double* jac,
+                                 double* hess) const override {
+    if constexpr (KNL == 0) {
+      jacobian(z, out, jac);
+      (void)w;
+      (void)hess;
+    } else {
+      if constexpr (KNL < K) {
+        if (!have_constant_columns_) {
+          jacobian(z, out, jac);  // fills the cache of the constant columns
+        }
+        std::copy(constant_jacobian_.begin(), constant_jacobian_.end(), jac);
+      }
+      using J1 = ceres::Jet<double, KNL>;
+      using J2 = ceres::Jet<J1, KNL>;
+      J2 zz[K];
+      for (int i = 0; i < K; ++i) zz[i] = J2(J1(z[i]));
+      for (int a = 0; a < KNL; ++a) {
+        J2& v = zz[F::kNonlinear[a]];
+        v.a.v[a] = 1.0;
+        v.v[a] = J1(1.0);
+      }
+      J2 oo[R];
+      f_(zz, oo);
+      for (int r = 0; r < R; ++r) {
+        out[r] = oo[r].a.a;
+        for (int a = 0; a < KNL; ++a) jac[r * K + F::kNonlinear[a]] = oo[r].a.v[a];
+      }
+      for (int a = 0; a < KNL; ++a) {
+        for (int b = 0; b < KNL; ++b) {
+          double h = 0.0;
+          for (int r = 0; r < R; ++r) h += w[r] * oo[r].v[a].v[b];
+          hess[a * KNL + b] = h;
+        }
+      }
     }
   }
 

@@ -65,6 +65,13 @@ class MultipleShootingNlp final : public OcpTranscription {
   /// NLP variable of plan-storage entry `offset`, or -1 when fixed.
   int variable_of_storage(int offset) const { return problem_.variable_id[offset]; }
   int first_slack() const { return problem_.num_variables; }
+  /// The exact-penalty slacks: num_slacks() of them, NLP variables
+  /// first_slack() + j; slack j enters row slack_row(j) with coefficient
+  /// slack_sign(j) (-1 for the slack of the upper bound, +1 for the lower's)
+  /// and the objective with safety_slack_weight.
+  int num_slacks() const { return num_slacks_; }
+  int slack_row(int j) const { return slack_row_[j]; }
+  double slack_sign(int j) const { return slack_sign_[j]; }
 
  private:
   struct CostRef {              // per term of cost_

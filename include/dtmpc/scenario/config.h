@@ -79,7 +79,7 @@ struct LoopConfig {
   /// Vehicle model of the simulated ego (may be of higher fidelity than the
   /// planner's); defaults to the planner's.
   std::optional<VehicleModelKind> sim_model;
-  /// Solver backend by name (solvers/backend_registry.h: ipopt, slsqp, ceres).
+  /// Solver backend by name (solvers/backend_registry.h: ipopt, slsqp, ceres, riccati_ipm).
   std::string solver = "ipopt";
   double duration_s = 10.0;
   /// Budget [s] of the first solve (measured as solver.time_budget_s, see
@@ -97,9 +97,10 @@ struct LoopConfig {
 struct RunConfig {
   OcpOptions ocp;
   SolverOptions solver;
-  IpoptOptions ipopt;  ///< used when loop.solver is "ipopt"
-  SlsqpOptions slsqp;  ///< used when loop.solver is "slsqp"
-  CeresOptions ceres;  ///< used when loop.solver is "ceres"
+  IpoptOptions ipopt;             ///< used when loop.solver is "ipopt"
+  SlsqpOptions slsqp;             ///< used when loop.solver is "slsqp"
+  CeresOptions ceres;             ///< used when loop.solver is "ceres"
+  RiccatiIpmOptions riccati_ipm;  ///< used when loop.solver is "riccati_ipm"
   SensorConfig sensor;
   PredictionConfig prediction;
   DecisionConfig decision;
@@ -111,7 +112,7 @@ struct RunConfig {
 
 /// The backend sections of `config`, as make_solver() takes them.
 inline BackendOptions backend_options(const RunConfig& config) {
-  return {config.ipopt, config.slsqp, config.ceres};
+  return {config.ipopt, config.slsqp, config.ceres, config.riccati_ipm};
 }
 
 }  // namespace dtmpc

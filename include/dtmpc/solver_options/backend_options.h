@@ -59,13 +59,36 @@ struct CeresOptions {
   bool operator==(const CeresOptions&) const = default;
 };
 
+/// The riccati_ipm backend (solvers/riccati_ipm/interior_point.h): Ipopt's
+/// algorithm with a Riccati recursion over the maneuver tree. Defaults equal
+/// the Ipopt backend's (ipopt_options.h), so both stop at the same
+/// tolerances; the settings they share have Ipopt's names.
+struct RiccatiIpmOptions {
+  double cold_mu_init = 1e-1;  ///< initial barrier parameter without multipliers
+  double warm_mu_init = 1e-3;  ///< with the previous replan's multipliers
+  /// Warm starts (primal and dual) when the NLP provides multipliers.
+  bool warm_start = true;
+  double warm_bound_push = 1e-6;  ///< push of a warm start into its bounds (Ipopt's warm_start_*)
+  double acceptable_tolerance = 1e-3;
+  int acceptable_iterations = 5;
+  double acceptable_constraint_tolerance = 1e-3;
+  /// Ipopt's compl_inf_tol (IpoptOptions::complementarity_tolerance) [cost units].
+  double complementarity_tolerance = 1e-2;
+  std::string nlp_scaling_method = "gradient-based";  ///< or "none"
+  int max_soc = 4;                                    ///< second-order corrections per line search
+  int max_refinement_steps = 10;                      ///< iterative refinement per solve
+
+  bool operator==(const RiccatiIpmOptions&) const = default;
+};
+
 /// The settings of every backend, one section each (config keys "ipopt",
-/// "slsqp", "ceres"); make_solver() (solvers/backend_registry.h) hands each
-/// backend its own.
+/// "slsqp", "ceres", "riccati_ipm"); make_solver() (solvers/backend_registry.h)
+/// hands each backend its own.
 struct BackendOptions {
   IpoptOptions ipopt;
   SlsqpOptions slsqp;
   CeresOptions ceres;
+  RiccatiIpmOptions riccati_ipm;
 
   bool operator==(const BackendOptions&) const = default;
 };

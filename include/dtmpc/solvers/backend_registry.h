@@ -31,7 +31,7 @@ struct BackendInfo {
 };
 
 /// Every registered backend, available or not, in a fixed order: ipopt,
-/// slsqp, ceres (the first is the default of loop.solver).
+/// slsqp, ceres, riccati_ipm (the first is the default of loop.solver).
 const std::vector<BackendInfo>& solver_backends();
 /// Their names, in the same order.
 std::vector<std::string> solver_backend_names();

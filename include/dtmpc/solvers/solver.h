@@ -63,8 +63,17 @@ struct SolveSummary {
   /// (Ipopt: counted through the MUMPS entry point); -1 when unknown.
   int kkt_factorizations = -1;
   int kkt_solves = -1;  ///< linear-system back-solves (same source as kkt_factorizations)
-  /// Wall time inside the linear solver (MUMPS), part of backend_time_s(); -1 unknown.
+  /// Wall time inside the linear solver (MUMPS; riccati_ipm: its Riccati
+  /// factorizations and solves), part of backend_time_s(); -1 unknown.
   double linear_solver_time_s = -1.0;
+  /// Wall time of the backend's own setup inside solve() before its first
+  /// iteration (riccati_ipm: the tree and its memory), part of
+  /// backend_time_s(); -1 unknown.
+  double setup_time_s = -1.0;
+  /// riccati_ipm: the line search failed where Ipopt would have entered its
+  /// feasibility restoration phase, which riccati_ipm does not have (the
+  /// solve then fails with numerical_error).
+  bool restoration_needed = false;
   double max_constraint_violation = 0.0;  ///< as the backend reports it
   /// MUMPS' node amalgamation KEEP(1) of the last analysis (Ipopt with the
   /// dmumps_c interposer, IpoptOptions::mumps_node_amalgamation); -1 when
@@ -104,5 +113,10 @@ std::unique_ptr<Solver> make_slsqp_solver();
 /// (solver_options/backend_options.h).
 std::unique_ptr<Solver> make_ceres_solver(CeresOptions options);
 std::unique_ptr<Solver> make_ceres_solver();
+/// Interior point with a Riccati recursion over the maneuver tree on the
+/// sparse multiple-shooting NLP (solvers/riccati_ipm/; any other Nlp as a
+/// one-node tree).
+std::unique_ptr<Solver> make_riccati_ipm_solver(RiccatiIpmOptions options);
+std::unique_ptr<Solver> make_riccati_ipm_solver();
 
 }  // namespace dtmpc
