@@ -2,6 +2,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <cstdio>
 
 namespace dtmpc::riccati {
 
@@ -701,6 +702,8 @@ struct InteriorPoint<NU, NX>::Impl {
 
   // Reference values of the current iterate for the acceptance tests.
   double ref_theta = 0.0, ref_phi = 0.0, ref_gbd = 0.0;
+  int ls_trials = 0;
+  char ls_char = ' ';
   double trial_theta = 0.0, trial_phi = 0.0;
 
   bool is_f_type(double alpha) const {
@@ -897,6 +900,8 @@ struct InteriorPoint<NU, NX>::Impl {
   /// point is in x_t, s_t (evaluated) and the step sizes are returned.
   StepOutcome line_search(double* alpha_primal, double* alpha_dual) {
     derivatives_at_trial = false;
+    ls_trials = 0;
+    ls_char = ' ';
     ref_theta = theta_of(c_dyn, d, s);
     ref_phi = barrier_of(f, x, s);
     ref_gbd = grad_barrier_dot_step();
@@ -934,6 +939,7 @@ struct InteriorPoint<NU, NX>::Impl {
     bool accept = false;
     double alpha_test = alpha;
     for (int trial = 0;; ++trial) {
+      ls_trials = trial + 1;
       alpha_test = alpha;
       set_trial(alpha, dx.data(), ds.data());
       const bool finite = eval_trial();
@@ -944,6 +950,7 @@ struct InteriorPoint<NU, NX>::Impl {
         if (try_soc(alpha_test, &a)) {
           alpha = a;
           accept = true;
+          ls_char = 'S';
           break;
         }
       }
@@ -952,6 +959,7 @@ struct InteriorPoint<NU, NX>::Impl {
     }
     if (accept) {
       *alpha_primal = alpha;
+      if (ls_char == ' ') ls_char = is_f_type(alpha_test) && armijo_holds(alpha_test) ? 'f' : 'h';
       if (!is_f_type(alpha_test) || !armijo_holds(alpha_test)) augment_filter();
       return StepOutcome::kAccepted;
     }
@@ -959,6 +967,7 @@ struct InteriorPoint<NU, NX>::Impl {
     bool original = false;
     if (try_soft_resto(&original, alpha_primal, alpha_dual)) {
       ++res.soft_restoration_steps;
+      ls_char = 's';
       in_soft_resto = !original;
       soft_resto_count = 0;
       return StepOutcome::kAccepted;
@@ -994,13 +1003,15 @@ struct InteriorPoint<NU, NX>::Impl {
   /// The monotone barrier update (with the fast decrease); false when a
   /// tiny step leaves nothing to decrease.
   bool update_mu() {
-    // Ipopt's floor: the termination tolerances, compl_inf_tol in scaled units.
-    const double floor =
-        std::max(o.mu_min, std::min(o.tol, sf * o.compl_inf_tol) / (o.kappa_eps + 1.0));
+    // Ipopt's floor: the termination tolerances (compl_inf_tol in scaled
+    // units) over kappa_eps + 1 (Ipopt's mu_min gives way to it where they are
+    // tighter, so that a tight compl_inf_tol can be met at all).
+    const double mu_floor = std::min(o.tol, sf * o.compl_inf_tol) / (o.kappa_eps + 1.0);
     Errors e = errors(mu);
     bool tiny = tiny_step_flag;
     while (e.barrier_error <= o.kappa_eps * mu || tiny) {
-      const double new_mu = std::max(floor, std::min(o.kappa_mu * mu, std::pow(mu, o.theta_mu)));
+      const double new_mu =
+          std::max(mu_floor, std::min(o.kappa_mu * mu, std::pow(mu, o.theta_mu)));
       if (new_mu >= mu) {
         if (tiny) return false;
         break;
@@ -1085,6 +1096,15 @@ struct InteriorPoint<NU, NX>::Impl {
       if (line_search(&alpha_primal, &alpha_dual) == StepOutcome::kRestoration) {
         finish(IpmStatus::kRestorationNeeded);
         return res;
+      }
+      if (o.print_level > 0) {
+        double dnorm = 0.0;
+        for (int i = 0; i < n; ++i) dnorm = std::max(dnorm, std::abs(dx[i]));
+        std::fprintf(stderr,
+                     "riccati_ipm %3d %14.7e %8.2e %8.2e %5.1f %8.2e %5.1f %8.2e %8.2e%c %2d\n",
+                     res.iterations, f / sf, e.primal, e.dual, std::log10(mu), dnorm,
+                     delta_w > 0.0 ? std::log10(delta_w) : -99.0, alpha_dual, alpha_primal,
+                     ls_char, ls_trials);
       }
       accept_trial(alpha_primal, alpha_dual);
       ++res.iterations;

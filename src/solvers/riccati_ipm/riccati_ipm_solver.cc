@@ -105,6 +105,7 @@ class RiccatiIpmSolver final : public Solver {
     o.gradient_scaling = ipm_.nlp_scaling_method == "gradient-based";
     o.max_soc = ipm_.max_soc;
     o.max_refinement_steps = ipm_.max_refinement_steps;
+    o.print_level = so.print_level;
     // Warm: the multipliers the NLP offers, a small barrier parameter and
     // pushes (Ipopt's warm_start_* options as the Ipopt backend sets them).
     std::vector<double> lam(nlp.num_constraints()), zl(nlp.num_variables()),

@@ -8,6 +8,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <cstdlib>
 #include <iostream>
 #include <memory>
 #include <string>
@@ -31,6 +32,7 @@ struct Comparison {
   bool warm = false;
   SolveSummary ipopt, riccati;
   double max_dx = 0.0;
+  double f_ipopt = 0.0, f_riccati = 0.0;  ///< objective at each final point (Nlp::eval_f)
   int mismatches = 0;
   testing::KktResiduals kkt_ipopt, kkt_riccati;
 };
@@ -81,10 +83,13 @@ class ComparingSolver final : public Solver {
     tight.max_iterations = 500;
     tight.tolerance = 1e-9;
     tight.constraint_tolerance = 1e-9;
+    tight.print_level = std::getenv("HARVEST_PRINT") ? 1 : 0;
     std::vector<double> xa, xb;
     c.ipopt = ipopt_->solve(a, tight, &xa);
     c.riccati = riccati_->solve(b, tight, &xb);
     for (size_t i = 0; i < xa.size(); ++i) c.max_dx = std::max(c.max_dx, std::abs(xa[i] - xb[i]));
+    a.eval_f(a.solution().data(), &c.f_ipopt);
+    b.eval_f(b.solution().data(), &c.f_riccati);
     c.mismatches = testing::active_set_mismatches(testing::active_set(a, a.solution(), 1e-6, 1e-4),
                                                   testing::active_set(b, b.solution(), 1e-6, 1e-4));
     c.kkt_ipopt = testing::check_kkt(a, a.solution(), a.solution_multipliers(),
@@ -137,8 +142,7 @@ TEST_P(HarvestTest, RiccatiIpmReachesIpoptsOptimumOnHarvestedReplans) {
     EXPECT_LE(c.kkt_riccati.primal, 1e-6);
     EXPECT_LE(c.kkt_riccati.dual_sign, 1e-8);
     EXPECT_LE(c.kkt_riccati.complementarity, 1e-6);
-    EXPECT_NEAR(c.riccati.objective, c.ipopt.objective,
-                1e-6 * std::max(1.0, std::abs(c.ipopt.objective)));
+    EXPECT_NEAR(c.f_riccati, c.f_ipopt, 1e-6 * std::max(1.0, std::abs(c.f_ipopt)));
   }
   EXPECT_GE(compared, 3);
 }

@@ -67,10 +67,9 @@ struct IpmOptions {
   bool iterations_are_budget = false;
   double time_limit_s = std::numeric_limits<double>::infinity();
   std::chrono::steady_clock::time_point start = std::chrono::steady_clock::now();
-  // Barrier parameter (mu_init, mu_min, barrier_tol_factor, mu_linear_decrease_factor,
+  // Barrier parameter (mu_init, barrier_tol_factor, mu_linear_decrease_factor,
   // mu_superlinear_decrease_power, tau_min).
   double mu_init = 0.1;
-  double mu_min = 1e-11;
   double kappa_eps = 10.0;
   double kappa_mu = 0.2;
   double theta_mu = 1.5;
@@ -125,6 +124,9 @@ struct IpmOptions {
   int max_refinement_steps = 10;
   double residual_ratio_max = 1e-10;
   double residual_ratio_singular = 1e-5;
+  /// > 0: one line per iteration on stderr (Ipopt's columns: objective,
+  /// inf_pr, inf_du, lg(mu), ||d||, lg(rg), alpha_du, alpha_pr, ls).
+  int print_level = 0;
 };
 
 enum class IpmStatus {
