@@ -23,30 +23,6 @@ MultipleShootingNlp::MultipleShootingNlp(const OcpProblem& problem, SoftRows sof
 
   variable_storage_csr(p, &var_store_begin_, &var_store_);
 
-  std::unordered_map<std::int64_t, int> hess_map;
-  auto hess_pos = [&](int r, int c) {
-    const std::int64_t k = key(r, c);
-    auto it = hess_map.find(k);
-    if (it != hess_map.end()) return it->second;
-    const int pos = hess_pattern_.nnz();
-    hess_pattern_.rows.push_back(r);
-    hess_pattern_.cols.push_back(c);
-    hess_map.emplace(k, pos);
-    return pos;
-  };
-  auto hessian_positions = [&](const Block& b, const std::vector<int>& var) {
-    const int knl = b.num_nonlinear();
-    std::vector<int> pos(knl * knl, -1);
-    for (int a = 0; a < knl; ++a) {
-      for (int c = 0; c < knl; ++c) {
-        const int ga = var[b.nonlinear()[a]];
-        const int gc = var[b.nonlinear()[c]];
-        if (ga < 0 || gc < 0 || ga < gc) continue;
-        pos[a * knl + c] = hess_pos(ga, gc);
-      }
-    }
-    return pos;
-  };
   auto locals = [&](const std::vector<int>& sources) {
     std::vector<int> var(sources.size());
     bool any = false;
@@ -56,11 +32,6 @@ MultipleShootingNlp::MultipleShootingNlp(const OcpProblem& problem, SoftRows sof
     }
     return std::make_pair(var, any);
   };
-
-  for (int t = 0; t < cost_.size(); ++t) {
-    const CostTerm& term = cost_.term(t);
-    cost_refs_.push_back({hessian_positions(*term.block, locals(term.sources).first)});
-  }
 
   term_row_.assign(p.constraints.size(), -1);
   int row = 0;
@@ -102,7 +73,6 @@ MultipleShootingNlp::MultipleShootingNlp(const OcpProblem& problem, SoftRows sof
       }
     }
     ref.num_slacks = slacked ? slack - (ref.first_slack - p.num_variables) : 0;
-    ref.hess_pos = hessian_positions(*term.block, var);
     term_row_[t] = row;
     row += R;
     row_refs_.push_back(std::move(ref));
@@ -111,6 +81,49 @@ MultipleShootingNlp::MultipleShootingNlp(const OcpProblem& problem, SoftRows sof
   num_slacks_ = slack;
   num_vars_ = p.num_variables + slack;
   x_last_.assign(num_vars_, 0.0);
+}
+
+void MultipleShootingNlp::build_hessian_pattern() const {
+  if (have_hessian_pattern_) return;
+  const OcpProblem& p = problem_;
+  std::unordered_map<std::int64_t, int> hess_map;
+  auto hess_pos = [&](int r, int c) {
+    const std::int64_t k = key(r, c);
+    auto it = hess_map.find(k);
+    if (it != hess_map.end()) return it->second;
+    const int pos = hess_pattern_.nnz();
+    hess_pattern_.rows.push_back(r);
+    hess_pattern_.cols.push_back(c);
+    hess_map.emplace(k, pos);
+    return pos;
+  };
+  auto hessian_positions = [&](const Block& b, const std::vector<int>& var) {
+    const int knl = b.num_nonlinear();
+    std::vector<int> pos(knl * knl, -1);
+    for (int a = 0; a < knl; ++a) {
+      for (int c = 0; c < knl; ++c) {
+        const int ga = var[b.nonlinear()[a]];
+        const int gc = var[b.nonlinear()[c]];
+        if (ga < 0 || gc < 0 || ga < gc) continue;
+        pos[a * knl + c] = hess_pos(ga, gc);
+      }
+    }
+    return pos;
+  };
+  auto free_vars = [&](const std::vector<int>& sources) {
+    std::vector<int> var(sources.size());
+    for (size_t j = 0; j < sources.size(); ++j) var[j] = p.variable_id[sources[j]];
+    return var;
+  };
+  cost_refs_.clear();
+  for (int t = 0; t < cost_.size(); ++t) {
+    const CostTerm& term = cost_.term(t);
+    cost_refs_.push_back({hessian_positions(*term.block, free_vars(term.sources))});
+  }
+  for (RowRef& ref : row_refs_) {
+    ref.hess_pos = hessian_positions(*p.constraints[ref.term].block, ref.var);
+  }
+  have_hessian_pattern_ = true;
 }
 
 int MultipleShootingNlp::row_of(int term, int r) const {
@@ -252,6 +265,7 @@ bool MultipleShootingNlp::eval_jacobian(const double* x, double* values) {
 
 bool MultipleShootingNlp::eval_hessian(const double* x, double sigma, const double* lambda,
                                        double* values) {
+  build_hessian_pattern();
   set_point(x);
   std::fill(values, values + hess_pattern_.nnz(), 0.0);
   cost_.for_each_hessian(store_.data(), sigma, [&](int t, const double* hess) {

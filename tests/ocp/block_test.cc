@@ -515,3 +515,43 @@ TEST(BlockTest, ChanceConstraintAllKinds) {
 
 }  // namespace
 }  // namespace dtmpc
+
+namespace dtmpc {
+namespace {
+
+// core/scalar.h's sin_cos (the models' trigonometry) is sin and cos, for a
+// double, a Jet and a nested Jet: the same value and derivatives.
+TEST(BlockTest, SinCosEqualsSinAndCos) {
+  using J1 = ceres::Jet<double, 2>;
+  using J2 = ceres::Jet<J1, 2>;
+  for (double x0 : {-2.7, -0.3, 0.0, 0.9, 3.1}) {
+    double s = 0.0, c = 0.0;
+    sin_cos(x0, &s, &c);
+    EXPECT_EQ(s, std::sin(x0));
+    EXPECT_EQ(c, std::cos(x0));
+    // x = x0 + 0.7 e0 - 1.3 e1 in both directions of both levels.
+    J2 x(J1(x0, 0));
+    x.a.v[1] = -1.3;
+    x.v[0] = J1(0.7);
+    x.v[1] = J1(-1.3);
+    x.v[1].v[0] = 0.2;
+    J2 sj, cj;
+    sin_cos(x, &sj, &cj);
+    const J2 se = sin(x), ce = cos(x);
+    EXPECT_NEAR(sj.a.a, se.a.a, 1e-15);
+    EXPECT_NEAR(cj.a.a, ce.a.a, 1e-15);
+    for (int i = 0; i < 2; ++i) {
+      EXPECT_NEAR(sj.a.v[i], se.a.v[i], 1e-15);
+      EXPECT_NEAR(cj.a.v[i], ce.a.v[i], 1e-15);
+      EXPECT_NEAR(sj.v[i].a, se.v[i].a, 1e-15);
+      EXPECT_NEAR(cj.v[i].a, ce.v[i].a, 1e-15);
+      for (int j = 0; j < 2; ++j) {
+        EXPECT_NEAR(sj.v[i].v[j], se.v[i].v[j], 1e-15) << i << j;
+        EXPECT_NEAR(cj.v[i].v[j], ce.v[i].v[j], 1e-15) << i << j;
+      }
+    }
+  }
+}
+
+}  // namespace
+}  // namespace dtmpc

@@ -110,6 +110,24 @@ T square(const T& x) {
   return x * x;
 }
 
+/// sin(x) and cos(x) of one argument together. For a (nested) Jet this takes
+/// one sine and cosine of the value where sin(x) and cos(x) called apart take
+/// one each per nesting level and function (the derivatives of both are made
+/// of the same two numbers); the results are the same.
+inline void sin_cos(double x, double* s, double* c) {
+  *s = std::sin(x);
+  *c = std::cos(x);
+}
+template <typename T, int N>
+void sin_cos(const ceres::Jet<T, N>& x, ceres::Jet<T, N>* s, ceres::Jet<T, N>* c) {
+  T sa, ca;
+  sin_cos(x.a, &sa, &ca);
+  s->a = sa;
+  c->a = ca;
+  s->v = ca * x.v;
+  c->v = -sa * x.v;
+}
+
 /// True for ceres::Jet (any nesting), false for double.
 template <typename T>
 inline constexpr bool kIsJet = false;

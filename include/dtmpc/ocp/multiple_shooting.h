@@ -36,7 +36,12 @@ class MultipleShootingNlp final : public OcpTranscription {
   bool eval_g(const double* x, double* g) override;
   const SparsityPattern& jacobian_pattern() const override { return jac_pattern_; }
   bool eval_jacobian(const double* x, double* values) override;
-  const SparsityPattern& hessian_pattern() const override { return hess_pattern_; }
+  /// Built on the first call (a backend that does not ask for it, such as
+  /// riccati_ipm, does not pay for it).
+  const SparsityPattern& hessian_pattern() const override {
+    build_hessian_pattern();
+    return hess_pattern_;
+  }
   bool eval_hessian(const double* x, double sigma, const double* lambda, double* values) override;
   void finalize(const double* x, const double* lambda, const double* z_l,
                 const double* z_u) override;
@@ -89,6 +94,7 @@ class MultipleShootingNlp final : public OcpTranscription {
   };
 
   void set_point(const double* x);
+  void build_hessian_pattern() const;
 
   const OcpProblem& problem_;
   WeightedCost cost_;  // the objective's terms with a free local
@@ -97,10 +103,12 @@ class MultipleShootingNlp final : public OcpTranscription {
   int num_slacks_ = 0;
   std::vector<double> store_;
   std::vector<int> var_store_begin_, var_store_;  // CSR: variable -> storage offsets
-  std::vector<CostRef> cost_refs_;
-  std::vector<RowRef> row_refs_;
-  std::vector<int> term_row_;  // first row per constraint term or -1
-  SparsityPattern jac_pattern_, hess_pattern_;
+  mutable std::vector<CostRef> cost_refs_;        // Hessian positions: build_hessian_pattern()
+  mutable std::vector<RowRef> row_refs_;          // their hess_pos too
+  std::vector<int> term_row_;                     // first row per constraint term or -1
+  SparsityPattern jac_pattern_;
+  mutable SparsityPattern hess_pattern_;
+  mutable bool have_hessian_pattern_ = false;
   // Per slack variable: its row, its sign in that row (-1 upper, +1 lower
   // bound) and its Jacobian position.
   std::vector<int> slack_jac_pos_;

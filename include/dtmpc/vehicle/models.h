@@ -44,11 +44,11 @@ struct PointMass {
 
   template <typename T>
   void operator()(const T* x, const T* u, T* xdot) const {
-    using std::cos;
-    using std::sin;
     const double L = params.wheelbase_m();
-    xdot[0] = x[3] * cos(x[2]);
-    xdot[1] = x[3] * sin(x[2]);
+    T s, c;
+    sin_cos(x[2], &s, &c);
+    xdot[0] = x[3] * c;
+    xdot[1] = x[3] * s;
     xdot[2] = x[3] * u[0] / L;
     xdot[3] = u[1];
   }
@@ -98,10 +98,10 @@ struct KinematicBicycle {
     T sin_beta_over_lr;
     T accel;
     void operator()(const T* x, T* xdot) const {
-      using std::cos;
-      using std::sin;
-      xdot[0] = x[3] * cos(x[2] + beta);
-      xdot[1] = x[3] * sin(x[2] + beta);
+      T s, c;
+      sin_cos(T(x[2] + beta), &s, &c);
+      xdot[0] = x[3] * c;
+      xdot[1] = x[3] * s;
       xdot[2] = x[3] * sin_beta_over_lr;
       xdot[3] = accel;
     }
@@ -202,14 +202,11 @@ struct DynamicBicycle {
   }
   template <typename T>
   void operator()(const T* x, const T* u, T* xdot) const {
-    using std::cos;
-    using std::sin;
     T ff, fr;
     tyre_forces(x, u, &ff, &fr);
-    const T c = cos(x[2]);
-    const T s = sin(x[2]);
-    const T cd = cos(u[0]);
-    const T sd = sin(u[0]);
+    T s, c, sd, cd;
+    sin_cos(x[2], &s, &c);
+    sin_cos(u[0], &sd, &cd);
     xdot[0] = x[3] * c - x[4] * s;
     xdot[1] = x[3] * s + x[4] * c;
     xdot[2] = x[5];

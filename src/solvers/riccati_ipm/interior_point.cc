@@ -1000,18 +1000,32 @@ struct InteriorPoint<NU, NX>::Impl {
     }
   }
 
-  /// The monotone barrier update (with the fast decrease); false when a
-  /// tiny step leaves nothing to decrease.
-  bool update_mu() {
+  /// max |complementarity - mu| over every bound and slack.
+  double complementarity_error(double mu_value) const {
+    double c = 0.0;
+    for (int i = 0; i < n; ++i) {
+      if (xk[i].lower) c = std::max(c, std::abs((x[i] - xl[i]) * zl[i] - mu_value));
+      if (xk[i].upper) c = std::max(c, std::abs((xu[i] - x[i]) * zu[i] - mu_value));
+    }
+    for (int r = 0; r < nr; ++r) {
+      if (sk[r].lower) c = std::max(c, std::abs((s[r] - gl[r]) * vl[r] - mu_value));
+      if (sk[r].upper) c = std::max(c, std::abs((gu[r] - s[r]) * vu[r] - mu_value));
+    }
+    return c;
+  }
+
+  /// The monotone barrier update (with the fast decrease) from the errors
+  /// `e` of the current iterate at the current mu; false when a tiny step
+  /// leaves nothing to decrease.
+  bool update_mu(const Errors& e) {
     // Ipopt's floor: the termination tolerances (compl_inf_tol in scaled
     // units) over kappa_eps + 1 (Ipopt's mu_min gives way to it where they are
     // tighter, so that a tight compl_inf_tol can be met at all).
     const double mu_floor = std::min(o.tol, sf * o.compl_inf_tol) / (o.kappa_eps + 1.0);
-    Errors e = errors(mu);
+    double barrier_error = e.barrier_error;
     bool tiny = tiny_step_flag;
-    while (e.barrier_error <= o.kappa_eps * mu || tiny) {
-      const double new_mu =
-          std::max(mu_floor, std::min(o.kappa_mu * mu, std::pow(mu, o.theta_mu)));
+    while (barrier_error <= o.kappa_eps * mu || tiny) {
+      const double new_mu = std::max(mu_floor, std::min(o.kappa_mu * mu, std::pow(mu, o.theta_mu)));
       if (new_mu >= mu) {
         if (tiny) return false;
         break;
@@ -1021,7 +1035,7 @@ struct InteriorPoint<NU, NX>::Impl {
       filter.clear();
       theta_max = theta_min = -1.0;
       tiny = false;
-      e = errors(mu);
+      barrier_error = std::max({e.dual / e.sd, e.primal, complementarity_error(mu) / e.sc});
     }
     tiny_step_flag = false;
     return true;
@@ -1049,7 +1063,7 @@ struct InteriorPoint<NU, NX>::Impl {
     }
     for (;;) {
       compute_lagrangian_gradient();
-      const Errors e = errors(0.0);
+      const Errors e = errors(mu);
       res.scaled_error = e.overall_error;
       res.dual_infeasibility = e.dual_unscaled;
       res.constraint_violation = e.primal_unscaled;
@@ -1084,7 +1098,7 @@ struct InteriorPoint<NU, NX>::Impl {
         finish(IpmStatus::kDiverging);
         return res;
       }
-      if (!update_mu()) {
+      if (!update_mu(e)) {
         finish(IpmStatus::kTinyStep);
         return res;
       }
@@ -1103,8 +1117,8 @@ struct InteriorPoint<NU, NX>::Impl {
         std::fprintf(stderr,
                      "riccati_ipm %3d %14.7e %8.2e %8.2e %5.1f %8.2e %5.1f %8.2e %8.2e%c %2d\n",
                      res.iterations, f / sf, e.primal, e.dual, std::log10(mu), dnorm,
-                     delta_w > 0.0 ? std::log10(delta_w) : -99.0, alpha_dual, alpha_primal,
-                     ls_char, ls_trials);
+                     delta_w > 0.0 ? std::log10(delta_w) : -99.0, alpha_dual, alpha_primal, ls_char,
+                     ls_trials);
       }
       accept_trial(alpha_primal, alpha_dual);
       ++res.iterations;
@@ -1148,6 +1162,13 @@ InteriorPoint<NU, NX>::InteriorPoint(TreeProblem<NU, NX>& problem, const IpmOpti
 
 template <int NU, int NX>
 InteriorPoint<NU, NX>::~InteriorPoint() = default;
+
+template <int NU, int NX>
+void InteriorPoint<NU, NX>::set_options(const IpmOptions& options) {
+  impl_->o = options;
+  const size_t want = static_cast<size_t>(std::clamp(options.max_iterations + 2, 64, 4096));
+  if (impl_->filter.capacity() < want) impl_->filter.reserve(want);
+}
 
 template <int NU, int NX>
 IpmResult InteriorPoint<NU, NX>::run() {

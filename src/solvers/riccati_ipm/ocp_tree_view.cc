@@ -1,6 +1,7 @@
 #include "dtmpc/solvers/riccati_ipm/ocp_tree_view.h"
 
 #include <algorithm>
+#include <array>
 #include <cmath>
 #include <cstring>
 #include <stdexcept>
@@ -26,8 +27,8 @@ std::string term_name(const CostTerm& t) {
 }  // namespace
 
 template <int NU, int NX>
-OcpTreeView<NU, NX>::OcpTreeView(MultipleShootingNlp& nlp) : nlp_(nlp), problem_(nlp.problem()) {
-  const OcpProblem& p = problem_;
+OcpTreeView<NU, NX>::OcpTreeView(MultipleShootingNlp& nlp) : nlp_(&nlp), problem_(&nlp.problem()) {
+  const OcpProblem& p = *problem_;
   const int nu = p.nu, nx = p.nx;
   if constexpr (TreeDims<NU, NX>::kFixed) {
     if (nu != NU || nx != NX) {
@@ -112,14 +113,14 @@ OcpTreeView<NU, NX>::OcpTreeView(MultipleShootingNlp& nlp) : nlp_(nlp), problem_
     }
   }
 
-  // 3. The owner of each term and the positions of its free locals in z_owner.
-  struct Placement {
-    int node = -1;
-    std::vector<int> pos;  // per local: position in z_node, -1 fixed
-    std::vector<int> var;  // per local: NLP variable, -1 fixed
-  };
-  auto place = [&](const std::vector<int>& sources, const std::string& name) {
-    Placement pl;
+  // 3. The owner of each term and the positions of its free locals in z_owner,
+  // in flat arrays (one entry per local of every term, in term order).
+  std::vector<int> flat_pos, flat_var;
+  flat_pos.reserve(8 * (p.costs.size() + p.constraints.size()));
+  flat_var.reserve(flat_pos.capacity());
+  // Returns the owner node; appends the term's locals to flat_pos/flat_var.
+  // `name` builds the term's name, only for an error.
+  auto place = [&](const std::vector<int>& sources, auto&& name) {
     int a = -1, b = -1;
     for (int src : sources) {
       const int v = p.variable_id[src];
@@ -131,46 +132,43 @@ OcpTreeView<NU, NX>::OcpTreeView(MultipleShootingNlp& nlp) : nlp_(nlp), problem_
       } else if (b < 0) {
         b = nd;
       } else {
-        not_a_tree(name + " reads variables of three support points");
+        not_a_tree(name() + " reads variables of three support points");
       }
     }
-    if (a < 0) not_a_tree(name + " has no free local");
+    if (a < 0) not_a_tree(name() + " has no free local");
+    int owner = a;
     if (b >= 0) {
       if (tree_.node(b).parent == a) {
-        pl.node = b;
-      } else if (tree_.node(a).parent == b) {
-        pl.node = a;
-      } else {
-        not_a_tree(name + " couples support points that are not parent and child");
+        owner = b;
+      } else if (tree_.node(a).parent != b) {
+        not_a_tree(name() + " couples support points that are not parent and child");
       }
-    } else {
-      pl.node = a;
     }
-    const int parent = tree_.node(pl.node).parent;
-    const int nwp = parent >= 0 ? nu + nx : 0;
+    const int nwp = tree_.node(owner).parent >= 0 ? nu + nx : 0;
     for (int src : sources) {
       const int v = p.variable_id[src];
-      pl.var.push_back(v);
+      flat_var.push_back(v);
       if (v < 0) {
-        pl.pos.push_back(-1);
-      } else if (var_node[v] == pl.node) {
-        pl.pos.push_back(nwp + var_local[v]);
+        flat_pos.push_back(-1);
+      } else if (var_node[v] == owner) {
+        flat_pos.push_back(nwp + var_local[v]);
       } else {
-        pl.pos.push_back(var_local[v]);
+        flat_pos.push_back(var_local[v]);
       }
     }
-    return pl;
+    return owner;
   };
 
   // Pending terms (tree variable indices need the finalized tree).
   struct Pending {
     TermEval eval;
-    Placement pl;
-    std::vector<int> row_of_out;  // general rows: pending row index per output
+    int first = 0;      // its locals in flat_pos / flat_var
+    int first_row = 0;  // general rows: its tree rows start here (set in step 4)
   };
   std::vector<Pending> pending;
-  // General rows per node, in term order (added to the tree node by node).
-  std::vector<std::vector<std::pair<int, int>>> node_rows(tree_.num_nodes());  // (pending, out)
+  pending.reserve(p.costs.size() + p.constraints.size());
+  // General-row terms per node (pending indices), added to the tree node by node.
+  std::vector<int> rows_first(tree_.num_nodes() + 1, 0), rows_list;
   std::vector<int> dyn_term_of_node(tree_.num_nodes(), -1);
   row_kind_.assign(nlp.num_constraints(), -1);
   row_index_.assign(nlp.num_constraints(), -1);
@@ -179,54 +177,62 @@ OcpTreeView<NU, NX>::OcpTreeView(MultipleShootingNlp& nlp) : nlp_(nlp), problem_
   for (int t = 0; t < cost.size(); ++t) {
     const CostTerm& term = cost.term(t);
     Pending pd;
-    pd.pl = place(term.sources, term_name(term));
+    pd.first = static_cast<int>(flat_pos.size());
+    pd.eval.node = place(term.sources, [&] { return term_name(term); });
     pd.eval.block = term.block.get();
     pd.eval.sources = term.sources.data();
     pd.eval.kind = Kind::kCost;
     pd.eval.weight = term.weight;
-    pending.push_back(std::move(pd));
+    pd.eval.source_term = cost.term_index(t);
+    pending.push_back(pd);
   }
+  std::vector<double> zbuf(kMaxBlockVars), outbuf(kMaxBlockOutputs),
+      jacbuf(kMaxBlockOutputs * kMaxBlockVars);
   for (int t = 0; t < static_cast<int>(p.constraints.size()); ++t) {
     const ConstraintTerm& term = p.constraints[t];
     const int row0 = nlp.row_of(t, 0);
     if (row0 < 0) continue;
+    auto name = [&] { return term_name(term); };
     Pending pd;
-    pd.pl = place(term.sources, term_name(term));
+    pd.first = static_cast<int>(flat_pos.size());
+    pd.eval.node = place(term.sources, name);
     pd.eval.block = term.block.get();
     pd.eval.sources = term.sources.data();
     const int R = term.block->num_outputs();
     const int K = term.block->num_vars();
     pd.eval.first_out = row0;  // NLP row for now
+    pd.eval.source_term = t;
+    const int nd = pd.eval.node;
+    const int* var = flat_var.data() + pd.first;
     if (term.family == ConstraintFamily::kDynamics) {
       pd.eval.kind = Kind::kDynamics;
-      const int nd = pd.pl.node;
-      if (R != nx || K < nx) not_a_tree(term_name(term) + " is not nx dynamics rows");
+      if (R != nx || K < nx) not_a_tree(name() + " is not nx dynamics rows");
       // Its last nx locals are the node's states, in order.
       for (int c = 0; c < nx; ++c) {
-        const int v = pd.pl.var[K - nx + c];
+        const int v = var[K - nx + c];
         if (v < 0 || var_node[v] != nd || var_local[v] != nu + c) {
-          not_a_tree(term_name(term) + ": x_{i+1} is not the state of the node it belongs to");
+          not_a_tree(name() + ": x_{i+1} is not the state of the node it belongs to");
         }
       }
       for (int j = 0; j < K - nx; ++j) {
-        const int v = pd.pl.var[j];
+        const int v = var[j];
         if (v >= 0 && var_node[v] == nd && var_local[v] >= nu) {
-          not_a_tree(term_name(term) + " reads the node's own states before x_{i+1}");
+          not_a_tree(name() + " reads the node's own states before x_{i+1}");
         }
       }
       for (int r = 0; r < R; ++r) {
         if (term.lower[r] != 0.0 || term.upper[r] != 0.0) {
-          not_a_tree(term_name(term) + " is not an equality");
+          not_a_tree(name() + " is not an equality");
         }
       }
-      // The Jacobian in x_{i+1} is the identity (h = x_{i+1} - Phi).
-      std::vector<double> z(K), out(R), jac(R * K);
-      gather_locals(term.sources, p.storage.data(), z.data());
-      term.block->jacobian(z.data(), out.data(), jac.data());
+      // The Jacobian in x_{i+1} is the identity (h = x_{i+1} - Phi). (This
+      // first Jacobian also fills the block's cache of constant columns.)
+      gather_locals(term.sources, p.storage.data(), zbuf.data());
+      term.block->jacobian(zbuf.data(), outbuf.data(), jacbuf.data());
       for (int r = 0; r < R; ++r) {
         for (int c = 0; c < nx; ++c) {
-          if (jac[r * K + K - nx + c] != (r == c ? 1.0 : 0.0)) {
-            not_a_tree(term_name(term) + " has a Jacobian in x_{i+1} that is not the identity");
+          if (jacbuf[r * K + K - nx + c] != (r == c ? 1.0 : 0.0)) {
+            not_a_tree(name() + " has a Jacobian in x_{i+1} that is not the identity");
           }
         }
       }
@@ -234,12 +240,9 @@ OcpTreeView<NU, NX>::OcpTreeView(MultipleShootingNlp& nlp) : nlp_(nlp), problem_
       dyn_term_of_node[nd] = static_cast<int>(pending.size());
     } else {
       pd.eval.kind = Kind::kRow;
-      for (int r = 0; r < R; ++r) {
-        node_rows[pd.pl.node].push_back({static_cast<int>(pending.size()), r});
-      }
-      pd.row_of_out.assign(R, -1);
+      ++rows_first[nd + 1];
     }
-    pending.push_back(std::move(pd));
+    pending.push_back(pd);
   }
   for (int nd = 0; nd < tree_.num_nodes(); ++nd) {
     if (dyn_term_of_node[nd] < 0) {
@@ -248,15 +251,28 @@ OcpTreeView<NU, NX>::OcpTreeView(MultipleShootingNlp& nlp) : nlp_(nlp), problem_
     }
   }
   // 4. General rows, node by node: their patterns are the free locals.
+  for (int nd = 0; nd < tree_.num_nodes(); ++nd) rows_first[nd + 1] += rows_first[nd];
+  rows_list.assign(rows_first.back(), 0);
+  {
+    std::vector<int> fill(rows_first.begin(), rows_first.end() - 1);
+    for (int pi = 0; pi < static_cast<int>(pending.size()); ++pi) {
+      if (pending[pi].eval.kind == Kind::kRow) rows_list[fill[pending[pi].eval.node]++] = pi;
+    }
+  }
+  std::vector<int> pos;
+  pos.reserve(kMaxBlockVars);
   for (int nd = 0; nd < tree_.num_nodes(); ++nd) {
-    for (const auto& [pi, r] : node_rows[nd]) {
-      Pending& pd = pending[pi];
-      std::vector<int> pos;
-      for (int q : pd.pl.pos) {
+    for (int k = rows_first[nd]; k < rows_first[nd + 1]; ++k) {
+      Pending& pd = pending[rows_list[k]];
+      const int K = pd.eval.block->num_vars();
+      pos.clear();
+      for (int j = 0; j < K; ++j) {
+        const int q = flat_pos[pd.first + j];
         if (q >= 0 && std::find(pos.begin(), pos.end(), q) == pos.end()) pos.push_back(q);
       }
       std::sort(pos.begin(), pos.end());
-      pd.row_of_out[r] = tree_.add_row(nd, false, pos);
+      pd.first_row = tree_.num_rows();
+      for (int r = 0; r < pd.eval.block->num_outputs(); ++r) tree_.add_row(nd, false, pos);
     }
   }
   tree_.finalize();
@@ -293,26 +309,26 @@ OcpTreeView<NU, NX>::OcpTreeView(MultipleShootingNlp& nlp) : nlp_(nlp), problem_
   store_ = p.storage;
 
   // 6. Evaluation records.
+  terms_.reserve(pending.size());
+  loc_var_.reserve(flat_var.size());
   for (Pending& pd : pending) {
     TermEval e = pd.eval;
     const Block& b = *e.block;
     e.K = b.num_vars();
     e.R = b.num_outputs();
     e.KNL = b.num_nonlinear();
-    e.node = pd.pl.node;
+    const int* lpos = flat_pos.data() + pd.first;
+    const int* lvar = flat_var.data() + pd.first;
     const int parent = tree_.node(e.node).parent;
     const int nwp = tree_.nw(parent);
     e.loc = static_cast<int>(loc_var_.size());
-    for (int j = 0; j < e.K; ++j) {
-      const int v = pd.pl.var[j];
-      loc_var_.push_back(v < 0 ? -1 : x_of_nlp_[v]);
-    }
+    for (int j = 0; j < e.K; ++j) loc_var_.push_back(lvar[j] < 0 ? -1 : x_of_nlp_[lvar[j]]);
     e.hess = static_cast<int>(hess_.size());
     for (int a = 0; a < e.KNL; ++a) {
       for (int c = 0; c < e.KNL; ++c) {
         HessTarget h;
-        const int pa = pd.pl.pos[b.nonlinear()[a]];
-        const int pc = pd.pl.pos[b.nonlinear()[c]];
+        const int pa = lpos[b.nonlinear()[a]];
+        const int pc = lpos[b.nonlinear()[c]];
         if (pa >= 0 && pc >= 0) {
           if (pa >= nwp && pc >= nwp) {
             h = {0, pa - nwp, pc - nwp};
@@ -336,28 +352,21 @@ OcpTreeView<NU, NX>::OcpTreeView(MultipleShootingNlp& nlp) : nlp_(nlp), problem_
       for (int r = 0; r < e.R; ++r) {
         for (int j = 0; j < e.K; ++j) {
           JacTarget jt;
-          const int q = pd.pl.pos[j];
-          if (j < e.K - nx && q >= 0) {
-            if (q >= nwp) {
-              jt = {0, q - nwp};  // u of the node (q - nwp < nu, checked above)
-            } else {
-              jt = {1, q};
-            }
-          }
+          const int q = lpos[j];
+          if (j < e.K - nx && q >= 0) jt = q >= nwp ? JacTarget{0, q - nwp} : JacTarget{1, q};
           jac_.push_back(jt);
         }
       }
     } else if (e.kind == Kind::kRow) {
       const int row0 = e.first_out;
-      e.first_out = pd.row_of_out[0];
+      e.first_out = pd.first_row;
       for (int r = 0; r < e.R; ++r) {
-        if (pd.row_of_out[r] != e.first_out + r) not_a_tree("rows of one term are not adjacent");
         row_kind_[row0 + r] = 1;
         row_index_[row0 + r] = e.first_out + r;
         const OcpTree::Row& row = tree_.row(e.first_out + r);
         for (int j = 0; j < e.K; ++j) {
           JacTarget jt;
-          const int q = pd.pl.pos[j];
+          const int q = lpos[j];
           if (q >= 0) {
             for (int en = row.first_entry; en < row.first_entry + row.num_entries; ++en) {
               if (tree_.entry_position(en) == q) jt = {2, en};
@@ -386,6 +395,25 @@ OcpTreeView<NU, NX>::OcpTreeView(MultipleShootingNlp& nlp) : nlp_(nlp), problem_
   nlp_gl_.assign(nlp.num_constraints(), 0.0);
   nlp_gu_.assign(nlp.num_constraints(), 0.0);
   nlp_lambda_.assign(nlp.num_constraints(), 0.0);
+  hess_ptr_.assign(hess_.size(), &sink_);  // bound to a TreeQp by its first eval_all()
+  jac_ptr_.assign(jac_.size(), &sink_);
+  // The structure, for rebind().
+  fp_shape_ = {p.nu,
+               p.nx,
+               p.layout.num_steps,
+               p.layout.pinned_steps,
+               p.layout.num_branches,
+               nlp.num_variables(),
+               nlp.num_constraints()};
+  fp_variable_id_ = p.variable_id;
+  for (const TermEval& e : terms_) {
+    fp_sources_.insert(fp_sources_.end(), e.sources, e.sources + e.K);
+    fp_nonlinear_.push_back(e.block->nonlinear());
+  }
+  for (int j = 0; j < ns; ++j) {
+    fp_slacks_.push_back(nlp.slack_row(j));
+    fp_slacks_.push_back(nlp.slack_sign(j) > 0.0 ? 1 : -1);
+  }
   // The starting point, in tree order (the transcription's initial guess
   // allocates: taken here, in the setup).
   nlp.get_initial_guess(nlp_x_.data());
@@ -394,8 +422,105 @@ OcpTreeView<NU, NX>::OcpTreeView(MultipleShootingNlp& nlp) : nlp_(nlp), problem_
 }
 
 template <int NU, int NX>
+bool OcpTreeView<NU, NX>::rebind(MultipleShootingNlp& nlp) {
+  const OcpProblem& p = nlp.problem();
+  const std::array<int, 7> shape = {p.nu,
+                                    p.nx,
+                                    p.layout.num_steps,
+                                    p.layout.pinned_steps,
+                                    p.layout.num_branches,
+                                    nlp.num_variables(),
+                                    nlp.num_constraints()};
+  if (shape != fp_shape_ || p.variable_id != fp_variable_id_ ||
+      nlp.num_slacks() * 2 != static_cast<int>(fp_slacks_.size())) {
+    return false;
+  }
+  for (int j = 0; j < nlp.num_slacks(); ++j) {
+    if (nlp.slack_row(j) != fp_slacks_[2 * j] ||
+        (nlp.slack_sign(j) > 0.0 ? 1 : -1) != fp_slacks_[2 * j + 1]) {
+      return false;
+    }
+  }
+  // The terms, in the order the constructor placed them: the costs with a
+  // free local, then the constraints with rows.
+  size_t t = 0;
+  const int* fp = fp_sources_.data();
+  auto same_shape = [&](const Block& b, const std::vector<int>& sources) {
+    if (t >= terms_.size()) return false;
+    const TermEval& e = terms_[t];
+    if (b.num_vars() != e.K || b.num_outputs() != e.R || b.num_nonlinear() != e.KNL ||
+        b.nonlinear() != fp_nonlinear_[t] || static_cast<int>(sources.size()) != e.K ||
+        !std::equal(sources.begin(), sources.end(), fp)) {
+      return false;
+    }
+    fp += e.K;
+    return true;
+  };
+  auto has_free_local = [&](const std::vector<int>& sources) {
+    return std::any_of(sources.begin(), sources.end(),
+                       [&](int src) { return p.variable_id[src] >= 0; });
+  };
+  for (size_t c = 0; c < p.costs.size(); ++c) {
+    const CostTerm& term = p.costs[c];
+    if (!has_free_local(term.sources)) continue;
+    if (!same_shape(*term.block, term.sources) || terms_[t].kind != Kind::kCost) return false;
+    ++t;
+  }
+  for (size_t c = 0; c < p.constraints.size(); ++c) {
+    const ConstraintTerm& term = p.constraints[c];
+    const int row0 = nlp.row_of(static_cast<int>(c), 0);
+    if (row0 < 0) continue;
+    if (!same_shape(*term.block, term.sources)) return false;
+    const bool dyn = term.family == ConstraintFamily::kDynamics;
+    if (dyn != (terms_[t].kind == Kind::kDynamics)) return false;
+    const int tree_row = row_index_[row0];
+    if ((row_kind_[row0] == 0) != dyn || tree_row != terms_[t].first_out) return false;
+    ++t;
+  }
+  if (t != terms_.size()) return false;
+  // The dynamics: equalities whose Jacobian in x_{i+1} is I, as the
+  // constructor checks (this first Jacobian also fills each block's cache of
+  // constant columns).
+  double z[kMaxBlockVars], out[kMaxBlockOutputs], jac[kMaxBlockOutputs * kMaxBlockVars];
+  for (const TermEval& e : terms_) {
+    if (e.kind != Kind::kDynamics) continue;
+    const ConstraintTerm& term = p.constraints[e.source_term];
+    for (int r = 0; r < e.R; ++r) {
+      if (term.lower[r] != 0.0 || term.upper[r] != 0.0) return false;
+    }
+    gather_locals(term.sources, p.storage.data(), z);
+    term.block->jacobian(z, out, jac);
+    for (int r = 0; r < e.R; ++r) {
+      for (int c = 0; c < p.nx; ++c) {
+        if (jac[r * e.K + e.K - p.nx + c] != (r == c ? 1.0 : 0.0)) return false;
+      }
+    }
+  }
+  // The same structure: take the blocks, the plan and the starting point.
+  for (TermEval& e : terms_) {
+    if (e.kind == Kind::kCost) {
+      const CostTerm& term = p.costs[e.source_term];
+      e.block = term.block.get();
+      e.sources = term.sources.data();
+      e.weight = term.weight;
+    } else {
+      const ConstraintTerm& term = p.constraints[e.source_term];
+      e.block = term.block.get();
+      e.sources = term.sources.data();
+    }
+  }
+  nlp_ = &nlp;
+  problem_ = &p;
+  store_ = p.storage;
+  slack_weight_ = p.options.safety_slack_weight;
+  nlp.get_initial_guess(nlp_x_.data());
+  for (size_t i = 0; i < nlp_of_x_.size(); ++i) x0_[i] = nlp_x_[nlp_of_x_[i]];
+  return true;
+}
+
+template <int NU, int NX>
 void OcpTreeView<NU, NX>::bounds(double* x_l, double* x_u, double* g_l, double* g_u) const {
-  nlp_.get_bounds(nlp_xl_.data(), nlp_xu_.data(), nlp_gl_.data(), nlp_gu_.data());
+  nlp_->get_bounds(nlp_xl_.data(), nlp_xu_.data(), nlp_gl_.data(), nlp_gu_.data());
   for (size_t i = 0; i < nlp_of_x_.size(); ++i) {
     x_l[i] = nlp_xl_[nlp_of_x_[i]];
     x_u[i] = nlp_xu_[nlp_of_x_[i]];
@@ -415,7 +540,7 @@ void OcpTreeView<NU, NX>::initial_point(double* x) const {
 template <int NU, int NX>
 bool OcpTreeView<NU, NX>::initial_multipliers(double* y_dyn, double* y_rows, double* z_l,
                                               double* z_u) const {
-  if (!nlp_.get_initial_multipliers(nlp_lambda_.data(), nlp_xl_.data(), nlp_xu_.data())) {
+  if (!nlp_->get_initial_multipliers(nlp_lambda_.data(), nlp_xl_.data(), nlp_xu_.data())) {
     return false;
   }
   for (size_t r = 0; r < row_kind_.size(); ++r) {
@@ -440,7 +565,7 @@ template <int NU, int NX>
 template <bool kDerivatives>
 bool OcpTreeView<NU, NX>::evaluate(const double* x, double obj_factor, const double* y_dyn,
                                    const double* y_rows, double* f, double* grad, double* dyn,
-                                   double* rows, TreeQp<NU, NX>* qp) {
+                                   double* rows) {
   set_point(x);
   const int nv = tree_.num_vars();
   const int na = num_attached();
@@ -467,24 +592,9 @@ bool OcpTreeView<NU, NX>::evaluate(const double* x, double obj_factor, const dou
           break;
       }
       e.block->evaluate(z, w, out, jac, hess);
-      auto& blk = qp->block(e.node);
-      const HessTarget* ht = hess_.data() + e.hess;
-      for (int q = 0; q < e.KNL * e.KNL; ++q) {
-        switch (ht[q].which) {
-          case 0:
-            blk.H_cc(ht[q].i, ht[q].j) += hess[q];
-            break;
-          case 1:
-            blk.H_cp(ht[q].i, ht[q].j) += hess[q];
-            break;
-          case 2:
-            blk.H_pp(ht[q].i, ht[q].j) += hess[q];
-            break;
-          default:
-            break;
-        }
-      }
-      const JacTarget* jt = jac_.data() + e.jac;
+      double* const* hp = hess_ptr_.data() + e.hess;
+      for (int q = 0; q < e.KNL * e.KNL; ++q) *hp[q] += hess[q];
+      double* const* jp = jac_ptr_.data() + e.jac;
       switch (e.kind) {
         case Kind::kCost: {
           const int* lv = loc_var_.data() + e.loc;
@@ -493,25 +603,12 @@ bool OcpTreeView<NU, NX>::evaluate(const double* x, double obj_factor, const dou
           }
           break;
         }
-        case Kind::kDynamics:
-          for (int r = 0; r < e.R; ++r) {
-            for (int j = 0; j < e.K; ++j) {
-              const JacTarget& t = jt[r * e.K + j];
-              if (t.which == 0) {
-                blk.B(r, t.i) -= jac[r * e.K + j];
-              } else if (t.which == 1) {
-                blk.A(r, t.i) -= jac[r * e.K + j];
-              }
-            }
-          }
+        case Kind::kDynamics:  // A = -dh/dw_parent, B = -dh/du
+          for (int q = 0; q < e.R * e.K; ++q) *jp[q] -= jac[q];
           break;
-        case Kind::kRow: {
-          double* entries = qp->entries();
-          for (int q = 0; q < e.R * e.K; ++q) {
-            if (jt[q].which == 2) entries[jt[q].i] += jac[q];
-          }
+        case Kind::kRow:
+          for (int q = 0; q < e.R * e.K; ++q) *jp[q] += jac[q];
           break;
-        }
       }
     }
     switch (e.kind) {
@@ -548,14 +645,44 @@ bool OcpTreeView<NU, NX>::evaluate(const double* x, double obj_factor, const dou
 
 template <int NU, int NX>
 bool OcpTreeView<NU, NX>::eval_values(const double* x, double* f, double* dyn, double* rows) {
-  return evaluate<false>(x, 1.0, nullptr, nullptr, f, nullptr, dyn, rows, nullptr);
+  return evaluate<false>(x, 1.0, nullptr, nullptr, f, nullptr, dyn, rows);
+}
+
+template <int NU, int NX>
+void OcpTreeView<NU, NX>::bind(TreeQp<NU, NX>* qp) {
+  for (const TermEval& e : terms_) {
+    auto& blk = qp->block(e.node);
+    for (int q = 0; q < e.KNL * e.KNL; ++q) {
+      const HessTarget& h = hess_[e.hess + q];
+      double* target = &sink_;
+      if (h.which == 0) target = &blk.H_cc(h.i, h.j);
+      if (h.which == 1) target = &blk.H_cp(h.i, h.j);
+      if (h.which == 2) target = &blk.H_pp(h.i, h.j);
+      hess_ptr_[e.hess + q] = target;
+    }
+    if (e.kind == Kind::kCost) continue;
+    for (int q = 0; q < e.R * e.K; ++q) {
+      const JacTarget& t = jac_[e.jac + q];
+      double* target = &sink_;
+      if (e.kind == Kind::kDynamics) {
+        const int r = q / e.K;
+        if (t.which == 0) target = &blk.B(r, t.i);
+        if (t.which == 1) target = &blk.A(r, t.i);
+      } else if (t.which == 2) {
+        target = qp->entries() + t.i;
+      }
+      jac_ptr_[e.jac + q] = target;
+    }
+  }
+  bound_qp_ = qp->id();
 }
 
 template <int NU, int NX>
 bool OcpTreeView<NU, NX>::eval_all(const double* x, double obj_factor, const double* y_dyn,
                                    const double* y_rows, double* f, double* grad, double* dyn,
                                    double* rows, TreeQp<NU, NX>* qp) {
-  if (!evaluate<true>(x, obj_factor, y_dyn, y_rows, f, grad, dyn, rows, qp)) return false;
+  if (qp->id() != bound_qp_) bind(qp);
+  if (!evaluate<true>(x, obj_factor, y_dyn, y_rows, f, grad, dyn, rows)) return false;
   for (int n = 0; n < tree_.num_nodes(); ++n) {
     const auto& b = qp->block(n);
     if (!b.H_cc.allFinite() || !b.H_cp.allFinite() || !b.H_pp.allFinite() || !b.A.allFinite() ||
@@ -574,8 +701,8 @@ template <int NU, int NX>
 void OcpTreeView<NU, NX>::finalize(const double* x, const double* y_dyn, const double* y_rows,
                                    const double* z_l, const double* z_u,
                                    std::vector<double>* x_nlp) {
-  x_nlp->assign(nlp_.num_variables(), 0.0);
-  std::vector<double> zl(nlp_.num_variables(), 0.0), zu(nlp_.num_variables(), 0.0);
+  x_nlp->assign(nlp_->num_variables(), 0.0);
+  std::vector<double> zl(nlp_->num_variables(), 0.0), zu(nlp_->num_variables(), 0.0);
   for (size_t i = 0; i < nlp_of_x_.size(); ++i) {
     (*x_nlp)[nlp_of_x_[i]] = x[i];
     zl[nlp_of_x_[i]] = z_l[i];
@@ -584,7 +711,7 @@ void OcpTreeView<NU, NX>::finalize(const double* x, const double* y_dyn, const d
   for (size_t r = 0; r < row_kind_.size(); ++r) {
     nlp_lambda_[r] = (row_kind_[r] == 0 ? y_dyn : y_rows)[row_index_[r]];
   }
-  nlp_.finalize(x_nlp->data(), nlp_lambda_.data(), zl.data(), zu.data());
+  nlp_->finalize(x_nlp->data(), nlp_lambda_.data(), zl.data(), zu.data());
 }
 
 template class OcpTreeView<3, 5>;

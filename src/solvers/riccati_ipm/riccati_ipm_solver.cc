@@ -63,21 +63,23 @@ class RiccatiIpmSolver final : public Solver {
       if (auto* ms = dynamic_cast<MultipleShootingNlp*>(&nlp)) {
         const int nx = ms->problem().nx, nu = ms->problem().nu;
         if (nu == 3 && nx == 5) {
-          run_ocp<3, 5>(*ms, o, start, &summary, x);
+          run_ocp<3, 5>(*ms, o, start, &summary, x, &ws35_);
         } else if (nu == 3 && nx == 7) {
-          run_ocp<3, 7>(*ms, o, start, &summary, x);
+          run_ocp<3, 7>(*ms, o, start, &summary, x, &ws37_);
         } else {
-          run_ocp<Eigen::Dynamic, Eigen::Dynamic>(*ms, o, start, &summary, x);
+          run_ocp<Eigen::Dynamic, Eigen::Dynamic>(*ms, o, start, &summary, x, &ws_dynamic_);
         }
       } else {
         run_nlp(nlp, o, start, &summary, x);
       }
     } catch (const std::invalid_argument& e) {
+      drop_workspaces();
       summary.status = SolveStatus::kInvalidProblem;
       summary.raw_status = -1;
       summary.raw_status_name = "not_tree_structured";
       summary.message = std::string("riccati_ipm: not_tree_structured: ") + e.what();
     } catch (const std::exception& e) {
+      drop_workspaces();
       summary.status = SolveStatus::kNumericalError;
       summary.raw_status = -2;
       summary.raw_status_name = "exception";
@@ -88,6 +90,12 @@ class RiccatiIpmSolver final : public Solver {
   }
 
  private:
+  void drop_workspaces() {
+    ws35_ = {};
+    ws37_ = {};
+    ws_dynamic_ = {};
+  }
+
   riccati::IpmOptions loop_options(const SolverOptions& so, Nlp& nlp,
                                    Clock::time_point start) const {
     riccati::IpmOptions o;
@@ -140,17 +148,32 @@ class RiccatiIpmSolver final : public Solver {
     s->restoration_needed = r.restoration_needed;
   }
 
+  /// The view and the loop of the last replan, kept for the next one: a
+  /// replan of the same structure (the usual case) rebinds them instead of
+  /// building and sizing everything again (OcpTreeView::rebind).
+  template <int NU, int NX>
+  struct Workspace {
+    std::unique_ptr<riccati::OcpTreeView<NU, NX>> view;
+    std::unique_ptr<riccati::InteriorPoint<NU, NX>> ipm;
+  };
+
   template <int NU, int NX>
   void run_ocp(MultipleShootingNlp& nlp, const riccati::IpmOptions& o, Clock::time_point start,
-               SolveSummary* summary, std::vector<double>* x) const {
-    riccati::OcpTreeView<NU, NX> view(nlp);
-    riccati::InteriorPoint<NU, NX> ipm(view, o);
+               SolveSummary* summary, std::vector<double>* x, Workspace<NU, NX>* ws) const {
+    if (ws->view && ws->view->rebind(nlp)) {
+      ws->ipm->set_options(o);
+    } else {
+      ws->ipm.reset();
+      ws->view = std::make_unique<riccati::OcpTreeView<NU, NX>>(nlp);
+      ws->ipm = std::make_unique<riccati::InteriorPoint<NU, NX>>(*ws->view, o);
+    }
     const double setup_s = seconds_since(start);
-    const riccati::IpmResult r = ipm.run();
-    view.finalize(ipm.x().data(), ipm.y_dyn().data(), ipm.y_rows().data(), ipm.z_l().data(),
-                  ipm.z_u().data(), x);
+    const riccati::IpmResult r = ws->ipm->run();
+    const riccati::InteriorPoint<NU, NX>& ipm = *ws->ipm;
+    ws->view->finalize(ipm.x().data(), ipm.y_dyn().data(), ipm.y_rows().data(), ipm.z_l().data(),
+                       ipm.z_u().data(), x);
     fill_summary(r, setup_s, summary);
-    summary->message += " (" + view.tree().describe() + ")";
+    summary->message += " (" + ws->view->tree().describe() + ")";
   }
 
   void run_nlp(Nlp& nlp, const riccati::IpmOptions& o, Clock::time_point start,
@@ -165,6 +188,9 @@ class RiccatiIpmSolver final : public Solver {
   }
 
   RiccatiIpmOptions ipm_;
+  Workspace<3, 5> ws35_;
+  Workspace<3, 7> ws37_;
+  Workspace<Eigen::Dynamic, Eigen::Dynamic> ws_dynamic_;
 };
 
 }  // namespace

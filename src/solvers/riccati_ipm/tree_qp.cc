@@ -1,6 +1,7 @@
 #include "dtmpc/solvers/riccati_ipm/tree_qp.h"
 
 #include <algorithm>
+#include <atomic>
 #include <cmath>
 #include <stdexcept>
 
@@ -14,8 +15,12 @@ double KktVector::max_abs() const {
   return m;
 }
 
+namespace {
+std::atomic<std::uint64_t> g_next_qp_id{1};
+}  // namespace
+
 template <int NU, int NX>
-TreeQp<NU, NX>::TreeQp(const OcpTree& tree) : tree_(tree) {
+TreeQp<NU, NX>::TreeQp(const OcpTree& tree) : tree_(tree), id_(g_next_qp_id++) {
   if (!tree.finalized()) throw std::invalid_argument("TreeQp: the tree is not finalized");
   if constexpr (Dims::kFixed) {
     if (!tree.uniform(NU, NX)) {
@@ -66,15 +71,15 @@ void TreeQp<NU, NX>::add_hessian_product(const double* w, double* out_w) const {
     const Block& b = blocks_[n];
     VecMap wc(w + node.first_var, nw);
     OutMap oc(out_w + node.first_var, nw);
-    oc.noalias() += b.H_cc * wc;
+    oc.noalias() += b.H_cc.lazyProduct(wc);
     if (node.parent >= 0) {
       const OcpTree::Node& par = tree_.node(node.parent);
       const int nwp = par.nu + par.nx;
       VecMap wp(w + par.first_var, nwp);
       OutMap op(out_w + par.first_var, nwp);
-      oc.noalias() += b.H_cp * wp;
-      op.noalias() += b.H_cp.transpose() * wc;
-      op.noalias() += b.H_pp * wp;
+      oc.noalias() += b.H_cp.lazyProduct(wp);
+      op.noalias() += b.H_cp.transpose().lazyProduct(wc);
+      op.noalias() += b.H_pp.lazyProduct(wp);
     }
   }
 }
@@ -93,10 +98,10 @@ void TreeQp<NU, NX>::add_jacobian_transpose(const double* y_dyn, const double* y
       Eigen::Map<typename Dims::VecU> ou(out_w + node.first_var, node.nu);
       Eigen::Map<typename Dims::VecX> ox(out_w + node.first_var + node.nu, node.nx);
       ox += y;
-      ou.noalias() -= b.B.transpose() * y;
+      ou.noalias() -= b.B.transpose().lazyProduct(y);
       if (node.parent >= 0) {
         Eigen::Map<VecW> op(out_w + pfirst, nwp);
-        op.noalias() -= b.A.transpose() * y;
+        op.noalias() -= b.A.transpose().lazyProduct(y);
       }
     }
     (void)nw;
@@ -122,8 +127,10 @@ void TreeQp<NU, NX>::jacobian_product(const double* w, double* dyn, double* rows
     if (node.nx > 0) {
       Eigen::Map<typename Dims::VecX> out(dyn + node.first_dyn, node.nx);
       out = Eigen::Map<const typename Dims::VecX>(w + node.first_var + node.nu, node.nx);
-      out.noalias() -= b.B * Eigen::Map<const typename Dims::VecU>(w + node.first_var, node.nu);
-      if (node.parent >= 0) out.noalias() -= b.A * Eigen::Map<const VecW>(w + pfirst, nwp);
+      out.noalias() -=
+          b.B.lazyProduct(Eigen::Map<const typename Dims::VecU>(w + node.first_var, node.nu));
+      if (node.parent >= 0)
+        out.noalias() -= b.A.lazyProduct(Eigen::Map<const VecW>(w + pfirst, nwp));
     }
     for (int r = node.first_row; r < node.first_row + node.num_rows; ++r) {
       const OcpTree::Row& row = tree_.row(r);

@@ -6,6 +6,60 @@
 #include <Eigen/Eigenvalues>
 
 namespace dtmpc::riccati {
+namespace {
+
+// Small dense kernels on the pivot blocks (N = the compile-time size or
+// Eigen::Dynamic): written out, so that the fixed sizes unroll.
+
+/// A = L L^T in place (L in the lower triangle) for the n x n matrix A;
+/// false when a pivot is not positive (or not finite): A is not positive
+/// definite.
+template <int N, class M>
+bool cholesky_in_place(M& A, int n_rt) {
+  const int n = N == Eigen::Dynamic ? n_rt : N;
+  for (int j = 0; j < n; ++j) {
+    double d = A(j, j);
+    for (int k = 0; k < j; ++k) d -= A(j, k) * A(j, k);
+    if (!(d > 0.0) || !std::isfinite(d)) return false;
+    d = std::sqrt(d);
+    A(j, j) = d;
+    const double inv = 1.0 / d;
+    for (int i = j + 1; i < n; ++i) {
+      double v = A(i, j);
+      for (int k = 0; k < j; ++k) v -= A(i, k) * A(j, k);
+      A(i, j) = v * inv;
+    }
+  }
+  return true;
+}
+
+/// B = L^-1 B (forward substitution, L lower triangular n x n, B n x m).
+template <int N, class L, class B>
+void forward_substitute(const L& l, int n_rt, B& b) {
+  const int n = N == Eigen::Dynamic ? n_rt : N;
+  for (int c = 0; c < b.cols(); ++c) {
+    for (int i = 0; i < n; ++i) {
+      double v = b(i, c);
+      for (int k = 0; k < i; ++k) v -= l(i, k) * b(k, c);
+      b(i, c) = v / l(i, i);
+    }
+  }
+}
+
+/// B = L^-T B (backward substitution with the transpose of L).
+template <int N, class L, class B>
+void backward_substitute_transposed(const L& l, int n_rt, B& b) {
+  const int n = N == Eigen::Dynamic ? n_rt : N;
+  for (int c = 0; c < b.cols(); ++c) {
+    for (int i = n - 1; i >= 0; --i) {
+      double v = b(i, c);
+      for (int k = i + 1; k < n; ++k) v -= l(k, i) * b(k, c);
+      b(i, c) = v / l(i, i);
+    }
+  }
+}
+
+}  // namespace
 
 template <int NU, int NX>
 TreeRiccati<NU, NX>::TreeRiccati(const Qp& qp) : qp_(qp), tree_(qp.tree()) {
@@ -118,12 +172,12 @@ void TreeRiccati<NU, NX>::form_q(int n, typename Dims::MatUU* Quu, typename Dims
     T2.resize(nx, nu);
     MuxB.resize(nu, nu);
   }
-  T2.noalias() = Mxx * b.B;
-  MuxB.noalias() = Mux * b.B;
+  T2.noalias() = Mxx.lazyProduct(b.B);
+  MuxB.noalias() = Mux.lazyProduct(b.B);
   *Quu = Muu;
   *Quu += MuxB;
   *Quu += MuxB.transpose();
-  Quu->noalias() += b.B.transpose() * T2;
+  Quu->noalias() += b.B.transpose().lazyProduct(T2);
   if (node.parent < 0) return;
   const int nwp = tree_.nw(node.parent);
   const auto Mup = w.Mcp.template topRows<NU>(nu);
@@ -134,16 +188,16 @@ void TreeRiccati<NU, NX>::form_q(int n, typename Dims::MatUU* Quu, typename Dims
     T1.resize(nx, nwp);
     MpxA.resize(nwp, nwp);
   }
-  T1.noalias() = Mxx * b.A;
-  MpxA.noalias() = Mxp.transpose() * b.A;
+  T1.noalias() = Mxx.lazyProduct(b.A);
+  MpxA.noalias() = Mxp.transpose().lazyProduct(b.A);
   *Qpp = w.Mpp;
   *Qpp += MpxA;
   *Qpp += MpxA.transpose();
-  Qpp->noalias() += b.A.transpose() * T1;
+  Qpp->noalias() += b.A.transpose().lazyProduct(T1);
   T1 += Mxp;
   *Qup = Mup;
-  Qup->noalias() += Mux * b.A;
-  Qup->noalias() += b.B.transpose() * T1;
+  Qup->noalias() += Mux.lazyProduct(b.A);
+  Qup->noalias() += b.B.transpose().lazyProduct(T1);
 }
 
 template <int NU, int NX>
@@ -246,20 +300,17 @@ FactorStatus TreeRiccati<NU, NX>::factorize(const double* diag, const double* ro
       re.Lz = llt.matrixL();
       continue;
     }
-    Eigen::LLT<typename Dims::MatUU> llt;
-    if constexpr (!Dims::kFixed) llt = Eigen::LLT<typename Dims::MatUU>(nu);
-    llt.compute(Quu);
-    if (llt.info() != Eigen::Success) {
+    w.L = Quu;
+    if (!cholesky_in_place<NU>(w.L, nu)) {
       failed_node_ = n;
       return FactorStatus::kIndefinite;
     }
-    w.L = llt.matrixL();
     if (node.parent < 0) continue;
     w.Y = Qup;
-    w.L.template triangularView<Eigen::Lower>().solveInPlace(w.Y);
+    forward_substitute<NU>(w.L, nu, w.Y);
     Work& parent = work_[node.parent];
     parent.P += Qpp;
-    parent.P.noalias() -= w.Y.transpose() * w.Y;
+    parent.P.noalias() -= w.Y.transpose().lazyProduct(w.Y);
   }
   factorized_ = true;
   return FactorStatus::kSuccess;
@@ -346,25 +397,25 @@ void TreeRiccati<NU, NX>::solve(const KktVector& rhs, KktVector* sol) {
     }
     r = Eigen::Map<const VecX>(rhs.dyn.data() + node.first_dyn, nx);
     eu = g.template head<NU>(nu);
-    eu.noalias() -= w.Mcc.template topRightCorner<NU, NX>(nu, nx) * r;
+    eu.noalias() -= w.Mcc.template topRightCorner<NU, NX>(nu, nx).lazyProduct(r);
     ex = g.template segment<NX>(nu, nx);
-    ex.noalias() -= w.Mcc.template bottomRightCorner<NX, NX>(nx, nx) * r;
+    ex.noalias() -= w.Mcc.template bottomRightCorner<NX, NX>(nx, nx).lazyProduct(r);
     qu = eu;
-    qu.noalias() += b.B.transpose() * ex;
+    qu.noalias() += b.B.transpose().lazyProduct(ex);
     if (node.parent < 0) {
       if (root_eq_of_[n] >= 0) {
         solve_root_equalities(root_eq_[root_eq_of_[n]], qu, rhs, w.y.data(), sol->rows.data());
       } else {
         w.y = qu;
-        w.L.template triangularView<Eigen::Lower>().solveInPlace(w.y);
+        forward_substitute<NU>(w.L, nu, w.y);
       }
       continue;
     }
-    gp.noalias() -= w.Mcp.template bottomRows<NX>(nx).transpose() * r;
-    gp.noalias() += b.A.transpose() * ex;
+    gp.noalias() -= w.Mcp.template bottomRows<NX>(nx).transpose().lazyProduct(r);
+    gp.noalias() += b.A.transpose().lazyProduct(ex);
     w.y = qu;
-    w.L.template triangularView<Eigen::Lower>().solveInPlace(w.y);
-    gp.noalias() -= w.Y.transpose() * w.y;
+    forward_substitute<NU>(w.L, nu, w.y);
+    gp.noalias() -= w.Y.transpose().lazyProduct(w.y);
     work_[node.parent].p += gp;
   }
   // Forward sweep: controls and states.
@@ -383,21 +434,21 @@ void TreeRiccati<NU, NX>::solve(const KktVector& rhs, KktVector* sol) {
         u = w.y;
       } else {
         u = w.y;
-        w.L.transpose().template triangularView<Eigen::Upper>().solveInPlace(u);
+        backward_substitute_transposed<NU>(w.L, nu, u);
       }
       x = Eigen::Map<const VecX>(rhs.dyn.data() + node.first_dyn, nx);
-      x.noalias() += b.B * u;
+      x.noalias() += b.B.lazyProduct(u);
       continue;
     }
     const OcpTree::Node& par = tree_.node(node.parent);
     Eigen::Map<const VecW> wp(sol->w.data() + par.first_var, par.nu + par.nx);
     qu = w.y;
-    qu.noalias() -= w.Y * wp;
-    w.L.transpose().template triangularView<Eigen::Upper>().solveInPlace(qu);
+    qu.noalias() -= w.Y.lazyProduct(wp);
+    backward_substitute_transposed<NU>(w.L, nu, qu);
     u = qu;
     x = Eigen::Map<const VecX>(rhs.dyn.data() + node.first_dyn, nx);
-    x.noalias() += b.A * wp;
-    x.noalias() += b.B * u;
+    x.noalias() += b.A.lazyProduct(wp);
+    x.noalias() += b.B.lazyProduct(u);
   }
   // Condensed rows: dnu_r = (C_r dz - r_g,r) / D_r.
   for (int n = 0; n < N; ++n) {
@@ -428,14 +479,14 @@ void TreeRiccati<NU, NX>::solve(const KktVector& rhs, KktVector* sol) {
     const int nu = node.nu, nx = node.nx, nw = nu + nx;
     const int nwp = tree_.nw(node.parent);
     Eigen::Map<const VecW> wc(sol->w.data() + node.first_var, nw);
-    w.acc.noalias() += b.H_cc * wc;
+    w.acc.noalias() += b.H_cc.lazyProduct(wc);
     for (int i = 0; i < nw; ++i) w.acc[i] += diag_[node.first_var + i] * wc[i];
     Work* parent = node.parent >= 0 ? &work_[node.parent] : nullptr;
     if (parent != nullptr) {
       Eigen::Map<const VecW> wp(sol->w.data() + tree_.node(node.parent).first_var, nwp);
-      w.acc.noalias() += b.H_cp * wp;
-      parent->acc.noalias() += b.H_cp.transpose() * wc;
-      parent->acc.noalias() += b.H_pp * wp;
+      w.acc.noalias() += b.H_cp.lazyProduct(wp);
+      parent->acc.noalias() += b.H_cp.transpose().lazyProduct(wc);
+      parent->acc.noalias() += b.H_pp.lazyProduct(wp);
     }
     for (int row = node.first_row; row < node.first_row + node.num_rows; ++row) {
       const OcpTree::Row& rw = tree_.row(row);
@@ -454,7 +505,7 @@ void TreeRiccati<NU, NX>::solve(const KktVector& rhs, KktVector* sol) {
     lam = Eigen::Map<const VecX>(rhs.w.data() + node.first_var + nu, nx);
     lam -= w.acc.template segment<NX>(nu, nx);
     lam += w.lam.template segment<NX>(nu, nx);
-    if (parent != nullptr) parent->lam.noalias() += b.A.transpose() * lam;
+    if (parent != nullptr) parent->lam.noalias() += b.A.transpose().lazyProduct(lam);
   }
 }
 

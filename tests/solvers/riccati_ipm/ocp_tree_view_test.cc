@@ -9,6 +9,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <memory>
 #include <random>
 #include <vector>
 
@@ -28,10 +29,10 @@ struct Instance {
   OcpOptions options;
   OcpScene scene;
   OcpProblem problem;
-  Instance(VehicleModelKind model, int N, int M) {
+  Instance(VehicleModelKind model, int N, int M, double speed = 8.0) {
     options.num_steps = N;
     scene = testing::rich_scene(options, M, 5.0);
-    const Plan guess = testing::route_guess(model, options, *scene.route, M, 5.0, 0.3, 8.0);
+    const Plan guess = testing::route_guess(model, options, *scene.route, M, 5.0, 0.3, speed);
     problem = build_ocp_problem(model, options, scene, testing::initial_state_of(guess), guess);
   }
 };
@@ -157,6 +158,56 @@ TEST(OcpTreeView, OtherModels) {
   ExpectViewEvaluatesTheTranscription<3, 7>(VehicleModelKind::kDynamic, 16, 2);
   ExpectViewEvaluatesTheTranscription<3, 5>(VehicleModelKind::kPointMass, 16, 2);
   ExpectViewEvaluatesTheTranscription<3, 5>(VehicleModelKind::kLinearKinematic, 16, 3);
+}
+
+/// A view rebound to a problem of the same structure evaluates what a view
+/// built for that problem evaluates; one of another structure is refused.
+TEST(OcpTreeView, RebindToTheSameStructureEqualsAFreshView) {
+  auto first = std::make_unique<Instance>(VehicleModelKind::kKinematic, 20, 2, 8.0);
+  MultipleShootingNlp nlp_a(first->problem);
+  riccati::OcpTreeView<3, 5> view(nlp_a);
+  first.reset();  // the first problem is gone, as at the next replan
+  const Instance second(VehicleModelKind::kKinematic, 20, 2, 9.5);
+  MultipleShootingNlp nlp_b(second.problem);
+  ASSERT_TRUE(view.rebind(nlp_b));
+  riccati::OcpTreeView<3, 5> fresh(nlp_b);
+  const riccati::OcpTree& t = fresh.tree();
+  const int n = t.num_vars() + fresh.num_attached();
+  std::vector<double> x0(n), x1(n);
+  view.initial_point(x0.data());
+  fresh.initial_point(x1.data());
+  EXPECT_EQ(x0, x1);
+  std::mt19937 rng(3);
+  std::normal_distribution<double> normal(0.0, 1.0);
+  std::vector<double> y_dyn(t.num_dyn()), y_rows(t.num_rows());
+  for (double& v : y_dyn) v = normal(rng);
+  for (double& v : y_rows) v = normal(rng);
+  riccati::TreeQp<3, 5> qa(t), qb(t);
+  double fa = 0.0, fb = 0.0;
+  std::vector<double> ga(n), gb(n), da(t.num_dyn()), db(t.num_dyn()), ra(t.num_rows()),
+      rb(t.num_rows());
+  ASSERT_TRUE(view.eval_all(x0.data(), 0.5, y_dyn.data(), y_rows.data(), &fa, ga.data(), da.data(),
+                            ra.data(), &qa));
+  ASSERT_TRUE(fresh.eval_all(x0.data(), 0.5, y_dyn.data(), y_rows.data(), &fb, gb.data(), db.data(),
+                             rb.data(), &qb));
+  EXPECT_EQ(fa, fb);
+  EXPECT_EQ(ga, gb);
+  EXPECT_EQ(da, db);
+  EXPECT_EQ(ra, rb);
+  for (int k = 0; k < t.num_nodes(); ++k) {
+    EXPECT_EQ(qa.block(k).H_cc, qb.block(k).H_cc) << k;
+    EXPECT_EQ(qa.block(k).H_cp, qb.block(k).H_cp) << k;
+    EXPECT_EQ(qa.block(k).A, qb.block(k).A) << k;
+    EXPECT_EQ(qa.block(k).B, qb.block(k).B) << k;
+  }
+  for (int e = 0; e < t.num_entries(); ++e) EXPECT_EQ(qa.entries()[e], qb.entries()[e]) << e;
+  // Another structure: more branches, or a longer horizon.
+  const Instance three(VehicleModelKind::kKinematic, 20, 3);
+  MultipleShootingNlp nlp_c(three.problem);
+  EXPECT_FALSE(view.rebind(nlp_c));
+  const Instance longer(VehicleModelKind::kKinematic, 24, 2);
+  MultipleShootingNlp nlp_d(longer.problem);
+  EXPECT_FALSE(view.rebind(nlp_d));
 }
 
 TEST(OcpTreeView, FixedSizesOfAnotherModelAreRefused) {

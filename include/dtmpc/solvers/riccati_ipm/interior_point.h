@@ -175,6 +175,8 @@ class InteriorPoint {
   InteriorPoint(const InteriorPoint&) = delete;
   InteriorPoint& operator=(const InteriorPoint&) = delete;
 
+  /// Options (and budget) of the next run(); the memory stays.
+  void set_options(const IpmOptions& options);
   /// Runs from the problem's starting point. Allocates nothing (fixed sizes).
   IpmResult run();
 

@@ -27,6 +27,7 @@
 // (OcpTranscription::start_duals_from, final_duals) and every check over the
 // sparse NLP interface see the same problem.
 
+#include <array>
 #include <memory>
 #include <string>
 #include <vector>
@@ -44,6 +45,16 @@ class OcpTreeView final : public TreeProblem<NU, NX> {
   /// Throws std::invalid_argument when the problem is not tree-structured
   /// or (fixed NU, NX) has other dimensions.
   explicit OcpTreeView(MultipleShootingNlp& nlp);
+
+  /// Points the view at `nlp` when its problem has the same structure as
+  /// the one the view was built for (the same plan layout and decision
+  /// variables, the same terms over the same plan entries with blocks of the
+  /// same shape, the same rows and slacks), as consecutive replans usually
+  /// have: the tree, the maps and every buffer are kept and only the blocks,
+  /// the plan values and the starting point are taken from `nlp`. Returns
+  /// false (and changes nothing) when the structure differs. Reads nothing of
+  /// the problem the view was built for (which may be gone).
+  bool rebind(MultipleShootingNlp& nlp);
 
   const OcpTree& tree() const override { return tree_; }
   int num_attached() const override { return static_cast<int>(attached_row_.size()); }
@@ -87,23 +98,35 @@ class OcpTreeView final : public TreeProblem<NU, NX> {
     int node = 0;
     double weight = 1.0;  // cost: w_t
     int first_out = 0;    // first tree dynamics row / general row
+    int source_term = 0;  // index in OcpProblem::costs or ::constraints
     int loc = 0;          // into loc_var_
     int hess = 0;         // into hess_
     int jac = 0;          // into jac_
   };
 
   void set_point(const double* x);
+  /// Resolves the targets of every Hessian and Jacobian entry in `qp`.
+  void bind(TreeQp<NU, NX>* qp);
   template <bool kDerivatives>
   bool evaluate(const double* x, double obj_factor, const double* y_dyn, const double* y_rows,
-                double* f, double* grad, double* dyn, double* rows, TreeQp<NU, NX>* qp);
+                double* f, double* grad, double* dyn, double* rows);
 
-  MultipleShootingNlp& nlp_;
-  const OcpProblem& problem_;
+  MultipleShootingNlp* nlp_;
+  const OcpProblem* problem_;
+  // The structure the view was built for (rebind() compares against it).
+  std::array<int, 7> fp_shape_{};  // nu, nx, N, k, M, NLP variables, NLP rows
+  std::vector<int> fp_variable_id_, fp_sources_, fp_slacks_;
+  std::vector<const int*> fp_nonlinear_;  // per term: Block::nonlinear(), the functor's kNonlinear
   OcpTree tree_;
   std::vector<TermEval> terms_;
   std::vector<int> loc_var_;  // per term local: tree variable, -1 fixed
   std::vector<HessTarget> hess_;
   std::vector<JacTarget> jac_;
+  // The same as addresses in the TreeQp last bound (entries that are not
+  // stored go to sink_).
+  std::vector<double*> hess_ptr_, jac_ptr_;
+  std::uint64_t bound_qp_ = 0;  // TreeQp::id() of the bound one
+  double sink_ = 0.0;
   std::vector<double> store_;
   std::vector<int> store_begin_, store_offsets_;  // CSR: tree variable -> storage offsets
   std::vector<int> nlp_of_x_;                     // tree x index -> NLP variable

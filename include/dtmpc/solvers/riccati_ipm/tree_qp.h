@@ -87,8 +87,13 @@ class TreeQp {
   /// Sizes every block from `tree` (finalized; for fixed NU, NX it must be
   /// uniform in them, else std::invalid_argument). Keeps a reference.
   explicit TreeQp(const OcpTree& tree);
+  TreeQp(const TreeQp&) = delete;
+  TreeQp& operator=(const TreeQp&) = delete;
 
   const OcpTree& tree() const { return tree_; }
+  /// Distinct for every TreeQp made in this process (lets a view that keeps
+  /// addresses into one know when it is handed another).
+  std::uint64_t id() const { return id_; }
   Block& block(int n) { return blocks_[n]; }
   const Block& block(int n) const { return blocks_[n]; }
   /// General-row Jacobian entries, OcpTree::num_entries() of them.
@@ -109,6 +114,7 @@ class TreeQp {
 
  private:
   const OcpTree& tree_;
+  std::uint64_t id_ = 0;
   std::vector<Block> blocks_;
   std::vector<double> entries_;
 };
