@@ -8,7 +8,7 @@
 #include <queue>
 #include <set>
 
-#include "dtmpc/sim/geometry.h"
+#include "dtmpc/core/geometry.h"
 
 namespace dtmpc::commonroad {
 namespace {
@@ -167,6 +167,11 @@ std::pair<std::string, double> LaneletNetwork::nearest(const Eigen::Vector2d& p)
     if (d < best.second) best = {id, d};
   }
   return best;
+}
+
+double LaneletNetwork::direction_at(const std::string& id, const Eigen::Vector2d& p) const {
+  const Polyline c(lanelet(id).centerline());
+  return c.heading_at(c.project(p).first);
 }
 
 double LaneletNetwork::fraction_along(const std::string& id, const Eigen::Vector2d& p) const {

@@ -7,7 +7,7 @@
 #include <limits>
 #include <stdexcept>
 
-#include "dtmpc/sim/geometry.h"
+#include "dtmpc/core/geometry.h"
 
 namespace dtmpc::commonroad {
 namespace {

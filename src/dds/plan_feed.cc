@@ -7,9 +7,10 @@
 #include <optional>
 
 #include "dtmpc/dds/adapter.h"
+#include "dtmpc/dds/input_reader.h"
 #include "dtmpc/dds/qos.h"
 #include "dtmpc/dds/topics.h"
-#include "dtmpc/io/run_log.h"
+#include "dtmpc/runlog/run_log.h"
 
 namespace dtmpc::dds {
 namespace {
@@ -49,9 +50,10 @@ struct PlanFeed::Impl {
   OnReject on_reject;
   Entity participant;
   Reader<msg::Plan> plans;
-  Reader<msg::EgoState> ego;
-  Reader<msg::ObjectList> objects;
-  Reader<msg::Visibility> visibility;
+  // The node's inputs (dds/input_reader.h): from any publisher.
+  InputReader<msg::EgoState> ego;
+  InputReader<msg::ObjectList> objects;
+  InputReader<msg::Visibility> visibility;
   Entity waitset;
   std::deque<EgoMeasurement> ego_seen;
   std::deque<ObjectsMeasurement> objects_seen;
@@ -59,6 +61,7 @@ struct PlanFeed::Impl {
   /// Plans taken but not yet forwarded, oldest first, with when they were taken.
   struct Pending {
     PlannerStep step;
+    ReplanRecord record;  ///< as the wire carried it
     PlanSource source;
     std::chrono::steady_clock::time_point taken;
   };
@@ -84,13 +87,18 @@ PlanFeed::PlanFeed(dds_domainid_t domain, const Scenario& scenario, OnRecord on_
   m.participant = make_participant(domain);
   const QosPtr qos = ros_qos();
   m.plans = Reader<msg::Plan>(m.participant.get(), ros_topic(topics::kPlan), qos.get());
-  m.ego = Reader<msg::EgoState>(m.participant.get(), ros_topic(topics::kEgoState), qos.get());
-  m.objects = Reader<msg::ObjectList>(m.participant.get(), ros_topic(topics::kObjects), qos.get());
+  // Transient-local reliable readers: the simulator's writers keep their last sample, so a feed
+  // that joins after a replan's inputs were written still receives them.
+  constexpr Durability kLatched = Durability::kTransientLocal;
+  m.ego = InputReader<msg::EgoState>(m.participant.get(), ros_topic(topics::kEgoState), kLatched);
+  m.objects =
+      InputReader<msg::ObjectList>(m.participant.get(), ros_topic(topics::kObjects), kLatched);
   m.visibility =
-      Reader<msg::Visibility>(m.participant.get(), ros_topic(topics::kVisibility), qos.get());
+      InputReader<msg::Visibility>(m.participant.get(), ros_topic(topics::kVisibility), kLatched);
   m.waitset = Entity(dds_create_waitset(m.participant.get()), "dds_create_waitset");
-  for (dds_entity_t reader :
-       {m.plans.entity(), m.ego.entity(), m.objects.entity(), m.visibility.entity()}) {
+  for (dds_entity_t reader : {m.plans.entity(), m.ego.reliable_entity(), m.ego.best_effort_entity(),
+                              m.objects.reliable_entity(), m.objects.best_effort_entity(),
+                              m.visibility.reliable_entity(), m.visibility.best_effort_entity()}) {
     const dds_entity_t cond =
         check(dds_create_readcondition(reader, DDS_ANY_STATE), "dds_create_readcondition");
     check(dds_waitset_attach(m.waitset.get(), cond, 0), "dds_waitset_attach");
@@ -158,7 +166,7 @@ void PlanFeed::loop() {
     while (!m.pending.empty()) {
       Impl::Pending& p = m.pending.front();
       if (!m.inputs_settled(p.step) && now - p.taken < wait) return;
-      nlohmann::json record = plan_record_to_json(p.step, p.source.index, m.config);
+      nlohmann::json record = plan_record_to_json(p.step, p.record, m.config);
       if (const std::optional<Perception> perception = m.perception_of(p.step)) {
         record["perception"] = perception_record_to_json(*perception, p.step);
       }
@@ -185,11 +193,12 @@ void PlanFeed::loop() {
       p.source.publication = info.publication_handle;
       p.taken = Clock::now();
       std::string error;
-      if (!decode(s, m.config, &p.step, &p.source.index, &error)) {
+      if (!decode(s, m.config, &p.step, &p.record, &error)) {
         ++rejected_;
         if (m.on_reject) m.on_reject("/dtmpc/plan: " + error);
         return;
       }
+      p.source.index = p.record.index;
       m.pending.push_back(std::move(p));
     });
     forward(Clock::now());

@@ -8,6 +8,7 @@
 #include <gtest/gtest.h>
 
 #include "dtmpc/commonroad/import.h"
+#include "dtmpc/commonroad/run_judge.h"
 #include "dtmpc/commonroad/vehicle_parameters.h"
 #include "dtmpc/sim/closed_loop.h"
 
@@ -30,6 +31,7 @@ const TutorialRun& tutorial() {
     t.scenario = load_commonroad_scenario(testing::sample("ZAM_Tutorial-1_1_T-1"), {},
                                           {"solver.budget_mode=iterations"});
     t.run = run_closed_loop(t.scenario);
+    judge_commonroad(t.scenario, &t.run);
     return t;
   }();
   return r;

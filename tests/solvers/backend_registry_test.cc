@@ -24,6 +24,9 @@ TEST(BackendRegistry, ListsTheShippedBackendsInOrder) {
   EXPECT_EQ(solver_backend_names(),
             (std::vector<std::string>{"ipopt", "slsqp", "ceres", "riccati_ipm"}));
   ASSERT_EQ(solver_backends().size(), 4u);
+  std::vector<std::string> registered;
+  for (const BackendInfo& b : solver_backends()) registered.push_back(b.name);
+  EXPECT_EQ(registered, solver_backend_names()) << "the registry registers the named backends";
   EXPECT_EQ(solver_backends().front().name, RunConfig{}.loop.solver) << "the default comes first";
 }
 
