@@ -4,6 +4,7 @@
 #include <cmath>
 #include <numeric>
 #include <sstream>
+#include <stdexcept>
 
 #include "dtmpc/commonroad/import.h"
 #include "dtmpc/core/percentile.h"
@@ -48,6 +49,53 @@ std::vector<BenchCase> default_bench_cases() {
   return cases;
 }
 
+std::vector<BenchCase> backend_bench_cases() {
+  std::vector<BenchCase> cases;
+  auto both = [&](BenchCase c) {
+    for (const char* solver : {"ipopt", "riccati_ipm"}) {
+      c.solver = solver;
+      cases.push_back(c);
+    }
+  };
+  for (const char* sc : {"s_shape_two_groups", "corner_180_two_groups"}) {
+    both({"backends_pair", sc, "kinematic", "", 60, -1, 0.0, -1});
+  }
+  for (int n : {30, 60, 120, 240}) {
+    both({"backends_growth_N", "s_shape_two_groups", "kinematic", "", n, -1, 0.0, -1});
+  }
+  for (int m : {1, 2, 3, 4}) {
+    both({"backends_growth_M", "s_shape_two_groups", "kinematic", "", 60, -1, 0.0, m});
+  }
+  for (const char* sc : {"corner_180_two_groups", "follow_drive", "limited_fov_intersection",
+                         "phantom_cleared", "phantom_persistent", "s_shape_free",
+                         "s_shape_two_groups", "t_intersection_rule_violation"}) {
+    both({"backends_dynamic", sc, "dynamic", "", 60, -1, 0.0, -1});
+  }
+  return cases;
+}
+
+void regroup_into_maneuvers(Scenario* sc, int m) {
+  const int n = static_cast<int>(sc->agents.size());
+  if (m < 1 || m > n) {
+    throw std::invalid_argument("regroup_into_maneuvers: M = " + std::to_string(m) +
+                                " needs 1 <= M <= the scenario's " + std::to_string(n) +
+                                " objects");
+  }
+  for (int i = 0; i < n; ++i) {
+    AgentSpec& a = sc->agents[i];
+    a.resolved_at_s.reset();
+    if (m == 1) {
+      a.real = true;
+      a.existence_probability = 1.0;
+      a.group.clear();
+    } else {
+      a.real = i % m == 0;
+      a.existence_probability = 1.0 / m;
+      a.group = "group_" + std::to_string(i % m);
+    }
+  }
+}
+
 BenchRow run_bench_case(const BenchCase& c) {
   std::vector<std::string> overrides = {"loop.planner_model=\"" + c.model + "\"",
                                         "loop.solver=\"" + c.solver + "\"",
@@ -60,6 +108,7 @@ BenchRow run_bench_case(const BenchCase& c) {
     sc.agents.clear();
     add_parked_cars(&sc, c.objects);
   }
+  if (c.maneuvers >= 1) regroup_into_maneuvers(&sc, c.maneuvers);
   const RunResult run = run_closed_loop(sc);
   BenchRow row;
   row.bench = c;
@@ -67,11 +116,14 @@ BenchRow run_bench_case(const BenchCase& c) {
   row.collisions = run.summary.collisions;
   std::vector<double> ms, iters;
   double solve_s = 0.0, deriv_s = 0.0, func_s = 0.0, lin_s = 0.0;
-  double facts = 0.0, solves = 0.0, total_iters = 0.0;
+  double facts = 0.0, solves = 0.0, total_iters = 0.0, setup_s = 0.0;
+  bool linear_algebra_known = true;
   const double t_pin = sc.config.ocp.pinned_steps * sc.config.ocp.sample_time_s;
   for (size_t i = 0; i < run.steps.size(); ++i) {
     const PlannerStep& p = run.steps[i];
     if (!p.solved) ++row.failures;
+    row.maneuvers_max = std::max(row.maneuvers_max, static_cast<int>(p.decision.maneuvers.size()));
+    if (p.summary.restoration_needed) ++row.restorations;
     const double total_ms = p.summary.wall_time_s * 1e3 + p.setup_ms;
     if (i == 0) {
       row.cold_ms = total_ms;
@@ -84,6 +136,8 @@ BenchRow run_bench_case(const BenchCase& c) {
     deriv_s += p.summary.derivative_time_s;
     func_s += p.summary.function_time_s;
     lin_s += std::max(0.0, p.summary.linear_solver_time_s);
+    if (p.summary.linear_solver_time_s < 0.0) linear_algebra_known = false;
+    setup_s += p.setup_ms * 1e-3 + std::max(0.0, p.summary.setup_time_s);
     facts += std::max(0, p.summary.kkt_factorizations);
     solves += std::max(0, p.summary.kkt_solves);
     total_iters += p.summary.iterations;
@@ -96,6 +150,11 @@ BenchRow run_bench_case(const BenchCase& c) {
   row.max_ms = ms.empty() ? 0.0 : *std::max_element(ms.begin(), ms.end());
   row.avg_ms = ms.empty() ? 0.0 : std::accumulate(ms.begin(), ms.end(), 0.0) / ms.size();
   row.iterations_median = percentile(iters, 0.5);
+  if (row.replans > 0) {
+    row.setup_ms = 1e3 * setup_s / row.replans;
+    row.derivative_ms = 1e3 * deriv_s / row.replans;
+    row.linear_algebra_ms = linear_algebra_known ? 1e3 * lin_s / row.replans : -1.0;
+  }
   if (solve_s > 0.0) {
     row.derivative_share = deriv_s / solve_s;
     row.function_share = func_s / solve_s;
@@ -114,6 +173,8 @@ nlohmann::json bench_row_to_json(const BenchRow& r) {
           {"model", r.bench.model},
           {"solver", r.bench.solver},
           {"N", r.bench.num_steps},
+          {"maneuvers", r.bench.maneuvers},
+          {"maneuvers_max", r.maneuvers_max},
           {"objects", r.objects},
           {"replans", r.replans},
           {"variables", r.variables},
@@ -129,14 +190,19 @@ nlohmann::json bench_row_to_json(const BenchRow& r) {
           {"linear_solver_share", r.linear_solver_share},
           {"kkt_factorizations_per_iteration", r.kkt_factorizations_per_iteration},
           {"kkt_solves_per_iteration", r.kkt_solves_per_iteration},
+          {"setup_ms", r.setup_ms},
+          {"derivative_ms", r.derivative_ms},
+          {"linear_algebra_ms", r.linear_algebra_ms},
+          {"restorations", r.restorations},
           {"over_t_pin", r.over_t_pin},
           {"failures", r.failures},
           {"collisions", r.collisions}};
 }
 
 std::string bench_table_markdown(const std::vector<BenchRow>& rows) {
-  plot::Table t({"case", "scenario", "model", "N", "objects", "n", "replans", "median ms", "avg ms",
-                 "max ms", "iters", "deriv %", "MUMPS %", "fact/it", "> t_pin", "fail"});
+  plot::Table t({"case", "scenario", "model", "backend", "N", "M", "objects", "n", "replans",
+                 "median ms", "avg ms", "max ms", "iters", "deriv %", "lin alg %", "fact/it",
+                 "> t_pin", "fail"});
   auto f = [](double v, int prec) {
     std::ostringstream o;
     o.setf(std::ios::fixed);
@@ -145,7 +211,8 @@ std::string bench_table_markdown(const std::vector<BenchRow>& rows) {
     return o.str();
   };
   for (const BenchRow& r : rows) {
-    t.add_row({r.bench.label, r.bench.scenario, r.bench.model, std::to_string(r.bench.num_steps),
+    t.add_row({r.bench.label, r.bench.scenario, r.bench.model, r.bench.solver,
+               std::to_string(r.bench.num_steps), std::to_string(r.maneuvers_max),
                std::to_string(r.objects), std::to_string(r.variables), std::to_string(r.replans),
                f(r.median_ms, 1), f(r.avg_ms, 1), f(r.max_ms, 1), f(r.iterations_median, 0),
                f(100.0 * r.derivative_share, 1), f(100.0 * r.linear_solver_share, 1),

@@ -4,6 +4,7 @@
 #include "dtmpc/results/bench_tables.h"
 
 #include <algorithm>
+#include <cmath>
 #include <iterator>
 #include <stdexcept>
 #include <string>
@@ -103,6 +104,13 @@ std::vector<BenchRow> bench_rows_from_json(const nlohmann::json& document) {
     r.linear_solver_share = number_at(j, i, "linear_solver_share");
     r.kkt_factorizations_per_iteration = number_at(j, i, "kkt_factorizations_per_iteration");
     r.kkt_solves_per_iteration = number_at(j, i, "kkt_solves_per_iteration");
+    // The backend-comparison keys are optional (their defaults when absent).
+    if (j.contains("maneuvers")) r.bench.maneuvers = int_at(j, i, "maneuvers");
+    if (j.contains("maneuvers_max")) r.maneuvers_max = int_at(j, i, "maneuvers_max");
+    if (j.contains("setup_ms")) r.setup_ms = number_at(j, i, "setup_ms");
+    if (j.contains("derivative_ms")) r.derivative_ms = number_at(j, i, "derivative_ms");
+    if (j.contains("linear_algebra_ms")) r.linear_algebra_ms = number_at(j, i, "linear_algebra_ms");
+    if (j.contains("restorations")) r.restorations = int_at(j, i, "restorations");
     r.over_t_pin = int_at(j, i, "over_t_pin");
     r.failures = int_at(j, i, "failures");
     r.collisions = int_at(j, i, "collisions");
@@ -163,7 +171,7 @@ std::string scaling_markdown(const std::vector<BenchRow>& rows) {
   Table t({"case", "scenario", "N", "objects", "variables", "constraints", "median [ms]",
            "avg [ms]", "max [ms]", "iters", "> t_pin", "failures"});
   for (const BenchRow& r : rows) {
-    if (r.bench.label == "table2") continue;
+    if (r.bench.label == "table2" || r.bench.label.rfind("backends_", 0) == 0) continue;
     t.add_row({r.bench.label, r.bench.scenario, std::to_string(r.bench.num_steps),
                std::to_string(r.objects), std::to_string(r.variables),
                std::to_string(r.constraints), fixed(r.median_ms, 1), fixed(r.avg_ms, 1),
@@ -172,4 +180,142 @@ std::string scaling_markdown(const std::vector<BenchRow>& rows) {
   }
   return t.rows() == 0 ? std::string() : t.to_markdown();
 }
+
+namespace {
+
+const BenchRow* find_backend_row(const std::vector<BenchRow>& rows, const std::string& label,
+                                 const std::string& scenario, const std::string& solver, int n,
+                                 int m) {
+  for (const BenchRow& r : rows) {
+    if (r.bench.label == label && r.bench.scenario == scenario && r.bench.solver == solver &&
+        r.bench.num_steps == n && r.bench.maneuvers == m) {
+      return &r;
+    }
+  }
+  return nullptr;
+}
+
+/// The factor per doubling of x between two rows: (t1 / t0)^(1 / log2(x1 / x0)).
+double per_doubling(double t0, double t1, double x0, double x1) {
+  if (!(t0 > 0.0) || !(t1 > 0.0) || !(x1 > x0)) return NAN;
+  return std::pow(t1 / t0, 1.0 / std::log2(x1 / x0));
+}
+
+std::string ms_or_dash(double v, int decimals) { return v < 0.0 ? "—" : fixed(v, decimals); }
+
+/// One growth table: per x (N or M) both backends' median and max, their
+/// ratio and each backend's factor per doubling from the previous x.
+std::string growth_table(const std::vector<BenchRow>& rows, const std::string& label,
+                         const char* x_name, bool x_is_n) {
+  Table t({x_name, "variables", "Ipopt median [ms]", "riccati_ipm median [ms]", "ratio",
+           "Ipopt max [ms]", "riccati_ipm max [ms]", "Ipopt x/doubling", "riccati_ipm x/doubling",
+           "Ipopt iters", "riccati_ipm iters"});
+  std::vector<std::pair<int, int>> xs;  // (N, M) in row order
+  for (const BenchRow& r : rows) {
+    if (r.bench.label != label) continue;
+    const std::pair<int, int> key{r.bench.num_steps, r.bench.maneuvers};
+    if (std::find(xs.begin(), xs.end(), key) == xs.end()) xs.push_back(key);
+  }
+  const BenchRow* prev_i = nullptr;
+  const BenchRow* prev_r = nullptr;
+  double prev_x = 0.0;
+  for (const auto& [n, m] : xs) {
+    const BenchRow* ri = find_backend_row(rows, label, "s_shape_two_groups", "ipopt", n, m);
+    const BenchRow* rr = find_backend_row(rows, label, "s_shape_two_groups", "riccati_ipm", n, m);
+    const double x = x_is_n ? n : m;
+    auto cell = [](const BenchRow* r, double BenchRow::*f, int d) {
+      return r ? fixed(r->*f, d) : std::string("—");
+    };
+    const double ratio = ri && rr && ri->median_ms > 0.0 ? rr->median_ms / ri->median_ms : NAN;
+    t.add_row(
+        {x_is_n ? std::to_string(n) : std::to_string(m),
+         rr ? std::to_string(rr->variables) : (ri ? std::to_string(ri->variables) : "—"),
+         cell(ri, &BenchRow::median_ms, 2), cell(rr, &BenchRow::median_ms, 2), fixed(ratio, 2),
+         cell(ri, &BenchRow::max_ms, 1), cell(rr, &BenchRow::max_ms, 1),
+         prev_i && ri ? fixed(per_doubling(prev_i->median_ms, ri->median_ms, prev_x, x), 2) : "—",
+         prev_r && rr ? fixed(per_doubling(prev_r->median_ms, rr->median_ms, prev_x, x), 2) : "—",
+         cell(ri, &BenchRow::iterations_median, 0), cell(rr, &BenchRow::iterations_median, 0)});
+    prev_i = ri;
+    prev_r = rr;
+    prev_x = x;
+  }
+  return t.rows() == 0 ? std::string() : t.to_markdown();
+}
+
+}  // namespace
+
+std::string backend_comparison_markdown(const std::vector<BenchRow>& rows) {
+  std::string md;
+  Table pair({"scenario", "backend", "replans", "median [ms]", "max [ms]", "ratio to Ipopt",
+              "iters", "setup [ms]", "derivatives [ms]", "linear algebra [ms]", "rest [ms]",
+              "fact/it", "failures", "restoration", "collisions"});
+  for (const BenchRow& r : rows) {
+    if (r.bench.label != "backends_pair") continue;
+    const BenchRow* ipopt = find_backend_row(rows, r.bench.label, r.bench.scenario, "ipopt",
+                                             r.bench.num_steps, r.bench.maneuvers);
+    const double ratio = ipopt && ipopt->median_ms > 0.0 ? r.median_ms / ipopt->median_ms : NAN;
+    const double rest =
+        r.avg_ms - r.setup_ms - r.derivative_ms - std::max(0.0, r.linear_algebra_ms);
+    pair.add_row({r.bench.scenario, r.bench.solver, std::to_string(r.replans),
+                  fixed(r.median_ms, 2), fixed(r.max_ms, 1), fixed(ratio, 2),
+                  fixed(r.iterations_median, 0), fixed(r.setup_ms, 2), fixed(r.derivative_ms, 2),
+                  ms_or_dash(r.linear_algebra_ms, 2), fixed(rest, 2),
+                  fixed(r.kkt_factorizations_per_iteration, 2), std::to_string(r.failures),
+                  std::to_string(r.restorations), std::to_string(r.collisions)});
+  }
+  if (pair.rows() > 0) {
+    md +=
+        "Kinematic model, M = 2, N = 60, closed loop: warm replans (the first, cold one "
+        "excluded). Median and max of the whole replan (setup and solve); setup, derivatives, "
+        "linear algebra and the rest are means per replan (rest: the backend's own work "
+        "outside derivatives and linear algebra, and the objective and constraint values); "
+        "ratio: this backend's median over Ipopt's in the same run.\n\n" +
+        pair.to_markdown() + "\n";
+  }
+  const std::string by_n = growth_table(rows, "backends_growth_N", "N", true);
+  if (!by_n.empty()) {
+    md +=
+        "Growth in the horizon N (kinematic, s_shape_two_groups, M = 2): medians per warm "
+        "replan and the factor per doubling of N from the row above.\n\n" +
+        by_n + "\n";
+  }
+  const std::string by_m = growth_table(rows, "backends_growth_M", "M", false);
+  if (!by_m.empty()) {
+    md +=
+        "Growth in the maneuver branches M (kinematic, N = 60, s_shape_two_groups with its "
+        "four obstacles regrouped into M hypotheses; M = 1: all real and certain): medians per "
+        "warm replan and the factor per doubling of M from the row above.\n\n" +
+        by_m + "\n";
+  }
+  Table dyn({"scenario", "Ipopt median [ms]", "Ipopt max [ms]", "Ipopt > t_pin", "Ipopt failures",
+             "riccati_ipm median [ms]", "riccati_ipm max [ms]", "riccati_ipm > t_pin",
+             "riccati_ipm failures", "riccati_ipm restoration"});
+  double max_i = NAN, max_r = NAN;
+  for (const BenchRow& r : rows) {
+    if (r.bench.label != "backends_dynamic" || r.bench.solver != "ipopt") continue;
+    const BenchRow* rr = find_backend_row(rows, r.bench.label, r.bench.scenario, "riccati_ipm",
+                                          r.bench.num_steps, r.bench.maneuvers);
+    max_i = std::isnan(max_i) ? r.max_ms : std::max(max_i, r.max_ms);
+    if (rr) max_r = std::isnan(max_r) ? rr->max_ms : std::max(max_r, rr->max_ms);
+    auto count = [&](int BenchRow::*f) { return rr ? std::to_string(rr->*f) : "—"; };
+    dyn.add_row({r.bench.scenario, fixed(r.median_ms, 1), fixed(r.max_ms, 1),
+                 std::to_string(r.over_t_pin), std::to_string(r.failures),
+                 rr ? fixed(rr->median_ms, 1) : "—", rr ? fixed(rr->max_ms, 1) : "—",
+                 count(&BenchRow::over_t_pin), count(&BenchRow::failures),
+                 count(&BenchRow::restorations)});
+  }
+  if (dyn.rows() > 0) {
+    dyn.add_row(
+        {"**max over scenarios**", "", fixed(max_i, 1), "", "", "", fixed(max_r, 1), "", "", ""});
+    md +=
+        "Dynamic model, N = 60, every shipped scenario, closed loop: warm replans against the "
+        "scenario's t_pin = k t_s (200 ms; 400 ms on phantom_cleared, k = 4); > t_pin counts the "
+        "replans slower than it, failures the replans without a usable solution (the planner "
+        "falls back), restoration those where riccati_ipm stopped where Ipopt would have entered "
+        "its restoration phase.\n\n" +
+        dyn.to_markdown() + "\n";
+  }
+  return md;
+}
+
 }  // namespace dtmpc

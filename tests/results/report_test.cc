@@ -244,7 +244,7 @@ TEST(EquationScanner, MissingSourceTreeThrows) {
 BenchRow sample_row(const std::string& label, const std::string& scenario, const std::string& model,
                     double avg) {
   BenchRow r;
-  r.bench = {label, scenario, model, "ipopt", 60, -1, 0.0};
+  r.bench = {label, scenario, model, "ipopt", 60, -1, 0.0, -1};
   r.objects = 4;
   r.replans = 59;
   r.variables = 1234;
@@ -285,6 +285,99 @@ TEST(BenchTables, ReadsWhatBenchWrites) {
   const std::string none = table2_markdown({back[2]});
   EXPECT_NE(none.find("No Table II rows"), std::string::npos) << none;
   EXPECT_EQ(scaling_markdown({back[0]}), "");
+}
+
+// The cells (trimmed) of the first table line of `md` whose leading cells
+// are `lead`; empty when there is none.
+std::vector<std::string> table_line(const std::string& md, const std::vector<std::string>& lead) {
+  std::istringstream in(md);
+  std::string line;
+  while (std::getline(in, line)) {
+    if (line.empty() || line[0] != '|') continue;
+    std::vector<std::string> cells;
+    std::istringstream cs(line.substr(1));
+    std::string c;
+    while (std::getline(cs, c, '|')) {
+      const size_t a = c.find_first_not_of(' ');
+      const size_t b = c.find_last_not_of(' ');
+      cells.push_back(a == std::string::npos ? "" : c.substr(a, b - a + 1));
+    }
+    if (cells.size() >= lead.size() && std::equal(lead.begin(), lead.end(), cells.begin())) {
+      return cells;
+    }
+  }
+  return {};
+}
+
+// The backend comparison: ratios to Ipopt's median and the factor per
+// doubling come out of the rows' numbers (worked by hand below).
+TEST(BenchTables, BackendComparisonFromTheRows) {
+  auto row = [](const std::string& label, const std::string& scenario, const std::string& solver,
+                int n, int m, double median, double max) {
+    BenchRow r = sample_row(label, scenario, "kinematic", median + 1.0);
+    r.bench.solver = solver;
+    r.bench.num_steps = n;
+    r.bench.maneuvers = m;
+    r.max_ms = max;
+    r.setup_ms = 0.5;
+    r.derivative_ms = 0.25;
+    r.linear_algebra_ms = solver == "ipopt" ? 6.0 : 0.75;
+    return r;
+  };
+  std::vector<BenchRow> rows = {
+      row("backends_pair", "s_shape_two_groups", "ipopt", 60, -1, 16.0, 30.0),
+      row("backends_pair", "s_shape_two_groups", "riccati_ipm", 60, -1, 3.0, 9.0),
+      row("backends_growth_N", "s_shape_two_groups", "ipopt", 30, -1, 10.0, 20.0),
+      row("backends_growth_N", "s_shape_two_groups", "riccati_ipm", 30, -1, 1.0, 3.0),
+      row("backends_growth_N", "s_shape_two_groups", "ipopt", 60, -1, 16.0, 30.0),
+      row("backends_growth_N", "s_shape_two_groups", "riccati_ipm", 60, -1, 2.5, 6.0),
+      row("backends_dynamic", "follow_drive", "ipopt", 60, -1, 90.0, 150.0),
+      row("backends_dynamic", "follow_drive", "riccati_ipm", 60, -1, 20.0, 45.0),
+      row("backends_dynamic", "phantom_cleared", "ipopt", 60, -1, 95.0, 210.0),
+      row("backends_dynamic", "phantom_cleared", "riccati_ipm", 60, -1, 25.0, 60.0)};
+  rows.back().over_t_pin = 0;
+  rows[8].over_t_pin = 1;
+  nlohmann::json doc = {{"rows", nlohmann::json::array()}};
+  for (const BenchRow& r : rows) doc["rows"].push_back(bench_row_to_json(r));
+  const std::vector<BenchRow> back = bench_rows_from_json(doc);
+  ASSERT_EQ(back.size(), rows.size());
+  EXPECT_EQ(back[1].bench.maneuvers, -1);
+  EXPECT_EQ(back[1].linear_algebra_ms, 0.75);
+  const std::string md = backend_comparison_markdown(back);
+  // pair: riccati_ipm's median 3 over Ipopt's 16 = 0.1875 -> "0.19"; Ipopt's own ratio 1.00
+  const std::vector<std::string> fast = table_line(md, {"s_shape_two_groups", "riccati_ipm"});
+  ASSERT_GE(fast.size(), 11u) << md;
+  EXPECT_EQ(fast[3], "3.00") << md;   // median
+  EXPECT_EQ(fast[4], "9.0") << md;    // max
+  EXPECT_EQ(fast[5], "0.19") << md;   // ratio to Ipopt
+  EXPECT_EQ(fast[9], "0.75") << md;   // linear algebra
+  EXPECT_EQ(fast[10], "2.50") << md;  // rest: avg 4 - 0.5 - 0.25 - 0.75
+  const std::vector<std::string> ref = table_line(md, {"s_shape_two_groups", "ipopt"});
+  ASSERT_GE(ref.size(), 6u) << md;
+  EXPECT_EQ(ref[5], "1.00") << md;
+  // growth in N: 30 -> 60 is one doubling: Ipopt 16 / 10 = 1.60, riccati_ipm 2.5 / 1 = 2.50
+  EXPECT_EQ(table_line(md, {"60", "1234"}),
+            (std::vector<std::string>{"60", "1234", "16.00", "2.50", "0.16", "30.0", "6.0", "1.60",
+                                      "2.50", "12", "12"}))
+      << md;
+  // dynamic: the max over scenarios of each backend
+  const std::vector<std::string> max = table_line(md, {"**max over scenarios**"});
+  ASSERT_GE(max.size(), 7u) << md;
+  EXPECT_EQ(max[2], "210.0") << md;
+  EXPECT_EQ(max[6], "60.0") << md;
+  // the scaling table of docs/results.md leaves these rows out
+  EXPECT_EQ(scaling_markdown(back), "");
+  // rows without the backend keys still read, with the defaults
+  nlohmann::json old = bench_row_to_json(sample_row("table2", "s_shape_free", "kinematic", 20));
+  for (const char* k : {"maneuvers", "maneuvers_max", "setup_ms", "derivative_ms",
+                        "linear_algebra_ms", "restorations"}) {
+    old.erase(k);
+  }
+  const std::vector<BenchRow> old_rows = bench_rows_from_json({{"rows", {old}}});
+  ASSERT_EQ(old_rows.size(), 1u);
+  EXPECT_EQ(old_rows[0].bench.maneuvers, -1);
+  EXPECT_EQ(old_rows[0].linear_algebra_ms, -1.0);
+  EXPECT_EQ(backend_comparison_markdown(old_rows), "");
 }
 
 TEST(BenchTables, RejectsMalformedRows) {

@@ -5,6 +5,7 @@
 // solving the reference loop's problems), and the run log endpoint
 // (identical to what `dtmpc run --out` writes).
 
+#include <algorithm>
 #include <fstream>
 #include <set>
 
@@ -489,6 +490,8 @@ TEST_F(ServerApiTest, RaceComparesEveryAvailableBackendOnTheReferenceLoopsProble
     if (b.at("available").get<bool>()) registry.push_back(b.at("name").get<std::string>());
   }
   ASSERT_GE(registry.size(), 2u);
+  // riccati_ipm needs no external library: it is available on every build and races too
+  EXPECT_NE(std::find(registry.begin(), registry.end(), "riccati_ipm"), registry.end());
   const nlohmann::json body = {
       {"scenario", "phantom_cleared"},
       {"budget_mode", "iterations"},

@@ -14,7 +14,10 @@ namespace dtmpc {
 
 /// The inverse of bench_row_to_json() for a document {"rows": [...], ...} as
 /// `dtmpc bench --json` writes it. Every key bench_row_to_json() writes is
-/// required (BenchRow::bench.duration_s is not stored and reads as 0). Throws
+/// required but those of the backend comparison (maneuvers, maneuvers_max,
+/// setup_ms, derivative_ms, linear_algebra_ms, restorations), which take
+/// BenchRow's defaults when absent (BenchRow::bench.duration_s is not stored
+/// and reads as 0). Throws
 /// std::runtime_error naming the row index and key on a missing key or a
 /// value of the wrong type, and when "rows" is missing or not an array.
 std::vector<BenchRow> bench_rows_from_json(const nlohmann::json& document);
@@ -27,7 +30,15 @@ std::vector<BenchRow> bench_rows_from_json(const nlohmann::json& document);
 /// without any such row the result is one sentence saying so.
 std::string table2_markdown(const std::vector<BenchRow>& rows);
 
-/// The scaling rows (every label other than "table2"): horizon N and number
+/// The backend comparison of docs/solvers.md from the rows of
+/// backend_bench_cases() (labels backends_*): the kinematic M = 2, N = 60
+/// pair (median, max, ratio to Ipopt's median, setup / derivative / linear
+/// algebra split), growth in N and in M (medians and the factor per
+/// doubling) and the dynamic model's max per scenario against t_pin. Empty
+/// without such rows; a cell without data prints "—".
+std::string backend_comparison_markdown(const std::vector<BenchRow>& rows);
+
+/// The scaling rows (every label other than "table2" and backends_*): horizon N and number
 /// of objects against NLP size, median / avg / max ms, iterations, replans
 /// over t_pin and failures. Empty without such rows.
 std::string scaling_markdown(const std::vector<BenchRow>& rows);

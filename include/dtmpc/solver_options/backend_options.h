@@ -1,6 +1,6 @@
 #pragma once
-// Settings specific to the NLopt SLSQP and Ceres backends (config keys
-// "slsqp" and "ceres"; plain data, the backends are made by
+// Settings specific to the NLopt SLSQP, Ceres and riccati_ipm backends
+// (config keys "slsqp", "ceres" and "riccati_ipm"; plain data, the backends are made by
 // solvers/backend_registry.h).
 // The common settings are SolverOptions (solver_options.h), Ipopt's are in
 // ipopt_options.h.
@@ -17,7 +17,9 @@ namespace dtmpc {
 /// default of loop.solver): the values loop.solver accepts, each with its
 /// section of BackendOptions. The registry (solvers/backend_registry.h)
 /// registers exactly these, in this order, and says which can run here.
-inline std::vector<std::string> solver_backend_names() { return {"ipopt", "slsqp", "ceres"}; }
+inline std::vector<std::string> solver_backend_names() {
+  return {"ipopt", "slsqp", "ceres", "riccati_ipm"};
+}
 
 struct SlsqpOptions {
   /// Relative objective and step tolerances (NLopt ftol_rel, xtol_rel),

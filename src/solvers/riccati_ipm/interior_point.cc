@@ -595,11 +595,13 @@ struct InteriorPoint<NU, NX>::Impl {
     }
   }
 
-  /// Factorizes with Ipopt's inertia correction; false when it failed.
-  bool factorize_with_correction(bool* regularized) {
-    delta_w = 0.0;
+  /// Factorizes with Ipopt's inertia correction, from delta_w = delta_w_start
+  /// (> 0 after a solve that refinement could not make accurate); false when
+  /// it failed.
+  bool factorize_with_correction(bool* regularized, double delta_w_start) {
+    delta_w = delta_w_start;
     delta_c = 0.0;
-    *regularized = false;
+    *regularized = delta_w_start > 0.0;
     for (int attempt = 0; attempt < 200; ++attempt) {
       set_shifts();
       const auto t0 = Clock::now();
@@ -640,14 +642,16 @@ struct InteriorPoint<NU, NX>::Impl {
     for (int j = 0; j < nd; ++j) r_dyn[j] = -c_dyn[j];
     for (int r = 0; r < nr; ++r) r_row[r] = -primal_residual_row(r, d, s);
     bool regularized = false;
+    double delta_w_start = 0.0;
     for (int attempt = 0; attempt < 60; ++attempt) {
-      if (!factorize_with_correction(&regularized)) return false;
+      if (!factorize_with_correction(&regularized, delta_w_start)) return false;
       reduce_rhs();
       if (solve_refined()) break;
       // A residual that refinement cannot reduce: Ipopt treats the system as
-      // singular and perturbs further.
+      // singular and perturbs further, from the delta_w just used (the next
+      // factorization starts there, it does not start again from 0).
       if (!increase_delta_w()) return false;
-      delta_w_last = delta_w;
+      delta_w_start = delta_w;
       if (attempt == 59) return false;
     }
     if (regularized) ++res.regularized_iterations;

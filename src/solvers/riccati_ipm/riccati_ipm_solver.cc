@@ -16,7 +16,7 @@
 #include "dtmpc/solvers/riccati_ipm/ocp_tree_view.h"
 #include "dtmpc/solvers/solver.h"
 
-#include "../solve_start.h"
+#include "solve_start.h"  // src/solvers/ (dtmpc_solvers' private include directory)
 
 namespace dtmpc {
 namespace {

@@ -9,3 +9,5 @@ target_sources(dtmpc_solvers PRIVATE
   riccati_ipm/tree_qp.cc
   riccati_ipm/tree_riccati.cc
 )
+# The backends' private headers (solve_start.h) are in src/solvers/.
+target_include_directories(dtmpc_solvers PRIVATE ${CMAKE_CURRENT_SOURCE_DIR})
