@@ -1,4 +1,5 @@
-# solvers: the Solver interface, the backends (Ipopt, NLopt SLSQP, Ceres) and their registry.
+# solvers: the Solver interface, the backends (Ipopt, NLopt SLSQP, Ceres, riccati_ipm) and their
+# registry.
 dtmpc_area_library(solvers
   backend_registry.cc
   ceres_solver.cc
@@ -8,6 +9,7 @@ dtmpc_area_library(solvers
   nlopt_solver.cc
   solver.cc
 )
+include(${CMAKE_CURRENT_LIST_DIR}/riccati_ipm/sources.cmake)
 target_compile_definitions(dtmpc_solvers PRIVATE DTMPC_IPOPT_VERSION="${IPOPT_VERSION}")
 target_link_libraries(dtmpc_solvers
   PUBLIC dtmpc_ocp dtmpc_solver_options

@@ -217,6 +217,26 @@ void ExpectBlockMatchesFunctor(const F& f, const std::array<double, F::kNumVars>
             << "sum_r w_r d^2 out_r / dz_" << ia << " dz_" << ib << " vs nested Jets";
       }
     }
+    // evaluate(): value, Jacobian and Hessian of one pass equal the three calls.
+    std::array<double, R> all_value{};
+    std::array<double, R * K> all_jac{};
+    std::array<double, KNL * KNL> all_hess{};
+    block.evaluate(z.data(), w.data(), all_value.data(), all_jac.data(), all_hess.data());
+    for (int r = 0; r < R; ++r) {
+      EXPECT_NEAR(all_value[r], expected[r], 1e-12 * (1.0 + std::abs(expected[r]))) << r;
+      for (int c = 0; c < K; ++c) {
+        EXPECT_NEAR(all_jac[r * K + c], jac[r * K + c], 1e-12 * (1.0 + std::abs(jac[r * K + c])))
+            << "evaluate: d out_" << r << " / d z_" << c;
+      }
+    }
+    for (int e = 0; e < KNL * KNL; ++e) {
+      EXPECT_NEAR(all_hess[e], hess[e], 1e-12 * (1.0 + std::abs(hess[e]))) << "evaluate: " << e;
+    }
+  } else {
+    std::array<double, R> all_value{};
+    std::array<double, R * K> all_jac{};
+    block.evaluate(z.data(), nullptr, all_value.data(), all_jac.data(), nullptr);
+    for (int e = 0; e < R * K; ++e) EXPECT_EQ(all_jac[e], jac[e]) << "evaluate: " << e;
   }
 }
 
@@ -489,6 +509,46 @@ TEST(BlockTest, ChanceConstraintAllKinds) {
         f.lead.sigma_s_m = pts.uniform(0.3, 1.0);
       }
       ExpectBlockMatchesFunctor(f, z, pts.rng());
+    }
+  }
+}
+
+}  // namespace
+}  // namespace dtmpc
+
+namespace dtmpc {
+namespace {
+
+// core/scalar.h's sin_cos (the models' trigonometry) is sin and cos, for a
+// double, a Jet and a nested Jet: the same value and derivatives.
+TEST(BlockTest, SinCosEqualsSinAndCos) {
+  using J1 = ceres::Jet<double, 2>;
+  using J2 = ceres::Jet<J1, 2>;
+  for (double x0 : {-2.7, -0.3, 0.0, 0.9, 3.1}) {
+    double s = 0.0, c = 0.0;
+    sin_cos(x0, &s, &c);
+    EXPECT_EQ(s, std::sin(x0));
+    EXPECT_EQ(c, std::cos(x0));
+    // x = x0 + 0.7 e0 - 1.3 e1 in both directions of both levels.
+    J2 x(J1(x0, 0));
+    x.a.v[1] = -1.3;
+    x.v[0] = J1(0.7);
+    x.v[1] = J1(-1.3);
+    x.v[1].v[0] = 0.2;
+    J2 sj, cj;
+    sin_cos(x, &sj, &cj);
+    const J2 se = sin(x), ce = cos(x);
+    EXPECT_NEAR(sj.a.a, se.a.a, 1e-15);
+    EXPECT_NEAR(cj.a.a, ce.a.a, 1e-15);
+    for (int i = 0; i < 2; ++i) {
+      EXPECT_NEAR(sj.a.v[i], se.a.v[i], 1e-15);
+      EXPECT_NEAR(cj.a.v[i], ce.a.v[i], 1e-15);
+      EXPECT_NEAR(sj.v[i].a, se.v[i].a, 1e-15);
+      EXPECT_NEAR(cj.v[i].a, ce.v[i].a, 1e-15);
+      for (int j = 0; j < 2; ++j) {
+        EXPECT_NEAR(sj.v[i].v[j], se.v[i].v[j], 1e-15) << i << j;
+        EXPECT_NEAR(cj.v[i].v[j], ce.v[i].v[j], 1e-15) << i << j;
+      }
     }
   }
 }

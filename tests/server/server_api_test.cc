@@ -5,6 +5,7 @@
 // solving the reference loop's problems), and the run log endpoint
 // (identical to what `dtmpc run --out` writes).
 
+#include <algorithm>
 #include <fstream>
 #include <set>
 
@@ -56,7 +57,7 @@ TEST_F(ServerApiTest, InfoListsBackendsPlannersAndModels) {
     names.insert(b.at("name").get<std::string>());
     EXPECT_TRUE(b.contains("available") && b.contains("reason") && b.contains("description"));
   }
-  EXPECT_EQ(names, (std::set<std::string>{"ipopt", "slsqp", "ceres"}));
+  EXPECT_EQ(names, (std::set<std::string>{"ipopt", "slsqp", "ceres", "riccati_ipm"}));
   EXPECT_EQ(info.at("planners"), (nlohmann::json{"dt", "conventional"}));
   EXPECT_EQ(info.at("user_scenario_dir"), user_->str());
   const nlohmann::json names_list = get_json(*server_, "/api/scenarios");
@@ -495,6 +496,8 @@ TEST_F(ServerApiTest, RaceComparesEveryAvailableBackendOnTheReferenceLoopsProble
     if (b.at("available").get<bool>()) registry.push_back(b.at("name").get<std::string>());
   }
   ASSERT_GE(registry.size(), 2u);
+  // riccati_ipm needs no external library: it is available on every build and races too
+  EXPECT_NE(std::find(registry.begin(), registry.end(), "riccati_ipm"), registry.end());
   const nlohmann::json body = {
       {"scenario", "phantom_cleared"},
       {"budget_mode", "iterations"},

@@ -1,6 +1,6 @@
 #pragma once
-// Settings specific to the NLopt SLSQP and Ceres backends (config keys
-// "slsqp" and "ceres"; plain data, the backends are made by
+// Settings specific to the NLopt SLSQP, Ceres and riccati_ipm backends
+// (config keys "slsqp", "ceres" and "riccati_ipm"; plain data, the backends are made by
 // solvers/backend_registry.h).
 // The common settings are SolverOptions (solver_options.h), Ipopt's are in
 // ipopt_options.h.
@@ -17,7 +17,9 @@ namespace dtmpc {
 /// default of loop.solver): the values loop.solver accepts, each with its
 /// section of BackendOptions. The registry (solvers/backend_registry.h)
 /// registers exactly these, in this order, and says which can run here.
-inline std::vector<std::string> solver_backend_names() { return {"ipopt", "slsqp", "ceres"}; }
+inline std::vector<std::string> solver_backend_names() {
+  return {"ipopt", "slsqp", "ceres", "riccati_ipm"};
+}
 
 struct SlsqpOptions {
   /// Relative objective and step tolerances (NLopt ftol_rel, xtol_rel),
@@ -66,13 +68,36 @@ struct CeresOptions {
   bool operator==(const CeresOptions&) const = default;
 };
 
+/// The riccati_ipm backend (solvers/riccati_ipm/interior_point.h): Ipopt's
+/// algorithm with a Riccati recursion over the maneuver tree. Defaults equal
+/// the Ipopt backend's (ipopt_options.h), so both stop at the same
+/// tolerances; the settings they share have Ipopt's names.
+struct RiccatiIpmOptions {
+  double cold_mu_init = 1e-1;  ///< initial barrier parameter without multipliers
+  double warm_mu_init = 1e-3;  ///< with the previous replan's multipliers
+  /// Warm starts (primal and dual) when the NLP provides multipliers.
+  bool warm_start = true;
+  double warm_bound_push = 1e-6;  ///< push of a warm start into its bounds (Ipopt's warm_start_*)
+  double acceptable_tolerance = 1e-3;
+  int acceptable_iterations = 5;
+  double acceptable_constraint_tolerance = 1e-3;
+  /// Ipopt's compl_inf_tol (IpoptOptions::complementarity_tolerance) [cost units].
+  double complementarity_tolerance = 1e-2;
+  std::string nlp_scaling_method = "gradient-based";  ///< or "none"
+  int max_soc = 4;                                    ///< second-order corrections per line search
+  int max_refinement_steps = 10;                      ///< iterative refinement per solve
+
+  bool operator==(const RiccatiIpmOptions&) const = default;
+};
+
 /// The settings of every backend, one section each (config keys "ipopt",
-/// "slsqp", "ceres"); make_solver() (solvers/backend_registry.h) hands each
-/// backend its own.
+/// "slsqp", "ceres", "riccati_ipm"); make_solver() (solvers/backend_registry.h)
+/// hands each backend its own.
 struct BackendOptions {
   IpoptOptions ipopt;
   SlsqpOptions slsqp;
   CeresOptions ceres;
+  RiccatiIpmOptions riccati_ipm;
 
   bool operator==(const BackendOptions&) const = default;
 };
