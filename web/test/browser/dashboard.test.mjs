@@ -537,7 +537,12 @@ test('an obstacle dragged in front of the ego mid-run: the next replan (same run
   // passes it with its centre more than 0.5 + 0.9 m (the box's and the ego's half widths) from
   // the box's, where the unedited plan would have gone through it
   assert.ok(drag.side * got.box.d > 0.5, `the box at d = ${got.box.d} m`);
+  // Each branch passes the box or stops short of it (its nearest support point, and so all of
+  // them, at least the box's and the ego's half lengths before it): which one the planner
+  // chooses depends on the ego's speed at the replan the page's pause reached, which the
+  // machine's load decides. Either way it plans around the box the unedited plan runs into.
   for (const [m, p] of got.rec.passes.entries()) {
+    if (p.ds <= -(0.5 + 2.25)) continue;  // stops short
     assert.ok(Math.abs(p.ds) < 1, `branch ${m} reaches the box: its nearest support point is ${p.ds} m from it`);
     assert.ok(Math.abs(got.box.d - p.d) > 1.4, `branch ${m} passes the box (d = ${got.box.d} m) at d = ${p.d} m`);
   }
