@@ -24,6 +24,7 @@ add_library(dtmpc_lib
   planner/command_queue.cc
   planner/decision.cc
   planner/object_tracking.cc
+  planner/plan_verdict.cc
   planner/planner.cc
   planner/planning_scene.cc
   planner/prediction.cc

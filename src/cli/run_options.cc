@@ -107,7 +107,9 @@ void print_summary(std::ostream& out, const RunSummary& s) {
       << "  deadline misses       " << s.deadline_misses << " (solver stopped at the budget "
       << s.time_limit_replans << ", plan too late " << s.late_replans << ")\n"
       << "  solver failures       " << s.solver_failures << " (infeasible " << s.infeasible_replans
-      << "), fallback ticks " << s.fallback_steps << "\n";
+      << "), fallback ticks " << s.fallback_steps << "\n"
+      << "  previous plan kept    " << s.continued_replans
+      << " replans (re-checked continuation after a rejected solve)\n";
   if (s.goal_reached) {
     out << "  goal reached          " << (*s.goal_reached ? "yes" : "no") << " (" << s.goal_note
         << ")\n";

@@ -1,7 +1,9 @@
 // dtmpc sweep — the same scenarios over many measurement-noise seeds, one run
 // at a time, with counts of the replans that failed and why (infeasible, at
-// or near standstill, stopped at the budget, too late) and a check that the
-// plans of the moving vehicle meet the configured contouring bounds.
+// or near standstill, stopped at the budget, too late), what the loop executed
+// instead (the previous plan's continuation, the Z-plan), the committed plans
+// that violate g_crc, and a check that the plans of the moving vehicle meet
+// the configured contouring bounds.
 
 #include <algorithm>
 #include <cmath>
@@ -45,8 +47,18 @@ struct Counts {
   int moving_replans = 0;
   int moving_widened = 0;        ///< accepted moving replans whose g_cnt bounds were widened
   double moving_excess_m = 0.0;  ///< largest excess over the configured bounds, hard rows, moving
+  int continued = 0;             ///< rejected replans whose previous plan continued
+  int z_plan_ticks = 0;          ///< ticks executed from the Z-plan
+  int full_braking_ticks = 0;    ///< of them at the Z-plan's full deceleration
+  int crc_violating = 0;         ///< committed plans violating a g_crc row (> 1e-3)
+  double crc_max = 0.0;          ///< the largest g_crc violation of a committed plan (1 - D)
 
   void add(const Counts& c) {
+    continued += c.continued;
+    z_plan_ticks += c.z_plan_ticks;
+    full_braking_ticks += c.full_braking_ticks;
+    crc_violating += c.crc_violating;
+    crc_max = std::max(crc_max, c.crc_max);
     runs += c.runs;
     replans += c.replans;
     infeasible += c.infeasible;
@@ -98,6 +110,18 @@ Counts count(const RunResult& run, const Scenario& scenario) {
   c.runs = 1;
   c.replans = run.summary.replans;
   c.collisions = run.summary.collisions;
+  c.continued = run.summary.continued_replans;
+  for (const Tick& t : run.ticks) {
+    if (!t.fallback) continue;
+    ++c.z_plan_ticks;
+    if (t.accel_mps2 <= -o.ego_stop.decel_mps2 + 1e-9) ++c.full_braking_ticks;
+  }
+  for (const PlannerStep& s : run.steps) {
+    if (!s.committed()) continue;
+    const double crc = s.evaluation.max_violation[static_cast<int>(ConstraintFamily::kCollision)];
+    if (crc > 1e-3) ++c.crc_violating;
+    c.crc_max = std::max(c.crc_max, crc);
+  }
   for (const PlannerStep& s : run.steps) {
     const bool near_standstill = s.x0[StateIndex::kV] < kNearStandstillMps;
     if (s.summary.status == SolveStatus::kInfeasible) {
@@ -150,16 +174,23 @@ nlohmann::json counts_json(const Counts& c) {
           {"collisions", c.collisions},
           {"moving_replans", c.moving_replans},
           {"moving_widened", c.moving_widened},
-          {"moving_max_excess_m", c.moving_excess_m}};
+          {"moving_max_excess_m", c.moving_excess_m},
+          {"continued", c.continued},
+          {"z_plan_ticks", c.z_plan_ticks},
+          {"full_braking_ticks", c.full_braking_ticks},
+          {"crc_violating_plans", c.crc_violating},
+          {"crc_max_violation", c.crc_max}};
 }
 
 void print_row(std::ostream& out, const std::string& name, const Counts& c) {
   char line[256];
   std::snprintf(
       line, sizeof line,
-      "| %-30s | %4d | %7d | %10d | %12d | %10d | %4d | %14d | %10d | %10d | %11d | %9.3f |\n",
+      "| %-30s | %4d | %7d | %10d | %12d | %10d | %4d | %14d | %10d | %9d | %12d | %10d | "
+      "%9d | %7.3f | %10d | %11d | %8.3f |\n",
       name.c_str(), c.runs, c.replans, c.infeasible, c.infeasible_near_standstill, c.time_limit,
-      c.late, c.time_limit + c.late, c.other_failures, c.collisions, c.moving_widened,
+      c.late, c.time_limit + c.late, c.other_failures, c.continued, c.z_plan_ticks,
+      c.full_braking_ticks, c.crc_violating, c.crc_max, c.collisions, c.moving_widened,
       c.moving_excess_m);
   out << line;
 }
@@ -234,16 +265,21 @@ int sweep_command(int argc, char** argv, int first) {
             << p.get("seeds") << "), budget per replan "
             << budget_description(reference.config.solver) << "\n\n"
             << "| scenario                       | runs | replans | infeasible | infeasible "
-               "v<1 | time limit | late | deadline misses | other fail | collisions | moving "
-               "wide | excess m |\n"
+               "v<1 | time limit | late | deadline misses | other fail | continued | Z-plan "
+               "ticks | full brake | crc plans | crc max | collisions | moving wide | excess m "
+               "|\n"
             << "| :----------------------------- | ---: | ------: | ---------: | -----------: | "
-               "---------: | ---: | -------------: | ---------: | ---------: | ----------: | "
-               "-------: |\n";
+               "---------: | ---: | -------------: | ---------: | --------: | -----------: | "
+               "---------: | --------: | ------: | ---------: | ----------: | -------: |\n";
   for (size_t k = 0; k < scenarios.size(); ++k) print_row(std::cout, scenarios[k], per_scenario[k]);
   print_row(std::cout, "all", total);
   std::cout
       << "\ninfeasible v<1: of them with a measured speed below 1 m/s; deadline misses = time "
-         "limit + late; moving wide: accepted replans at >= 1 m/s whose hard contouring "
+         "limit + late; continued: rejected replans whose previous plan continued (re-checked "
+         "against the replan's perception); Z-plan ticks: ticks executed from the fallback, full "
+         "brake: of them at the Z-plan's full deceleration; crc plans: committed plans violating "
+         "a g_crc row by more than 1e-3, crc max: the largest such violation (1 - D); moving "
+         "wide: accepted replans at >= 1 m/s whose hard contouring "
          "bounds were widened; excess m: the largest amount by which a planned state of "
          "those replans exceeds the configured contouring bounds on the hard rows (0: "
          "within).\n";

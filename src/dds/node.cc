@@ -428,11 +428,12 @@ void PlannerNode::Impl::plan() {
 }
 
 void PlannerNode::Impl::command_z_plan(const std::string& reason) {
-  // The vehicle falls back on what the last accepted plan committed, then its Z-plan: say so with
+  // The vehicle falls back on what the last committed plan committed, then its Z-plan: say so with
   // a plan that is not accepted, carrying the last plan (its Z-plan in particular).
   PlannerStep step = last_step ? *last_step : PlannerStep();
   step.time_s = ego ? ego->time_s : 0.0;
   step.solved = false;
+  step.continued = false;
   step.note = "stale inputs: " + reason;
   step.summary = SolveSummary();
   step.setup_ms = 0.0;

@@ -79,6 +79,7 @@ void encode(const PlannerStep& p, int index, int nx, const RunConfig& config,
   out->index = index;
   out->t_s = p.time_s;
   out->accepted = p.solved;
+  out->continued = p.continued;
   out->deadline_missed = p.deadline_missed;
   out->note = dup(p.note);
   assign(out->ego_measured, p.x0);
@@ -228,6 +229,7 @@ bool decode(const msg::Plan& in, const RunConfig& config, PlannerStep* out, int*
   PlannerStep p;
   p.time_s = in.t_s;
   p.solved = in.accepted;
+  p.continued = in.continued && !in.accepted;
   p.deadline_missed = in.deadline_missed;
   p.note = str(in.note);
   p.x0 = doubles(in.ego_measured);

@@ -205,6 +205,7 @@ nlohmann::json summary_to_json(const RunSummary& s) {
                       {"time_limit_replans", s.time_limit_replans},
                       {"late_replans", s.late_replans},
                       {"infeasible_replans", s.infeasible_replans},
+                      {"continued_replans", s.continued_replans},
                       {"fallback_steps", s.fallback_steps}};
   if (s.goal_reached) {
     j["goal_reached"] = *s.goal_reached;
@@ -223,6 +224,7 @@ nlohmann::json step_to_json(const PlannerStep& p, int nx) {
   nlohmann::json j;
   j["t_s"] = num(p.time_s);
   j["accepted"] = p.solved;
+  j["continued"] = p.continued;
   j["deadline_missed"] = p.deadline_missed;
   if (!p.note.empty()) j["note"] = p.note;
   j["ego_measured"] = rows(p.x0, nx)[0];

@@ -210,7 +210,10 @@ OcpProblem build_typed(const Model& model, VehicleModelKind kind, const OcpOptio
                      {o.lat_accel_max_mps2}, ConstraintFamily::kAcceleration, false, b, i,
                      "lateral_acceleration");
       std::vector<int> comfort = xu;
-      comfort.push_back(p.input_offset(sb, std::max(i - 1, 0)) + InputIndex::kAccel);
+      // The jerk of u_i against u_{i-1}; u_0 and, after a fallback, u_k have none (their own
+      // acceleration stands in for the previous one: OcpInitialState::pinned_from_plan).
+      const bool no_previous = i == 0 || (i == k && !initial.pinned_from_plan);
+      comfort.push_back(p.input_offset(sb, no_previous ? i : i - 1) + InputIndex::kAccel);
       const double w = maneuver_weight(p.weights, b);
       add_cost(terms::Comfort<Model>{mi, o.comfort, dt}, comfort, w, CostFamily::kComfort, b, i);
       add_cost(terms::SteeringRate{o.steering_rate_weight, dt},

@@ -42,7 +42,7 @@ std::vector<double> CommandQueue::pinned(const std::vector<double>& x0) {
 
 void CommandQueue::commit(const PlannerStep& step) {
   while (size() > k_) inputs_.pop_back();
-  if (!step.solved) return;
+  if (!step.committed()) return;
   for (int i = k_; i < 2 * k_; ++i) {
     const double* u = step.plan.input(0, i);
     inputs_.push_back({std::vector<double>(u, u + kMpccInputDim), false});

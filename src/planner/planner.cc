@@ -4,11 +4,14 @@
 #include <chrono>
 #include <cmath>
 #include <limits>
+#include <numeric>
 #include <stdexcept>
 
 #include "dtmpc/ocp/multiple_shooting.h"
 #include "dtmpc/planner/braking_reference.h"
 #include "dtmpc/planner/command_queue.h"
+#include "dtmpc/planner/plan_verdict.h"
+#include "dtmpc/planner/replan_deadline.h"
 #include "dtmpc/safety/collision_ellipse.h"
 #include "dtmpc/uncertainty/quantile.h"
 
@@ -158,9 +161,14 @@ PlannerStep Planner::replan_unclocked(double time_s, const std::vector<double>& 
     step.scene.reference_contouring = braking_reference_contouring(*this, x0, pinned_ok);
   }
   Plan guess = initial_guess(x0, pinned_ok, step.scene);
+  // The pinned inputs are the committed segment of the previous replan when that replan, k
+  // steps ago, committed a plan; otherwise the loop has run out into the Z-plan.
+  OcpInitialState initial{x0, pinned_ok};
+  initial.pinned_from_plan =
+      !last_plan_ || std::lround((time_s - last_plan_time_s_) / o.sample_time_s) == o.pinned_steps;
   OcpProblem problem;
   try {
-    problem = build_ocp_problem(config_.loop.planner_model, o, step.scene, {x0, pinned_ok}, guess);
+    problem = build_ocp_problem(config_.loop.planner_model, o, step.scene, initial, guess);
   } catch (const std::exception& e) {
     step.summary.status = SolveStatus::kInvalidProblem;
     step.summary.solver = solver_->name();
@@ -187,24 +195,29 @@ PlannerStep Planner::replan_unclocked(double time_s, const std::vector<double>& 
   step.summary = solver_->solve(*nlp, solve_options, &x);
   step.plan = nlp->solution_plan();
   step.evaluation = evaluate_plan(problem, step.plan);
-  step.solved = step.summary.usable();
   step.deadline_missed = step.summary.status == SolveStatus::kTimeLimit;
-  if (!step.solved) step.note = "solver: " + std::string(to_string(step.summary.status));
-  if (step.solved &&
-      step.evaluation.max_violation[static_cast<int>(ConstraintFamily::kDynamics)] > 1e-2) {
-    step.solved = false;
-    step.note = "rejected: dynamics violated by the returned plan";
+  // The verdict: a usable solution whose committed segment is safe to execute, judged by what
+  // it can still change (planner/plan_verdict.h).
+  const Plan reference = braking_reference_plan(*this, x0, pinned_ok, step.scene);
+  if (!step.summary.usable()) {
+    step.note = "solver: " + std::string(to_string(step.summary.status));
+  } else if (step.plan.num_branches() != problem.layout.num_branches) {
+    step.note = "rejected: the solver returned no plan of this layout";
+  } else if (const PlanVerdict verdict = judge_plan(problem, step.scene, step.plan, reference);
+             !verdict.accepted) {
+    step.note = "verdict: " + verdict.reason;
+  } else {
+    step.solved = true;
   }
-  step.z_plan = make_z_plan(step.plan);
-  step.min_clearance_m = committed_clearance(step.plan, step.scene);
-  if (step.solved) last_plan_ = step.plan;
-  // The next warm start: this solution, or the last iterate of a solve that
-  // stopped early (time or iteration limit) if it is finite and nearly
-  // dynamically consistent; otherwise the older warm start, one replan older.
+  // In the wall-clock mode a plan that came too late is not executed (the loops check again).
+  enforce_replan_deadline(config_, &step);
+  // The next warm start: this solution (also one the verdict rejected: it is this problem's
+  // optimum), or the last iterate of a solve that stopped early (time or iteration limit), if it
+  // is finite and nearly dynamically consistent; otherwise the older warm start, one replan older.
   const bool stopped_early = step.summary.status == SolveStatus::kTimeLimit ||
                              step.summary.status == SolveStatus::kMaxIterations;
-  if (step.solved ||
-      (stopped_early && step.plan.num_branches() == problem.layout.num_branches &&
+  if ((step.summary.usable() || stopped_early) &&
+      (step.plan.num_branches() == problem.layout.num_branches &&
        std::isfinite(step.evaluation.max_violation_overall()) &&
        step.evaluation.max_violation[static_cast<int>(ConstraintFamily::kDynamics)] <=
            kDualWarmStartMaxViolation)) {
@@ -226,7 +239,55 @@ PlannerStep Planner::replan_unclocked(double time_s, const std::vector<double>& 
   } else if (warm_plan_) {
     ++warm_age_;
   }
+  // Rejected: the previous plan goes on if it is still safe for this replan; the Z-plan is the
+  // last resort.
+  if (!step.solved) continue_last_plan(problem, reference, &step);
+  step.z_plan = make_z_plan(step.plan);
+  step.min_clearance_m = committed_clearance(step.plan, step.scene);
+  if (step.solved) {
+    last_plan_ = step.plan;
+    last_plan_time_s_ = time_s;
+    last_plan_planned_ = o.num_steps;
+  }
   return step;
+}
+
+bool Planner::continue_last_plan(const OcpProblem& problem, const Plan& reference,
+                                 PlannerStep* step) {
+  if (!last_plan_) return false;
+  const OcpOptions& o = config_.ocp;
+  const int k = o.pinned_steps;
+  const int shift =
+      static_cast<int>(std::lround((step->time_s - last_plan_time_s_) / o.sample_time_s));
+  if (shift < 0 || shift + 2 * k > last_plan_planned_) {
+    step->note += "; the previous plan does not reach 2k from here";
+    return false;
+  }
+  const Plan& old = *last_plan_;
+  std::vector<int> order(old.num_branches());
+  std::iota(order.begin(), order.end(), 0);
+  std::stable_sort(order.begin(), order.end(),
+                   [&](int a, int b) { return old.weights[a] > old.weights[b]; });
+  std::string first_reason;
+  for (int branch : order) {
+    Plan candidate = continuation(old, shift, branch, step->x0, step->pinned, step->scene);
+    const PlanVerdict verdict = judge_plan(problem, step->scene, candidate, reference);
+    if (!verdict.accepted) {
+      if (first_reason.empty()) first_reason = verdict.reason;
+      continue;
+    }
+    step->note += "; the previous plan continues (" + old.maneuver_names[branch] +
+                  ", re-checked against this perception)";
+    step->plan = std::move(candidate);
+    step->evaluation = evaluate_plan(problem, step->plan);
+    step->continued = true;
+    last_plan_ = step->plan;
+    last_plan_time_s_ = step->time_s;
+    last_plan_planned_ -= shift;
+    return true;
+  }
+  step->note += "; the previous plan's continuation is rejected too: " + first_reason;
+  return false;
 }
 
 }  // namespace dtmpc

@@ -46,29 +46,23 @@ Plan Planner::cold_guess(const std::vector<double>& x0, const std::vector<double
   return plan;
 }
 
-Plan Planner::initial_guess(const std::vector<double>& x0, const std::vector<double>& pinned,
-                            const OcpScene& scene) const {
+Plan Planner::shifted_inputs(const Plan& old, int shift, const std::vector<double>& x0,
+                             const std::vector<double>& pinned, const OcpScene& scene,
+                             std::vector<int>* source) const {
   const OcpOptions& o = config_.ocp;
   const int N = o.num_steps;
   const int k = o.pinned_steps;
-  // Steps that have passed since the warm plan's stage 0.
-  const int shift = k * warm_age_;
-  if (!warm_plan_ || warm_plan_->layout.num_steps != N || warm_plan_->branches[0].nx != nx_ ||
-      shift >= N - k) {
-    return cold_guess(x0, pinned, scene);
-  }
-  const Plan& old = *warm_plan_;
   const int M = static_cast<int>(scene.maneuvers.size());
   Plan plan;
   plan.layout = HorizonLayout{N, k, M};
   plan.sample_time_s = o.sample_time_s;
-  std::vector<int> source(M);
+  source->assign(M, 0);
   for (int m = 0; m < M; ++m) {
     int src = old.preferred_branch();
     for (int j = 0; j < old.num_branches(); ++j) {
       if (old.maneuver_names[j] == scene.maneuvers[m].name) src = j;
     }
-    source[m] = src;
+    (*source)[m] = src;
     const BranchTrajectory& ob = old.branches[src];
     BranchTrajectory b(N, nx_, kMpccInputDim);
     std::copy(x0.begin(), x0.end(), b.state(0));
@@ -86,6 +80,64 @@ Plan Planner::initial_guess(const std::vector<double>& x0, const std::vector<dou
     plan.maneuver_names.push_back(scene.maneuvers[m].name);
     plan.weights.push_back(scene.maneuvers[m].weight);
   }
+  return plan;
+}
+
+// Progress s_dot is not part of the vehicle model's rollout: s stays on the route when it is set to
+// the projection of each rolled-out position from k + 1 on, and s_dot to its increments. The
+// pinned inputs (s_dot included) are fixed in the NLP, so stages 0..k keep the rollout's s.
+void Planner::project_progress(Plan* plan) const {
+  const OcpOptions& o = config_.ocp;
+  const int N = o.num_steps;
+  const int k = o.pinned_steps;
+  for (BranchTrajectory& b : plan->branches) {
+    double hint = b.state(k)[StateIndex::s(nx_)];
+    for (int i = k + 1; i <= N; ++i) {
+      double* x = b.state(i);
+      hint = route_->cartesian_to_frenet(x[0], x[1], hint, 10.0).s;
+      x[StateIndex::s(nx_)] = hint;
+    }
+    for (int i = k; i < N; ++i) {
+      b.input(i)[InputIndex::kSDot] =
+          std::max(0.0, (b.state(i + 1)[StateIndex::s(nx_)] - b.state(i)[StateIndex::s(nx_)]) /
+                            o.sample_time_s);
+    }
+  }
+}
+
+Plan Planner::continuation(const Plan& old, int shift, int prefix_branch,
+                           const std::vector<double>& x0, const std::vector<double>& pinned,
+                           const OcpScene& scene) const {
+  const int k = config_.ocp.pinned_steps;
+  std::vector<int> source;
+  Plan plan = shifted_inputs(old, shift, x0, pinned, scene, &source);
+  // The committed segment is one input sequence: that of the chosen branch, for every branch.
+  const BranchTrajectory& ob = old.branches[prefix_branch];
+  for (BranchTrajectory& b : plan.branches) {
+    for (int i = k; i < plan.layout.safety_end(); ++i) {
+      std::copy_n(ob.input(i + shift), kMpccInputDim, b.input(i));
+    }
+  }
+  rollout_plan(config_.loop.planner_model, config_.ocp, &plan);
+  project_progress(&plan);
+  return plan;
+}
+
+Plan Planner::initial_guess(const std::vector<double>& x0, const std::vector<double>& pinned,
+                            const OcpScene& scene) const {
+  const OcpOptions& o = config_.ocp;
+  const int N = o.num_steps;
+  const int k = o.pinned_steps;
+  // Steps that have passed since the warm plan's stage 0.
+  const int shift = k * warm_age_;
+  if (!warm_plan_ || warm_plan_->layout.num_steps != N || warm_plan_->branches[0].nx != nx_ ||
+      shift >= N - k) {
+    return cold_guess(x0, pinned, scene);
+  }
+  const Plan& old = *warm_plan_;
+  const int M = static_cast<int>(scene.maneuvers.size());
+  std::vector<int> source;
+  Plan plan = shifted_inputs(old, shift, x0, pinned, scene, &source);
   // A yield branch that was not in the previous plan starts from a comfortable
   // stop before its line instead of the copied (non-stopping) branch.
   for (int m = 0; m < M; ++m) {
@@ -153,23 +205,7 @@ Plan Planner::initial_guess(const std::vector<double>& x0, const std::vector<dou
       std::copy_n(plan.branches[ref].state(i), nx_, plan.branches[m].state(i));
     }
   }
-  // Progress s_dot is not part of the vehicle model's rollout: keep s on the
-  // route by setting it to the projection of each rolled-out position. The
-  // pinned inputs (s_dot included) are fixed in the NLP, so stages 0..k keep
-  // the rollout's s.
-  for (BranchTrajectory& b : plan.branches) {
-    double hint = b.state(k)[StateIndex::s(nx_)];
-    for (int i = k + 1; i <= N; ++i) {
-      double* x = b.state(i);
-      hint = route_->cartesian_to_frenet(x[0], x[1], hint, 10.0).s;
-      x[StateIndex::s(nx_)] = hint;
-    }
-    for (int i = k; i < N; ++i) {
-      b.input(i)[InputIndex::kSDot] =
-          std::max(0.0, (b.state(i + 1)[StateIndex::s(nx_)] - b.state(i)[StateIndex::s(nx_)]) /
-                            o.sample_time_s);
-    }
-  }
+  project_progress(&plan);
   return plan;
 }
 

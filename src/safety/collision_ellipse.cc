@@ -1,6 +1,7 @@
 #include "dtmpc/safety/collision_ellipse.h"
 
 #include <algorithm>
+#include <cmath>
 #include <limits>
 
 namespace dtmpc {
@@ -41,6 +42,28 @@ double point_ellipse_distance(double a, double b, double u, double v) {
 }
 
 }  // namespace
+
+double capsule_ellipse_distance(double x, double y, double psi, const EgoCircles& circles,
+                                const EllipseObstacle& e, double eps) {
+  const double c = std::cos(e.heading_rad);
+  const double s = std::sin(e.heading_rad);
+  const double sx = e.semi_major_m + circles.radius_m + eps;
+  const double sy = e.semi_minor_m + circles.radius_m + eps;
+  // The ends of the axis (rear and front circle centres) in the ellipse's normalised frame.
+  auto normalised = [&](double offset, double* u, double* v) {
+    const double cx = x + offset * std::cos(psi);
+    const double cy = y + offset * std::sin(psi);
+    *u = (c * (cx - e.x_m) + s * (cy - e.y_m)) / sx;
+    *v = (-s * (cx - e.x_m) + c * (cy - e.y_m)) / sy;
+  };
+  double u0, v0, u1, v1;
+  normalised(circles.offsets_m.front(), &u0, &v0);
+  normalised(circles.offsets_m.back(), &u1, &v1);
+  const double du = u1 - u0, dv = v1 - v0;
+  const double len2 = du * du + dv * dv;
+  const double t = len2 > 0.0 ? std::clamp(-(u0 * du + v0 * dv) / len2, 0.0, 1.0) : 0.0;
+  return std::hypot(u0 + t * du, v0 + t * dv);
+}
 
 double circle_ellipse_clearance(double px, double py, double r, const EllipseObstacle& e) {
   const double c = std::cos(e.heading_rad);

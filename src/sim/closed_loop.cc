@@ -97,7 +97,8 @@ RunSummary summarize(const RunResult& run) {
     } else if (!p.solved) {
       ++s.solver_failures;
     }
-    if (p.solved) {
+    if (p.continued) ++s.continued_replans;
+    if (p.committed()) {
       s.min_clearance_m = std::min(s.min_clearance_m, p.min_clearance_m);
       s.min_chance_margin_m = std::min(s.min_chance_margin_m, p.evaluation.min_chance_margin_m);
       s.min_z_plan_margin_m = std::min(s.min_z_plan_margin_m, p.evaluation.z_plan_margin_m);

@@ -13,6 +13,7 @@
 
 #include <gtest/gtest.h>
 
+#include "dtmpc/costs/cost_terms.h"
 #include "dtmpc/ocp/evaluator.h"
 
 #include "ocp/ocp_test_util.h"
@@ -175,6 +176,44 @@ TEST(WeightedCost, GradientAndHessianMatchFiniteDifferences) {
     ++checked;
   }
   EXPECT_GT(checked, 50);
+}
+
+TEST(ComfortCost, TheJerkIntoTheFirstFreeInputIsChargedOnlyAfterAPlansPinnedInputs) {
+  // The pinned inputs end in full braking (-9.5 m/s^2), the first free input releases it
+  // (a_k = 0). After a plan's pinned inputs J_comf charges that jerk (95 m/s^3, far beyond its
+  // range); after the fallback's (OcpInitialState::pinned_from_plan = false) it does not.
+  OcpOptions o;
+  o.num_steps = 12;
+  OcpScene scene;
+  scene.route = testing::straight_route();
+  scene.speed_limit_mps = 13.89;
+  scene.maneuvers = {branch("only", 1.0)};
+  Plan guess = testing::straight_guess(o, 1, 12.0);
+  const int k = o.pinned_steps;
+  for (int i = 0; i < k; ++i) guess.branches[0].input(i)[InputIndex::kAccel] = -9.5;
+  const double dt = o.sample_time_s;
+  for (const bool from_plan : {true, false}) {
+    OcpInitialState initial = testing::initial_state_of(guess);
+    initial.pinned_from_plan = from_plan;
+    const OcpProblem p = build_ocp_problem(VehicleModelKind::kKinematic, o, scene, initial, guess);
+    int found = 0;
+    for (const CostTerm& t : p.costs) {
+      if (t.family != CostFamily::kComfort) continue;
+      const double a = p.storage[p.input_offset(0, t.stage) + InputIndex::kAccel];
+      const double a_prev =
+          t.stage == 0 ? a : p.storage[p.input_offset(0, t.stage - 1) + InputIndex::kAccel];
+      // a_lat = 0 on the straight without steering.
+      const bool charged = t.stage > 0 && (t.stage != k || from_plan);
+      const double expected = comfort_cost(a, 0.0, charged ? jerk(a, a_prev, dt) : 0.0, o.comfort);
+      EXPECT_NEAR(term_value(t, p.storage), expected, 1e-9 * (1.0 + expected))
+          << "stage " << t.stage << (from_plan ? " after a plan" : " after the fallback");
+      if (t.stage == k) {
+        ++found;
+        EXPECT_EQ(term_value(t, p.storage) > 1e4, from_plan);
+      }
+    }
+    EXPECT_EQ(found, 1);
+  }
 }
 
 }  // namespace

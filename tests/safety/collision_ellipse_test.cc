@@ -3,6 +3,7 @@
 
 #include "dtmpc/safety/collision_ellipse.h"
 
+#include <algorithm>
 #include <array>
 #include <cmath>
 
@@ -202,6 +203,34 @@ TEST(CollisionEllipse, JetDerivativesMatchCentralDifferences) {
       EXPECT_TRUE(JetMatchesCentralDifferences<1>(pose_constraint, x)) << "k = " << k;
     }
   }
+}
+
+TEST(CapsuleEllipseDistance, IsTheSmallestDistanceAlongTheAxisAndAtMostTheCircles) {
+  const EgoCircles circles = EgoCircles::covering(4.5, 1.8);
+  const EllipseObstacle e = make_ellipse(0.0, 0.0, 0.0, 3.0, 1.5);
+  const double sx = 3.0 + circles.radius_m + kEps, sy = 1.5 + circles.radius_m + kEps;
+  // Driving past at a constant lateral offset of 2 m, heading along x: while the object is
+  // abeam of the axis the capsule's D is the lateral one, 2 / sy, whatever the position.
+  for (double x : {-1.4, -0.7, 0.0, 0.3, 1.4}) {
+    EXPECT_NEAR(capsule_ellipse_distance(x, 2.0, 0.0, circles, e, kEps), 2.0 / sy, 1e-12) << x;
+  }
+  // The circles' own D oscillates as they pass: it exceeds the capsule's between them.
+  double x_between = 0.5 * circles.offsets_m[2];  // the object midway between two circles
+  double circle_min = 1e9;
+  for (int c = 0; c < 3; ++c) {
+    double cx, cy;
+    ego_circle_center(-x_between, 2.0, 0.0, circles, c, &cx, &cy);
+    circle_min =
+        std::min(circle_min, collision_ellipse_distance(cx, cy, circles.radius_m, e, kEps));
+  }
+  EXPECT_GT(circle_min, capsule_ellipse_distance(-x_between, 2.0, 0.0, circles, e, kEps) + 1e-3);
+  // Beyond the axis' end it is the end's (the front circle's) D.
+  const double ahead = -10.0;  // the ego 10 m behind the object, facing it
+  const double front = ahead + circles.offsets_m[2];
+  EXPECT_NEAR(capsule_ellipse_distance(ahead, 0.0, 0.0, circles, e, kEps), std::abs(front) / sx,
+              1e-12);
+  // Turned by 90 degrees, the axis runs along y.
+  EXPECT_NEAR(capsule_ellipse_distance(4.0, 0.5, M_PI / 2, circles, e, kEps), 4.0 / sx, 1e-12);
 }
 
 }  // namespace

@@ -1,8 +1,8 @@
 // Fault injection in the closed loop (issue 11): NaN/Inf measurements, an
 // object inside the ego, an indefinite covariance, a dropped frame, an
 // exhausted time budget, a backend that throws or returns garbage. Every run
-// must go on to its end, and every executed tick must either follow an
-// accepted plan with a feasible Z-plan or be a fallback whose failed replan
+// must go on to its end, and every executed tick must either follow a
+// committed plan with a feasible Z-plan or be a fallback whose failed replan
 // says why (the property the loop promises, sim/closed_loop.h).
 
 #include <algorithm>
@@ -20,8 +20,9 @@ namespace dtmpc {
 namespace {
 
 /// The property, checked tick by tick: the inputs of the k ticks after replan
-/// j are the C segment of replan j - 1 when it was accepted (the steady hold
-/// before replan 0), else the Z-plan.
+/// j are the C segment of replan j - 1 when it committed a plan (accepted, or
+/// the previous plan's continuation; the steady hold before replan 0), else
+/// the Z-plan.
 void expect_every_tick_accounted_for(const RunResult& run) {
   const int k = run.config.ocp.pinned_steps;
   for (int t = 0; t < static_cast<int>(run.ticks.size()); ++t) {
@@ -35,10 +36,10 @@ void expect_every_tick_accounted_for(const RunResult& run) {
     }
     const PlannerStep& source = run.steps[j - 1];
     if (tick.fallback) {
-      EXPECT_FALSE(source.solved) << "tick " << t << " falls back after an accepted replan";
+      EXPECT_FALSE(source.committed()) << "tick " << t << " falls back after a committed replan";
       EXPECT_FALSE(source.note.empty()) << "tick " << t << ": the failed replan gives no reason";
     } else {
-      EXPECT_TRUE(source.solved) << "tick " << t << " executes a rejected plan";
+      EXPECT_TRUE(source.committed()) << "tick " << t << " executes a rejected plan";
       EXPECT_GE(source.evaluation.z_plan_margin_m, -1e-6)
           << "tick " << t << " executes a plan whose Z-plan is infeasible";
       EXPECT_TRUE(std::isfinite(source.evaluation.total_cost)) << "tick " << t;
@@ -66,15 +67,27 @@ TEST_P(EachFault, EndsInALoggedFallbackAndTheRunGoesOn) {
   const int total =
       static_cast<int>(std::llround(sc.config.loop.duration_s / sc.config.ocp.sample_time_s));
   ASSERT_EQ(static_cast<int>(run.ticks.size()), total) << "the run stopped early";
+  // A fault of the solve leaves the perception usable: the previous plan's continuation is
+  // re-checked against it and goes on. A fault of the perception (or a planner that throws)
+  // leaves nothing to re-check against: the Z-plan.
+  const Fault f = GetParam();
+  const bool continues =
+      f == Fault::kBudgetExhausted || f == Fault::kBackendGarbage || f == Fault::kBackendWildPoint;
   int faulted = 0;
   for (int j = 1; j < static_cast<int>(run.steps.size()); j += 3) {
     const PlannerStep& s = run.steps[j];
     ++faulted;
-    EXPECT_FALSE(s.solved) << "replan " << j << " accepted despite " << to_string(GetParam());
+    EXPECT_FALSE(s.solved) << "replan " << j << " accepted despite " << to_string(f);
     EXPECT_FALSE(s.note.empty()) << "replan " << j;
+    EXPECT_EQ(s.continued, continues) << "replan " << j << ": " << s.note;
   }
   EXPECT_EQ(faulted, 3);
-  EXPECT_GT(run.summary.fallback_steps, 0);
+  if (continues) {
+    EXPECT_EQ(run.summary.fallback_steps, 0);
+    EXPECT_EQ(run.summary.continued_replans, 3);
+  } else {
+    EXPECT_GT(run.summary.fallback_steps, 0);
+  }
   // The replans between the faults are accepted again.
   EXPECT_TRUE(run.steps[3].solved) << run.steps[3].note;
   EXPECT_TRUE(run.steps[6].solved) << run.steps[6].note;

@@ -110,6 +110,13 @@ class OcpProblem {
 struct OcpInitialState {
   std::vector<double> x0;      ///< MPCC state [x, y, psi, v, (model extras), s]
   std::vector<double> pinned;  ///< k * nu inputs u_0..u_{k-1} executed during the solve
+  /// The pinned inputs are the committed segment of a plan, so the jerk of the first free input
+  /// u_k against u_{k-1} is the plan's own and J_comf charges it (eq:cost_comfort_terms). False
+  /// when they are the fallback's (the Z-plan's full braking after a rejected replan): the
+  /// transition out of the fallback is then not charged as jerk — with the range term on the
+  /// jerk, releasing a 9.5 m/s^2 full braking within one step would cost more than braking on
+  /// for a second, and the planner would keep braking a vehicle whose danger has passed.
+  bool pinned_from_plan = true;
 };
 
 /// The inverse of OcpProblem::variable_id as a CSR map: the plan-storage

@@ -26,15 +26,25 @@
 #include <array>
 #include <vector>
 
+#include "dtmpc/ocp/trajectory.h"
+
 namespace dtmpc {
 
 class Planner;
+struct OcpScene;
 
 /// Measured speeds below this are "at or near standstill" [m/s] (walking
 /// pace): the braking rollout then stops within v^2 / (2 * 8 m/s^2) <= 6 cm,
 /// i.e. it holds the measured pose, and the vehicle is too slow to steer a
 /// lateral offset away before it stops. The planner widens g_cnt only there.
 inline constexpr double kNearStandstillMps = 1.0;
+
+/// The braking rollout from the measured MPCC state `x0` with the k pinned inputs `pinned`
+/// ({delta, a, s_dot} each) as a plan of the layout of `scene`'s maneuvers: every branch the
+/// same rollout. It is also the reference of the plan verdict (planner/plan_verdict.h): what the
+/// strongest braking a plan may command does to each safety row.
+Plan braking_reference_plan(const Planner& planner, const std::vector<double>& x0,
+                            const std::vector<double>& pinned, const OcpScene& scene);
 
 /// The contouring errors {e_lon, e_lat} [m] of the braking rollout at the
 /// state stages 0..N, from the measured MPCC state `x0` with the k pinned

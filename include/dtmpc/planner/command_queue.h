@@ -1,9 +1,10 @@
 #pragma once
 // The inputs committed to the vehicle in the receding-horizon loop (paper Section V-A): at each
-// replan the next k inputs are pinned (they execute while the solve runs); an accepted plan
-// appends its C segment, the inputs k..2k-1 of branch 0, which is all its safety constraints
-// cover (support points up to 2k); whatever is missing when the queue runs short is the Z-plan,
-// full braking along the route from the state the queue leads to.
+// replan the next k inputs are pinned (they execute while the solve runs); a committed plan
+// (accepted, or the previous plan's continuation, PlannerStep::committed()) appends its C segment,
+// the inputs k..2k-1 of branch 0, which is all its safety constraints cover (support points up to
+// 2k); whatever is missing when the queue runs short is the Z-plan, full braking along the route
+// from the state the queue leads to.
 //
 // The simulated vehicle keeps one (sim/closed_loop.h); `dtmpc node` keeps one as its picture of
 // the vehicle when the vehicle does not report what it executes (nav_msgs/Odometry inputs).
@@ -36,12 +37,12 @@ class CommandQueue {
   /// appended first (and marked as Z-plan).
   std::vector<double> pinned(const std::vector<double>& x0);
   /// After the replan: keeps the pinned k and appends the C segment of `step` when it was
-  /// accepted; otherwise nothing (the queue runs out into the Z-plan).
+  /// committed (PlannerStep::committed()); otherwise nothing (the queue runs out into the Z-plan).
   void commit(const PlannerStep& step);
 
   struct Command {
     std::vector<double> input;  ///< {delta, a, s_dot}
-    bool z_plan = false;        ///< from the fallback (full braking), not from an accepted plan
+    bool z_plan = false;        ///< from the fallback (full braking), not from a committed plan
   };
   /// Removes and returns the next input to execute. Precondition: !empty().
   Command pop();

@@ -4,9 +4,13 @@
 // safety indicators), warm-starts from the previous plan shifted by k steps,
 // solves the OCP and judges the result with the shared evaluator.
 //
-// The planner never throws for solver failures: a failed or late solve is
-// reported in PlannerStep (solved = false) and the caller keeps executing its
-// previous plan, then that plan's Z-plan (sim/closed_loop.h).
+// The planner never throws for solver failures: a failed or late solve, or a
+// plan the verdict rejects (planner/plan_verdict.h), is reported in
+// PlannerStep (solved = false). The planner then re-checks the continuation
+// of the last committed plan against this replan's perception with the same
+// verdict; when it passes it is committed instead (continued = true), the
+// paper's Z-plan being the last resort, not the first. Otherwise the caller
+// executes what was committed, then its Z-plan (sim/closed_loop.h).
 //
 // Sources, one step each: src/planner/planning_scene.cc (the scene),
 // warm_start.cc (the initial guess), z_plan.cc (the Z-plan), planner.cc
@@ -44,9 +48,17 @@ struct ZPlan {
 
 struct PlannerStep {
   double time_s = 0.0;
-  bool solved = false;  ///< the solve returned a usable plan (it was accepted)
-  std::string note;     ///< why a plan was rejected, if it was
-  Plan plan;            ///< the accepted plan, or the rejected candidate
+  /// The solve returned a usable plan and the verdict (planner/plan_verdict.h) accepted it.
+  bool solved = false;
+  /// The solve gave no acceptable plan, and `plan` is the continuation of the last committed plan
+  /// (its inputs shifted by the steps executed since, rolled out from this replan's measured
+  /// state and pinned inputs), which passed the same verdict against this replan's perception:
+  /// it is committed as an accepted plan would be. Never set together with `solved`.
+  bool continued = false;
+  /// Whether `plan` is committed (its inputs k..2k-1 follow the pinned ones).
+  bool committed() const { return solved || continued; }
+  std::string note;  ///< why the solve's plan was rejected, if it was (and what continued)
+  Plan plan;         ///< the committed plan, or the rejected candidate
   ZPlan z_plan;
   SolveSummary summary;
   OcpEvaluation evaluation;
@@ -89,7 +101,7 @@ class Planner {
   PlannerStep replan(double time_s, const std::vector<double>& x0,
                      const std::vector<double>& pinned, const Perception& perception);
 
-  /// The last accepted plan, if any.
+  /// The last committed plan (accepted or continued), if any, as of the replan that committed it.
   const std::optional<Plan>& last_plan() const { return last_plan_; }
   /// Budget [s] of the next solve: loop.initial_time_budget_s for the first
   /// one (before the ego engages), solver.time_budget_s afterwards; a zero
@@ -119,6 +131,23 @@ class Planner {
                        DecisionResult* decision);
   Plan initial_guess(const std::vector<double>& x0, const std::vector<double>& pinned,
                      const OcpScene& scene) const;
+  /// `old`'s inputs shifted by `shift` steps onto this replan (x0, then the pinned inputs, then
+  /// old's inputs from k + shift on, beyond its horizon its last input without acceleration), one
+  /// branch per maneuver of `scene`: the old branch of the same name, else old's preferred one
+  /// (`source` receives the old branch of each). States are not filled in.
+  Plan shifted_inputs(const Plan& old, int shift, const std::vector<double>& x0,
+                      const std::vector<double>& pinned, const OcpScene& scene,
+                      std::vector<int>* source) const;
+  /// Sets s to the route projection of the states from k + 1 on and s_dot to its increments.
+  void project_progress(Plan* plan) const;
+  /// The continuation of `old` shifted by `shift` (<= N - 2k) steps, committed segment from old
+  /// branch `prefix_branch`, rolled out from x0 with the pinned inputs: a trajectory of the model.
+  Plan continuation(const Plan& old, int shift, int prefix_branch, const std::vector<double>& x0,
+                    const std::vector<double>& pinned, const OcpScene& scene) const;
+  /// Tries the continuation of last_plan_ for this replan (each of its branches, the most
+  /// preferred first); on success fills `step` (plan, evaluation, continued, note) and returns
+  /// true.
+  bool continue_last_plan(const OcpProblem& problem, const Plan& reference, PlannerStep* step);
   Plan cold_guess(const std::vector<double>& x0, const std::vector<double>& pinned,
                   const OcpScene& scene) const;
   ZPlan make_z_plan(const Plan& plan) const;
@@ -132,6 +161,12 @@ class Planner {
   double speed_limit_mps_ = 0.0;
   int nx_ = 0;
   std::optional<Plan> last_plan_;
+  /// Time of the replan that committed last_plan_ [s] (its stage 0): a continuation starts
+  /// (time_s - this) / t_s steps later, however many replans the loop made meanwhile.
+  double last_plan_time_s_ = 0.0;
+  /// Stages of last_plan_ (from its stage 0) that a solve planned; a continuation re-bases the
+  /// plan k * age steps later and keeps that many fewer (what lies beyond was never planned).
+  int last_plan_planned_ = 0;
   bool replanned_ = false;  ///< a solve has been attempted (the ego is engaged)
   /// Warm start of the next solve: the last accepted plan, or the last
   /// iterate of a solve that ran out of time or iterations (not executed, but

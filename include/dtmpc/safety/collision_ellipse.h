@@ -72,6 +72,18 @@ T collision_ellipse_constraint(const T& xk, const T& yk, double r, const Ellipse
   return constant<T>(1.0) - collision_ellipse_distance(xk, yk, r, e, eps);
 }
 
+/// The normalised distance D of eq:collision_ellipse for the ego's capsule: every circle of
+/// radius `circles.radius_m` centred on the body axis between the rear and the front circle
+/// (a superset of the three circles), at body pose (x, y, psi). Since D is a norm of a linear
+/// map of the circle centre, the capsule's D is the distance from the origin to the mapped
+/// axis segment: <= the D of each of the three circles, > 1 when the capsule is outside the
+/// enlarged ellipse. Unlike the three circles' D, it does not oscillate as the ego drives past
+/// an object at a constant lateral offset (its smallest value is where the object is abeam),
+/// so it measures how deep the ego is inside an ellipse (the plan verdict,
+/// planner/plan_verdict.h). Not a row of the OCP.
+double capsule_ellipse_distance(double x, double y, double psi, const EgoCircles& circles,
+                                const EllipseObstacle& e, double eps);
+
 /// Euclidean clearance [m] between a circle (centre (px, py), radius r) and
 /// the ellipse boundary: distance from the centre to the ellipse minus r;
 /// negative when the circle centre lies inside the ellipse (then minus the

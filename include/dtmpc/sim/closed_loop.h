@@ -1,11 +1,12 @@
 #pragma once
 // The closed loop (paper Section V-A): every k steps the planner replans from
-// a noisy measurement while the k pinned inputs execute; the C segment of an
-// accepted plan becomes the next pinned segment. When a replan fails or runs
-// over its time budget, the vehicle keeps executing its previous plan as far
-// as that plan was covered by the safety constraints (its support points up
-// to 2k), then that plan's Z-plan: full braking. Never a crash; every such
-// step is logged and counted.
+// a noisy measurement while the k pinned inputs execute; the C segment of a
+// committed plan becomes the next pinned segment. When a replan fails or runs
+// over its time budget, the planner re-checks its previous plan's
+// continuation against the current perception and commits it when it is
+// still safe (PlannerStep::continued); otherwise the vehicle keeps executing
+// what was committed (support points up to 2k), then that plan's Z-plan: full
+// braking. Never a crash; every such step is logged and counted.
 //
 // Faults never abort a run: a dropped perception frame, a perception that
 // fails Perception::IsValid (NaN or Inf, a covariance that is not positive
@@ -38,7 +39,8 @@ struct Tick {
   double delta_rad = 0.0;   ///< executed steering
   double accel_mps2 = 0.0;  ///< executed longitudinal acceleration command
   /// Input from the fallback: the Z-plan (full braking) after a failed or late
-  /// replan left nothing validated to execute.
+  /// replan left nothing validated to execute (neither an accepted plan nor the
+  /// previous plan's continuation).
   bool fallback = false;
   bool z_plan = false;     ///< same as fallback (kept for log readers)
   bool collision = false;  ///< ego overlaps a real agent
@@ -72,8 +74,11 @@ struct RunSummary {
   int time_limit_replans = 0;  ///< the solver stopped at its budget (status time_limit)
   int late_replans = 0;        ///< solved, but after the wall-clock deadline (not executed)
   int infeasible_replans = 0;  ///< status infeasible (part of solver_failures)
-  int fallback_steps = 0;      ///< ticks executed from the fallback (Z-plan)
-  int z_plan_steps = 0;        ///< the same count (kept for log readers)
+  /// Replans whose solve gave no acceptable plan (a deadline miss or a solver failure) and whose
+  /// previous plan continued instead (PlannerStep::continued): its ticks are not the fallback.
+  int continued_replans = 0;
+  int fallback_steps = 0;  ///< ticks executed from the fallback (Z-plan)
+  int z_plan_steps = 0;    ///< the same count (kept for log readers)
   /// Scenarios with a goal region (Scenario::goal): whether the ego reached
   /// it, judged on the initial state and every tick (sim/goal.h), and how or
   /// why not. Unset without a goal.

@@ -3,7 +3,8 @@
 // sensor or a solver can throw at the planner. Each fault fires at the
 // replans first, first + every, first + 2 every, ... (replan index from 0).
 // The loop must turn every one into a logged fallback and go on
-// (tests/sim/fault_injection_test.cc).
+// (tests/sim/fault_injection_test.cc): the previous plan's re-checked
+// continuation where the perception is usable, else the Z-plan.
 
 #include <string>
 #include <string_view>

@@ -2,14 +2,16 @@
 # (step_to_json in src/io/run_log.cc, docs/ros2.md), so `dtmpc sim --dds` writes the same log as
 # `dtmpc run`. Numbers are SI; NaN where the log writes null.
 #
-# For the vehicle: accepted = true commands branch 0's inputs pinned_steps .. 2 pinned_steps - 1
-# after the pinned ones; accepted = false (a failed or late solve, stale or missing inputs) commands
-# the fallback: the vehicle finishes what the last accepted plan committed, then its Z-plan.
+# For the vehicle: accepted = true or continued = true commands branch 0's inputs
+# pinned_steps .. 2 pinned_steps - 1 after the pinned ones; both false (a failed or late solve
+# without a safe continuation, stale or missing inputs) commands the fallback: the vehicle
+# finishes what the last committed plan committed, then its Z-plan.
 
 std_msgs/Header header  # stamp = t_s
 int32 index             # replan number of this node, 0-based
 float64 t_s             # stamp of the ego state the plan starts from [s]
 bool accepted
+bool continued          # not accepted; the branches are the previous plan's continuation, re-checked
 string note             # why the plan was not accepted (empty when it was)
 bool deadline_missed    # the budget ran out: the solver stopped at it, or the plan came too late
 float64[] ego_measured  # the measured MPCC state x_0 (state_layout)
