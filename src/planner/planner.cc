@@ -242,7 +242,7 @@ PlannerStep Planner::replan_unclocked(double time_s, const std::vector<double>& 
   // Rejected: the previous plan goes on if it is still safe for this replan; the Z-plan is the
   // last resort.
   if (!step.solved) continue_last_plan(problem, reference, &step);
-  step.z_plan = make_z_plan(step.plan);
+  step.z_plan = make_z_plan(step.plan, nx_, config_.ocp, *route_);
   step.min_clearance_m = committed_clearance(step.plan, step.scene);
   if (step.solved) {
     last_plan_ = step.plan;

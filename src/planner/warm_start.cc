@@ -3,6 +3,8 @@
 // the measured state, or a route-following rollout when there is none
 // (Planner::cold_guess).
 
+#include "dtmpc/planner/warm_start.h"
+
 #include <algorithm>
 #include <cmath>
 #include <string>
@@ -16,6 +18,21 @@ namespace {
 /// solution before the shifted states are used instead.
 constexpr double kRolloutDriftM = 1.0;
 }  // namespace
+
+void shift_inputs(const BranchTrajectory& old, int shift, const std::vector<double>& pinned, int k,
+                  BranchTrajectory* out) {
+  const int N = out->num_steps();
+  for (int i = 0; i < N; ++i) {
+    if (i < k) {
+      std::copy_n(pinned.begin() + i * kMpccInputDim, kMpccInputDim, out->input(i));
+    } else if (i + shift < N) {
+      std::copy_n(old.input(i + shift), kMpccInputDim, out->input(i));
+    } else {
+      std::copy_n(old.input(N - 1), kMpccInputDim, out->input(i));
+      out->input(i)[InputIndex::kAccel] = 0.0;
+    }
+  }
+}
 
 Plan Planner::cold_guess(const std::vector<double>& x0, const std::vector<double>& pinned,
                          const OcpScene& scene) const {
@@ -46,7 +63,7 @@ Plan Planner::cold_guess(const std::vector<double>& x0, const std::vector<double
   return plan;
 }
 
-Plan Planner::shifted_inputs(const Plan& old, int shift, const std::vector<double>& x0,
+Plan Planner::shifted_plan(const Plan& old, int shift, const std::vector<double>& x0,
                              const std::vector<double>& pinned, const OcpScene& scene,
                              std::vector<int>* source) const {
   const OcpOptions& o = config_.ocp;
@@ -66,16 +83,7 @@ Plan Planner::shifted_inputs(const Plan& old, int shift, const std::vector<doubl
     const BranchTrajectory& ob = old.branches[src];
     BranchTrajectory b(N, nx_, kMpccInputDim);
     std::copy(x0.begin(), x0.end(), b.state(0));
-    for (int i = 0; i < N; ++i) {
-      if (i < k) {
-        std::copy_n(pinned.begin() + i * kMpccInputDim, kMpccInputDim, b.input(i));
-      } else if (i + shift < N) {
-        std::copy_n(ob.input(i + shift), kMpccInputDim, b.input(i));
-      } else {
-        std::copy_n(ob.input(N - 1), kMpccInputDim, b.input(i));
-        b.input(i)[InputIndex::kAccel] = 0.0;
-      }
-    }
+    shift_inputs(ob, shift, pinned, k, &b);
     plan.branches.push_back(std::move(b));
     plan.maneuver_names.push_back(scene.maneuvers[m].name);
     plan.weights.push_back(scene.maneuvers[m].weight);
@@ -110,7 +118,7 @@ Plan Planner::continuation(const Plan& old, int shift, int prefix_branch,
                            const OcpScene& scene) const {
   const int k = config_.ocp.pinned_steps;
   std::vector<int> source;
-  Plan plan = shifted_inputs(old, shift, x0, pinned, scene, &source);
+  Plan plan = shifted_plan(old, shift, x0, pinned, scene, &source);
   // The committed segment is one input sequence: that of the chosen branch, for every branch.
   const BranchTrajectory& ob = old.branches[prefix_branch];
   for (BranchTrajectory& b : plan.branches) {
@@ -137,7 +145,7 @@ Plan Planner::initial_guess(const std::vector<double>& x0, const std::vector<dou
   const Plan& old = *warm_plan_;
   const int M = static_cast<int>(scene.maneuvers.size());
   std::vector<int> source;
-  Plan plan = shifted_inputs(old, shift, x0, pinned, scene, &source);
+  Plan plan = shifted_plan(old, shift, x0, pinned, scene, &source);
   // A yield branch that was not in the previous plan starts from a comfortable
   // stop before its line instead of the copied (non-stopping) branch.
   for (int m = 0; m < M; ++m) {

@@ -30,21 +30,11 @@
 #include "dtmpc/ocp/transcription.h"
 #include "dtmpc/planner/decision.h"
 #include "dtmpc/planner/object_tracking.h"
+#include "dtmpc/planner/z_plan.h"
 #include "dtmpc/scenario/scenario.h"
 #include "dtmpc/solvers/solver.h"
 
 namespace dtmpc {
-
-/// The Z-plan: full braking from the end of the committed segment (support
-/// point 2k) along the route, with its Gaussian stop position (Lemma 1-2).
-struct ZPlan {
-  int start_index = 0;
-  double start_s_m = 0.0;
-  double start_speed_mps = 0.0;
-  double stop_s_m = 0.0;
-  double stop_sigma_m = 0.0;
-  std::vector<Eigen::Vector2d> path;  ///< positions every t_s until standstill
-};
 
 struct PlannerStep {
   double time_s = 0.0;
@@ -106,9 +96,12 @@ class Planner {
   /// Budget [s] of the next solve: loop.initial_time_budget_s for the first
   /// one (before the ego engages), solver.time_budget_s afterwards; a zero
   /// solver budget stays zero (fallback tests).
-  double next_time_budget_s() const {
-    if (replanned_ || !(config_.solver.time_budget_s > 0.0)) return config_.solver.time_budget_s;
-    return std::max(config_.solver.time_budget_s, config_.loop.initial_time_budget_s);
+  double next_time_budget_s() const { return time_budget_s(config_, !replanned_); }
+  /// The same rule for any configuration: the budget [s] of a run's first
+  /// solve (first = true) or of a later one.
+  static double time_budget_s(const RunConfig& config, bool first) {
+    if (!first || !(config.solver.time_budget_s > 0.0)) return config.solver.time_budget_s;
+    return std::max(config.solver.time_budget_s, config.loop.initial_time_budget_s);
   }
   /// A steady input holding the current speed and following the route at s.
   std::vector<double> hold_input(const std::vector<double>& x) const;
@@ -135,7 +128,7 @@ class Planner {
   /// old's inputs from k + shift on, beyond its horizon its last input without acceleration), one
   /// branch per maneuver of `scene`: the old branch of the same name, else old's preferred one
   /// (`source` receives the old branch of each). States are not filled in.
-  Plan shifted_inputs(const Plan& old, int shift, const std::vector<double>& x0,
+  Plan shifted_plan(const Plan& old, int shift, const std::vector<double>& x0,
                       const std::vector<double>& pinned, const OcpScene& scene,
                       std::vector<int>* source) const;
   /// Sets s to the route projection of the states from k + 1 on and s_dot to its increments.
@@ -150,7 +143,6 @@ class Planner {
   bool continue_last_plan(const OcpProblem& problem, const Plan& reference, PlannerStep* step);
   Plan cold_guess(const std::vector<double>& x0, const std::vector<double>& pinned,
                   const OcpScene& scene) const;
-  ZPlan make_z_plan(const Plan& plan) const;
   double committed_clearance(const Plan& plan, const OcpScene& scene) const;
 
   const Scenario& scenario_;
