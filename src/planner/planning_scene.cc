@@ -31,7 +31,7 @@ OcpScene Planner::build_scene(const std::vector<double>& x0, const Perception& p
     // predicted: constant speed.
     const double a_pred = accel.back() < -0.5 ? accel.back() : 0.0;
     scene.objects.push_back(
-        predict_object(p, scenario_, ego_s, o.num_steps, o.sample_time_s, a_pred));
+        predict_object(p, scenario_, ego_s, o.num_steps, o.sample_time_s, a_pred, v0));
   }
   DecisionInput in;
   in.scenario = &scenario_;

@@ -10,7 +10,7 @@ namespace dtmpc {
 
 ObjectPrediction predict_object(const PerceivedObject& object, const Scenario& scenario,
                                 double ego_s_m, int num_steps, double sample_time_s,
-                                double accel_mps2) {
+                                double accel_mps2, double ego_speed_mps) {
   const RunConfig& cfg = scenario.config;
   const RouteSpec& own = scenario.route(object.route);
   const RouteSpec& ego = scenario.route(scenario.ego.route);
@@ -29,9 +29,12 @@ ObjectPrediction predict_object(const PerceivedObject& object, const Scenario& s
   // A vehicle behind the ego in its lane now (sample 0) is a follower, never
   // a lead: where its prediction passes the ego's current position it is
   // closing in from behind, and behind those positions the ego would have to
-  // stop in front of it. (A vehicle outside the ego lane now, e.g. merging,
-  // is a lead wherever it is predicted in the lane ahead of the ego.)
+  // stop in front of it. A vehicle outside the ego lane now that enters it
+  // later (merging) is a follower as well when it enters behind where the ego
+  // will be by then at its current speed; one that enters ahead of that is a
+  // lead wherever it is predicted in the lane ahead of the ego.
   bool follower = false;
+  bool entered = false;
   for (int i = 0; i <= num_steps; ++i) {
     const double t = i * sample_time_s;
     const double v0 = object.speed_mps;
@@ -66,7 +69,13 @@ ObjectPrediction predict_object(const PerceivedObject& object, const Scenario& s
     smp.near_route = within_route && std::abs(f.d) <= cfg.prediction.near_route_m;
     const bool in_lane =
         smp.near_route && std::abs(f.d) <= ego.lane_half_width_m && alignment > 0.7;
-    if (i == 0) follower = in_lane && f.s <= ego_s_m;
+    if (i == 0) {
+      follower = in_lane && f.s <= ego_s_m;
+      entered = in_lane;
+    } else if (in_lane && !entered) {
+      entered = true;
+      follower = f.s <= ego_s_m + std::max(0.0, ego_speed_mps) * t;
+    }
     smp.follow = !follower && in_lane && f.s > ego_s_m;
     p.samples.push_back(smp);
   }

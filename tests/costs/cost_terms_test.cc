@@ -116,6 +116,26 @@ TEST(CollisionCost, SumsProductsOfLongitudinalAndLateralOverlap) {
   EXPECT_NEAR(collision_cost(0.0, 0.0, &sharp, 1, w), w, 1e-12);
 }
 
+TEST(CollisionCost, AFollowedObjectCostsTheSameAtEveryLateralOffset) {
+  // The vehicle ahead in the ego lane: the longitudinal factor is the one-sided CDF of the gap
+  // short of s_min, the lateral one 1 (dodging sideways within the lane lowers no risk).
+  CollisionCostObject lead;
+  lead.s_m = 30.0;
+  lead.d_m = 0.4;
+  lead.variance_lon_m2 = 0.5;
+  lead.variance_lat_m2 = 0.3;
+  lead.followed = true;
+  const double w = 100.0;
+  const double s = 24.0;
+  const double expected =
+      w * normal_cdf((s - 30.0 + lead.half_extent_lon_m + lead.standstill_gap_m) / std::sqrt(0.5));
+  for (double d : {-1.5, 0.0, 0.4, 2.0}) {
+    EXPECT_NEAR(collision_cost(s, d, &lead, 1, w), expected, 1e-12) << "d = " << d;
+  }
+  lead.followed = false;
+  EXPECT_LT(collision_cost(s, 2.0, &lead, 1, w), collision_cost(s, 0.4, &lead, 1, w));
+}
+
 TEST(MpccCost, IsValueTermsOnErrorsAndProgress) {
   MpccCost c;             // weights 1, w_lat, 0.1; desired progress 12.5
   c.weight_e_lat = 10.0;  // explicit, so the test does not track the default

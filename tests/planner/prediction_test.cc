@@ -59,11 +59,8 @@ TEST(PredictObject, AFasterVehicleBehindTheEgoIsNeverALead) {
 }
 
 // A ramp 6 m to the right of the road that joins it between x = 20 m and
-// x = 50 m (a cosine blend) and runs on it afterwards. A vehicle on the ramp
-// beside and behind the ego is outside the ego lane now; once its
-// prediction lies in the ego lane ahead of the ego it is a lead (a merge in
-// front of the ego), as before the follower rule.
-TEST(PredictObject, AVehicleMergingInFrontOfTheEgoBecomesALead) {
+// x = 50 m (a cosine blend) and runs on it afterwards.
+Scenario merge_scenario() {
   nlohmann::json road = nlohmann::json::array(), ramp = nlohmann::json::array();
   for (double x = 0.0; x <= 300.0; x += 2.0) {
     road.push_back({x, 0.0});
@@ -81,11 +78,24 @@ TEST(PredictObject, AVehicleMergingInFrontOfTheEgoBecomesALead) {
          {"points", ramp}}}},
       {"ego", {{"route", "road"}, {"s_m", kEgoS}, {"speed_mps", 5.0}}},
       {"agents", nlohmann::json::array()}};
-  const Scenario sc = scenario_from_json(doc, builtin_defaults(), "merge.json");
-  PerceivedObject o = on_road(5.0, 10.0);
+  return scenario_from_json(doc, builtin_defaults(), "merge.json");
+}
+
+PerceivedObject on_ramp(double x_m, double speed_mps) {
+  PerceivedObject o = on_road(x_m, speed_mps);
   o.route = "ramp";
   o.y_m = -6.0;
-  const ObjectPrediction p = predict_object(o, sc, kEgoS, kSteps, kDt);
+  return o;
+}
+
+// A vehicle on the ramp beside and behind the ego (5 m/s) is outside the ego
+// lane now; it enters the lane at about x = 45 m at t = 4 s, ahead of the
+// ego's 10 + 5 t = 30 m: a merge in front of the ego. Once its prediction
+// lies in the ego lane ahead of the ego it is a lead.
+TEST(PredictObject, AVehicleMergingInFrontOfTheEgoBecomesALead) {
+  const Scenario sc = merge_scenario();
+  const PerceivedObject o = on_ramp(5.0, 10.0);
+  const ObjectPrediction p = predict_object(o, sc, kEgoS, kSteps, kDt, 0.0, 5.0);
   EXPECT_FALSE(p.samples[0].follow);
   EXPECT_LT(p.samples[0].s_m, kEgoS);
   EXPECT_NEAR(p.samples[0].d_m, -6.0, 1e-3);
@@ -94,6 +104,23 @@ TEST(PredictObject, AVehicleMergingInFrontOfTheEgoBecomesALead) {
     EXPECT_NEAR(p.samples[i].d_m, 0.0, 0.05) << i;
     EXPECT_TRUE(p.samples[i].follow) << i;
   }
+}
+
+// The same merge with the ego at 12 m/s: the vehicle enters the lane behind
+// where the ego will be (10 + 12 t = 58 m at t = 4 s). It merges in as a
+// follower, never a lead, although its prediction lies ahead of the ego's
+// current position: the follow constraint would otherwise make the ego brake
+// for a vehicle that ends up behind it (ZAM_Tutorial-1_1 of the CommonRoad
+// samples: the recorded car 42 then ran into the braking ego).
+TEST(PredictObject, AVehicleMergingBehindTheEgoIsNeverALead) {
+  const Scenario sc = merge_scenario();
+  const ObjectPrediction p = predict_object(on_ramp(5.0, 10.0), sc, kEgoS, kSteps, kDt, 0.0, 12.0);
+  int in_lane_ahead_of_ego_now = 0;
+  for (int i = 0; i <= kSteps; ++i) {
+    EXPECT_FALSE(p.samples[i].follow) << i;
+    if (std::abs(p.samples[i].d_m) < 1.75 && p.samples[i].s_m > kEgoS) ++in_lane_ahead_of_ego_now;
+  }
+  EXPECT_GT(in_lane_ahead_of_ego_now, 10) << "the rule must be what decides";
 }
 
 }  // namespace

@@ -47,8 +47,11 @@ void expect_every_tick_accounted_for(const RunResult& run) {
   }
 }
 
+// The budget in iterations: no replan of a loaded machine runs late (which would add fallbacks
+// the faults did not cause).
 Scenario short_phantom() {
-  return load_scenario("phantom_cleared", {"loop.duration_s=3.0", "solver.time_budget_s=2.0"});
+  return load_scenario("phantom_cleared", {"loop.duration_s=3.0", "solver.time_budget_s=2.0",
+                                           "solver.budget_mode=iterations"});
 }
 
 TEST(FaultInjection, WithoutFaultsEveryTickIsAccountedFor) {

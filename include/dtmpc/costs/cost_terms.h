@@ -112,9 +112,20 @@ T longitudinal_collision_probability(const T& delta, const CollisionCostObject& 
   return overlap_probability(delta, ob.half_extent_lon_m, ob.variance_lon_m2);
 }
 
+/// The lateral factor of J_coll for offset `delta` = d - d_o [m]: the overlap probability, except
+/// for a followed object (ahead in the ego lane, which the ego cannot pass), whose factor is 1:
+/// moving sideways within the lane does not lower the risk of running into the vehicle ahead (the
+/// follow-drive chance constraint keeps the ego behind it), and an overlap factor would pull the
+/// ego towards the edge of its corridor behind every lead.
+template <typename T>
+T lateral_collision_probability(const T& delta, const CollisionCostObject& ob) {
+  if (ob.followed) return constant<T>(1.0);
+  return overlap_probability(delta, ob.half_extent_lat_m, ob.variance_lat_m2);
+}
+
 /// J_coll at one support point — w_coll sum_o P_lon,o P_lat,o with the
-/// longitudinal factor above and the lateral overlap probability, evaluated
-/// at the ego's projected position (s, d) on the route.
+/// longitudinal and lateral factors above, evaluated at the ego's projected
+/// position (s, d) on the route.
 template <typename T>
 T collision_cost(const T& s, const T& d, const CollisionCostObject* objects, int num_objects,
                  double weight) {
@@ -122,7 +133,7 @@ T collision_cost(const T& s, const T& d, const CollisionCostObject* objects, int
   for (int o = 0; o < num_objects; ++o) {
     const CollisionCostObject& ob = objects[o];
     sum += longitudinal_collision_probability(s - ob.s_m, ob) *
-           overlap_probability(d - ob.d_m, ob.half_extent_lat_m, ob.variance_lat_m2);
+           lateral_collision_probability(d - ob.d_m, ob);
   }
   return weight * sum;
 }

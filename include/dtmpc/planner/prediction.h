@@ -18,10 +18,12 @@ namespace dtmpc {
 /// sigma_lat stays sigma_0. Each sample is projected on the ego route with
 /// the previous sample's s as the branch hint; `follow` marks samples in the
 /// ego lane ahead of the ego (`ego_s_m`) and roughly aligned with it, except
-/// for a follower (in the ego lane behind the ego at sample 0): it is never
-/// a lead, also where its prediction passes the ego's current position.
+/// for a follower: a vehicle in the ego lane behind the ego at sample 0, or one
+/// that enters the ego lane at a later sample i behind where the ego will be
+/// at its current speed (ego_s_m + ego_speed_mps t_i). A follower is never a
+/// lead, also where its prediction passes the ego's current position.
 ObjectPrediction predict_object(const PerceivedObject& object, const Scenario& scenario,
                                 double ego_s_m, int num_steps, double sample_time_s,
-                                double accel_mps2 = 0.0);
+                                double accel_mps2 = 0.0, double ego_speed_mps = 0.0);
 
 }  // namespace dtmpc
