@@ -6,9 +6,10 @@
 #include <cstdio>
 #include <iostream>
 
+#include "dtmpc/commonroad/run_judge.h"
 #include "dtmpc/dds/dds_sim.h"
 #include "dtmpc/io/atomic_file.h"
-#include "dtmpc/io/run_log.h"
+#include "dtmpc/runlog/run_log.h"
 #include "dtmpc/scenario/scenario_loader.h"
 
 #include "args.h"
@@ -35,7 +36,7 @@ int sim_command(int argc, char** argv, int first) {
                false);
   p.flag("dds", "take the plans from DDS (required: the in-process loop is `dtmpc run`)");
   add_run_options(p);
-  add_dds_options(p);
+  add_dds_options(p, "dtmpc_sim");
   p.option("out", "FILE.json", "write the JSON log (as dtmpc run --out) atomically to FILE");
   p.option("latency-out", "FILE.csv",
            "write the transport latency of every answered replan (t_s, round_trip_ms,\n"
@@ -52,6 +53,7 @@ int sim_command(int argc, char** argv, int first) {
   const bool quiet = p.has("quiet");
   dds::SimOptions options;
   options.frame_id = p.get("frame-id");
+  options.ros = ros_identity(p);
   options.wait_for_node_s = p.get_double("wait-for-node");
   options.plan_margin_s = p.get_double("plan-margin");
   options.realtime_factor = p.get_double("realtime-factor");
@@ -85,6 +87,7 @@ int sim_command(int argc, char** argv, int first) {
   }
   std::signal(SIGINT, SIG_DFL);
   std::signal(SIGTERM, SIG_DFL);
+  commonroad::judge_commonroad(scenario, &run);
   print_summary(std::cout, run.summary);
   if (!latency.added_ms.empty()) {
     std::printf(
@@ -106,7 +109,7 @@ int sim_command(int argc, char** argv, int first) {
     write_file_atomically(*out, csv);
   }
   if (const auto out = p.maybe("out")) {
-    write_file_atomically(*out, run_to_json(scenario, run).dump(1) + "\n");
+    write_file_atomically(*out, run_log_text(scenario, run));
     std::cout << "log written to " << *out << "\n";
   }
   if (g_stop.load()) {

@@ -26,8 +26,11 @@
 #include "dtmpc/environment/perception.h"
 #include "dtmpc/planner/command_queue.h"
 #include "dtmpc/planner/planner.h"
+#include "dtmpc/planner/replan_record.h"
 #include "dtmpc/scenario/scenario.h"
+#include "dtmpc/sim/goal.h"
 #include "dtmpc/sim/loop_hooks.h"
+#include "dtmpc/sim/scenario_edit.h"
 
 namespace dtmpc {
 
@@ -86,8 +89,10 @@ struct RunSummary {
   std::string goal_note;
   /// CommonRoad scenarios (Scenario::commonroad): no overlap of the ego's
   /// rectangle with a recorded obstacle at any time step, judged as
-  /// CommonRoad would (sim/commonroad_judge.h). Unset when not a CommonRoad
-  /// scenario (note empty) or when it cannot be judged (the note says why).
+  /// CommonRoad would (commonroad/run_judge.h judge_commonroad(), which the
+  /// reporters of a run call: the closed loop leaves these unset). Unset when
+  /// not a CommonRoad scenario (note empty) or when it cannot be judged (the
+  /// note says why).
   std::optional<bool> commonroad_collision_free;
   std::string commonroad_collision_note;
 };
@@ -114,17 +119,39 @@ struct ReplanContext {
   int num_ticks = 0;                  ///< ticks executed after this replan (k, fewer at the end)
 };
 
+/// An edit applied from the current instant (sim/scenario_edit.h), as the run records it.
+struct AppliedEdit {
+  int index = 0;               ///< 0-based number of the edit in its run
+  int before_replan = 0;       ///< applied at the boundary before replan `before_replan`
+  double time_s = 0.0;         ///< simulated time of that boundary [s]
+  nlohmann::json patch;        ///< RFC 6902 patch of the scenario document in force before it
+  std::optional<int> undo_of;  ///< the edit it undoes, if it is an undo
+  ReplanContinuity continuity;
+  std::shared_ptr<const Scenario> scenario;  ///< the scenario in force from then on
+};
+
 struct RunResult {
   std::string scenario;
-  RunConfig config;
+  RunConfig config;                 ///< the configuration the run started with (see config_at)
   std::vector<double> initial_ego;  ///< true ego state at t = 0 (layout of Tick::ego)
   std::vector<PlannerStep> steps;
+  /// One per step, same index: what the serialized replan record derives from the step (verdict,
+  /// sigmas, ellipses; planner/replan_record.h), made once when the step was committed.
+  std::vector<ReplanRecord> records;
   std::vector<ReplanContext> contexts;  ///< one per step, same index
   std::vector<Tick> ticks;
   RunSummary summary;
   /// The run ended before config.loop.duration_s because a ReplanCallback
   /// returned false.
   bool stopped_early = false;
+  /// The scenario document the run started from (scenario_to_json), which the first edit
+  /// patches; null for a run without edits (a log then writes its scenario's document).
+  nlohmann::json document;
+  /// The edits applied from the current instant, in order.
+  std::vector<AppliedEdit> edits;
+  /// The configuration replan `index` (or the ticks it commanded) ran with: config, or that of
+  /// the last edit applied before it.
+  const RunConfig& config_at(int index) const;
 };
 
 /// The simulated side of the closed loop, shared by the in-process loop (run_closed_loop) and the
@@ -161,16 +188,32 @@ class LoopSimulation {
   /// Senses the world at the current tick and forms the replan request.
   const Request& begin_replan();
   /// Commits `step` (accepted: its C segment follows the pinned inputs; otherwise the committed
-  /// inputs run out into the Z-plan) and executes up to k ticks. Records the step and the ticks.
-  void finish_replan(PlannerStep step);
+  /// inputs run out into the Z-plan) and executes up to k ticks. Records the step, its record
+  /// (`record`, e.g. as a Plan message carried it, or else make_replan_record(step) with the
+  /// scenario's configuration and the replan's index) and the ticks.
+  void finish_replan(PlannerStep step, std::optional<ReplanRecord> record = std::nullopt);
   /// The run so far (steps and ticks; the summary is filled by result()).
   const RunResult& run() const { return run_; }
   /// The finished run with its summary.
   RunResult result();
 
+  /// Continues with `scenario`, an edit of the current one, and `helpers`, a planner of it (both
+  /// must outlive the simulation or the next rebind), between replans (sim/scenario_edit.h): the
+  /// world and the sensor continue (World's and Sensor's edited-world constructors), the ego
+  /// keeps its true state (converted when the simulated model changes: to the dynamic bicycle
+  /// without side slip at the yaw rate of the route's curvature, from it by dropping v_y and r),
+  /// time goes on, the run's end follows the new duration. The committed inputs stay when
+  /// `keep_pinned_inputs` (same t_s and k), else k steady inputs hold the current speed along the
+  /// route. Returns the ids of the agents the edit placed, moved or restarted.
+  std::vector<std::string> rebind(const Scenario& scenario, const Planner& helpers,
+                                  bool keep_pinned_inputs);
+  /// Records an applied edit in the run (RunResult::edits); `initial_document` is the document
+  /// the run started from, kept with the first edit (RunResult::document).
+  void record_edit(AppliedEdit edit, const nlohmann::json& initial_document);
+
  private:
-  const Scenario& scenario_;
-  const Planner& planner_;
+  const Scenario* scenario_;
+  const Planner* planner_;
   LoopHooks hooks_;
   struct State;
   std::unique_ptr<State> state_;
@@ -178,6 +221,9 @@ class LoopSimulation {
   Request request_;
   int tick_ = 0;
   int total_ticks_ = 0;
+  /// Time is time_base_s_ + (tick_ - tick_base_) t_s: an edit that changes t_s starts a new base.
+  double time_base_s_ = 0.0;
+  int tick_base_ = 0;
   bool goal_reached_ = false;
   bool reaches_goal(double t_s, const std::vector<double>& ego) const;
 };
@@ -211,7 +257,15 @@ RunResult run_closed_loop(const Scenario& scenario, const ProgressCallback& prog
 
 /// Summary metrics of a run (RunResult::summary), from its ticks and steps
 /// (without the goal and CommonRoad verdicts, which need the scenario:
-/// judge_benchmark() in sim/commonroad_judge.h).
+/// judge_goal_of() and commonroad/run_judge.h judge_commonroad()).
 RunSummary summarize(const RunResult& run);
+
+/// The executed ego motion of `run`: its initial state and every tick.
+std::vector<EgoSample> ego_samples(const RunResult& run);
+
+/// Fills the goal verdict of run->summary (goal_reached, goal_note) when the
+/// scenario has a goal region (sim/goal.h judge_goal() over ego_samples());
+/// run_closed_loop() and LoopSimulation::result() call it.
+void judge_goal_of(const Scenario& scenario, RunResult* run);
 
 }  // namespace dtmpc
