@@ -155,7 +155,10 @@ OcpProblem build_typed(const Model& model, VehicleModelKind kind, const OcpOptio
   p.num_variables = next;
 
   const Route* route = scene.route.get();
-  const DriveCost drive{scene.speed_limit_mps, o.drive.desired_speed_fraction, o.drive.weight};
+  DriveCost drive{scene.speed_limit_mps, o.drive.desired_speed_fraction, o.drive.weight};
+  if (scene.desired_speed_mps && scene.speed_limit_mps > 0.0) {
+    drive.desired_speed_fraction = *scene.desired_speed_mps / scene.speed_limit_mps;
+  }
   const double quantile = chance_quantile(o.risk_alpha);
   const double dt = o.sample_time_s;
   const VehicleParams& veh = o.vehicle;

@@ -3,6 +3,7 @@ dtmpc_area_library(planner
   braking_reference.cc
   command_queue.cc
   decision.cc
+  goal_speed.cc
   object_tracking.cc
   plan_verdict.cc
   planner.cc

@@ -47,6 +47,7 @@ Planner::Planner(const Scenario& scenario, std::unique_ptr<Solver> solver,
   const RouteSpec& ego = scenario.route(scenario.ego.route);
   route_ = ego.route;
   speed_limit_mps_ = ego.speed_limit_mps;
+  if (scenario.goal) goal_approaches_ = goal_approaches(*scenario.goal, *route_);
   if (config_.loop.planner_model == VehicleModelKind::kDynamic) {
     config_.ocp.substeps = std::max(config_.ocp.substeps, config_.loop.dynamic_substeps);
   }

@@ -6,6 +6,7 @@
 #include <optional>
 #include <vector>
 
+#include "dtmpc/planner/goal_speed.h"
 #include "dtmpc/planner/planner.h"
 #include "dtmpc/planner/prediction.h"
 #include "dtmpc/safety/chance_constraints.h"
@@ -20,6 +21,12 @@ OcpScene Planner::build_scene(const std::vector<double>& x0, const Perception& p
   scene.speed_limit_mps = speed_limit_mps_;
   const double ego_s = x0[StateIndex::s(nx_)];
   const double v0 = x0[StateIndex::kV];
+  if (!goal_approaches_.empty()) {
+    scene.desired_speed_mps =
+        goal_desired_speed(goal_approaches_, ego_s, perception.time_s,
+                           o.drive.desired_speed_fraction * speed_limit_mps_, speed_limit_mps_,
+                           config_.decision.comfort_decel_mps2);
+  }
   std::vector<PerceivedObject> objects;
   std::vector<double> accel;
   for (const PerceivedObject& measured : perception.objects) {

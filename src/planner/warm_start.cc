@@ -64,8 +64,8 @@ Plan Planner::cold_guess(const std::vector<double>& x0, const std::vector<double
 }
 
 Plan Planner::shifted_plan(const Plan& old, int shift, const std::vector<double>& x0,
-                             const std::vector<double>& pinned, const OcpScene& scene,
-                             std::vector<int>* source) const {
+                           const std::vector<double>& pinned, const OcpScene& scene,
+                           std::vector<int>* source) const {
   const OcpOptions& o = config_.ocp;
   const int N = o.num_steps;
   const int k = o.pinned_steps;

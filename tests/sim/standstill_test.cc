@@ -55,7 +55,9 @@ TEST(Standstill, ParkedOutsideTheCorridorIsNotInfeasible) {
   const PlannerStep step = planner.replan(10.0, c.x0, c.pinned, c.perception());
   EXPECT_NE(step.summary.status, SolveStatus::kInfeasible) << step.summary.message;
   EXPECT_TRUE(step.solved) << step.note << ": " << step.summary.message;
-  EXPECT_LE(step.evaluation.max_violation[static_cast<int>(ConstraintFamily::kDynamics)], 1e-6);
+  // A trajectory of the model, within the solver's constraint tolerance.
+  EXPECT_LE(step.evaluation.max_violation[static_cast<int>(ConstraintFamily::kDynamics)],
+            c.scenario.config.solver.constraint_tolerance);
   // The plan stays parked (the lead is 3.8 m ahead).
   EXPECT_LT(step.plan.state(0, step.plan.layout.num_steps)[StateIndex::kV], 0.5);
   EXPECT_EQ(static_cast<int>(step.scene.reference_contouring.size()),

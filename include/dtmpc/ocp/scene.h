@@ -76,6 +76,10 @@ inline std::array<double, 2> widened_contouring_bounds(double limit, double erro
 struct OcpScene {
   std::shared_ptr<const Route> route;
   double speed_limit_mps = 13.89;
+  /// v_des of J_drive and the MPCC's desired progress for this replan [m/s]
+  /// (planner/goal_speed.h); unset: OcpOptions' desired_speed_fraction times
+  /// speed_limit_mps (eq:cost_driving_terms).
+  std::optional<double> desired_speed_mps;
   std::vector<ObjectPrediction> objects;
   std::vector<ManeuverBranch> maneuvers;  ///< M branches, weights sum to 1
   /// Objects in g_crc and the follow-drive constraint on 0..2k (all objects

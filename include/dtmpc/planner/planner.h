@@ -29,6 +29,7 @@
 #include "dtmpc/ocp/scene.h"
 #include "dtmpc/ocp/transcription.h"
 #include "dtmpc/planner/decision.h"
+#include "dtmpc/planner/goal_speed.h"
 #include "dtmpc/planner/object_tracking.h"
 #include "dtmpc/planner/z_plan.h"
 #include "dtmpc/scenario/scenario.h"
@@ -161,8 +162,8 @@ class Planner {
   /// branch per maneuver of `scene`: the old branch of the same name, else old's preferred one
   /// (`source` receives the old branch of each). States are not filled in.
   Plan shifted_plan(const Plan& old, int shift, const std::vector<double>& x0,
-                      const std::vector<double>& pinned, const OcpScene& scene,
-                      std::vector<int>* source) const;
+                    const std::vector<double>& pinned, const OcpScene& scene,
+                    std::vector<int>* source) const;
   /// Sets s to the route projection of the states from k + 1 on and s_dot to its increments.
   void project_progress(Plan* plan) const;
   /// The continuation of `old` shifted by `shift` (<= N - 2k) steps, committed segment from old
@@ -183,6 +184,8 @@ class Planner {
   std::unique_ptr<DecisionFunction> decision_;
   std::shared_ptr<const Route> route_;
   double speed_limit_mps_ = 0.0;
+  /// The goal's states along the ego route (planner/goal_speed.h); empty without a goal.
+  std::vector<GoalApproach> goal_approaches_;
   int nx_ = 0;
   std::optional<Plan> last_plan_;
   /// Time of the replan that committed last_plan_ [s] (its stage 0): a continuation starts
