@@ -18,12 +18,14 @@ namespace dtmpc {
 namespace {
 
 std::string row(const std::string& name, const SweepCounts& c) {
-  char line[256];
+  char line[320];
   std::snprintf(
       line, sizeof line,
-      "| %-30s | %4d | %7d | %10d | %12d | %10d | %4d | %14d | %10d | %10d | %11d | %9.3f |\n",
+      "| %-30s | %4d | %7d | %10d | %12d | %10d | %4d | %14d | %10d | %9d | %12d | %10d | "
+      "%9d | %7.3f | %10d | %11d | %9.3f |\n",
       name.c_str(), c.runs, c.replans, c.infeasible, c.infeasible_near_standstill, c.time_limit,
-      c.late, c.deadline_misses(), c.other_failures, c.collisions, c.moving_widened,
+      c.late, c.deadline_misses(), c.other_failures, c.continued, c.z_plan_ticks,
+      c.full_braking_ticks, c.crc_violating, c.crc_max, c.collisions, c.moving_widened,
       c.moving_excess_m);
   return line;
 }
@@ -42,6 +44,11 @@ void SweepCounts::add(const SweepCounts& c) {
   moving_replans += c.moving_replans;
   moving_widened += c.moving_widened;
   moving_excess_m = std::max(moving_excess_m, c.moving_excess_m);
+  continued += c.continued;
+  z_plan_ticks += c.z_plan_ticks;
+  full_braking_ticks += c.full_braking_ticks;
+  crc_violating += c.crc_violating;
+  crc_max = std::max(crc_max, c.crc_max);
 }
 
 std::vector<int> parse_seed_list(const std::string& text) {
@@ -72,6 +79,18 @@ SweepCounts count_sweep_run(const RunResult& run, const Scenario& scenario) {
   c.runs = 1;
   c.replans = run.summary.replans;
   c.collisions = run.summary.collisions;
+  c.continued = run.summary.continued_replans;
+  for (const Tick& t : run.ticks) {
+    if (!t.fallback) continue;
+    ++c.z_plan_ticks;
+    if (t.accel_mps2 <= -o.ego_stop.decel_mps2 + 1e-9) ++c.full_braking_ticks;
+  }
+  for (const PlannerStep& s : run.steps) {
+    if (!s.committed()) continue;
+    const double crc = s.evaluation.max_violation[static_cast<int>(ConstraintFamily::kCollision)];
+    if (crc > 1e-3) ++c.crc_violating;
+    c.crc_max = std::max(c.crc_max, crc);
+  }
   for (const PlannerStep& s : run.steps) {
     const bool near_standstill = s.x0[StateIndex::kV] < kNearStandstillMps;
     if (s.summary.status == SolveStatus::kInfeasible) {
@@ -124,7 +143,12 @@ nlohmann::json sweep_counts_json(const SweepCounts& c) {
           {"collisions", c.collisions},
           {"moving_replans", c.moving_replans},
           {"moving_widened", c.moving_widened},
-          {"moving_max_excess_m", c.moving_excess_m}};
+          {"moving_max_excess_m", c.moving_excess_m},
+          {"continued", c.continued},
+          {"z_plan_ticks", c.z_plan_ticks},
+          {"full_braking_ticks", c.full_braking_ticks},
+          {"crc_violating_plans", c.crc_violating},
+          {"crc_max_violation", c.crc_max}};
 }
 
 std::string sweep_table_markdown(const std::vector<std::string>& scenarios,
@@ -135,14 +159,20 @@ std::string sweep_table_markdown(const std::vector<std::string>& scenarios,
   }
   std::string out =
       "| scenario                       | runs | replans | infeasible | infeasible v<1 | time "
-      "limit | late | deadline misses | other fail | collisions | moving wide | excess m |\n"
+      "limit | late | deadline misses | other fail | continued | Z-plan ticks | full brake | crc "
+      "plans | crc max | collisions | moving wide | excess m |\n"
       "| :----------------------------- | ---: | ------: | ---------: | -----------: | "
-      "---------: | ---: | -------------: | ---------: | ---------: | ----------: | -------: |\n";
+      "---------: | ---: | -------------: | ---------: | --------: | -----------: | ---------: | "
+      "--------: | ------: | ---------: | ----------: | -------: |\n";
   for (size_t k = 0; k < scenarios.size(); ++k) out += row(scenarios[k], per_scenario[k]);
   out += row("all", total);
   out +=
       "\ninfeasible v<1: of them with a measured speed below 1 m/s; deadline misses = time "
-      "limit + late; moving wide: accepted replans at >= 1 m/s whose hard contouring bounds "
+      "limit + late; continued: rejected replans whose previous plan continued (re-checked "
+      "against the replan's perception); Z-plan ticks: ticks executed from the fallback, full "
+      "brake: of them at the Z-plan's full deceleration; crc plans: committed plans violating a "
+      "g_crc row by more than 1e-3, crc max: the largest such violation (1 - D); moving wide: "
+      "accepted replans at >= 1 m/s whose hard contouring bounds "
       "were widened; excess m: the largest amount by which a planned state of those replans "
       "exceeds the configured contouring bounds on the hard rows (0: within).\n";
   return out;

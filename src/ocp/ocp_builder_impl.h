@@ -155,7 +155,10 @@ OcpProblem build_typed(const Model& model, VehicleModelKind kind, const OcpOptio
   p.num_variables = next;
 
   const Route* route = scene.route.get();
-  const DriveCost drive{scene.speed_limit_mps, o.drive.desired_speed_fraction, o.drive.weight};
+  DriveCost drive{scene.speed_limit_mps, o.drive.desired_speed_fraction, o.drive.weight};
+  if (scene.desired_speed_mps && scene.speed_limit_mps > 0.0) {
+    drive.desired_speed_fraction = *scene.desired_speed_mps / scene.speed_limit_mps;
+  }
   const double quantile = chance_quantile(o.risk_alpha);
   const double dt = o.sample_time_s;
   const VehicleParams& veh = o.vehicle;
@@ -210,7 +213,10 @@ OcpProblem build_typed(const Model& model, VehicleModelKind kind, const OcpOptio
                      {o.lat_accel_max_mps2}, ConstraintFamily::kAcceleration, false, b, i,
                      "lateral_acceleration");
       std::vector<int> comfort = xu;
-      comfort.push_back(p.input_offset(sb, std::max(i - 1, 0)) + InputIndex::kAccel);
+      // The jerk of u_i against u_{i-1}; u_0 and, after a fallback, u_k have none (their own
+      // acceleration stands in for the previous one: OcpInitialState::pinned_from_plan).
+      const bool no_previous = i == 0 || (i == k && !initial.pinned_from_plan);
+      comfort.push_back(p.input_offset(sb, no_previous ? i : i - 1) + InputIndex::kAccel);
       const double w = maneuver_weight(p.weights, b);
       add_cost(terms::Comfort<Model>{mi, o.comfort, dt}, comfort, w, CostFamily::kComfort, b, i);
       add_cost(terms::SteeringRate{o.steering_rate_weight, dt},

@@ -3,7 +3,9 @@ dtmpc_area_library(planner
   braking_reference.cc
   command_queue.cc
   decision.cc
+  goal_speed.cc
   object_tracking.cc
+  plan_verdict.cc
   planner.cc
   planning_scene.cc
   prediction.cc

@@ -78,10 +78,22 @@ TEST(Sweep, CountsEachRejectedReplanUnderItsReason) {
   more.runs = 1;
   more.infeasible = 3;
   more.moving_excess_m = 0.25;
+  more.continued = 2;
+  more.z_plan_ticks = 4;
+  more.full_braking_ticks = 1;
+  more.crc_violating = 1;
+  more.crc_max = 0.05;
+  sum.crc_max = 0.02;
   sum.add(more);
   EXPECT_EQ(sum.runs, 2);
   EXPECT_EQ(sum.infeasible, 5);
   EXPECT_EQ(sum.moving_excess_m, 0.25);  // the larger, not the sum
+  EXPECT_EQ(sum.continued, c.continued + 2);
+  EXPECT_EQ(sum.z_plan_ticks, c.z_plan_ticks + 4);
+  EXPECT_EQ(sum.full_braking_ticks, c.full_braking_ticks + 1);
+  EXPECT_EQ(sum.crc_violating, c.crc_violating + 1);
+  EXPECT_EQ(sum.crc_max, 0.05);  // the larger, not the sum
+  EXPECT_EQ(sweep_counts_json(sum).at("crc_max_violation"), 0.05);
   EXPECT_EQ(sweep_counts_json(sum).at("deadline_misses"), 2);
 }
 

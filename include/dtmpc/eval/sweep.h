@@ -32,8 +32,13 @@ struct SweepCounts {
   int moving_replans = 0;        ///< accepted replans at >= kNearStandstillMps
   int moving_widened = 0;        ///< of them, those whose hard g_cnt bounds were widened
   double moving_excess_m = 0.0;  ///< largest excess over the configured bounds, hard rows [m]
+  int continued = 0;             ///< rejected replans whose previous plan continued
+  int z_plan_ticks = 0;          ///< ticks executed from the Z-plan
+  int full_braking_ticks = 0;    ///< of them at the Z-plan's full deceleration
+  int crc_violating = 0;         ///< committed plans violating a g_crc row (> 1e-3)
+  double crc_max = 0.0;          ///< the largest g_crc violation of a committed plan (1 - D)
 
-  /// Sums the counts; moving_excess_m is the larger of the two.
+  /// Sums the counts; moving_excess_m and crc_max are the larger of the two.
   void add(const SweepCounts& c);
   int deadline_misses() const { return time_limit + late; }
 };
@@ -47,7 +52,8 @@ std::vector<int> parse_seed_list(const std::string& text);
 SweepCounts count_sweep_run(const RunResult& run, const Scenario& scenario);
 
 /// {runs, replans, infeasible, infeasible_near_standstill, time_limit, late, deadline_misses,
-///  other_failures, collisions, moving_replans, moving_widened, moving_max_excess_m}.
+///  other_failures, collisions, moving_replans, moving_widened, moving_max_excess_m, continued,
+///  z_plan_ticks, full_braking_ticks, crc_violating_plans, crc_max_violation}.
 nlohmann::json sweep_counts_json(const SweepCounts& c);
 
 /// The Markdown table of `dtmpc sweep`: a header, one row per scenario, the row "all" with
