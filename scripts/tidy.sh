@@ -6,7 +6,7 @@
 #   scripts/tidy.sh --all           # every source of src/ and tests/ (slow: about 20 s of CPU
 #                                   # per file, Eigen and Ceres are parsed each time)
 #   scripts/tidy.sh FILE...         # these files (a changed header: the sources that include it)
-#   DTMPC_TIDY_BUILD=build/debug DTMPC_TIDY_JOBS=4 scripts/tidy.sh ...
+#   DTMPC_TIDY_BUILD=build/debug DTMPC_TIDY_JOBS=4 DTMPC_TIDY_LOG=tidy.log scripts/tidy.sh ...
 #
 # A changed header is checked through the sources of its area that include it (clang-tidy
 # checks headers only as part of a translation unit; .clang-tidy's HeaderFilterRegex selects
@@ -16,6 +16,7 @@ root="$(cd "$(dirname "$0")/.." && pwd)"
 cd "$root"
 build="${DTMPC_TIDY_BUILD:-build/ci}"
 jobs="${DTMPC_TIDY_JOBS:-$(nproc)}"
+log="${DTMPC_TIDY_LOG:-$build/tidy.log}"
 tidy="$(command -v clang-tidy-14 || command -v clang-tidy || true)"
 if [ -z "$tidy" ]; then
   echo "tidy: clang-tidy not found (scripts/install-deps.sh installs it)" >&2
@@ -77,10 +78,10 @@ echo "tidy: ${#selected[@]} translation units, $jobs at a time ($tidy, $build)"
 # -Wno-unknown-warning-option: the GCC-only warning flags of the compile commands.
 printf '%s\n' "${selected[@]}" |
   xargs -P "$jobs" -I{} "$tidy" -p "$build" --quiet --extra-arg=-Wno-unknown-warning-option {} \
-  > "$build/tidy.log" 2>&1 && status=0 || status=1
-grep -E '(warning|error): ' "$build/tidy.log" | sort -u || true
+  > "$log" 2>&1 && status=0 || status=1
+grep -E '(warning|error): ' "$log" | sort -u || true
 if [ "$status" -ne 0 ]; then
-  echo "tidy: findings (full output in $build/tidy.log)" >&2
+  echo "tidy: findings (full output in $log)" >&2
   exit 1
 fi
 echo "tidy: clean"

@@ -1,5 +1,6 @@
 // dtmpc report — regenerates docs/results.md and its figures (dtmpc/results/generate_report.h).
 
+#include <cmath>
 #include <filesystem>
 #include <iostream>
 #include <string>
@@ -77,7 +78,7 @@ int report_command(int argc, char** argv, int first) {
       if (!quiet) std::cerr << line << "\n";
     });
     std::cout << "dtmpc report: " << s.files.size() << " files written (" << s.files.back()
-              << ") in " << static_cast<int>(s.wall_time_s + 0.5) << " s\n";
+              << ") in " << std::lround(s.wall_time_s) << " s\n";
     for (const std::string& n : s.notes) std::cout << "  note: " << n << "\n";
   } catch (const ScenarioError& e) {
     std::cerr << "dtmpc report: " << e.what() << "\n";

@@ -171,8 +171,9 @@ int serve_command(int argc, char** argv, int first) {
   });
   const bool ok = dashboard.run();
   if (!ok) {
-    // Listening failed: wake the waiter so it can be joined.
-    pthread_kill(waiter.native_handle(), SIGTERM);
+    // Listening failed: wake the waiter so it can be joined (it sigwait()s for SIGTERM, which
+    // ends its wait, not the thread).
+    pthread_kill(waiter.native_handle(), SIGTERM);  // NOLINT(bugprone-bad-signal-to-kill-thread)
   }
   waiter.join();
   wire.reset();

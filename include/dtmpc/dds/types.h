@@ -34,10 +34,10 @@ using MarkerArray = visualization_msgs_msg_dds__MarkerArray_;
 using DiagnosticArray = diagnostic_msgs_msg_dds__DiagnosticArray_;
 }  // namespace msg
 
-#define DTMPC_DDS_DESCRIPTOR(T, desc)                            \
-  template <>                                                    \
-  struct TypeDescriptor<T> {                                     \
-    static const dds_topic_descriptor_t* get() { return &desc; } \
+#define DTMPC_DDS_DESCRIPTOR(T, desc)                              \
+  template <>                                                      \
+  struct TypeDescriptor<T> {                                       \
+    static const dds_topic_descriptor_t* get() { return &(desc); } \
   }
 
 DTMPC_DDS_DESCRIPTOR(msg::EgoState, dtmpc_msgs_msg_dds__EgoState__desc);
