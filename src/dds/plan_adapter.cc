@@ -214,7 +214,8 @@ bool decode(const msg::Plan& in, const RunConfig& config, PlannerStep* out, Repl
     return c.fail("ego_measured", "must hold nx = " + std::to_string(nx) + " values, got " +
                                       std::to_string(p.x0.size()));
   }
-  if (p.pinned.size() != static_cast<size_t>(k * nu) && (in.accepted || !p.pinned.empty())) {
+  if (p.pinned.size() != static_cast<size_t>(k) * static_cast<size_t>(nu) &&
+      (in.accepted || !p.pinned.empty())) {
     return c.fail("pinned_inputs", "must hold k * 3 = " + std::to_string(k * nu) + " values, got " +
                                        std::to_string(p.pinned.size()));
   }
