@@ -56,7 +56,9 @@ TEST_P(RiccatiIpmClosedLoop, SafeAndRejectsNoMoreReplansThanIpopt) {
     EXPECT_GE(s.evaluation.z_plan_margin_m, -ric.config.solver.constraint_tolerance)
         << "t = " << s.time_s;
   }
-  if (std::get<1>(GetParam()) != "dynamic") EXPECT_LE(rejected(ric), rejected(ipopt));
+  if (std::get<1>(GetParam()) != "dynamic") {
+    EXPECT_LE(rejected(ric), rejected(ipopt));
+  }
 }
 
 std::vector<Case> cases() {
