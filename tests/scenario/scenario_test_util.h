@@ -108,6 +108,17 @@ inline RunConfig non_default_config() {
   c.ipopt.options_file = testing::source_path("tests/scenario/empty_ipopt.opt");
   c.slsqp = {1e-7, 3e-9, 50.0, 4};
   c.ceres = {false, 500.0, 4.5, 2e8, 0.3, 9, false, "dense_qr", 1e-9, 2e-9, 3e-9};
+  c.riccati_ipm.cold_mu_init = 0.2;
+  c.riccati_ipm.warm_mu_init = 2e-3;
+  c.riccati_ipm.warm_start = false;
+  c.riccati_ipm.warm_bound_push = 2e-6;
+  c.riccati_ipm.acceptable_tolerance = 2e-3;
+  c.riccati_ipm.acceptable_iterations = 7;
+  c.riccati_ipm.acceptable_constraint_tolerance = 3e-3;
+  c.riccati_ipm.complementarity_tolerance = 2e-2;
+  c.riccati_ipm.nlp_scaling_method = "none";
+  c.riccati_ipm.max_soc = 3;
+  c.riccati_ipm.max_refinement_steps = 6;
   c.sensor = {80.0, 0.3, 0.25, 0.07, 0.06, 0.25, std::numeric_limits<std::uint64_t>::max()};
   c.prediction = {0.4, 9.5};
   c.decision = {0.03, 0.02, 2.5, 1.5, 0.1};

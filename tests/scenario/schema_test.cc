@@ -234,11 +234,12 @@ TEST(Structs, SizesAreThoseTheLoaderKnows) {
   EXPECT_EQ(sizeof(IpoptOptions), 344u);
   EXPECT_EQ(sizeof(SlsqpOptions), 32u);
   EXPECT_EQ(sizeof(CeresOptions), 104u);
+  EXPECT_EQ(sizeof(RiccatiIpmOptions), 104u);
   EXPECT_EQ(sizeof(SensorConfig), 56u);
   EXPECT_EQ(sizeof(PredictionConfig), 16u);
   EXPECT_EQ(sizeof(DecisionConfig), 40u);
   EXPECT_EQ(sizeof(LoopConfig), 72u);
-  EXPECT_EQ(sizeof(RunConfig), 1128u);
+  EXPECT_EQ(sizeof(RunConfig), 1232u);
   EXPECT_EQ(sizeof(RouteSpec), 64u);
   EXPECT_EQ(sizeof(EgoSpec), 72u);
   EXPECT_EQ(sizeof(AgentBehavior), 96u);

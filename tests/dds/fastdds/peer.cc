@@ -132,6 +132,7 @@ json plan_record(const dtmpc_msgs::msg::dds_::Plan_& p) {
   j["t_s"] = num(p.t_s());
   j["accepted"] = p.accepted();
   j["deadline_missed"] = p.deadline_missed();
+  j["continued"] = p.continued();
   if (!p.note().empty()) j["note"] = p.note();
   j["ego_measured"] = numbers(p.ego_measured());
   j["pinned_inputs"] = rows(p.pinned_inputs(), nu);
