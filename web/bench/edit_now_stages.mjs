@@ -68,11 +68,11 @@ export async function editNowStages(page, apiPost, count, { scenario = 's_shape_
       ch.port2.postMessage(0);
     };
     app.hub.on((kind, run) => {
-      if (kind === 'edit' && run.id === id) hooks.watch = run.edits[run.edits.length - 1].beforeReplan;
+      if (kind === 'edit' && run.id === id) hooks.watch = run.edits[run.edits.length - 1].before_replan;
     });
     app.nowHooks = hooks;
     const w = app.hub.get(id).world;
-    return (1000 * w.k * w.ts) / factor; // wall-clock ms between paced replans
+    return (1000 * w.pinned_steps * w.sample_time_s) / factor; // wall-clock ms between paced replans
   }, [runId, realtimeFactor]);
   const rows = [];
   for (let i = 0; i < count; ++i) {
@@ -82,7 +82,7 @@ export async function editNowStages(page, apiPost, count, { scenario = 's_shape_
       const app = window.dtmpc;
       const run = app.hub.get(id);
       if (!run.active) {
-        return { error: `run ${id} ended (${run.state}, ${run.count} replans, t = ${run.last && run.last.t} s) before edit ${i}; ` +
+        return { error: `run ${id} ended (${run.state}, ${run.count} replans, t = ${run.last && run.last.t_s} s) before edit ${i}; ` +
           `the editor: ${document.querySelector('[data-testid=editor-status]').textContent}` };
       }
       const edits = run.edits.length;
@@ -110,19 +110,19 @@ export async function editNowStages(page, apiPost, count, { scenario = 's_shape_
         f();
       });
       const m = app.nowHooks.marks;
-      const r = run.records[e.beforeReplan];
+      const r = run.records[e.before_replan];
       const post = performance.getEntriesByType('resource').find((x) => x.name.endsWith(`/api/runs/${id}/edit`) && x.startTime >= t0);
       const at = (wallMs) => wallMs - performance.timeOrigin;
-      const replan = r.raw.solver.setup_ms + r.raw.solver.solve_ms;
-      const applied = at(e.emittedMs);
-      const emitted = at(r.emittedMs);
-      const worker = at(r.emittedMs + run.cols.latencyMs.view()[e.beforeReplan]);
+      const replan = r.solver.setup_ms + r.solver.solve_ms;
+      const applied = at(e.emitted_unix_ms);
+      const emitted = at(r.emitted_unix_ms);
+      const worker = at(r.emitted_unix_ms + run.cols.latency_ms.view()[e.before_replan]);
       const postStart = post ? post.startTime : NaN;
       return {
         edit: e.index,
-        before_replan: e.beforeReplan,
-        warm_start_kept: Boolean(e.warmStart && e.warmStart.kept),
-        iterations: r.raw.solver.iterations,
+        before_replan: e.before_replan,
+        warm_start_kept: Boolean(e.warm_start && e.warm_start.kept),
+        iterations: r.solver.iterations,
         drawn_replan: m.drawnIndex, // the replan the frame showed (a later one when frames skipped)
         ms: m.painted - t0,
         server_ms: emitted - postStart,

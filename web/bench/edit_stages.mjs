@@ -83,15 +83,15 @@ export async function editStages(page, count, { settleMs = 500, scenario = 'phan
       const r = app.hub.get(id).records[0];
       const post = performance.getEntriesByType('resource').find((e) => e.name.endsWith('/api/runs') && e.startTime >= t0);
       const at = (wallMs) => wallMs - performance.timeOrigin;
-      const replan = r.raw.solver.setup_ms + r.raw.solver.solve_ms;
-      const emitted = at(r.emittedMs);
-      const worker = at(r.emittedMs + app.hub.get(id).cols.latencyMs.view()[0]);
+      const replan = r.solver.setup_ms + r.solver.solve_ms;
+      const emitted = at(r.emitted_unix_ms);
+      const worker = at(r.emitted_unix_ms + app.hub.get(id).cols.latency_ms.view()[0]);
       return {
         prev_active: prevActive,
         ms: m.painted - t0,
         replan_ms: replan,
-        setup_ms: r.raw.solver.setup_ms,
-        solve_ms: r.raw.solver.solve_ms,
+        setup_ms: r.solver.setup_ms,
+        solve_ms: r.solver.solve_ms,
         stages: {
           to_post: post ? post.startTime - t0 : NaN,
           post: post ? post.responseEnd - post.startTime : NaN,

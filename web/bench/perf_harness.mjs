@@ -54,7 +54,7 @@ export async function installPerfHarness(frames = 1200) {
     latency() {
       const run = app.player.run;
       if (!run) return { n: 0 };
-      const v = Array.from(run.cols.latencyMs.view()).filter(Number.isFinite);
+      const v = Array.from(run.cols.latency_ms.view()).filter(Number.isFinite);
       return { n: v.length, median: quantile(v, 0.5), p95: quantile(v, 0.95), max: v.length ? Math.max(...v) : NaN };
     },
   };

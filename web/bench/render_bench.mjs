@@ -61,8 +61,8 @@ try {
     await waitState(rec, 'finished');
     const info = await page.evaluate((id) => {
       const r = window.dtmpc.hub.get(id);
-      const m = r.records.map((x) => x.branches.length);
-      return { count: r.count, k: r.world.k, ts: r.world.ts, minBranches: Math.min(...m), maxBranches: Math.max(...m) };
+      const m = r.records.map((x) => x.plan.branches.length);
+      return { count: r.count, k: r.world.pinned_steps, ts: r.world.sample_time_s, minBranches: Math.min(...m), maxBranches: Math.max(...m) };
     }, rec);
     results.run = info;
     const replanPeriod = info.k * info.ts; // s of simulation time between replans

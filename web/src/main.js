@@ -9,6 +9,7 @@ import { LiveSource } from './lib/live_source.js';
 import { getJson } from './lib/api.js';
 import { el } from './views/view.js';
 import { PANELS } from './panels.js';
+import * as schema from './lib/schema.js';
 
 class App {
   constructor(panels) {
@@ -176,5 +177,8 @@ class App {
 }
 
 const app = new App(PANELS);
+// the page's state for the browser tests and web/bench/, with the readers of
+// the records (schema.planColumns, schema.layoutRow: the derived quantities)
+app.schema = schema;
 window.dtmpc = app;
 app.start().catch((e) => app.error(`start: ${e.message}`));

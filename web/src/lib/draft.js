@@ -116,7 +116,7 @@ export class ScenarioDraft {
     const w = { ...ew, occluders: ((this.working && this.working.occluders) || []).map((o) => ({ id: o.id, polygon_m: o.polygon })) };
     this.world = readWorld(w, this.effectiveConfig());
     this.lines = new Map();
-    for (const r of this.world.routes) if (r.centerline.length >= 2) this.lines.set(r.id, new Polyline(r.centerline));
+    for (const r of this.world.routes) if (r.centerline_m.length >= 2) this.lines.set(r.id, new Polyline(r.centerline_m));
   }
 
   /** Sets the value at `pointer`; undefined removes the key (back to the default). */
@@ -182,7 +182,7 @@ export class ScenarioDraft {
     // the ego's start: not shown while editing from the current instant (it cannot change then)
     if (!now && egoLine && Number.isFinite(egoSpec.s_m)) {
       const p = egoLine.toCartesian(egoSpec.s_m, egoSpec.d_m || 0);
-      out.push({ kind: 'ego', x: p.x, y: p.y, box: boxCorners(p.x, p.y, p.psi, this.world.ego.length, this.world.ego.width) });
+      out.push({ kind: 'ego', x: p.x, y: p.y, box: boxCorners(p.x, p.y, p.psi, this.world.ego.length_m, this.world.ego.width_m) });
     }
     const truth = new Map((now || []).map((t) => [t.id, t]));
     const valid = new Map(((this.doc && this.doc.agents) || []).map((a) => [a.id, a]));

@@ -37,7 +37,7 @@ export class Player {
   frame() {
     const run = this.run;
     const record = this.record;
-    return { run, index: this.index, record, world: record ? record.world : run ? run.world : null, player: this };
+    return { run, index: this.index, record, world: record ? run.worldFor(record.index) : run ? run.world : null, player: this };
   }
 
   on(fn) {
@@ -56,7 +56,7 @@ export class Player {
     this.playing = false;
     const run = this.run;
     this.index = run && live ? Math.max(0, run.count - 1) : 0;
-    this.simTime = this.record ? this.record.t : 0;
+    this.simTime = this.record ? this.record.t_s : 0;
     this._changed();
   }
 
@@ -67,7 +67,7 @@ export class Player {
     this.followLive = false;
     if (i !== this.index) {
       this.index = i;
-      this.simTime = run.records[i].t;
+      this.simTime = run.records[i].t_s;
       this.solverAcc = 0;
     }
     this._changed();
@@ -127,7 +127,7 @@ export class Player {
       const newest = run.count - 1;
       if (newest !== this.index) {
         this.index = newest;
-        this.simTime = run.records[newest].t;
+        this.simTime = run.records[newest].t_s;
         this._changed();
         return true;
       }
@@ -139,13 +139,13 @@ export class Player {
     if (this.rate === 'solver') {
       this.solverAcc += dtMs;
       while (this.index < run.count - 1) {
-        const ms = run.records[this.index].solver.solveMs;
+        const ms = (run.records[this.index].solver || {}).solve_ms;
         const hold = Number.isFinite(ms) ? Math.max(ms, 1) : 1;
         if (this.solverAcc < hold) break;
         this.solverAcc -= hold;
         this.index += 1;
       }
-      this.simTime = run.records[this.index].t;
+      this.simTime = run.records[this.index].t_s;
     } else {
       this.simTime += (dtMs / 1000) * this.rate;
       this.index = run.indexAtTime(this.simTime);
@@ -153,7 +153,7 @@ export class Player {
     if (this.index >= run.count - 1) {
       this.index = run.count - 1;
       if (!run.active) this.playing = false; // the end of a finished run
-      else this.simTime = Math.min(this.simTime, run.records[this.index].t + 1); // wait for data
+      else this.simTime = Math.min(this.simTime, run.records[this.index].t_s + 1); // wait for data
     }
     if (this.index !== before || !this.playing) this._changed();
     return this.index !== before;

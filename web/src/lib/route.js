@@ -1,6 +1,6 @@
 // Route centerline as a polyline with arc length: the page-side stand-in for the
 // route's Frenet transforms (paper eq:frenet2cartesian and eq:cartesian2frenet).
-// Exact only on the polyline the server sends (world.routes[*].centerline); the
+// Exact only on the polyline the server sends (world.routes[*].centerline_m); the
 // planner's own route is the smooth one, so values agree to the sampling step.
 
 /** A polyline [[x, y], ...] in metres with cumulative arc length s (m). */

@@ -1,6 +1,6 @@
 // Columnar storage of one run's replans, appended as they arrive (live) or all
 // at once (recorded file). Views read columns; nothing here draws.
-import { readRecord, readWorld, constraintFamily } from './schema.js';
+import { readRecord, readWorld, constraintFamily, marginByConstraint } from './schema.js';
 import { ScenarioDraft } from './draft.js';
 
 /** A growable Float64 column (amortised doubling; NaN for missing values). */
@@ -28,7 +28,11 @@ export class Column {
   }
 }
 
-/** One run: its world, its replan records by index and per-replan columns. */
+/**
+ * One run: its world, its replan records by index (each the record object as the
+ * server or the file gave it: the run-log schema's names) and per-replan columns
+ * (t_s, solver.solve_ms, ... of every record, for the time plots).
+ */
 export class Run {
   constructor({ id, label = '', planner = '', backend = '', model = '', scenario = '', world = null,
     config = null, group = null, raceBackends = null } = {}) {
@@ -52,8 +56,12 @@ export class Run {
     this.summary = null;
     this.version = 0; // bumped on every change; views redraw when it moves
     this.duplicates = 0;
-    this.cols = { t: new Column(), solveMs: new Column(), iterations: new Column(), tPin: new Column(),
-      dmin: new Column(), clearance: new Column(), accepted: new Column(), latencyMs: new Column() };
+    // per replan, named after the record's field: t_s, solver.solve_ms, solver.iterations,
+    // t_pin_s (in ms), verdict.min_collision_distance, min_clearance_m, accepted (1/0) and
+    // the replan-to-page latency (the receiving wall clock minus emitted_unix_ms)
+    this.cols = { t_s: new Column(), solve_ms: new Column(), iterations: new Column(), t_pin_ms: new Column(),
+      min_collision_distance: new Column(), min_clearance_m: new Column(), accepted: new Column(),
+      latency_ms: new Column() };
     this.weightCols = new Map(); // maneuver -> Column
     this.marginCols = new Map(); // constraint label -> Column
     this.ticks = []; // executed history, in time order
@@ -64,8 +72,10 @@ export class Run {
   /**
    * Appends an edit applied from the current instant (the `edit` event, a log's
    * "edits" entry: index, before_replan, t_s, patch, undo_of, warm_start,
-   * pinned_inputs, world, config). Replans from before_replan on are read with
-   * its world. An edit whose index is already present is a duplicate (dropped).
+   * pinned_inputs, world, config), in its own names; its world is read by
+   * readWorld (the run's world until then if the edit carries none). Replans from
+   * before_replan on are read with its world. An edit whose index is already
+   * present is a duplicate (dropped).
    */
   addEdit(raw) {
     const index = Number.isInteger(raw.index) ? raw.index : this.edits.length;
@@ -75,16 +85,12 @@ export class Run {
     }
     const before = Number.isInteger(raw.before_replan) ? raw.before_replan : this.records.length;
     this.edits.push({
+      ...raw,
       index,
-      beforeReplan: before,
-      t: typeof raw.t_s === 'number' ? raw.t_s : NaN,
+      before_replan: before,
       patch: Array.isArray(raw.patch) ? raw.patch : [],
-      undoOf: Number.isInteger(raw.undo_of) ? raw.undo_of : null,
-      warmStart: raw.warm_start || null,
-      pinnedInputs: raw.pinned_inputs || null,
+      undo_of: Number.isInteger(raw.undo_of) ? raw.undo_of : null,
       world: raw.world ? readWorld(raw.world, raw.config) : this.worldFor(before),
-      config: raw.config || null,
-      emittedMs: typeof raw.emitted_unix_ms === 'number' ? raw.emitted_unix_ms : NaN,
     });
     this.version += 1;
     return true;
@@ -93,14 +99,14 @@ export class Run {
   /** The world replan `index` was planned in: the run's, or that of the last edit before it. */
   worldFor(index) {
     let w = this.world;
-    for (const e of this.edits) if (e.beforeReplan <= index) w = e.world;
+    for (const e of this.edits) if (e.before_replan <= index) w = e.world;
     return w;
   }
 
   /** The edit applied just before replan `index` (the last one, if several), or null. */
   editBefore(index) {
     let found = null;
-    for (const e of this.edits) if (e.beforeReplan === index) found = e;
+    for (const e of this.edits) if (e.before_replan === index) found = e;
     return found;
   }
 
@@ -141,25 +147,27 @@ export class Run {
     if (idx > this.records.length) {
       throw new Error(`run ${this.id}: replan ${idx} arrived after ${this.records.length - 1} (a gap)`);
     }
-    const world = this.worldFor(idx);
-    const r = readRecord(raw, world, idx);
-    r.world = world;
+    const r = readRecord(raw);
+    const margins = marginByConstraint(r);
+    const weights = r.weights || {};
     // new maneuvers / constraint labels get a column back-filled for earlier replans
-    for (const name of Object.keys(r.weights)) this._column(this.weightCols, name);
-    for (const label of Object.keys(r.margins)) this._column(this.marginCols, label);
+    for (const name of Object.keys(weights)) this._column(this.weightCols, name);
+    for (const label of Object.keys(margins)) this._column(this.marginCols, label);
     this.records.push(r);
     const c = this.cols;
-    c.t.push(r.t);
-    c.solveMs.push(r.solver.solveMs);
-    c.iterations.push(r.solver.iterations);
-    c.tPin.push(r.tPin !== null ? r.tPin * 1e3 : NaN);
-    c.dmin.push(r.dmin);
-    c.clearance.push(r.minClearance);
+    const solver = r.solver || {};
+    const verdict = r.verdict || {};
+    c.t_s.push(r.t_s);
+    c.solve_ms.push(solver.solve_ms);
+    c.iterations.push(solver.iterations);
+    c.t_pin_ms.push(typeof r.t_pin_s === 'number' ? r.t_pin_s * 1e3 : NaN);
+    c.min_collision_distance.push(verdict.min_collision_distance);
+    c.min_clearance_m.push(r.min_clearance_m);
     c.accepted.push(r.accepted ? 1 : 0);
-    c.latencyMs.push(r.emittedMs ? receivedMs - r.emittedMs : NaN);
-    for (const [name, col] of this.weightCols) col.push(r.weights[name]);
-    for (const [label, col] of this.marginCols) col.push(r.margins[label]);
-    for (const tick of r.ticks) this._addTick(tick);
+    c.latency_ms.push(r.emitted_unix_ms ? receivedMs - r.emitted_unix_ms : NaN);
+    for (const [name, col] of this.weightCols) col.push(weights[name]);
+    for (const [label, col] of this.marginCols) col.push(margins[label]);
+    for (const tick of r.ticks || []) this._addTick(tick);
     this.version += 1;
     return true;
   }
@@ -178,7 +186,7 @@ export class Run {
 
   /** Index of the last replan with t <= time (0 if none). */
   indexAtTime(time) {
-    const t = this.cols.t.view();
+    const t = this.cols.t_s.view();
     let lo = 0;
     let hi = t.length - 1;
     if (hi < 0 || time <= t[0]) return 0;

@@ -5,6 +5,7 @@ import { el } from './view.js';
 import { GroupView } from './group_view.js';
 import { alignOnGrid } from '../lib/align.js';
 import { fmt } from '../lib/format.js';
+import { layoutRow } from '../lib/schema.js';
 
 const COLORS = { dt: '#1565c0', conventional: '#c62828' };
 
@@ -31,12 +32,12 @@ export class CompareView extends GroupView {
       return el('tr', { 'data-planner': r.planner },
         el('td', {}, el('a', { href: '#', onclick: (e) => { e.preventDefault(); this.app.selectRun(r.id); } }, `${r.planner || r.label}`)),
         el('td', {}, r.state), el('td', {}, String(r.count)),
-        el('td', {}, fmt(last ? last.ego.v : NaN, 2)),
+        el('td', {}, fmt(last ? layoutRow(last.ego_measured, last.plan && last.plan.state_layout).v : NaN, 2)),
         el('td', {}, fmt(s.min_speed_mps, 2)), el('td', {}, fmt(s.max_decel_mps2, 2)),
         el('td', {}, s.collisions === undefined ? '—' : String(s.collisions)));
     });
     this.table.replaceChildren(el('tr', {}, ...['planner', 'state', 'replans', 'v now', 'v min', 'max decel', 'collisions'].map((h) => el('th', {}, h))), ...rows);
-    const ts = runs[0].world.ts;
+    const ts = runs[0].world.sample_time_s;
     const series = [];
     const cols = [];
     for (const r of runs) {
@@ -55,7 +56,7 @@ export class CompareView extends GroupView {
         axes: [{ label: 't [s]' }, { label: 'v [m/s]' }, { scale: 'a', side: 1, label: 'a [m/s²]', grid: { show: false } }],
         series: [{ label: 't' }, ...series.map((s) => ({ spanGaps: true, points: { show: false }, ...s }))],
         cursor: { sync: { key: 'dtmpc-time' } },
-        hooks: { draw: [(u) => { const rec = app.player.record; if (!rec) return; const x = u.valToPos(rec.t, 'x', true); u.ctx.fillStyle = 'rgba(0,0,0,.5)'; u.ctx.fillRect(x, u.bbox.top, 1, u.bbox.height); }] },
+        hooks: { draw: [(u) => { const rec = app.player.record; if (!rec) return; const x = u.valToPos(rec.t_s, 'x', true); u.ctx.fillStyle = 'rgba(0,0,0,.5)'; u.ctx.fillRect(x, u.bbox.top, 1, u.bbox.height); }] },
       }, data, this.plotBox);
     } else {
       this.u.setData(data);

@@ -15,6 +15,7 @@
 import { View, el, download } from './view.js';
 import { getJson, postJson, errorList } from '../lib/api.js';
 import { nearestPointer } from '../lib/pointer.js';
+import { layoutRow } from '../lib/schema.js';
 
 /** Config fields of the side panel: [pointer below /config, label, unit, kind]. */
 const CONFIG_FIELDS = [
@@ -378,7 +379,7 @@ export class EditorView extends View {
   /** The ego's position now along its route (the live run's newest replan), or undefined. */
   egoNowS() {
     const run = this.liveTarget();
-    return run && run.last ? run.last.ego.s : undefined;
+    return run && run.last ? layoutRow(run.last.ego_measured, run.last.plan && run.last.plan.state_layout).s : undefined;
   }
 
   postEdit(run, body) {
@@ -387,8 +388,8 @@ export class EditorView extends View {
 
   /** What an edit keeps, in words: "warm start kept · pinned inputs kept" or why not. */
   static continuity(e) {
-    const w = e.warm_start || e.warmStart || {};
-    const p = e.pinned_inputs || e.pinnedInputs || {};
+    const w = e.warm_start || {};
+    const p = e.pinned_inputs || {};
     const ws = w.kept ? (w.multipliers_kept === false ? 'warm start kept (multipliers dropped)' : 'warm start kept')
       : `warm start invalidated (${w.reason || '?'})`;
     const pi = p.kept ? 'pinned inputs kept' : `pinned inputs replaced (${p.reason || '?'})`;
@@ -414,8 +415,8 @@ export class EditorView extends View {
   showApplied(run, e) {
     if (!e) return;
     this.status.dataset.applied = String(e.index);
-    this.status.textContent = `edit ${e.index}${e.undoOf !== null ? ` (undo of edit ${e.undoOf})` : ''} applied at ` +
-      `t = ${e.t.toFixed(2)} s, before replan ${e.beforeReplan + 1} of run ${run.id} (same run, t goes on) · ${EditorView.continuity(e)}`;
+    this.status.textContent = `edit ${e.index}${e.undo_of !== null ? ` (undo of edit ${e.undo_of})` : ''} applied at ` +
+      `t = ${e.t_s.toFixed(2)} s, before replan ${e.before_replan + 1} of run ${run.id} (same run, t goes on) · ${EditorView.continuity(e)}`;
   }
 
   /** Takes the last edit of the editor's run back (the server applies its inverse from now). */

@@ -7,6 +7,7 @@
 import { View, el } from './view.js';
 import { RATES } from '../lib/player.js';
 import { fmt } from '../lib/format.js';
+import { layoutRow } from '../lib/schema.js';
 import { postJson, errorList } from '../lib/api.js';
 
 export class PlaybackView extends View {
@@ -84,14 +85,15 @@ export class PlaybackView extends View {
       return;
     }
     this.root.dataset.index = String(record.index);
-    this.info.textContent = `replan ${record.index + 1} / ${n} · t = ${fmt(record.t, 2, 's')} · ${run.state}${player.followLive ? ' · live' : ''}`;
-    const s = record.solver;
-    const w = Object.entries(record.weights).map(([k, v]) => `${k} ${fmt(v, 3)}`).join(', ');
-    this.numbers.textContent = `v = ${fmt(record.ego.v, 3, 'm/s')} · s = ${fmt(record.ego.s, 2, 'm')} · weights ${w || '—'} · ` +
-      `${s.name || ''} ${s.status || ''} ${fmt(s.solveMs, 1, 'ms')}, ${s.iterations ?? '—'} it` +
+    this.info.textContent = `replan ${record.index + 1} / ${n} · t = ${fmt(record.t_s, 2, 's')} · ${run.state}${player.followLive ? ' · live' : ''}`;
+    const s = record.solver || {};
+    const ego = layoutRow(record.ego_measured, record.plan && record.plan.state_layout);
+    const w = Object.entries(record.weights || {}).map(([k, v]) => `${k} ${fmt(v, 3)}`).join(', ');
+    this.numbers.textContent = `v = ${fmt(ego.v, 3, 'm/s')} · s = ${fmt(ego.s, 2, 'm')} · weights ${w || '—'} · ` +
+      `${s.name || ''} ${s.status || ''} ${fmt(s.solve_ms, 1, 'ms')}, ${s.iterations ?? '—'} it` +
       `${record.accepted ? '' : ` · REJECTED (${record.note}), fallback`}`;
     const e = run.editBefore(record.index);
-    this.editNote.textContent = e ? `the first replan after edit ${e.index} (t = ${fmt(e.t, 2, 's')}): ${markText(e)}` : '';
+    this.editNote.textContent = e ? `the first replan after edit ${e.index} (t = ${fmt(e.t_s, 2, 's')}): ${markText(e)}` : '';
   }
 
   /** One mark per edit of `run` over the slider of `n` replans, at the replan it preceded. */
@@ -101,11 +103,11 @@ export class PlaybackView extends View {
     if (key === this.marksKey) return;
     this.marksKey = key;
     this.marks.replaceChildren(...edits.map((e) => {
-      const f = n > 1 ? Math.min(1, e.beforeReplan / (n - 1)) : 0;
-      const kept = e.warmStart && e.warmStart.kept;
+      const f = n > 1 ? Math.min(1, e.before_replan / (n - 1)) : 0;
+      const kept = e.warm_start && e.warm_start.kept;
       const mark = el('button', { type: 'button', class: `edit-mark${kept ? '' : ' cold'}`, 'data-edit': e.index,
-        'data-replan': e.beforeReplan, title: `edit ${e.index} at t = ${fmt(e.t, 2, 's')} (before replan ${e.beforeReplan + 1}): ${markText(e)}`,
-        onclick: () => this.app.player.seek(e.beforeReplan) });
+        'data-replan': e.before_replan, title: `edit ${e.index} at t = ${fmt(e.t_s, 2, 's')} (before replan ${e.before_replan + 1}): ${markText(e)}`,
+        onclick: () => this.app.player.seek(e.before_replan) });
       mark.style.left = `calc(8px + (100% - 16px) * ${f})`; // CSSOM: the page's CSP refuses style attributes
       return mark;
     }));
@@ -116,7 +118,7 @@ export class PlaybackView extends View {
 function markText(e) {
   const ops = e.patch.map((op) => `${op.op} ${op.path}${'value' in op && typeof op.value !== 'object' ? ` = ${op.value}` : ''}`);
   const shown = ops.slice(0, 3).join(', ') + (ops.length > 3 ? `, … (${ops.length} operations)` : '');
-  const ws = e.warmStart ? (e.warmStart.kept ? 'warm start kept' : `warm start invalidated: ${e.warmStart.reason}`) : '';
-  const pi = e.pinnedInputs && !e.pinnedInputs.kept ? ` · pinned inputs replaced: ${e.pinnedInputs.reason}` : '';
-  return `${e.undoOf !== null ? `undo of edit ${e.undoOf}: ` : ''}${shown || 'no change'} · ${ws}${pi}`;
+  const ws = e.warm_start ? (e.warm_start.kept ? 'warm start kept' : `warm start invalidated: ${e.warm_start.reason}`) : '';
+  const pi = e.pinned_inputs && !e.pinned_inputs.kept ? ` · pinned inputs replaced: ${e.pinned_inputs.reason}` : '';
+  return `${e.undo_of !== null ? `undo of edit ${e.undo_of}: ` : ''}${shown || 'no change'} · ${ws}${pi}`;
 }

@@ -9,6 +9,7 @@ import { maneuverColor, withAlpha, SERIES_COLORS } from '../lib/colors.js';
 import { EQUATIONS, constraintEquation } from '../lib/equations.js';
 import { normalQuantile } from '../lib/geometry.js';
 import { toCsv } from '../lib/csv.js';
+import { planColumns } from '../lib/schema.js';
 
 const SYNC_KEY = 'dtmpc-time';
 const HISTORY_S = 3; // executed history shown left of a horizon plot
@@ -122,7 +123,7 @@ class Chart {
   redrawMarker() {
     const rec = this.view.app.player.record;
     if (!this.u || !this.marker) return;
-    const x = rec ? this.u.valToPos(rec.t, 'x') : -10;
+    const x = rec ? this.u.valToPos(rec.t_s, 'x') : -10;
     // plot width from uPlot's own box (canvas px): reading the DOM's would force a layout
     const width = this.u.bbox.width / (window.devicePixelRatio || 1);
     const inside = Number.isFinite(x) && x >= 0 && x <= width;
@@ -236,7 +237,7 @@ export class PlotsView extends View {
     const runChanged = run.id !== this.lastRunId || run.version !== this.lastRunVersion;
     const indexChanged = frame.index !== this.lastIndex || run.id !== this.lastRunId;
     const errors = [];
-    if (indexChanged || runChanged) this.horizon(run, record, errors);
+    if (indexChanged || runChanged) this.horizon(run, record, frame.world, errors);
     // the per-replan histories redraw at most every HISTORY_MS while replans stream in
     // (a new run or a finished one redraws at once)
     const now = performance.now();
@@ -260,42 +261,47 @@ export class PlotsView extends View {
     this.error(errors.join('; '));
   }
 
-  /** Charts that show the current replan's horizon (plus recent history). */
-  horizon(run, rec, errors) {
-    const ts = run.world.ts;
-    const N = run.world.N;
-    const xRange = [Math.max(0, rec.t - HISTORY_S), rec.t + N * ts];
-    const ticks = this.ticksUntil(run, rec.t);
+  /** Charts that show the current replan's horizon (plus recent history), in the
+   *  world that replan was planned in. */
+  horizon(run, rec, world, errors) {
+    const ts = world.sample_time_s;
+    const N = world.num_steps;
+    const xRange = [Math.max(0, rec.t_s - HISTORY_S), rec.t_s + N * ts];
+    const ticks = this.ticksUntil(run, rec.t_s);
     const hist = (field) => ({ t: ticks.map((r) => r.t_s), y: ticks.map((r) => r[field]) });
-    const bseries = rec.branches.map((b) => ({
+    const branches = rec.plan.branches;
+    const columns = planColumns(rec, world);
+    const bseries = branches.map((b) => ({
       label: b.maneuver, stroke: withAlpha(maneuverColor(b.maneuver), 0.35 + 0.65 * b.weight), width: 2,
     }));
     const histSeries = { label: 'executed', stroke: '#111', width: 2 };
-    const col = (name) => rec.branches.map((b) => ({ t: b.cols.t, y: b.cols[name] }));
+    const col = (name) => columns.map((c) => ({ t: c.t, y: c[name] || [] }));
 
     // s–t with occupancy bands: s ± half-extent along the ego route
-    const q = normalQuantile(1 - run.world.riskAlpha);
+    const q = normalQuantile(1 - world.risk_alpha);
     const bandSeries = [];
     const bandData = [];
     const bands = [];
-    let base = 1 + 1 + rec.branches.length; // x, executed, branches
+    let base = 1 + 1 + branches.length; // x, executed, branches
+    const objects = rec.perception.objects;
     rec.predictions.forEach((p, j) => {
-      const t = p.samples.map((s) => rec.t + s.index * ts);
-      const half = p.samples.map((s) => (Array.isArray(s.axes) ? s.axes[0] : q * s.sigmaLon));
-      const obj = rec.objects.find((o) => o.id === p.id);
+      const t = p.s_m.map((_, i) => rec.t_s + i * ts);
+      const half = p.s_m.map((_, i) => (Array.isArray(p.ellipse_m[i]) ? p.ellipse_m[i][0] : q * p.sigma_lon_m[i]));
+      const obj = objects.find((o) => o.id === p.id);
       const color = SERIES_COLORS[(j + 3) % SERIES_COLORS.length];
       bandSeries.push({ label: `${p.id} upper`, stroke: withAlpha(color, 0.6), width: 1 },
         { label: `${p.id} lower`, stroke: withAlpha(color, 0.6), width: 1 });
-      bandData.push({ t, y: p.samples.map((s, i) => s.s + half[i]) }, { t, y: p.samples.map((s, i) => s.s - half[i]) });
-      bands.push({ series: [base, base + 1], fill: withAlpha(color, obj && obj.p < 1 ? 0.1 + 0.3 * obj.p : 0.3) });
+      bandData.push({ t, y: p.s_m.map((s, i) => s + half[i]) }, { t, y: p.s_m.map((s, i) => s - half[i]) });
+      const pe = obj ? obj.existence_probability : 1;
+      bands.push({ series: [base, base + 1], fill: withAlpha(color, pe < 1 ? 0.1 + 0.3 * pe : 0.3) });
       base += 2;
     });
-    if (rec.objects.length > 0 && rec.predictions.length === 0) errors.push('record has no predictions: no occupancy bands');
+    if (objects.length > 0 && rec.predictions.length === 0) errors.push('record has no predictions: no occupancy bands');
     this.charts.st.set([histSeries, ...bseries, ...bandSeries],
       alignOnGrid([hist('s_m'), ...col('s'), ...bandData], ts), { bands, xRange });
     this.charts.speed.set([histSeries, ...bseries], alignOnGrid([hist('v_mps'), ...col('v')], ts), { xRange });
     this.charts.accel.set([histSeries, ...bseries], alignOnGrid([hist('a_mps2'), ...col('a')], ts), { xRange });
-    this.charts.alat.set(bseries, alignOnGrid(col('alat'), ts), { xRange });
+    this.charts.alat.set(bseries, alignOnGrid(col('a_lat'), ts), { xRange });
     this.charts.jerk.set(bseries, alignOnGrid(col('jerk'), ts), { xRange });
   }
 
@@ -310,8 +316,8 @@ export class PlotsView extends View {
 
   /** Charts over the whole run, one point per replan (or tick). */
   histories(run, errors) {
-    const ts = run.world.ts;
-    const t = run.cols.t.toArray();
+    const ts = run.world.sample_time_s;
+    const t = run.cols.t_s.toArray();
     const end = t.length ? t[t.length - 1] : 1;
     const xRange = [0, Math.max(end, ts)];
     const ticks = run.ticks;
@@ -337,15 +343,15 @@ export class PlotsView extends View {
       { label: 'D min (circle–ellipse)', stroke: '#6a1b9a', width: 2 },
       { label: 'D = 1', stroke: '#000', width: 1, dash: [4, 4] },
       { label: 'min clearance [m]', stroke: '#00897b', scale: 'm' },
-    ], [t, run.cols.dmin.toArray(), t.map(() => 1), run.cols.clearance.toArray()], { xRange, axes2: { scale: 'm', label: 'clearance [m]' } });
+    ], [t, run.cols.min_collision_distance.toArray(), t.map(() => 1), run.cols.min_clearance_m.toArray()], { xRange, axes2: { scale: 'm', label: 'clearance [m]' } });
 
-    const tpin = run.cols.tPin.toArray();
-    const tpinFallback = run.world.k * run.world.ts * 1e3;
+    const tpin = run.cols.t_pin_ms.toArray();
+    const tpinFallback = run.world.pinned_steps * run.world.sample_time_s * 1e3;
     this.charts.solver.set([
       { label: 'solve [ms]', stroke: '#1565c0', paths: () => null, points: { show: true, size: 5, fill: '#1565c0' } },
       { label: 't_pin budget [ms]', stroke: '#c62828', width: 1.5, dash: [6, 3] },
       { label: 'iterations', stroke: '#ef6c00', scale: 'it', width: 1 },
-    ], [t, run.cols.solveMs.toArray(), tpin.map((v) => (v === null ? tpinFallback : v)), run.cols.iterations.toArray()],
+    ], [t, run.cols.solve_ms.toArray(), tpin.map((v) => (v === null ? tpinFallback : v)), run.cols.iterations.toArray()],
     { xRange, axes2: { scale: 'it', label: 'iterations' } });
   }
 

@@ -13,6 +13,10 @@ import { maneuverColor, withAlpha } from '../lib/colors.js';
 import { EQUATIONS } from '../lib/equations.js';
 import { fmt } from '../lib/format.js';
 import { bindSceneInput } from './scene_input.js';
+import { layoutRow, planColumns } from '../lib/schema.js';
+
+/** The ego's measured state of a record, by the names of its state layout (x, y, psi, v, s). */
+const egoOf = (record) => layoutRow(record.ego_measured, record.plan && record.plan.state_layout);
 
 export class SceneView extends View {
   static panel = { name: 'scene', area: 'scene' };
@@ -37,6 +41,7 @@ export class SceneView extends View {
     this.teach = root.querySelector('#teach-mode');
     this.editMode = root.querySelector('#edit-mode');
     this.routeCache = new WeakMap();
+    this.visCache = new WeakMap(); // record -> its visible region (drawVisible)
     this.hits = [];
     this.fittedRun = null;
     this.drag = null;
@@ -68,7 +73,7 @@ export class SceneView extends View {
     if (!r) {
       r = new Map();
       for (const route of world.routes) {
-        if (route.centerline.length >= 2) r.set(route.id, { spec: route, line: new Polyline(route.centerline) });
+        if (route.centerline_m.length >= 2) r.set(route.id, { spec: route, line: new Polyline(route.centerline_m) });
       }
       this.routeCache.set(world, r);
     }
@@ -84,8 +89,8 @@ export class SceneView extends View {
     if (!run) return;
     const xs = [];
     const ys = [];
-    for (const r of run.world.routes) for (const p of r.centerline) { xs.push(p[0]); ys.push(p[1]); }
-    for (const o of run.world.occluders) for (const p of o.polygon) { xs.push(p[0]); ys.push(p[1]); }
+    for (const r of run.world.routes) for (const p of r.centerline_m) { xs.push(p[0]); ys.push(p[1]); }
+    for (const o of run.world.occluders) for (const p of o.polygon_m) { xs.push(p[0]); ys.push(p[1]); }
     if (xs.length === 0) return;
     this.tf.fit(Math.min(...xs), Math.min(...ys), Math.max(...xs), Math.max(...ys));
   }
@@ -122,8 +127,9 @@ export class SceneView extends View {
       this.fittedRun = run.id;
       if (!this.follow.checked) this.fitToRun(run);
     }
-    if (record && this.follow.checked && Number.isFinite(record.ego.x)) {
-      this.tf.follow(record.ego.x, record.ego.y, record.ego.psi, Math.min(25, w / this.tf.scale / 4));
+    const ego = record ? egoOf(record) : null;
+    if (ego && this.follow.checked && Number.isFinite(ego.x)) {
+      this.tf.follow(ego.x, ego.y, ego.psi, Math.min(25, w / this.tf.scale / 4));
     }
     this.drawRoutes(g, world);
     this.drawOccluders(g, world);
@@ -133,7 +139,7 @@ export class SceneView extends View {
       this.drawTruth(g, world, record);
       this.drawObjects(g, world, record, errors);
       this.drawZPlan(g, world, record, errors);
-      this.drawPlan(g, record);
+      this.drawPlan(g, world, record);
       this.drawFallback(g, record);
       this.drawEgo(g, world, record);
       this.drawOverlayRuns(g, world, run, record);
@@ -173,7 +179,7 @@ export class SceneView extends View {
 
   drawRoutes(g, world) {
     for (const { spec, line } of this.routes(world).values()) {
-      const { left, right } = line.borders(spec.halfWidth);
+      const { left, right } = line.borders(spec.lane_half_width_m);
       this.poly(g, [...left, ...right.reverse()]);
       g.fillStyle = '#dde2e8';
       g.fill();
@@ -185,53 +191,56 @@ export class SceneView extends View {
       g.strokeStyle = '#9aa3ad';
       g.stroke();
       g.setLineDash([]);
-      this.hit(EQUATIONS.route, `route ${spec.id}: ${fmt(line.length, 1, 'm')}, v_max ${fmt(spec.speedLimit, 2, 'm/s')}`,
-        (x, y) => distanceToPolyline(x, y, line.x, line.y) <= spec.halfWidth);
+      this.hit(EQUATIONS.route, `route ${spec.id}: ${fmt(line.length, 1, 'm')}, v_max ${fmt(spec.speed_limit_mps, 2, 'm/s')}`,
+        (x, y) => distanceToPolyline(x, y, line.x, line.y) <= spec.lane_half_width_m);
     }
   }
 
   drawOccluders(g, world) {
     for (const o of world.occluders) {
-      if (o.polygon.length < 3) continue;
-      this.poly(g, o.polygon);
+      if (o.polygon_m.length < 3) continue;
+      this.poly(g, o.polygon_m);
       g.fillStyle = 'rgba(96, 74, 60, 0.75)';
       g.fill();
-      this.hit(EQUATIONS.occluder, `occluder ${o.id}`, (x, y) => pointInPolygon(x, y, o.polygon));
+      this.hit(EQUATIONS.occluder, `occluder ${o.id}`, (x, y) => pointInPolygon(x, y, o.polygon_m));
     }
   }
 
   drawVisible(g, world, record) {
-    if (!Number.isFinite(record.ego.x)) return;
-    if (!record._vis) {
-      const polys = world.occluders.map((o) => o.polygon).filter((p) => p.length >= 3);
-      record._vis = visibilityPolygon(record.ego.x, record.ego.y, world.sensorRange, polys, 240);
+    const ego = egoOf(record);
+    if (!Number.isFinite(ego.x)) return;
+    let vis = this.visCache.get(record);
+    if (!vis) {
+      const polys = world.occluders.map((o) => o.polygon_m).filter((p) => p.length >= 3);
+      vis = visibilityPolygon(ego.x, ego.y, world.sensor_range_m, polys, 240);
+      this.visCache.set(record, vis);
     }
-    this.poly(g, record._vis);
+    this.poly(g, vis);
     g.fillStyle = 'rgba(255, 214, 0, 0.08)';
     g.fill();
     g.strokeStyle = 'rgba(200, 160, 0, 0.5)';
     g.lineWidth = 1;
     g.stroke();
     const route = this.egoRoute(world);
-    if (route && record.visibleUntil !== null) {
-      this.tick(g, route, record.visibleUntil, '#c89f00', 's_vis');
-      this.hit(EQUATIONS.visible, `s_vis = ${fmt(record.visibleUntil, 1, 'm')}`,
-        (x, y) => this.nearS(route, record.visibleUntil, x, y));
+    const sVis = record.visible_until_s_m;
+    if (route && typeof sVis === 'number') {
+      this.tick(g, route, sVis, '#c89f00', 's_vis');
+      this.hit(EQUATIONS.visible, `s_vis = ${fmt(sVis, 1, 'm')}`, (x, y) => this.nearS(route, sVis, x, y));
     }
-    if (route && record.yieldStop !== null) {
-      this.tick(g, route, record.yieldStop, '#b3261e', 's_MP');
-      this.hit(EQUATIONS.yield, `yield stop s_MP = ${fmt(record.yieldStop, 1, 'm')}`,
-        (x, y) => this.nearS(route, record.yieldStop, x, y));
+    const sMp = record.yield_stop_s_m;
+    if (route && typeof sMp === 'number') {
+      this.tick(g, route, sMp, '#b3261e', 's_MP');
+      this.hit(EQUATIONS.yield, `yield stop s_MP = ${fmt(sMp, 1, 'm')}`, (x, y) => this.nearS(route, sMp, x, y));
     }
   }
 
   nearS(route, s, x, y) {
     const p = route.line.toCartesian(s, 0);
-    return Math.hypot(p.x - x, p.y - y) < route.spec.halfWidth + 6 / this.tf.scale;
+    return Math.hypot(p.x - x, p.y - y) < route.spec.lane_half_width_m + 6 / this.tf.scale;
   }
 
   tick(g, route, s, color, label) {
-    const hw = route.spec.halfWidth + 0.5;
+    const hw = route.spec.lane_half_width_m + 0.5;
     const a = route.line.toCartesian(s, hw);
     const b = route.line.toCartesian(s, -hw);
     this.poly(g, [[a.x, a.y], [b.x, b.y]], false);
@@ -245,13 +254,13 @@ export class SceneView extends View {
 
   drawTruth(g, world, record) {
     for (const a of record.truth.agents) {
-      if (!Number.isFinite(a.x)) continue;
+      if (!Number.isFinite(a.x_m)) continue;
+      // the truth carries the pose; the size is the world's (agents' spec), else a car's
       const spec = world.agents.find((s) => s.id === a.id) || {};
-      const len = Number.isFinite(a.length) ? a.length : spec.length_m ?? 4.5;
-      const wid = Number.isFinite(a.width) ? a.width : spec.width_m ?? 1.8;
-      const pts = boxCorners(a.x, a.y, a.psi, len, wid);
+      const pts = boxCorners(a.x_m, a.y_m, a.heading_rad, spec.length_m ?? 4.5, spec.width_m ?? 1.8);
+      const real = a.real !== false;
       this.poly(g, pts);
-      if (a.real) {
+      if (real) {
         g.fillStyle = 'rgba(55, 60, 68, 0.55)';
         g.fill();
       } else {
@@ -260,11 +269,11 @@ export class SceneView extends View {
         g.lineWidth = 1.5;
         g.stroke();
         g.setLineDash([]);
-        const [px, py] = this.tf.toScreen(a.x, a.y);
+        const [px, py] = this.tf.toScreen(a.x_m, a.y_m);
         g.fillStyle = '#8e24aa';
         g.fillText('phantom (not real)', px + 6, py + 14);
       }
-      this.hit(EQUATIONS.truth, `truth ${a.id}: ${a.real ? 'real' : 'PHANTOM'}, v = ${fmt(a.v, 2, 'm/s')}`,
+      this.hit(EQUATIONS.truth, `truth ${a.id}: ${real ? 'real' : 'PHANTOM'}, v = ${fmt(a.speed_mps, 2, 'm/s')}`,
         (x, y) => pointInPolygon(x, y, pts));
     }
   }
@@ -279,27 +288,26 @@ export class SceneView extends View {
    *  support point when the record has it, else from the perceived covariance. */
   objectEllipse(world, record, o) {
     const pred = record.predictions.find((p) => p.id === o.id);
-    const s0 = pred && pred.samples[0];
-    if (s0 && Array.isArray(s0.axes) && Number.isFinite(s0.x)) {
-      return { x: s0.x, y: s0.y, a: s0.axes[0], b: s0.axes[1], angle: s0.psi,
-        aEps: s0.axesEps ? s0.axesEps[0] : s0.axes[0] + world.epsilon,
-        bEps: s0.axesEps ? s0.axesEps[1] : s0.axes[1] + world.epsilon, source: 'prediction' };
+    const eps = world.ellipse_epsilon_m;
+    if (pred && Array.isArray(pred.ellipse_m[0]) && Number.isFinite(pred.x_m[0])) {
+      const [a, b] = pred.ellipse_m[0];
+      return { x: pred.x_m[0], y: pred.y_m[0], a, b, angle: pred.heading_rad[0], aEps: a + eps, bEps: b + eps,
+        source: 'prediction' };
     }
-    if (o.cov) {
-      const q = normalQuantile(1 - world.riskAlpha);
-      const e = covarianceEllipse(readCovariance(o.cov), q);
-      return { x: o.x, y: o.y, a: e.a, b: e.b, angle: e.angle, aEps: e.a + world.epsilon, bEps: e.b + world.epsilon,
-        source: 'covariance' };
+    if (o.covariance_m2) {
+      const q = normalQuantile(1 - world.risk_alpha);
+      const e = covarianceEllipse(readCovariance(o.covariance_m2), q);
+      return { x: o.x_m, y: o.y_m, a: e.a, b: e.b, angle: e.angle, aEps: e.a + eps, bEps: e.b + eps, source: 'covariance' };
     }
     return null;
   }
 
   drawObjects(g, world, record, errors) {
     let missing = 0;
-    for (const o of record.objects) {
-      if (!Number.isFinite(o.x)) continue;
+    for (const o of record.perception.objects) {
+      if (!Number.isFinite(o.x_m)) continue;
       const color = '#e65100';
-      const pts = boxCorners(o.x, o.y, o.psi, o.length, o.width);
+      const pts = boxCorners(o.x_m, o.y_m, o.heading_rad, o.length_m, o.width_m);
       this.poly(g, pts);
       g.strokeStyle = color;
       g.lineWidth = 2;
@@ -323,7 +331,7 @@ export class SceneView extends View {
         g.strokeStyle = color;
         g.stroke();
         const ee = { x: e.x, y: e.y, a: e.aEps, b: e.bEps, angle: e.angle };
-        this.hit(EQUATIONS.ellipseEps, `${o.id}: ε-inflated semi-axes ${fmt(e.aEps)} × ${fmt(e.bEps)} m (ε = ${fmt(world.epsilon)} m)`,
+        this.hit(EQUATIONS.ellipseEps, `${o.id}: ε-inflated semi-axes ${fmt(e.aEps)} × ${fmt(e.bEps)} m (ε = ${fmt(world.ellipse_epsilon_m)} m)`,
           (x, y) => ellipseDistance(x, y, ee) <= 1 && ellipseDistance(x, y, e) > 1);
         this.hit(EQUATIONS.ellipse, `${o.id}: semi-axes σ_x = ${fmt(e.a)} m, σ_y = ${fmt(e.b)} m (${e.source})`,
           (x, y) => ellipseDistance(x, y, e) <= 1);
@@ -333,25 +341,27 @@ export class SceneView extends View {
       // predicted ellipses over the safety range 0..2k
       const pred = record.predictions.find((p) => p.id === o.id);
       if (pred) {
-        for (const s of pred.samples) {
-          if (s.index === 0 || s.index > record.sharedUntil || !Array.isArray(s.axes) || !Number.isFinite(s.x)) continue;
-          this.ellipseAt(g, s.x, s.y, s.axes[0], s.axes[1], s.psi);
+        const until = Math.min(record.plan.shared_until_index, pred.x_m.length - 1);
+        for (let i = 1; i <= until; ++i) {
+          const ax = pred.ellipse_m[i];
+          if (!Array.isArray(ax) || !Number.isFinite(pred.x_m[i])) continue;
+          this.ellipseAt(g, pred.x_m[i], pred.y_m[i], ax[0], ax[1], pred.heading_rad[i]);
           g.strokeStyle = withAlpha('#e65100', 0.25);
           g.stroke();
         }
       }
-      const [px, py] = this.tf.toScreen(o.x, o.y);
+      const [px, py] = this.tf.toScreen(o.x_m, o.y_m);
       g.fillStyle = '#bf360c';
       g.font = '12px system-ui, sans-serif';
-      g.fillText(`${o.id} P=${fmt(o.p, 2)}`, px + 6, py - 8);
-      this.hit(EQUATIONS.existence, `${o.id}: existence probability P = ${fmt(o.p, 3)}, v = ${fmt(o.v, 2, 'm/s')}`,
+      g.fillText(`${o.id} P=${fmt(o.existence_probability, 2)}`, px + 6, py - 8);
+      this.hit(EQUATIONS.existence, `${o.id}: existence probability P = ${fmt(o.existence_probability, 3)}, v = ${fmt(o.speed_mps, 2, 'm/s')}`,
         (x, y) => pointInPolygon(x, y, pts));
     }
     if (missing) errors.push(`${missing} object(s) without covariance or prediction: ellipse not drawn`);
   }
 
   drawZPlan(g, world, record, errors) {
-    const z = record.zPlan;
+    const z = record.z_plan;
     if (!z) return;
     if (Array.isArray(z.path) && z.path.length > 1) {
       this.poly(g, z.path, false);
@@ -367,11 +377,11 @@ export class SceneView extends View {
     }
     const route = this.egoRoute(world);
     if (!route || !Number.isFinite(z.stop_s_m)) return;
-    const q = normalQuantile(1 - world.riskAlpha);
+    const q = normalQuantile(1 - world.risk_alpha);
     const sig = Number.isFinite(z.stop_sigma_m) ? z.stop_sigma_m : 0;
     const lo = z.stop_s_m - q * sig;
     const hi = z.stop_s_m + q * sig;
-    const hw = route.spec.halfWidth;
+    const hw = route.spec.lane_half_width_m;
     const band = [];
     const n = 8;
     for (let i = 0; i <= n; ++i) { const p = route.line.toCartesian(lo + ((hi - lo) * i) / n, hw); band.push([p.x, p.y]); }
@@ -384,13 +394,15 @@ export class SceneView extends View {
       (x, y) => pointInPolygon(x, y, band));
   }
 
-  drawPlan(g, record) {
-    const k = record.k;
-    const c = record.sharedUntil;
+  drawPlan(g, world, record) {
+    const k = record.plan.pinned_steps;
+    const c = record.plan.shared_until_index;
+    const branches = record.plan.branches;
+    const columns = planColumns(record, world);
     const drawn = [];
     // branches first (beyond 2k), then C and the pinned part on top
-    for (const b of record.branches) {
-      const col = b.cols;
+    branches.forEach((b, j) => {
+      const col = columns[j];
       const color = maneuverColor(b.maneuver);
       // a rejected replan's plan is not executed: drawn faint and dashed
       const alpha = record.accepted ? 0.25 + 0.75 * Math.max(0, Math.min(1, b.weight)) : 0.3;
@@ -406,10 +418,9 @@ export class SceneView extends View {
       const vEnd = col.v[col.v.length - 1];
       this.hit(EQUATIONS.branch, `branch ${b.maneuver}: w = ${fmt(b.weight, 3)}, v(end) = ${fmt(vEnd, 2, 'm/s')}, s(end) = ${fmt(col.s[col.s.length - 1], 1, 'm')}`,
         (x, y) => distanceToPolyline(x, y, xs, ys) < 5 / this.tf.scale);
-    }
-    const b0 = record.branches[0];
-    if (b0) {
-      const col = b0.cols;
+    });
+    if (columns[0]) {
+      const col = columns[0];
       this.path(g, col.x, col.y, k, Math.min(c + 1, col.x.length));
       g.strokeStyle = '#111';
       g.lineWidth = 5;
@@ -420,7 +431,7 @@ export class SceneView extends View {
       g.strokeStyle = '#9e9e9e';
       g.lineWidth = 5;
       g.stroke();
-      this.hit(EQUATIONS.pinned, `pinned inputs: ${k} steps (${fmt(k * this.app.player.run.world.ts, 2, 's')})`,
+      this.hit(EQUATIONS.pinned, `pinned inputs: ${k} steps (${fmt(k * world.sample_time_s, 2, 's')})`,
         (x, y) => distanceToPolyline(x, y, Array.from(col.x.subarray(0, k + 1)), Array.from(col.y.subarray(0, k + 1))) < 5 / this.tf.scale);
     }
     this.lastBranches = drawn;
@@ -429,7 +440,7 @@ export class SceneView extends View {
   /** The ticks this replan's period executed from the fallback (the Z-plan's
    *  full braking after a failed or late solve): a thick red path. */
   drawFallback(g, record) {
-    const ticks = record.ticks.filter((t) => t.fallback && Number.isFinite(t.x_m));
+    const ticks = (record.ticks || []).filter((t) => t.fallback && Number.isFinite(t.x_m));
     if (ticks.length === 0) return;
     const pts = ticks.map((t) => [t.x_m, t.y_m]);
     if (pts.length === 1) pts.push(pts[0]);
@@ -449,8 +460,8 @@ export class SceneView extends View {
     if (!this.status) return;
     let text = '';
     if (record && !record.accepted) {
-      const s = record.solver;
-      const fb = record.ticks.filter((t) => t.fallback).length;
+      const s = record.solver || {};
+      const fb = (record.ticks || []).filter((t) => t.fallback).length;
       text = `replan ${record.index + 1} failed (${record.note || s.status || 'not accepted'}${s.status && record.note !== s.status ? `, ${s.status}` : ''}): ` +
         `its plan (dashed) is not executed; ${fb ? `the fallback (Z-plan, red) drives ${fb} tick(s)` : 'the last accepted plan continues'}`;
     }
@@ -466,18 +477,18 @@ export class SceneView extends View {
   }
 
   drawEgo(g, world, record) {
-    const e = record.ego;
+    const e = egoOf(record);
     if (!Number.isFinite(e.x)) return;
     const te = record.truth.ego;
-    if (te && Number.isFinite(te.x)) {
-      this.poly(g, boxCorners(te.x, te.y, te.psi, world.ego.length, world.ego.width));
+    if (te && Number.isFinite(te.x_m)) {
+      this.poly(g, boxCorners(te.x_m, te.y_m, te.psi_rad, world.ego.length_m, world.ego.width_m));
       g.strokeStyle = 'rgba(13, 71, 161, 0.5)';
       g.setLineDash([2, 2]);
       g.lineWidth = 1;
       g.stroke();
       g.setLineDash([]);
     }
-    const pts = boxCorners(e.x, e.y, e.psi, world.ego.length, world.ego.width);
+    const pts = boxCorners(e.x, e.y, e.psi, world.ego.length_m, world.ego.width_m);
     this.poly(g, pts);
     g.fillStyle = '#1565c0';
     g.fill();
@@ -485,14 +496,16 @@ export class SceneView extends View {
     const s = Math.sin(e.psi);
     g.strokeStyle = '#ffffff';
     g.lineWidth = 1;
-    for (const o of world.ego.offsets) {
-      this.ellipseAt(g, e.x + o * c, e.y + o * s, world.ego.radius, world.ego.radius, 0);
+    const offsets = world.ego.circle_offsets_m;
+    const radius = world.ego.circle_radius_m;
+    for (const o of offsets) {
+      this.ellipseAt(g, e.x + o * c, e.y + o * s, radius, radius, 0);
       g.stroke();
     }
     const [px, py] = this.tf.toScreen(e.x, e.y);
     this.lastEgo = { x: px, y: py };
-    this.hit(EQUATIONS.ego, `ego: v = ${fmt(e.v, 2, 'm/s')}, s = ${fmt(e.s, 2, 'm')}, circles r = ${fmt(world.ego.radius, 2, 'm')} at ${world.ego.offsets.map((o) => fmt(o, 2)).join(', ')} m`,
-      (x, y) => world.ego.offsets.some((o) => Math.hypot(x - (e.x + o * c), y - (e.y + o * s)) <= world.ego.radius));
+    this.hit(EQUATIONS.ego, `ego: v = ${fmt(e.v, 2, 'm/s')}, s = ${fmt(e.s, 2, 'm')}, circles r = ${fmt(radius, 2, 'm')} at ${offsets.map((o) => fmt(o, 2)).join(', ')} m`,
+      (x, y) => offsets.some((o) => Math.hypot(x - (e.x + o * c), y - (e.y + o * s)) <= radius));
   }
 
   /** DT vs conventional: the other runs of the comparison at the same instant
@@ -503,7 +516,7 @@ export class SceneView extends View {
     for (const id of ids) {
       const other = this.app.hub.get(id);
       if (!other || other.id === run.id || other.ticks.length === 0) continue;
-      const ticks = other.ticks.filter((t) => t.t_s <= record.t + 1e-9);
+      const ticks = other.ticks.filter((t) => t.t_s <= record.t_s + 1e-9);
       if (ticks.length === 0) continue;
       const color = other.planner === 'conventional' ? '#c62828' : '#1565c0';
       this.poly(g, ticks.map((t) => [t.x_m, t.y_m]), false);
@@ -511,7 +524,7 @@ export class SceneView extends View {
       g.lineWidth = 2;
       g.stroke();
       const t = ticks[ticks.length - 1];
-      const pts = boxCorners(t.x_m, t.y_m, t.psi_rad, world.ego.length, world.ego.width);
+      const pts = boxCorners(t.x_m, t.y_m, t.psi_rad, world.ego.length_m, world.ego.width_m);
       this.poly(g, pts);
       g.setLineDash([5, 3]);
       g.strokeStyle = color;
@@ -535,7 +548,7 @@ export class SceneView extends View {
   /** The edit handles: where the agents are now when editing from the current instant. */
   editHandles() {
     const run = this.liveEdit();
-    const now = run && run.last ? (run.last.raw.truth || {}).agents || [] : null;
+    const now = run && run.last ? (run.last.truth || {}).agents || [] : null;
     return this.app.hub.draft.handles(now);
   }
 

@@ -7,6 +7,7 @@ import { View, el } from './view.js';
 import { maneuverColor } from '../lib/colors.js';
 import { EQUATIONS } from '../lib/equations.js';
 import { fmt } from '../lib/format.js';
+import { layoutIndex, planColumns } from '../lib/schema.js';
 
 export class TeachView extends View {
   static panel = { name: 'teach', tab: 'Teaching' };
@@ -23,17 +24,19 @@ export class TeachView extends View {
       this.body.replaceChildren('no replan selected');
       return;
     }
-    const run = frame.run;
-    const N = rec.branches[0] ? rec.branches[0].cols.t.length - 1 : run.world.N;
-    const k = rec.k;
-    const c = rec.sharedUntil;
-    const nx = rec.raw.plan && rec.raw.plan.state_layout ? rec.raw.plan.state_layout.split(',').length : 5;
-    const nu = rec.raw.plan && rec.raw.plan.input_layout ? rec.raw.plan.input_layout.split(',').length : 3;
-    const M = rec.branches.length;
+    const plan = rec.plan;
+    const branches = plan.branches;
+    const columns = planColumns(rec, frame.world);
+    const N = columns[0] ? columns[0].t.length - 1 : frame.world.num_steps;
+    const k = plan.pinned_steps;
+    const c = plan.shared_until_index;
+    const nx = Object.keys(layoutIndex(plan.state_layout)).length;
+    const nu = Object.keys(layoutIndex(plan.input_layout)).length;
+    const M = branches.length;
     const segs = [
       { name: `pinned ζ0..${k}`, short: 'pinned', n: k + 1, color: '#9e9e9e' },
       { name: `C ζ${k + 1}..${c}`, short: 'C', n: c - k, color: '#111' },
-      ...rec.branches.map((b) => ({ name: `C${b.maneuver} ζ${c + 1}..${N}`, short: `${b.maneuver} ${c + 1}..${N}`, n: N - c, color: maneuverColor(b.maneuver) })),
+      ...branches.map((b) => ({ name: `C${b.maneuver} ζ${c + 1}..${N}`, short: `${b.maneuver} ${c + 1}..${N}`, n: N - c, color: maneuverColor(b.maneuver) })),
     ];
     const total = segs.reduce((a, s) => a + s.n, 0);
     const bar = el('div', { class: 'layout-bar', 'data-testid': 'layout-bar' },
@@ -58,7 +61,7 @@ export class TeachView extends View {
     }
     const weights = el('table', { class: 'grid', 'data-testid': 'weights-table' },
       el('tr', {}, el('th', {}, 'maneuver'), el('th', {}, 'w')),
-      ...rec.branches.map((b) => el('tr', {}, el('td', { style: `color:${maneuverColor(b.maneuver)}` }, b.maneuver), el('td', {}, fmt(b.weight, 4)))));
+      ...branches.map((b) => el('tr', {}, el('td', { style: `color:${maneuverColor(b.maneuver)}` }, b.maneuver), el('td', {}, fmt(b.weight, 4)))));
     this.body.replaceChildren(
       el('h4', {}, `decision variables of replan ${rec.index + 1} (index ${rec.index}; ${EQUATIONS.shared.label})`), bar, table,
       el('h4', {}, `decision function (${EQUATIONS.weights.label})`),

@@ -76,17 +76,22 @@ test('the canvas shows the ego and both branches where the event puts them', asy
   await waitFinished(id);
   // the first accepted replan whose branch ends are more than 2 m apart (from the
   // event data; a rejected replan's plan is drawn faint and dashed, as not executed)
-  const k = await app((id) => window.dtmpc.hub.get(id).records.findIndex((r) => r.accepted && r.branches.length === 2 &&
-    Math.hypot(r.branches[0].cols.x.at(-1) - r.branches[1].cols.x.at(-1), r.branches[0].cols.y.at(-1) - r.branches[1].cols.y.at(-1)) > 2), id);
+  const k = await app((id) => {
+    const run = window.dtmpc.hub.get(id);
+    return run.records.findIndex((r) => {
+      const c = window.dtmpc.schema.planColumns(r, run.worldFor(r.index));
+      return r.accepted && c.length === 2 && Math.hypot(c[0].x.at(-1) - c[1].x.at(-1), c[0].y.at(-1) - c[1].y.at(-1)) > 2;
+    });
+  }, id);
   assert.ok(k >= 0, 'no replan of s_shape_two_groups with diverging branches');
   await app(([id, k]) => {
     const a = window.dtmpc;
     a.selectRun(id);
     a.player.seek(k);
     a.views.scene.follow.checked = false;
-    const r = a.player.record;
-    const xs = r.branches.flatMap((b) => Array.from(b.cols.x));
-    const ys = r.branches.flatMap((b) => Array.from(b.cols.y));
+    const cols = a.schema.planColumns(a.player.record, a.player.frame().world);
+    const xs = cols.flatMap((c) => Array.from(c.x));
+    const ys = cols.flatMap((c) => Array.from(c.y));
     a.views.scene.tf.fit(Math.min(...xs), Math.min(...ys), Math.max(...xs), Math.max(...ys), 40);
     a.views.scene.invalidate();
   }, [id, k]);
@@ -99,16 +104,18 @@ test('the canvas shows the ego and both branches where the event puts them', asy
     const g = a.views.scene.canvas.getContext('2d');
     const dpr = window.devicePixelRatio || 1;
     const px = (x, y) => Array.from(g.getImageData(Math.floor(x * dpr), Math.floor(y * dpr), 1, 1).data); // the pixel whose area holds (x, y)
-    const [ex, ey] = tf.toScreen(rec.ego.x, rec.ego.y); // from ego_measured of the event
-    const branches = rec.branches.map((b) => ({ maneuver: b.maneuver, weight: b.weight,
-      pts: Array.from(b.cols.x, (x, i) => tf.toScreen(x, b.cols.y[i])) }));
+    const ego = a.schema.layoutRow(rec.ego_measured, rec.plan.state_layout);
+    const [ex, ey] = tf.toScreen(ego.x, ego.y); // from ego_measured of the event
+    const cols = a.schema.planColumns(rec, a.player.frame().world);
+    const branches = rec.plan.branches.map((b, j) => ({ maneuver: b.maneuver, weight: b.weight,
+      pts: Array.from(cols[j].x, (x, i) => tf.toScreen(x, cols[j].y[i])) }));
     const segDist = (p, a, b) => { const dx = b[0] - a[0], dy = b[1] - a[1]; const l = dx * dx + dy * dy; let t = l ? ((p[0] - a[0]) * dx + (p[1] - a[1]) * dy) / l : 0; t = Math.max(0, Math.min(1, t)); return Math.hypot(p[0] - a[0] - t * dx, p[1] - a[1] - t * dy); };
     const out = [];
     branches.forEach((b, m) => {
       let chosen = null;
       // midpoints of the drawn segments (a support point at a polyline's end lies
       // on the stroke's butt end, half outside it)
-      for (let i = b.pts.length - 1; i > rec.sharedUntil && !chosen; --i) {
+      for (let i = b.pts.length - 1; i > rec.plan.shared_until_index && !chosen; --i) {
         const p = [(b.pts[i][0] + b.pts[i - 1][0]) / 2, (b.pts[i][1] + b.pts[i - 1][1]) / 2];
         if (p[0] < 5 || p[1] < 5 || p[0] > tf.width - 5 || p[1] > tf.height - 5) continue;
         const far = branches.every((o, n) => n === m || o.pts.every((q, j) => j === 0 || segDist(p, o.pts[j - 1], q) > 6));
@@ -116,7 +123,7 @@ test('the canvas shows the ego and both branches where the event puts them', asy
       }
       out.push({ maneuver: b.maneuver, weight: b.weight, at: chosen, rgba: chosen ? px(chosen[0], chosen[1]) : null });
     });
-    return { ego: px(ex, ey), egoAt: [ex, ey], branches: out, colors: rec.branches.map((b) => a.views.scene.lastBranches.find((d) => d.maneuver === b.maneuver).color) };
+    return { ego: px(ex, ey), egoAt: [ex, ey], branches: out, colors: rec.plan.branches.map((b) => a.views.scene.lastBranches.find((d) => d.maneuver === b.maneuver).color) };
   });
   // the ego body is #1565c0
   const [r0, g0, b0] = check.ego;
@@ -262,7 +269,7 @@ test('moving the phantom 5 m closer changes the next plan', async () => {
     const a = window.dtmpc;
     const rec = a.player.record;
     return { tags: Object.entries(a.views.plots.charts).filter(([, c]) => c.u).map(([id, c]) => [id, c.u.dtmpcTag]),
-      speedSeries: a.views.plots.charts.speed.u.series.slice(1).map((x) => x.label), branches: rec.branches.map((b) => b.maneuver) };
+      speedSeries: a.views.plots.charts.speed.u.series.slice(1).map((x) => x.label), branches: rec.plan.branches.map((b) => b.maneuver) };
   });
   for (const [id, tag] of charts.tags) assert.equal(tag, id, `chart ${id} was re-created for the new run`);
   assert.deepEqual(charts.speedSeries, ['executed', ...charts.branches], 'the speed chart shows the new run\'s branches');
@@ -282,8 +289,8 @@ async function runLogFirst(id) {
   await waitFor((id) => window.dtmpc.hub.get(id) && window.dtmpc.hub.get(id).count >= 1, String(id), `run ${id}`);
   return app((id) => {
     const rec = window.dtmpc.hub.get(id).records[0];
-    const truth = ((rec.raw.truth || {}).agents || []).find((x) => x.id === 'phantom');
-    return { plan: rec.raw.plan, phantomS: truth ? truth.s_m : null };
+    const truth = rec.truth.agents.find((x) => x.id === 'phantom');
+    return { plan: rec.plan, phantomS: truth ? truth.s_m : null };
   }, String(id));
 }
 
@@ -391,7 +398,7 @@ test('a reconnect resumes the stream without gaps or duplicates', async () => {
   const log = await runLog(id);
   const got = await app((id) => {
     const r = window.dtmpc.hub.get(id);
-    return { indices: r.records.map((x) => x.index), times: r.records.map((x) => x.t), dup: r.duplicates,
+    return { indices: r.records.map((x) => x.index), times: r.records.map((x) => x.t_s), dup: r.duplicates,
       liveDup: window.dtmpc.live.duplicates, connections: window.dtmpc.live.connections, errors: window.dtmpc.live.errors };
   }, id);
   assert.ok(got.connections >= conn0 + 2, `reconnected ${got.connections - conn0} times`);
@@ -483,7 +490,8 @@ test('an obstacle dragged in front of the ego mid-run: the next replan (same run
     const scene = a.views.scene;
     const run = a.hub.get(id);
     const line = a.hub.draft.lines.get('s_road');
-    const s = run.last.ego.s + 15;
+    const egoS = a.schema.layoutRow(run.last.ego_measured, run.last.plan.state_layout).s;
+    const s = egoS + 15;
     const states = plan.branches[0].states;
     let j = 0;
     for (let i = 1; i < states.length; ++i) if (Math.abs(states[i][4] - s) < Math.abs(states[j][4] - s)) j = i;
@@ -494,7 +502,7 @@ test('an obstacle dragged in front of the ego mid-run: the next replan (same run
     const r = scene.canvas.getBoundingClientRect();
     const [fx, fy] = scene.tf.toScreen(h.x, h.y);
     const [tx, ty] = scene.tf.toScreen(target.x, target.y);
-    return { from: [r.left + fx, r.top + fy], to: [r.left + tx, r.top + ty], egoS: run.last.ego.s, side, baseD };
+    return { from: [r.left + fx, r.top + fy], to: [r.left + tx, r.top + ty], egoS, side, baseD };
   }, [id, base.steps[before].plan]);
   await page.mouse.move(...drag.from);
   await page.mouse.down();
@@ -506,10 +514,10 @@ test('an obstacle dragged in front of the ego mid-run: the next replan (same run
     const a = window.dtmpc;
     const run = a.hub.get(id);
     const e = run.edits[0];
-    const rec = run.records[e.beforeReplan];
-    const prev = run.records[e.beforeReplan - 1];
+    const rec = run.records[e.before_replan];
+    const prev = run.records[e.before_replan - 1];
     const line = a.hub.draft.lines.get('s_road');
-    const box = (rec.raw.truth.agents || []).find((x) => x.id === 'box');
+    const box = rec.truth.agents.find((x) => x.id === 'box');
     // a plan's lateral offset where it passes the box (the support point whose s is nearest)
     const at = (states) => {
       let j = 0;
@@ -517,9 +525,9 @@ test('an obstacle dragged in front of the ego mid-run: the next replan (same run
       return { d: line.toFrenet(states[j][0], states[j][1]).d, ds: states[j][4] - box.s_m };
     };
     const boxD = line.toFrenet(box.x_m, box.y_m).d;
-    return { editorRun: a.views.editor.runId, playerRun: a.player.runId, edit: { before: e.beforeReplan, t: e.t, warm: e.warmStart.kept, patch: e.patch },
-      rec: { index: rec.index, t: rec.t, accepted: rec.accepted, passes: rec.raw.plan.branches.map((b) => at(b.states)), seen: rec.objects.map((o) => o.id) },
-      prev: { t: prev.t }, base: basePlan.branches.map((b) => at(b.states)), box: { s: box.s_m, d: boxD },
+    return { editorRun: a.views.editor.runId, playerRun: a.player.runId, edit: { before: e.before_replan, t: e.t_s, warm: e.warm_start.kept, patch: e.patch },
+      rec: { index: rec.index, t: rec.t_s, accepted: rec.accepted, passes: rec.plan.branches.map((b) => at(b.states)), seen: rec.perception.objects.map((o) => o.id) },
+      prev: { t: prev.t_s }, base: basePlan.branches.map((b) => at(b.states)), box: { s: box.s_m, d: boxD },
       marks: [...document.querySelectorAll('[data-testid=edit-marks] .edit-mark')].map((m) => m.dataset.replan),
       status: document.querySelector('[data-testid=editor-status]').textContent };
   }, [id, base.steps[before].plan]);
@@ -554,7 +562,7 @@ test('an obstacle dragged in front of the ego mid-run: the next replan (same run
   // undo: the box goes back (edit 1, the undo of edit 0); then the run finishes
   await page.locator('[data-testid=undo-edit]').click();
   await waitFor((id) => window.dtmpc.hub.get(id).edits.length === 2, id, 'the undo to apply');
-  assert.equal(await app((id) => window.dtmpc.hub.get(id).edits[1].undoOf, id), 0);
+  assert.equal(await app((id) => window.dtmpc.hub.get(id).edits[1].undo_of, id), 0);
   assert.equal(await app(() => window.dtmpc.hub.draft.doc.agents[0].s_m), 150, 'the editor shows the document before the edit');
   assert.equal((await api(server.url, 'POST', `/api/runs/${id}/resume`, {})).status, 200);
   await page.locator('#edit-mode').uncheck();

@@ -49,7 +49,7 @@ test('the scenario draft: handles and drags move agents along their route and oc
   assert.deepEqual([d.working.agents[0].s_m, d.working.agents[0].d_m], [55, 1.3]);
   d.drag(hs.find((h) => h.kind === 'vertex'), 18.04, 4.96, 'end');
   assert.deepEqual(d.working.occluders[0].polygon[0], [18, 5]);
-  assert.deepEqual(d.world.occluders[0].polygon[0], [18, 5], 'the world follows the occluder');
+  assert.deepEqual(d.world.occluders[0].polygon_m[0], [18, 5], 'the world follows the occluder');
   assert.deepEqual(kinds, ['drag', 'drop', 'drop']);
   assert.equal(d.version, v0 + 3);
   d.addAgent();

@@ -12,7 +12,7 @@ import { fakeRecord, fakeLog } from '../support/fake_run.mjs';
 const edit = (index, before, extra = {}) => ({
   index, before_replan: before, t_s: before * 0.2, patch: [{ op: 'replace', path: '/agents/0/s_m', value: 30 + index }],
   undo_of: null, warm_start: { kept: true, multipliers_kept: true, reason: 'kept' }, pinned_inputs: { kept: true, reason: 'kept' },
-  world: { routes: [{ id: 'road', centerline: [[0, 0], [300, 0]] }], sample_time_s: 0.1, num_steps: 10, pinned_steps: 2,
+  world: { routes: [{ id: 'road', centerline_m: [[0, 0], [300, 0]] }], sample_time_s: 0.1, num_steps: 10, pinned_steps: 2,
     occluders: [{ id: `o${index}`, polygon_m: [[1, 1], [2, 1], [2, 2]] }] },
   config: null, ...extra,
 });
@@ -32,9 +32,9 @@ test('edit events: kept per run in order, duplicates dropped, replans read with 
   assert.equal(run.edits.length, 1);
   assert.equal(run.duplicates, 1);
   assert.deepEqual(kinds, ['run', 'replan', 'replan', 'edit', 'replan']);
-  assert.equal(run.records[1].world, run.world, 'a replan before the edit keeps the run\'s world');
-  assert.equal(run.records[2].world, run.edits[0].world);
-  assert.equal(run.records[2].world.occluders[0].id, 'o0');
+  assert.equal(run.worldFor(1), run.world, 'a replan before the edit keeps the run\'s world');
+  assert.equal(run.worldFor(2), run.edits[0].world);
+  assert.equal(run.worldFor(2).occluders[0].id, 'o0');
   assert.equal(run.editBefore(2).index, 0);
   assert.equal(run.editBefore(1), null);
   const p = new Player(hub);
@@ -49,11 +49,12 @@ test('a recorded log with edits: the edits are read before the replans they prec
   log.edits = [edit(0, 1), edit(1, 3, { undo_of: 0, warm_start: { kept: false, reason: 'horizon.num_steps 10 -> 8' } })];
   const run = loadRecordedRun(hub, log);
   assert.equal(run.edits.length, 2);
-  assert.equal(run.records[0].world, run.world);
-  assert.equal(run.records[1].world.occluders[0].id, 'o0');
-  assert.equal(run.records[3].world.occluders[0].id, 'o1');
-  assert.equal(run.edits[1].undoOf, 0);
-  assert.equal(run.edits[1].warmStart.kept, false);
+  assert.equal(run.worldFor(0), run.world);
+  assert.equal(run.worldFor(1).occluders[0].id, 'o0');
+  assert.equal(run.worldFor(3).occluders[0].id, 'o1');
+  assert.equal(run.edits[1].undo_of, 0);
+  assert.equal(run.edits[1].warm_start.kept, false);
+  assert.equal(run.edits[1].before_replan, 3, 'the edit record keeps its own names');
 });
 
 test('the draft\'s handles stand where the agents are now, and a drop lands the agent there', () => {

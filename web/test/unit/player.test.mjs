@@ -78,7 +78,7 @@ test('run store: duplicates dropped and counted, gaps refused, columns back-fill
   r1.emitted_unix_ms = 990;
   hub.addReplan('a', r1, 993.5);
   assert.deepEqual(run.weightCols.get('swerve').toArray(), [null, 0.1]);
-  assert.equal(run.cols.latencyMs.view()[1], 3.5);
+  assert.equal(run.cols.latency_ms.view()[1], 3.5);
   assert.equal(run.indexAtTime(0.25), 1);
   assert.equal(run.indexAtTime(-1), 0);
   assert.equal(hub.replansReceived, 2);
