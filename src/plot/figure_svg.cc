@@ -41,13 +41,13 @@ class Figure::SvgRenderer {
       : f_(figure),
         width_px_(width_px),
         height_px_(height_px),
-        L_(figure.layout(width_px, height_px)),
-        left_(L_.plot_left_px),
-        top_(L_.plot_top_px),
-        right_(left_ + L_.plot_width_px),
-        bottom_(top_ + L_.plot_height_px),
-        x_span_(static_cast<long double>(L_.x.max) - L_.x.min),
-        y_span_(static_cast<long double>(L_.y.max) - L_.y.min) {}
+        layout_(figure.layout(width_px, height_px)),
+        left_(layout_.plot_left_px),
+        top_(layout_.plot_top_px),
+        right_(left_ + layout_.plot_width_px),
+        bottom_(top_ + layout_.plot_height_px),
+        x_span_(static_cast<long double>(layout_.x.max) - layout_.x.min),
+        y_span_(static_cast<long double>(layout_.y.max) - layout_.y.min) {}
 
   std::string render() {
     svg_.reserve(16384);
@@ -66,14 +66,14 @@ class Figure::SvgRenderer {
   // --- Coordinates
 
   UV to_uv(double x, double y) const {
-    return UV{(static_cast<long double>(x) - L_.x.min) / x_span_,
-              (static_cast<long double>(y) - L_.y.min) / y_span_};
+    return UV{(static_cast<long double>(x) - layout_.x.min) / x_span_,
+              (static_cast<long double>(y) - layout_.y.min) / y_span_};
   }
   double px_x(long double u) const {
-    return static_cast<double>(left_ + u * static_cast<long double>(L_.plot_width_px));
+    return static_cast<double>(left_ + u * static_cast<long double>(layout_.plot_width_px));
   }
   double px_y(long double v) const {
-    return static_cast<double>(bottom_ - v * static_cast<long double>(L_.plot_height_px));
+    return static_cast<double>(bottom_ - v * static_cast<long double>(layout_.plot_height_px));
   }
   std::string points_attr(const std::vector<UV>& pts) const {
     std::string s = " points=\"";
@@ -106,8 +106,8 @@ class Figure::SvgRenderer {
             "\"" + attr("font-family", kFontFamily) + " font-size=\"" + num(kFontPx) + "\">\n";
     if (!f_.title_.empty()) svg_ += "<title>" + xml_escape(f_.title_) + "</title>\n";
     svg_ += "<defs><clipPath id=\"" + clip_id() + "\"><rect x=\"" + px(left_) + "\" y=\"" +
-            px(top_) + "\" width=\"" + px(L_.plot_width_px) + "\" height=\"" +
-            px(L_.plot_height_px) + "\"/></clipPath></defs>\n";
+            px(top_) + "\" width=\"" + px(layout_.plot_width_px) + "\" height=\"" +
+            px(layout_.plot_height_px) + "\"/></clipPath></defs>\n";
     svg_ += "<rect class=\"background\" x=\"0\" y=\"0\" width=\"" + std::to_string(width_px_) +
             "\" height=\"" + std::to_string(height_px_) + "\" fill=\"#ffffff\"/>\n";
   }
@@ -117,13 +117,13 @@ class Figure::SvgRenderer {
   void grid() {
     if (!f_.grid_) return;
     svg_ += "<g class=\"grid\" stroke=\"#e5e5e5\" stroke-width=\"1\">\n";
-    for (double t : L_.x.ticks) {
-      const std::string x = px(L_.to_px_x(t));
+    for (double t : layout_.x.ticks) {
+      const std::string x = px(layout_.to_px_x(t));
       svg_ += "<line x1=\"" + x + "\" y1=\"" + px(top_) + "\" x2=\"" + x + "\" y2=\"" +
               px(bottom_) + "\"/>\n";
     }
-    for (double t : L_.y.ticks) {
-      const std::string y = px(L_.to_px_y(t));
+    for (double t : layout_.y.ticks) {
+      const std::string y = px(layout_.to_px_y(t));
       svg_ += "<line x1=\"" + px(left_) + "\" y1=\"" + y + "\" x2=\"" + px(right_) + "\" y2=\"" +
               y + "\"/>\n";
     }
@@ -226,7 +226,7 @@ class Figure::SvgRenderer {
   }
 
   void rule(const Rule& r) {
-    const UV at = r.vertical ? to_uv(r.value, L_.y.min) : to_uv(L_.x.min, r.value);
+    const UV at = r.vertical ? to_uv(r.value, layout_.y.min) : to_uv(layout_.x.min, r.value);
     const long double pos = r.vertical ? at.u : at.v;
     if (pos < -1e-9L || pos > 1.0L + 1e-9L) return;
     const std::string style =
@@ -256,27 +256,27 @@ class Figure::SvgRenderer {
 
   void frame_and_ticks() {
     svg_ += "<rect class=\"frame\" x=\"" + px(left_) + "\" y=\"" + px(top_) + "\" width=\"" +
-            px(L_.plot_width_px) + "\" height=\"" + px(L_.plot_height_px) +
+            px(layout_.plot_width_px) + "\" height=\"" + px(layout_.plot_height_px) +
             "\" fill=\"none\" stroke=\"#333333\" stroke-width=\"1\"/>\n";
     svg_ += "<g class=\"ticks\" stroke=\"#333333\" stroke-width=\"1\">\n";
-    for (double t : L_.x.ticks) {
-      const std::string x = px(L_.to_px_x(t));
+    for (double t : layout_.x.ticks) {
+      const std::string x = px(layout_.to_px_x(t));
       svg_ += "<line x1=\"" + x + "\" y1=\"" + px(bottom_) + "\" x2=\"" + x + "\" y2=\"" +
               px(bottom_ + kTickLengthPx) + "\"/>\n";
     }
-    for (double t : L_.y.ticks) {
-      const std::string y = px(L_.to_px_y(t));
+    for (double t : layout_.y.ticks) {
+      const std::string y = px(layout_.to_px_y(t));
       svg_ += "<line x1=\"" + px(left_ - kTickLengthPx) + "\" y1=\"" + y + "\" x2=\"" + px(left_) +
               "\" y2=\"" + y + "\"/>\n";
     }
     svg_ += "</g>\n<g class=\"tick-labels\" fill=\"#333333\">\n";
-    for (std::size_t i = 0; i < L_.x.ticks.size(); ++i) {
-      svg_ += text_element(L_.to_px_x(L_.x.ticks[i]), bottom_ + kTickLengthPx + 3.0 + kFontPx,
-                           L_.x.labels[i], "middle");
+    for (std::size_t i = 0; i < layout_.x.ticks.size(); ++i) {
+      svg_ += text_element(layout_.to_px_x(layout_.x.ticks[i]),
+                           bottom_ + kTickLengthPx + 3.0 + kFontPx, layout_.x.labels[i], "middle");
     }
-    for (std::size_t i = 0; i < L_.y.ticks.size(); ++i) {
-      svg_ += text_element(left_ - kTickLengthPx - 3.0, L_.to_px_y(L_.y.ticks[i]), L_.y.labels[i],
-                           "end", " dy=\"0.35em\"");
+    for (std::size_t i = 0; i < layout_.y.ticks.size(); ++i) {
+      svg_ += text_element(left_ - kTickLengthPx - 3.0, layout_.to_px_y(layout_.y.ticks[i]),
+                           layout_.y.labels[i], "end", " dy=\"0.35em\"");
     }
     svg_ += "</g>\n";
   }
@@ -284,12 +284,12 @@ class Figure::SvgRenderer {
   // Axis labels and title.
   void labels() {
     if (!f_.x_label_.empty()) {
-      svg_ += text_element(left_ + 0.5 * L_.plot_width_px, height_px_ - 8.0, f_.x_label_, "middle",
-                           " class=\"axis-label\" fill=\"#222222\"");
+      svg_ += text_element(left_ + 0.5 * layout_.plot_width_px, height_px_ - 8.0, f_.x_label_,
+                           "middle", " class=\"axis-label\" fill=\"#222222\"");
     }
     if (!f_.y_label_.empty()) {
       const double cx = 8.0 + kFontPx;
-      const double cy = top_ + 0.5 * L_.plot_height_px;
+      const double cy = top_ + 0.5 * layout_.plot_height_px;
       svg_ += "<text class=\"axis-label\" transform=\"translate(" + px(cx) + "," + px(cy) +
               ") rotate(-90)\" x=\"0\" y=\"0\" text-anchor=\"middle\" fill=\"#222222\">" +
               xml_escape(f_.y_label_) + "</text>\n";
@@ -315,9 +315,9 @@ class Figure::SvgRenderer {
           attr("fill", t->style.color) + " font-size=\"" + num(t->style.size_px) + "\"");
     }
     if (f_.empty()) {
-      svg_ +=
-          text_element(left_ + 0.5 * L_.plot_width_px, top_ + 0.5 * L_.plot_height_px, "no data",
-                       "middle", " class=\"no-data\" fill=\"#888888\" font-style=\"italic\"");
+      svg_ += text_element(left_ + 0.5 * layout_.plot_width_px, top_ + 0.5 * layout_.plot_height_px,
+                           "no data", "middle",
+                           " class=\"no-data\" fill=\"#888888\" font-style=\"italic\"");
     }
     svg_ += "</g>\n";
   }
@@ -407,7 +407,7 @@ class Figure::SvgRenderer {
   const Figure& f_;
   const int width_px_;
   const int height_px_;
-  const PlotLayout L_;
+  const PlotLayout layout_;
   const double left_;
   const double top_;
   const double right_;

@@ -1,9 +1,13 @@
 #pragma once
-// Shared helpers of the CommonRoad tests: the sample files and a small
-// CommonRoad document (two straight lanes side by side, one planning problem)
-// into which a test puts its own elements.
+// Shared helpers of the CommonRoad tests: the sample files, a small CommonRoad
+// document (two straight lanes side by side, one planning problem) into which a
+// test puts its own elements, and the error of reading a bad document.
 
 #include <string>
+
+#include <gtest/gtest.h>
+
+#include "dtmpc/commonroad/document.h"
 
 namespace dtmpc::commonroad::testing {
 
@@ -36,6 +40,18 @@ inline std::string two_lane_document(const std::string& obstacles, const std::st
          "<yawRate><exact>0</exact></yawRate><slipAngle><exact>0</exact></slipAngle>"
          "</initialState>\n<goalState>" +
          goal + "</goalState></planningProblem>\n</commonRoad>\n";
+}
+
+/// The ImportError of reading `text` as the file "bad.xml"; a test failure (and an empty error)
+/// when it reads.
+inline ImportError read_error(const std::string& text) {
+  try {
+    read_document_text(text, "bad.xml");
+  } catch (const ImportError& e) {
+    return e;
+  }
+  ADD_FAILURE() << "expected an ImportError";
+  return ImportError("", 0, "");
 }
 
 }  // namespace dtmpc::commonroad::testing

@@ -64,18 +64,8 @@ TEST(ReadDocument, TutorialTrajectoryStatesFollowTheInitialState) {
   }
 }
 
-ImportError expect_error(const std::string& text) {
-  try {
-    read_document_text(text, "bad.xml");
-  } catch (const ImportError& e) {
-    return e;
-  }
-  ADD_FAILURE() << "expected an ImportError";
-  return ImportError("", 0, "");
-}
-
 TEST(ReadDocument, MalformedXmlNamesTheFileAndTheLine) {
-  const ImportError e = expect_error(
+  const ImportError e = testing::read_error(
       "<?xml version=\"1.0\"?>\n<commonRoad>\n<lanelet id=\"1\">\n"
       "</commonRoad>\n");
   EXPECT_EQ(e.file, "bad.xml");
@@ -88,7 +78,7 @@ TEST(ReadDocument, MalformedXmlNamesTheFileAndTheLine) {
 TEST(ReadDocument, AnUnknownElementIsAnErrorWithItsLine) {
   std::string doc = two_lane_document("", "<time><exact>5</exact></time>");
   doc.insert(doc.find("<planningProblem"), "<bicycleLane id=\"9\"/>\n");
-  const ImportError e = expect_error(doc);
+  const ImportError e = testing::read_error(doc);
   EXPECT_EQ(e.line, 5);
   EXPECT_NE(e.reason.find("unknown element <bicycleLane>"), std::string::npos) << e.what();
 }
@@ -97,7 +87,7 @@ TEST(ReadDocument, ANonNumberIsAnErrorWithItsLine) {
   std::string doc = two_lane_document("", "<time><exact>5</exact></time>");
   const std::string at = "<velocity><exact>10</exact>";
   doc.replace(doc.find(at), at.size(), "<velocity><exact>fast</exact>");
-  const ImportError e = expect_error(doc);
+  const ImportError e = testing::read_error(doc);
   EXPECT_EQ(e.line, 5);
   EXPECT_NE(e.reason.find("expected a finite number, got \"fast\""), std::string::npos) << e.what();
 }
@@ -109,7 +99,8 @@ TEST(ReadDocument, AnEmptyOccupancySetIsAnErrorWithItsLine) {
       "</point></position><orientation><exact>0</exact></orientation><time><exact>0</exact>"
       "</time><velocity><exact>5</exact></velocity></initialState>\n"
       "<occupancySet/></dynamicObstacle>\n";
-  const ImportError e = expect_error(two_lane_document(obstacle, "<time><exact>5</exact></time>"));
+  const ImportError e =
+      testing::read_error(two_lane_document(obstacle, "<time><exact>5</exact></time>"));
   EXPECT_EQ(e.line, 6);
   EXPECT_NE(e.reason.find("an <occupancySet> needs an <occupancy>"), std::string::npos) << e.what();
 }
@@ -127,7 +118,7 @@ TEST(ReadDocument, ATrafficLightIsAWarningWithItsLine) {
 TEST(ReadDocument, AReferenceToAMissingLaneletIsAnError) {
   std::string doc = two_lane_document("", "<time><exact>5</exact></time>");
   doc.insert(doc.find("<adjacentLeft"), "<successor ref=\"99\"/>");
-  const ImportError e = expect_error(doc);
+  const ImportError e = testing::read_error(doc);
   EXPECT_EQ(e.line, 3);
   EXPECT_NE(e.reason.find("lanelet 99, which does not exist"), std::string::npos) << e.what();
 }

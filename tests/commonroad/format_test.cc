@@ -67,16 +67,6 @@ bool in_box(const Eigen::Vector2d& p, const Eigen::Vector2d& c, double heading, 
   return std::abs(along) <= 0.5 * length + 1e-3 && std::abs(across) <= 0.5 * width + 1e-3;
 }
 
-ImportError read_error(const std::string& text) {
-  try {
-    read_document_text(text, "bad.xml");
-  } catch (const ImportError& e) {
-    return e;
-  }
-  ADD_FAILURE() << "expected an ImportError";
-  return ImportError("", 0, "");
-}
-
 std::string text_of(const std::string& file) {
   std::ifstream in(file);
   std::ostringstream s;
@@ -126,7 +116,7 @@ TEST(Format2018b, ElementsOfTheOtherFormatAreErrorsWithTheirLine) {
   const std::string v2018b = text_of(fixture("2018b_obstacle_roles"));
   std::string doc = v2018b;
   doc.insert(doc.find("  <planningProblem"), "<dynamicObstacle id=\"99\"/>\n");
-  ImportError e = read_error(doc);
+  ImportError e = testing::read_error(doc);
   EXPECT_NE(e.reason.find("unknown element <dynamicObstacle> in <commonRoad> of format 2018b"),
             std::string::npos)
       << e.what();
@@ -134,23 +124,23 @@ TEST(Format2018b, ElementsOfTheOtherFormatAreErrorsWithTheirLine) {
   // A 2020a file has no <obstacle> and no <speedLimit>.
   doc = v2018b;
   doc.replace(doc.find("\"2018b\""), 7, "\"2020a\"");
-  e = read_error(doc);
+  e = testing::read_error(doc);
   EXPECT_NE(e.reason.find("unknown element <speedLimit> in <lanelet>"), std::string::npos)
       << e.what();
   // A role that is neither.
   doc = v2018b;
   doc.replace(doc.find("<role>static</role>"), 19, "<role>parked</role>");
-  e = read_error(doc);
+  e = testing::read_error(doc);
   EXPECT_NE(e.reason.find("role \"parked\" (expected static or dynamic)"), std::string::npos);
   // An unknown obstacle type, as commonroad-io refuses it.
   doc = v2018b;
   doc.replace(doc.find("<type>car</type>"), 16, "<type>hovercraft</type>");
-  e = read_error(doc);
+  e = testing::read_error(doc);
   EXPECT_NE(e.reason.find("unknown type \"hovercraft\""), std::string::npos) << e.what();
   // Another version.
   doc = v2018b;
   doc.replace(doc.find("\"2018b\""), 7, "\"2019a\"");
-  e = read_error(doc);
+  e = testing::read_error(doc);
   EXPECT_EQ(e.line, 3);
   EXPECT_NE(e.reason.find("commonRoadVersion \"2019a\" is not supported"), std::string::npos);
 }

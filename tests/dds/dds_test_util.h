@@ -2,7 +2,8 @@
 // Shared set-up of the tests that open Cyclone DDS participants: the loopback configuration as
 // CYCLONEDDS_URI (the interop notes' settings, src/dds/cyclonedds-loopback.xml) with a discovery
 // tag of the test process, and a domain id of the test's own from 100-199 (tests/dds/CMakeLists.txt
-// lists who has which), so tests running in parallel never meet.
+// lists who has which), so tests running in parallel never meet; and the first perception of a
+// scenario, what a vehicle publishing it would send first.
 
 #include <chrono>
 #include <cstdlib>
@@ -14,6 +15,9 @@
 #include <dds/dds.h>
 
 #include "dtmpc/dds/entities.h"
+#include "dtmpc/scenario/scenario.h"
+#include "dtmpc/sim/sensor.h"
+#include "dtmpc/sim/world.h"
 
 #include <unistd.h>
 
@@ -49,6 +53,18 @@ inline bool wait_for(const std::function<bool()>& done,
     std::this_thread::sleep_for(std::chrono::milliseconds(10));
   }
   return done();
+}
+
+/// The scenario's perception at t = 0: its sensor's view of its world with the ego at its start
+/// (on its route's centre line, at its initial speed), as the simulator senses it first.
+inline Perception first_perception(const Scenario& scenario) {
+  World world(scenario);
+  Sensor sensor(scenario, scenario.config.sensor);
+  EgoTruth ego;
+  const Route& route = *scenario.route(scenario.ego.route).route;
+  const Eigen::Vector2d p = route.frenet_to_cartesian(scenario.ego.s_m, 0.0);
+  ego.state = {p.x(), p.y(), route.heading(scenario.ego.s_m), scenario.ego.speed_mps};
+  return sensor.sense(world, ego, scenario.ego.s_m);
 }
 
 }  // namespace dtmpc::dds::testing

@@ -165,17 +165,6 @@ json plan_at(const json& plans, double t, bool accepted_only = false) {
   return json();
 }
 
-/// phantom_cleared's perception at t = 0 (the simulator's first).
-Perception first_perception(const Scenario& scenario) {
-  World world(scenario);
-  Sensor sensor(scenario, scenario.config.sensor);
-  EgoTruth ego;
-  const Route& route = *scenario.route(scenario.ego.route).route;
-  const Eigen::Vector2d p = route.frenet_to_cartesian(scenario.ego.s_m, 0.0);
-  ego.state = {p.x(), p.y(), route.heading(scenario.ego.s_m), scenario.ego.speed_mps};
-  return sensor.sense(world, ego, scenario.ego.s_m);
-}
-
 /// `perception` at full precision in the run log's perception schema (for the Fast DDS program).
 json to_json(const Perception& perception) {
   json objects = json::array();
@@ -497,7 +486,7 @@ TEST(FastDdsInterop, PlansPathsMarkersDiagnosticsAndGraphToFastDdsAndOdometryObj
   // (b) Fast DDS publishes; the node plans from it. The simulator's first perception at full
   // precision (its log record is rounded), the second as logged.
   const Scenario scenario = load_scenario("phantom_cleared", kOverrides);
-  const Perception perception0 = first_perception(scenario);
+  const Perception perception0 = testing::first_perception(scenario);
   const json t0 = to_json(perception0);
   {
     std::string diff;  // the perception computed here is the simulator's first one

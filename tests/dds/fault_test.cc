@@ -29,17 +29,6 @@ namespace {
 
 constexpr double kNaN = std::numeric_limits<double>::quiet_NaN();
 
-/// phantom_cleared's perception at t = 0 (one object, the phantom).
-Perception first_perception(const Scenario& scenario) {
-  World world(scenario);
-  Sensor sensor(scenario, scenario.config.sensor);
-  EgoTruth ego;
-  const Route& route = *scenario.route(scenario.ego.route).route;
-  const Eigen::Vector2d p = route.frenet_to_cartesian(scenario.ego.s_m, 0.0);
-  ego.state = {p.x(), p.y(), route.heading(scenario.ego.s_m), scenario.ego.speed_mps};
-  return sensor.sense(world, ego, scenario.ego.s_m);
-}
-
 /// Publishes perception samples as a vehicle would (its own participant, so it can vanish).
 class Vehicle {
  public:
@@ -186,7 +175,7 @@ TEST(NodeFaults, BadSamplesAreRejectedNamingTheFieldAndPlanningGoesOn) {
   auto node_process = start_node(domain, "bad", "5.0");
   testing::ChildProcess& node = *node_process;
   const Scenario scenario = load_scenario("phantom_cleared");
-  const Perception p = first_perception(scenario);
+  const Perception p = testing::first_perception(scenario);
   Monitor monitor(domain);
   Vehicle vehicle(domain);
   ASSERT_TRUE(testing::wait_for([&] { return vehicle.matched() && monitor.matched(); },
@@ -230,7 +219,7 @@ TEST(NodeFaults, StaleObjectsCommandTheZPlan) {
   const int domain = 131;
   auto node_process = start_node(domain, "stale", "1.0");
   testing::ChildProcess& node = *node_process;
-  const Perception p = first_perception(load_scenario("phantom_cleared"));
+  const Perception p = testing::first_perception(load_scenario("phantom_cleared"));
   Monitor monitor(domain);
   Vehicle vehicle(domain);
   ASSERT_TRUE(testing::wait_for([&] { return vehicle.matched() && monitor.matched(); },
@@ -257,7 +246,7 @@ TEST(NodeFaults, AVanishedPublisherIsReportedAndItsReturnResumesPlanning) {
   const int domain = 132;
   auto node_process = start_node(domain, "vanish", "1.0");
   testing::ChildProcess& node = *node_process;
-  const Perception p = first_perception(load_scenario("phantom_cleared"));
+  const Perception p = testing::first_perception(load_scenario("phantom_cleared"));
   Monitor monitor(domain);
   {
     Vehicle vehicle(domain);

@@ -71,17 +71,9 @@ class Wire {
   Bytes serialized(const T& sample, const std::string& topic) {
     Writer<T> w(participant_.get(), topic, ros_qos().get());
     Reader<T> r(participant_.get(), topic, ros_qos().get());
-    EXPECT_TRUE(testing::wait_for([&] { return w.matched() == 1; }));
-    w.write(sample);
-    ddsi_serdata* sd = nullptr;
-    dds_sample_info_t info;
-    EXPECT_TRUE(testing::wait_for([&] {
-      return check(dds_takecdr(r.entity(), &sd, 1, &info, DDS_ANY_STATE), "dds_takecdr") == 1;
-    }));
-    if (sd == nullptr) return {};
-    Bytes bytes(ddsi_serdata_size(sd));
-    ddsi_serdata_to_ser(sd, 0, bytes.size(), bytes.data());
-    ddsi_serdata_unref(sd);
+    Bytes bytes;
+    ddsi_serdata* sd = write_and_take_cdr(w, r, sample, &bytes);
+    if (sd != nullptr) ddsi_serdata_unref(sd);
     return bytes;
   }
 
@@ -90,16 +82,10 @@ class Wire {
                    QosPtr qos = ros_qos()) {
     Writer<T> w(participant_.get(), topic, qos.get());
     Reader<T> r(participant_.get(), topic, qos.get());
-    EXPECT_TRUE(testing::wait_for([&] { return w.matched() == 1; }));
-    w.write(sample);
-    ddsi_serdata* sd = nullptr;
-    dds_sample_info_t info;
-    EXPECT_TRUE(testing::wait_for([&] {
-      return check(dds_takecdr(r.entity(), &sd, 1, &info, DDS_ANY_STATE), "dds_takecdr") == 1;
-    }));
+    Bytes bytes;
+    ddsi_serdata* sd = write_and_take_cdr(w, r, sample, &bytes);
     if (sd == nullptr) return {};
-    Bytes bytes(ddsi_serdata_size(sd));
-    ddsi_serdata_to_ser(sd, 0, bytes.size(), bytes.data());
+    dds_sample_info_t info;
     // The hand-made bytes as a serialized sample of the same type, written raw.
     ddsrt_iovec_t iov;
     iov.iov_base = const_cast<uint8_t*>(golden.data());
@@ -116,6 +102,24 @@ class Wire {
   }
 
  private:
+  /// Writes `sample` once `r` has matched `w` and takes it back from `r` as serialized data: its
+  /// bytes into `bytes`, the serdata returned (the caller unrefs it), nullptr if none arrived.
+  template <class T>
+  static ddsi_serdata* write_and_take_cdr(Writer<T>& w, Reader<T>& r, const T& sample,
+                                          Bytes* bytes) {
+    EXPECT_TRUE(testing::wait_for([&] { return w.matched() == 1; }));
+    w.write(sample);
+    ddsi_serdata* sd = nullptr;
+    dds_sample_info_t info;
+    EXPECT_TRUE(testing::wait_for([&] {
+      return check(dds_takecdr(r.entity(), &sd, 1, &info, DDS_ANY_STATE), "dds_takecdr") == 1;
+    }));
+    if (sd == nullptr) return nullptr;
+    bytes->resize(ddsi_serdata_size(sd));
+    ddsi_serdata_to_ser(sd, 0, bytes->size(), bytes->data());
+    return sd;
+  }
+
   Entity participant_;
 };
 

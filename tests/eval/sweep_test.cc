@@ -74,16 +74,15 @@ TEST(Sweep, CountsEachRejectedReplanUnderItsReason) {
   EXPECT_EQ(c.moving_excess_m, 0.0);
 
   SweepCounts sum = c;
-  SweepCounts more;
-  more.runs = 1;
-  more.infeasible = 3;
-  more.moving_excess_m = 0.25;
-  more.continued = 2;
-  more.z_plan_ticks = 4;
-  more.full_braking_ticks = 1;
-  more.crc_violating = 1;
-  more.crc_max = 0.05;
   sum.crc_max = 0.02;
+  const SweepCounts more{.runs = 1,
+                         .infeasible = 3,
+                         .moving_excess_m = 0.25,
+                         .continued = 2,
+                         .z_plan_ticks = 4,
+                         .full_braking_ticks = 1,
+                         .crc_violating = 1,
+                         .crc_max = 0.05};
   sum.add(more);
   EXPECT_EQ(sum.runs, 2);
   EXPECT_EQ(sum.infeasible, 5);
@@ -98,13 +97,8 @@ TEST(Sweep, CountsEachRejectedReplanUnderItsReason) {
 }
 
 TEST(Sweep, TablesOneRowPerScenarioAndTheTotal) {
-  SweepCounts a, b;
-  a.runs = 2;
-  a.replans = 40;
-  a.infeasible = 1;
-  b.runs = 2;
-  b.replans = 30;
-  b.moving_excess_m = 0.25;
+  const SweepCounts a{.runs = 2, .replans = 40, .infeasible = 1};
+  const SweepCounts b{.runs = 2, .replans = 30, .moving_excess_m = 0.25};
   SweepCounts total = a;
   total.add(b);
   const std::string md = sweep_table_markdown({"phantom_cleared", "two_groups"}, {a, b}, total);

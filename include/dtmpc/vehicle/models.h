@@ -79,8 +79,9 @@ struct KinematicBicycle {
       return slip_angle_direct(delta);
     } else {
       double b0, b1, b2;
-      second_order_coefficients([this](const auto& d) { return slip_angle_direct(d); },
-                                value_of(delta), &b0, &b1, &b2);
+      second_order_coefficients(
+          [&self = *this](const auto& d) { return self.slip_angle_direct(d); }, value_of(delta),
+          &b0, &b1, &b2);
       return lift_second_order(delta, b0, b1, b2);
     }
   }
