@@ -12,6 +12,11 @@ dtmpc_area_library(ocp
   plan_distance.cc
   scene.cc
   single_shooting.cc
+  term_blocks_dynamic.cc
+  term_blocks_kinematic.cc
+  term_blocks_linear_kinematic.cc
+  term_blocks_point_mass.cc
+  term_blocks_shared.cc
   weighted_cost.cc
 )
 target_link_libraries(dtmpc_ocp

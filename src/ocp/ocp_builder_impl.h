@@ -11,6 +11,7 @@
 
 #include "dtmpc/ocp/nlp.h"
 #include "dtmpc/ocp/ocp_problem.h"
+#include "dtmpc/ocp/term_blocks.h"
 #include "dtmpc/ocp/terms.h"
 #include "dtmpc/ocp/weighted_cost.h"
 #include "dtmpc/uncertainty/projection.h"

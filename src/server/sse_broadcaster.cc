@@ -1,6 +1,7 @@
 #include "dtmpc/server/sse_broadcaster.h"
 
 #include <algorithm>
+#include <cmath>
 
 namespace dtmpc::server {
 
@@ -190,7 +191,9 @@ BroadcasterStats SseBroadcaster::stats() const {
   auto summarize = [](std::vector<float>& x, double* median, double* p95, double* max) {
     if (x.empty()) return;
     std::sort(x.begin(), x.end());
-    auto at = [&](double f) { return x[static_cast<std::size_t>(f * (x.size() - 1) + 0.5)]; };
+    auto at = [&](double f) {
+      return x[static_cast<std::size_t>(std::lround(f * (x.size() - 1)))];
+    };
     *median = at(0.5);
     *p95 = at(0.95);
     *max = x.back();

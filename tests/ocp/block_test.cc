@@ -40,6 +40,7 @@
 
 #include <gtest/gtest.h>
 
+#include "dtmpc/ocp/term_blocks.h"
 #include "dtmpc/ocp/terms.h"
 #include "dtmpc/safety/collision_ellipse.h"
 #include "dtmpc/vehicle/models.h"

@@ -122,112 +122,22 @@ class FunctorBlock final : public Block {
 
   // [[gnu::flatten]]: inline every Jet operation into these loops; GCC's
   // unit-growth limits otherwise leave them as calls in large translation units
-  // (measured 5-7x slower).
-  [[gnu::flatten]] void value(const double* z, double* out) const override { f_(z, out); }
+  // (measured 5-7x slower). Defined below the class, out of line: a functor
+  // whose block is instantiated once in a library (`extern template`, as
+  // ocp/term_blocks.h does for the OCP's terms) is compiled there only.
+  [[gnu::flatten]] void value(const double* z, double* out) const override;
 
   // The columns of the locals outside kNonlinear are constant (the functor
   // is affine in them with constant coefficients): the first call takes the
   // full Jet<K> and keeps them; later calls differentiate only the KNL
   // nonlinear locals (Jet<KNL>: 13 -> 4 directions for the kinematic
   // dynamics) and copy the constant columns.
-  [[gnu::flatten]] void jacobian(const double* z, double* out, double* jac) const override {
-    if constexpr (KNL > 0 && KNL < K) {
-      if (have_constant_columns_) {
-        using J = ceres::Jet<double, KNL>;
-        J zj[K];
-        for (int i = 0; i < K; ++i) zj[i] = J(z[i]);
-        for (int a = 0; a < KNL; ++a) zj[F::kNonlinear[a]].v[a] = 1.0;
-        J oj[R];
-        f_(zj, oj);
-        std::copy(constant_jacobian_.begin(), constant_jacobian_.end(), jac);
-        for (int r = 0; r < R; ++r) {
-          out[r] = oj[r].a;
-          for (int a = 0; a < KNL; ++a) jac[r * K + F::kNonlinear[a]] = oj[r].v[a];
-        }
-        return;
-      }
-    }
-    using J = ceres::Jet<double, K>;
-    J zj[K];
-    for (int i = 0; i < K; ++i) zj[i] = J(z[i], i);
-    J oj[R];
-    f_(zj, oj);
-    for (int r = 0; r < R; ++r) {
-      out[r] = oj[r].a;
-      for (int c = 0; c < K; ++c) jac[r * K + c] = oj[r].v[c];
-    }
-    if constexpr (KNL > 0 && KNL < K) {
-      // Only the constant columns are read from the cache; the nonlinear ones
-      // are overwritten on every later call.
-      std::copy(jac, jac + R * K, constant_jacobian_.begin());
-      have_constant_columns_ = true;
-    }
-  }
+  [[gnu::flatten]] void jacobian(const double* z, double* out, double* jac) const override;
 
   [[gnu::flatten]] void evaluate(const double* z, const double* w, double* out, double* jac,
-                                 double* hess) const override {
-    if constexpr (KNL == 0) {
-      jacobian(z, out, jac);
-      (void)w;
-      (void)hess;
-    } else {
-      if constexpr (KNL < K) {
-        if (!have_constant_columns_) {
-          jacobian(z, out, jac);  // fills the cache of the constant columns
-        }
-        std::copy(constant_jacobian_.begin(), constant_jacobian_.end(), jac);
-      }
-      using J1 = ceres::Jet<double, KNL>;
-      using J2 = ceres::Jet<J1, KNL>;
-      J2 zz[K];
-      for (int i = 0; i < K; ++i) zz[i] = J2(J1(z[i]));
-      for (int a = 0; a < KNL; ++a) {
-        J2& v = zz[F::kNonlinear[a]];
-        v.a.v[a] = 1.0;
-        v.v[a] = J1(1.0);
-      }
-      J2 oo[R];
-      f_(zz, oo);
-      for (int r = 0; r < R; ++r) {
-        out[r] = oo[r].a.a;
-        for (int a = 0; a < KNL; ++a) jac[r * K + F::kNonlinear[a]] = oo[r].a.v[a];
-      }
-      for (int a = 0; a < KNL; ++a) {
-        for (int b = 0; b < KNL; ++b) {
-          double h = 0.0;
-          for (int r = 0; r < R; ++r) h += w[r] * oo[r].v[a].v[b];
-          hess[a * KNL + b] = h;
-        }
-      }
-    }
-  }
+                                 double* hess) const override;
 
-  [[gnu::flatten]] void hessian(const double* z, const double* w, double* hess) const override {
-    if constexpr (KNL > 0) {
-      using J1 = ceres::Jet<double, KNL>;
-      using J2 = ceres::Jet<J1, KNL>;
-      J2 zz[K];
-      for (int i = 0; i < K; ++i) zz[i] = J2(J1(z[i]));
-      for (int a = 0; a < KNL; ++a) {
-        J2& v = zz[F::kNonlinear[a]];
-        v.a.v[a] = 1.0;    // inner direction
-        v.v[a] = J1(1.0);  // outer direction
-      }
-      J2 oo[R];
-      f_(zz, oo);
-      for (int a = 0; a < KNL; ++a) {
-        for (int b = 0; b < KNL; ++b) {
-          double h = 0.0;
-          for (int r = 0; r < R; ++r) h += w[r] * oo[r].v[a].v[b];
-          hess[a * KNL + b] = h;
-        }
-      }
-    } else {
-      (void)z;
-      (void)w;
-      (void)hess;
-    }
-  }
+  [[gnu::flatten]] void hessian(const double* z, const double* w, double* hess) const override;
 
  private:
   static std::optional<LocalCauchyBranch> cauchy_branch_of(const F& f) {
@@ -247,6 +157,113 @@ class FunctorBlock final : public Block {
   mutable std::array<double, R * K> constant_jacobian_{};
   mutable bool have_constant_columns_ = false;
 };
+
+template <class F>
+void FunctorBlock<F>::value(const double* z, double* out) const {
+  f_(z, out);
+}
+
+template <class F>
+void FunctorBlock<F>::jacobian(const double* z, double* out, double* jac) const {
+  if constexpr (KNL > 0 && KNL < K) {
+    if (have_constant_columns_) {
+      using J = ceres::Jet<double, KNL>;
+      J zj[K];
+      for (int i = 0; i < K; ++i) zj[i] = J(z[i]);
+      for (int a = 0; a < KNL; ++a) zj[F::kNonlinear[a]].v[a] = 1.0;
+      J oj[R];
+      f_(zj, oj);
+      std::copy(constant_jacobian_.begin(), constant_jacobian_.end(), jac);
+      for (int r = 0; r < R; ++r) {
+        out[r] = oj[r].a;
+        for (int a = 0; a < KNL; ++a) jac[r * K + F::kNonlinear[a]] = oj[r].v[a];
+      }
+      return;
+    }
+  }
+  using J = ceres::Jet<double, K>;
+  J zj[K];
+  for (int i = 0; i < K; ++i) zj[i] = J(z[i], i);
+  J oj[R];
+  f_(zj, oj);
+  for (int r = 0; r < R; ++r) {
+    out[r] = oj[r].a;
+    for (int c = 0; c < K; ++c) jac[r * K + c] = oj[r].v[c];
+  }
+  if constexpr (KNL > 0 && KNL < K) {
+    // Only the constant columns are read from the cache; the nonlinear ones
+    // are overwritten on every later call.
+    std::copy(jac, jac + R * K, constant_jacobian_.begin());
+    have_constant_columns_ = true;
+  }
+}
+
+template <class F>
+void FunctorBlock<F>::evaluate(const double* z, const double* w, double* out, double* jac,
+                               double* hess) const {
+  if constexpr (KNL == 0) {
+    jacobian(z, out, jac);
+    (void)w;
+    (void)hess;
+  } else {
+    if constexpr (KNL < K) {
+      if (!have_constant_columns_) {
+        jacobian(z, out, jac);  // fills the cache of the constant columns
+      }
+      std::copy(constant_jacobian_.begin(), constant_jacobian_.end(), jac);
+    }
+    using J1 = ceres::Jet<double, KNL>;
+    using J2 = ceres::Jet<J1, KNL>;
+    J2 zz[K];
+    for (int i = 0; i < K; ++i) zz[i] = J2(J1(z[i]));
+    for (int a = 0; a < KNL; ++a) {
+      J2& v = zz[F::kNonlinear[a]];
+      v.a.v[a] = 1.0;
+      v.v[a] = J1(1.0);
+    }
+    J2 oo[R];
+    f_(zz, oo);
+    for (int r = 0; r < R; ++r) {
+      out[r] = oo[r].a.a;
+      for (int a = 0; a < KNL; ++a) jac[r * K + F::kNonlinear[a]] = oo[r].a.v[a];
+    }
+    for (int a = 0; a < KNL; ++a) {
+      for (int b = 0; b < KNL; ++b) {
+        double h = 0.0;
+        for (int r = 0; r < R; ++r) h += w[r] * oo[r].v[a].v[b];
+        hess[a * KNL + b] = h;
+      }
+    }
+  }
+}
+
+template <class F>
+void FunctorBlock<F>::hessian(const double* z, const double* w, double* hess) const {
+  if constexpr (KNL > 0) {
+    using J1 = ceres::Jet<double, KNL>;
+    using J2 = ceres::Jet<J1, KNL>;
+    J2 zz[K];
+    for (int i = 0; i < K; ++i) zz[i] = J2(J1(z[i]));
+    for (int a = 0; a < KNL; ++a) {
+      J2& v = zz[F::kNonlinear[a]];
+      v.a.v[a] = 1.0;    // inner direction
+      v.v[a] = J1(1.0);  // outer direction
+    }
+    J2 oo[R];
+    f_(zz, oo);
+    for (int a = 0; a < KNL; ++a) {
+      for (int b = 0; b < KNL; ++b) {
+        double h = 0.0;
+        for (int r = 0; r < R; ++r) h += w[r] * oo[r].v[a].v[b];
+        hess[a * KNL + b] = h;
+      }
+    }
+  } else {
+    (void)z;
+    (void)w;
+    (void)hess;
+  }
+}
 
 template <class F>
 std::unique_ptr<Block> make_block(F f) {

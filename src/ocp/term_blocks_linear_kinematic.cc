@@ -1,0 +1,9 @@
+// The term blocks of Mpcc<LinearKinematicBicycle> (ocp/term_blocks.h), instantiated once.
+
+#include "dtmpc/ocp/term_blocks.h"
+
+namespace dtmpc {
+
+DTMPC_MODEL_TERM_BLOCKS(, Mpcc<LinearKinematicBicycle>)
+
+}  // namespace dtmpc
