@@ -180,16 +180,9 @@ class SimTransport {
 /// The log entry of a replan without a usable plan: not accepted, with the reason.
 PlannerStep fallback_step(const LoopSimulation::Request& r, const RunConfig& config,
                           const std::string& why) {
-  PlannerStep step;
-  step.time_s = r.time_s;
-  step.solved = false;
-  step.note = why;
+  PlannerStep step = no_plan_step(config, r.time_s, why);
   step.x0 = r.x0;
   step.pinned = r.pinned;
-  step.plan.layout = HorizonLayout{config.ocp.num_steps, config.ocp.pinned_steps, 0};
-  step.plan.sample_time_s = config.ocp.sample_time_s;
-  step.summary.solver = config.loop.solver;
-  step.summary.message = why;
   return step;
 }
 

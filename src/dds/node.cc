@@ -431,11 +431,7 @@ void PlannerNode::Impl::plan() {
       for (int i = 0; i < scenario->config.ocp.pinned_steps && !mirror->empty(); ++i) mirror->pop();
     }
   } catch (const std::exception& e) {
-    step = PlannerStep();
-    step.time_s = t;
-    step.solved = false;
-    step.note = std::string("planner error: ") + e.what();
-    step.summary.message = step.note;
+    step = no_plan_step(scenario->config, t, std::string("planner error: ") + e.what());
     if (opt.verbose) log << "dtmpc node: " << step.note << "\n";
   }
   ++stats.replans;
@@ -449,7 +445,7 @@ void PlannerNode::Impl::plan() {
 void PlannerNode::Impl::command_z_plan(const std::string& reason) {
   // The vehicle falls back on what the last committed plan committed, then its Z-plan: say so with
   // a plan that is not accepted, carrying the last plan (its Z-plan in particular).
-  PlannerStep step = last_step ? *last_step : PlannerStep();
+  PlannerStep step = last_step ? *last_step : no_plan_step(scenario->config, 0.0, "");
   step.time_s = ego ? ego->time_s : 0.0;
   step.solved = false;
   step.continued = false;

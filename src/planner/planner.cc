@@ -183,11 +183,13 @@ PlannerStep Planner::replan_unclocked(double time_s, const std::vector<double>& 
   if (static_cast<int>(x0.size()) != nx_ ||
       static_cast<int>(pinned.size()) != o.pinned_steps * kMpccInputDim || !all_finite(x0) ||
       !all_finite(pinned)) {
-    step.summary.status = SolveStatus::kInvalidProblem;
-    step.summary.solver = solver_->name();
-    step.summary.message = "measured state or pinned inputs are not finite or have the wrong size";
-    step.note = step.summary.message;
-    return step;
+    PlannerStep invalid = no_plan_step(
+        config_, time_s, "measured state or pinned inputs are not finite or have the wrong size");
+    invalid.x0 = x0;
+    invalid.pinned = pinned;
+    invalid.summary.status = SolveStatus::kInvalidProblem;
+    invalid.summary.solver = solver_->name();
+    return invalid;
   }
   clip_pinned_at_standstill(x0[StateIndex::kV], o.sample_time_s, &step.pinned);
   const std::vector<double>& pinned_ok = step.pinned;

@@ -42,7 +42,7 @@ add_test(NAME dds_ddsperf_pingpong
                  ${CMAKE_CURRENT_BINARY_DIR}/ddsperf)
 set_tests_properties(dds_ddsperf_pingpong PROPERTIES TIMEOUT 120 LABELS dds)
 
-# 130-133: fault_test.
+# 130-134: fault_test.
 dtmpc_dds_process_test(dds_fault_test fault_test.cc)
 
 # 112-113, 116: plan_feed_test (the dashboard's view of /dtmpc/plan).

@@ -93,6 +93,8 @@ struct PlanSeen {
   double t_s = 0.0;
   bool accepted = false;
   std::string note;
+  int pinned_steps = 0;        ///< k as the plan states it
+  int shared_until_index = 0;  ///< 2k as the plan states it
 };
 
 /// Reads what the node publishes.
@@ -111,7 +113,8 @@ class Monitor {
     testing::wait_for(
         [&] {
           plans_.take_all([&](const msg::Plan& m, const dds_sample_info_t&) {
-            if (!found && std::abs(m.t_s - t) < 1e-6) found = PlanSeen{m.t_s, m.accepted, m.note};
+            if (!found && std::abs(m.t_s - t) < 1e-6)
+              found = PlanSeen{m.t_s, m.accepted, m.note, m.pinned_steps, m.shared_until_index};
           });
           return found.has_value();
         },
@@ -250,6 +253,33 @@ TEST(NodeFaults, StaleObjectsCommandTheZPlan) {
   const auto fresh = monitor.plan(1.6);
   ASSERT_TRUE(fresh) << node.output();
   EXPECT_TRUE(fresh->accepted) << fresh->note;
+  EXPECT_EQ(node.stop(), 0);
+}
+
+TEST(NodeFaults, BeforeTheFirstPlanAStaleCommandStatesTheConfiguredHorizon) {
+  // A node (re)started while a vehicle already streams ego states: until the other inputs come it
+  // commands the Z-plan with a plan that is not accepted, yet states the configured k and 2k, so
+  // a simulator decoding it (dds/adapter.h) reads a refusal, not a malformed plan.
+  const int domain = 134;
+  auto node_process = start_node(domain, "first_stale", "1.0");
+  testing::ChildProcess& node = *node_process;
+  const Scenario scenario = load_scenario("phantom_cleared");
+  const Perception p = first_perception(scenario);
+  Monitor monitor(domain);
+  Vehicle vehicle(domain);
+  ASSERT_TRUE(testing::wait_for([&] { return vehicle.matched() && monitor.matched(); },
+                                std::chrono::seconds(30)));
+  std::optional<PlanSeen> stale;
+  for (int attempt = 0; attempt < 10 && !stale; ++attempt) {
+    vehicle.ego(0.0, p);
+    stale = monitor.plan(0.0, std::chrono::seconds(5));
+  }
+  ASSERT_TRUE(stale) << node.output();
+  EXPECT_FALSE(stale->accepted);
+  EXPECT_EQ(stale->note, "stale inputs: no object list received yet");
+  const int k = scenario.config.ocp.pinned_steps;
+  EXPECT_EQ(stale->pinned_steps, k);
+  EXPECT_EQ(stale->shared_until_index, 2 * k);
   EXPECT_EQ(node.stop(), 0);
 }
 

@@ -72,6 +72,21 @@ struct PlannerStep {
   bool deadline_missed = false;
 };
 
+/// A step without a plan at `time_s` (the solve did not run, or its inputs were unusable), saying
+/// `why`: not accepted, with the configured horizon layout (N, k, no branches) and sample time,
+/// so that everything that serializes a step (run log, DDS Plan) states the real k and 2k.
+inline PlannerStep no_plan_step(const RunConfig& config, double time_s, const std::string& why) {
+  PlannerStep step;
+  step.time_s = time_s;
+  step.solved = false;
+  step.note = why;
+  step.plan.layout = HorizonLayout{config.ocp.num_steps, config.ocp.pinned_steps, 0};
+  step.plan.sample_time_s = config.ocp.sample_time_s;
+  step.summary.solver = config.loop.solver;
+  step.summary.message = why;
+  return step;
+}
+
 /// What a planner carries from one replan to the next (its receding-horizon memory): the last
 /// accepted plan, the warm start of the next solve with its multipliers and age, whether a solve
 /// has been attempted (the first one's budget), the intersections it has learnt of and its object
