@@ -253,7 +253,7 @@ TEST(NodeFaults, BeforeTheFirstPlanAStaleCommandStatesTheConfiguredHorizon) {
   auto node_process = start_node(domain, "first_stale", "1.0");
   testing::ChildProcess& node = *node_process;
   const Scenario scenario = load_scenario("phantom_cleared");
-  const Perception p = first_perception(scenario);
+  const Perception p = testing::first_perception(scenario);
   Monitor monitor(domain);
   Vehicle vehicle(domain);
   ASSERT_TRUE(testing::wait_for([&] { return vehicle.matched() && monitor.matched(); },
