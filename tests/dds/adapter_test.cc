@@ -16,6 +16,8 @@
 #include "dtmpc/sim/sensor.h"
 #include "dtmpc/sim/world.h"
 
+#include "dds/dds_test_util.h"
+
 namespace dtmpc::dds {
 namespace {
 
@@ -171,16 +173,7 @@ TEST(PlanAdapter, RejectsAPlanOfAnotherLayoutOrWithNonFiniteInputs) {
 /// Perception of s_shape_two_groups at t = 0 (several objects), and its scenario.
 struct Sensed {
   Scenario scenario = load_scenario("s_shape_two_groups");
-  Perception perception;
-  Sensed() {
-    World world(scenario);
-    Sensor sensor(scenario, scenario.config.sensor);
-    EgoTruth ego;
-    const Route& route = *scenario.route(scenario.ego.route).route;
-    const Eigen::Vector2d p = route.frenet_to_cartesian(scenario.ego.s_m, 0.0);
-    ego.state = {p.x(), p.y(), route.heading(scenario.ego.s_m), scenario.ego.speed_mps};
-    perception = sensor.sense(world, ego, scenario.ego.s_m);
-  }
+  Perception perception = testing::first_perception(scenario);
 };
 
 TEST(InputAdapter, PerceptionRoundTripsExactly) {
