@@ -12,7 +12,7 @@
 namespace dtmpc {
 namespace {
 
-using json = nlohmann::json;
+using nlohmann::json;
 
 int integer_member(const json& j, const char* key, const std::string& at, const std::string& label,
                    int min) {

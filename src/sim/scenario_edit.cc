@@ -8,7 +8,7 @@
 namespace dtmpc {
 namespace {
 
-using json = nlohmann::json;
+using nlohmann::json;
 
 /// "key before -> after" of every leaf that differs between two flattened configuration
 /// documents (config_to_json(...).flatten()) under one of `prefixes`, dotted
