@@ -306,9 +306,9 @@ class IpoptSolver final : public Solver {
     Ipopt::SmartPtr<Ipopt::SolveStatistics> stats = app->Statistics();
     summary.iterations = Ipopt::IsValid(stats) ? stats->IterationCount() : tnlp->iterations;
     if (Ipopt::IsValid(stats)) {
-      Ipopt::Number dual_inf, constr_viol, compl_, kkt;
+      Ipopt::Number dual_inf, constr_viol, complementarity, kkt;
       Ipopt::Number s_dual_inf, s_constr_viol, s_compl, s_kkt;
-      stats->Infeasibilities(dual_inf, constr_viol, compl_, kkt);
+      stats->Infeasibilities(dual_inf, constr_viol, complementarity, kkt);
       stats->ScaledInfeasibilities(s_dual_inf, s_constr_viol, s_compl, s_kkt);
       summary.max_constraint_violation = constr_viol;
     } else {
