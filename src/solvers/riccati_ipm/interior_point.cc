@@ -58,8 +58,9 @@ struct InteriorPoint<NU, NX>::Impl {
       : problem(problem),
         o(options),
         tree(problem.tree()),
-        qp(tree),
-        riccati(qp),
+        qp_a(tree),
+        qp_b(tree),
+        riccati(qp_a),
         nv(tree.num_vars()),
         na(problem.num_attached()),
         n(nv + na),
@@ -110,7 +111,12 @@ struct InteriorPoint<NU, NX>::Impl {
   TreeProblem<NU, NX>& problem;
   IpmOptions o;
   const OcpTree& tree;
-  TreeQp<NU, NX> qp;
+  // Two KKT blocks: qp holds the current iterate's, qp_next the first
+  // trial point's when the line search evaluates its derivatives in the
+  // same pass as its values (swapped when that trial is accepted).
+  TreeQp<NU, NX> qp_a, qp_b;
+  TreeQp<NU, NX>* qp = &qp_a;
+  TreeQp<NU, NX>* qp_next = &qp_b;
   TreeRiccati<NU, NX> riccati;
   const int nv, na, n, nd, nr;
 
@@ -131,6 +137,9 @@ struct InteriorPoint<NU, NX>::Impl {
   // Trial multipliers and derivatives (soft restoration).
   std::vector<double> y_dyn_t, y_rows_t, zl_t, zu_t, vl_t, vu_t, grad_t, lag_t;
   bool derivatives_at_trial = false;
+  // The accepted trial point's derivatives are in qp_next and grad_t
+  // (eval_trial_with_derivatives).
+  bool trial_derivatives = false;
   // Newton system pieces.
   std::vector<double> lag_x, r_x, r_s, r_row, r_dyn, sigma_x, sigma_s, diag, row_d;
   KktVector rhs, sol, resid, corr, prod;
@@ -185,13 +194,38 @@ struct InteriorPoint<NU, NX>::Impl {
     return true;
   }
 
+  /// The first trial point of a line search, evaluated with its
+  /// derivatives in one pass (OcpTreeView: one nested-Jet pass gives the
+  /// values too) at the multipliers y + alpha dy it gets when accepted, into
+  /// qp_next and grad_t: the full step is usually accepted, and then the
+  /// next iteration needs no evaluation of its own (trial_derivatives).
+  /// When the derivatives are not finite the values are taken alone, as
+  /// eval_trial() does, so that the acceptance test is the same.
+  bool eval_trial_with_derivatives(double alpha) {
+    for (int j = 0; j < nd; ++j) y_dyn_t[j] = y_dyn[j] + alpha * dy_dyn[j];
+    for (int r = 0; r < nr; ++r) y_rows_t[r] = y_rows[r] + alpha * dy_rows[r];
+    const auto t0 = Clock::now();
+    qp_next->set_zero();
+    double fu = 0.0;
+    const bool ok = problem.eval_all(x_t.data(), sf, y_dyn_t.data(), y_rows_t.data(), &fu,
+                                     grad_t.data(), c_dyn_t.data(), g_t.data(), qp_next);
+    res.derivative_time_s += seconds_since(t0);
+    ++res.derivative_evaluations;
+    if (!ok || !std::isfinite(fu)) return eval_trial();
+    trial_derivatives = true;
+    f_t = sf * fu;
+    for (double& g : grad_t) g *= sf;
+    rows_with_attached(x_t.data(), g_t.data(), d_t.data());
+    return true;
+  }
+
   /// Values and derivatives at x with the current y (scaled objective).
   bool eval_current(double obj_factor) {
     const auto t0 = Clock::now();
-    qp.set_zero();
+    qp->set_zero();
     double fu = 0.0;
     const bool ok = problem.eval_all(x.data(), obj_factor, y_dyn.data(), y_rows.data(), &fu,
-                                     grad.data(), c_dyn.data(), g_rows.data(), &qp);
+                                     grad.data(), c_dyn.data(), g_rows.data(), qp);
     res.derivative_time_s += seconds_since(t0);
     ++res.derivative_evaluations;
     if (!ok || !std::isfinite(fu)) return false;
@@ -218,7 +252,7 @@ struct InteriorPoint<NU, NX>::Impl {
     // Row norms: dynamics [-A, -B, I], general rows from the entries and attached signs.
     for (int nn = 0; nn < tree.num_nodes(); ++nn) {
       const OcpTree::Node& node = tree.node(nn);
-      const auto& b = qp.block(nn);
+      const auto& b = qp->block(nn);
       for (int i = 0; i < node.nx; ++i) {
         double m = 1.0;
         if (node.nu > 0) m = std::max(m, b.B.row(i).cwiseAbs().maxCoeff());
@@ -226,7 +260,7 @@ struct InteriorPoint<NU, NX>::Impl {
         s_dyn[node.first_dyn + i] = factor(m);
       }
     }
-    const double* entries = qp.entries();
+    const double* entries = qp->entries();
     for (int r = 0; r < nr; ++r) {
       const OcpTree::Row& row = tree.row(r);
       double m = 0.0;
@@ -276,6 +310,36 @@ struct InteriorPoint<NU, NX>::Impl {
     return v;
   }
 
+  /// A warm start of the attached variables (the exact-penalty slacks) on
+  /// the central path. The previous replan's slack at its bound 0 is pushed
+  /// only warm_bound_push inside, and lifting its multiplier to mu / distance
+  /// (below) would make it ~mu / 1e-6 = 1e3, far above its stationarity
+  /// value z_a = rho~ + sign_a y_row (the scaled penalty weight rho~ plus the
+  /// row's term; an inactive row: z_a = rho~), a dual infeasibility of
+  /// ~1e3 at the first iterate that costs an iteration. Instead the slack
+  /// moves to the central-path distance mu / z_a from its bound and its
+  /// multiplier starts at z_a. A slack is linear in f and in its one row and
+  /// appears nowhere else, so f, its row's value and nothing else change
+  /// (no re-evaluation); a move larger than warm_center_max_push leaves the
+  /// slack to the lift below.
+  void center_attached() {
+    bool moved = false;
+    for (int a = 0; a < na; ++a) {
+      const int i = nv + a;
+      if (!xk[i].lower || xk[i].upper) continue;
+      const double z_stat = grad[i] + att_sign[a] * y_rows[att_row[a]];
+      if (!(z_stat > o.warm_mult_bound_push)) continue;
+      const double target = mu / z_stat;
+      const double dist = x[i] - xl[i];
+      if (dist >= target || target > o.warm_center_max_push) continue;
+      f += grad[i] * (xl[i] + target - x[i]);
+      x[i] = xl[i] + target;
+      zl[i] = z_stat / sf;  // unscaled, as the warm multipliers are until below
+      moved = true;
+    }
+    if (moved) rows_with_attached(x.data(), g_rows.data(), d.data());
+  }
+
   bool initialize() {
     setup_bounds();
     problem.initial_point(x.data());
@@ -295,7 +359,7 @@ struct InteriorPoint<NU, NX>::Impl {
     f *= sf;
     for (double& g : grad) g *= sf;
     for (int nn = 0; nn < tree.num_nodes(); ++nn) {
-      auto& b = qp.block(nn);
+      auto& b = qp->block(nn);
       b.H_cc *= sf;
       b.H_cp *= sf;
       b.H_pp *= sf;
@@ -304,6 +368,7 @@ struct InteriorPoint<NU, NX>::Impl {
     for (int r = 0; r < nr; ++r) y_rows[r] = is_free[r] ? 0.0 : sf * y_rows[r];
     mu = o.mu_init;
     tau = std::max(o.tau_min, 1.0 - mu);
+    if (warm) center_attached();
     for (int r = 0; r < nr; ++r) {
       s[r] = is_eq[r] ? 0.0
                       : push_inside(d[r], gl[r], gu[r], sk[r].lower, sk[r].upper, o.bound_push,
@@ -341,7 +406,7 @@ struct InteriorPoint<NU, NX>::Impl {
   /// lag_x = grad f~ + J^T y - z_l + z_u (over x).
   void compute_lagrangian_gradient() {
     for (int i = 0; i < n; ++i) lag_x[i] = grad[i] - zl[i] + zu[i];
-    qp.add_jacobian_transpose(y_dyn.data(), y_rows.data(), lag_x.data());
+    qp->add_jacobian_transpose(y_dyn.data(), y_rows.data(), lag_x.data());
     for (int a = 0; a < na; ++a) lag_x[nv + a] += att_sign[a] * y_rows[att_row[a]];
   }
 
@@ -536,7 +601,7 @@ struct InteriorPoint<NU, NX>::Impl {
     const double nrm_rhs = rhs.max_abs();
     double ratio = 0.0;
     for (int step = 0;; ++step) {
-      qp.multiply(diag.data(), row_d.data(), sol, &prod);
+      qp->multiply(diag.data(), row_d.data(), sol, &prod);
       resid.w = rhs.w - prod.w;
       resid.dyn = rhs.dyn - prod.dyn;
       resid.rows = rhs.rows - prod.rows;
@@ -605,6 +670,7 @@ struct InteriorPoint<NU, NX>::Impl {
     for (int attempt = 0; attempt < 200; ++attempt) {
       set_shifts();
       const auto t0 = Clock::now();
+      riccati.set_qp(*qp);
       const FactorStatus st = riccati.factorize(diag.data(), row_d.data());
       res.linear_solver_time_s += seconds_since(t0);
       ++res.factorizations;
@@ -832,17 +898,17 @@ struct InteriorPoint<NU, NX>::Impl {
       vu_t[r] = vu[r] + alpha * dvu[r];
     }
     const auto t0 = Clock::now();
-    qp.set_zero();
+    qp->set_zero();
     double fu = 0.0;
     const bool ok = problem.eval_all(x_t.data(), sf, y_dyn_t.data(), y_rows_t.data(), &fu,
-                                     grad_t.data(), c_dyn_t.data(), g_t.data(), &qp);
+                                     grad_t.data(), c_dyn_t.data(), g_t.data(), qp);
     res.derivative_time_s += seconds_since(t0);
     ++res.derivative_evaluations;
     if (!ok) return false;
     for (double& g : grad_t) g *= sf;
     derivatives_at_trial = true;
     for (int i = 0; i < n; ++i) lag_t[i] = grad_t[i] - zl_t[i] + zu_t[i];
-    qp.add_jacobian_transpose(y_dyn_t.data(), y_rows_t.data(), lag_t.data());
+    qp->add_jacobian_transpose(y_dyn_t.data(), y_rows_t.data(), lag_t.data());
     for (int a = 0; a < na; ++a) lag_t[nv + a] += att_sign[a] * y_rows_t[att_row[a]];
     const double trial = pd_error(x_t, s_t, lag_t, y_rows_t, zl_t, zu_t, vl_t, vu_t, c_dyn_t, d_t);
     return trial <= o.soft_resto_factor * current;
@@ -904,6 +970,7 @@ struct InteriorPoint<NU, NX>::Impl {
   /// point is in x_t, s_t (evaluated) and the step sizes are returned.
   StepOutcome line_search(double* alpha_primal, double* alpha_dual) {
     derivatives_at_trial = false;
+    trial_derivatives = false;
     ls_trials = 0;
     ls_char = ' ';
     ref_theta = theta_of(c_dyn, d, s);
@@ -946,9 +1013,10 @@ struct InteriorPoint<NU, NX>::Impl {
       ls_trials = trial + 1;
       alpha_test = alpha;
       set_trial(alpha, dx.data(), ds.data());
-      const bool finite = eval_trial();
+      const bool finite = trial == 0 ? eval_trial_with_derivatives(alpha) : eval_trial();
       if (finite) accept = check_trial(alpha_test);
       if (accept) break;
+      trial_derivatives = false;
       if (finite && trial == 0 && ref_theta <= trial_theta) {
         double a = alpha;
         if (try_soc(alpha_test, &a)) {
@@ -1130,6 +1198,13 @@ struct InteriorPoint<NU, NX>::Impl {
         // The soft restoration step evaluated them at this point already.
         std::swap(grad, grad_t);
         derivatives_at_trial = false;
+        continue;
+      }
+      if (trial_derivatives) {
+        // The line search's first trial, accepted: evaluated with them.
+        std::swap(grad, grad_t);
+        std::swap(qp, qp_next);
+        trial_derivatives = false;
         continue;
       }
       if (!eval_current(sf)) {

@@ -338,9 +338,11 @@ OcpTreeView<NU, NX>::OcpTreeView(MultipleShootingNlp& nlp) : nlp_(&nlp), problem
             h = {2, pa, pc};
           }  // pa < nwp <= pc: the transpose of an H_cp entry, not stored
         }
-        hess_.push_back(h);
+        h.q = a * e.KNL + c;
+        if (h.which >= 0) hess_.push_back(h);
       }
     }
+    e.num_hess = static_cast<int>(hess_.size()) - e.hess;
     e.jac = static_cast<int>(jac_.size());
     if (e.kind == Kind::kDynamics) {
       const int row0 = e.first_out;
@@ -354,7 +356,8 @@ OcpTreeView<NU, NX>::OcpTreeView(MultipleShootingNlp& nlp) : nlp_(&nlp), problem
           JacTarget jt;
           const int q = lpos[j];
           if (j < e.K - nx && q >= 0) jt = q >= nwp ? JacTarget{0, q - nwp} : JacTarget{1, q};
-          jac_.push_back(jt);
+          jt.q = r * e.K + j;
+          if (jt.which >= 0) jac_.push_back(jt);
         }
       }
     } else if (e.kind == Kind::kRow) {
@@ -372,10 +375,12 @@ OcpTreeView<NU, NX>::OcpTreeView(MultipleShootingNlp& nlp) : nlp_(&nlp), problem
               if (tree_.entry_position(en) == q) jt = {2, en};
             }
           }
-          jac_.push_back(jt);
+          jt.q = r * e.K + j;
+          if (jt.which >= 0) jac_.push_back(jt);
         }
       }
     }
+    e.num_jac = static_cast<int>(jac_.size()) - e.jac;
     terms_.push_back(e);
   }
   for (int r = 0; r < nlp.num_constraints(); ++r) {
@@ -395,8 +400,10 @@ OcpTreeView<NU, NX>::OcpTreeView(MultipleShootingNlp& nlp) : nlp_(&nlp), problem
   nlp_gl_.assign(nlp.num_constraints(), 0.0);
   nlp_gu_.assign(nlp.num_constraints(), 0.0);
   nlp_lambda_.assign(nlp.num_constraints(), 0.0);
-  hess_ptr_.assign(hess_.size(), &sink_);  // bound to a TreeQp by its first eval_all()
-  jac_ptr_.assign(jac_.size(), &sink_);
+  for (Binding& b : bindings_) {  // bound to a TreeQp by its first eval_all()
+    b.hess.assign(hess_.size(), &sink_);
+    b.jac.assign(jac_.size(), &sink_);
+  }
   // The structure, for rebind().
   fp_shape_ = {p.nu,
                p.nx,
@@ -565,13 +572,17 @@ template <int NU, int NX>
 template <bool kDerivatives>
 bool OcpTreeView<NU, NX>::evaluate(const double* x, double obj_factor, const double* y_dyn,
                                    const double* y_rows, double* f, double* grad, double* dyn,
-                                   double* rows) {
+                                   double* rows, const Binding* binding) {
   set_point(x);
   const int nv = tree_.num_vars();
   const int na = num_attached();
   double z[kMaxBlockVars], out[kMaxBlockOutputs], jac[kMaxBlockOutputs * kMaxBlockVars];
   double hess[kMaxBlockVars * kMaxBlockVars], w[kMaxBlockOutputs];
   double sum = 0.0;
+  // The sum of every Hessian and Jacobian number written: not finite exactly
+  // when one of them is not (or, harmlessly, when they overflow), so one test
+  // replaces a pass over every block.
+  [[maybe_unused]] double check = 0.0;
   if constexpr (kDerivatives) {
     std::fill(grad, grad + nv + na, 0.0);
   }
@@ -592,9 +603,15 @@ bool OcpTreeView<NU, NX>::evaluate(const double* x, double obj_factor, const dou
           break;
       }
       e.block->evaluate(z, w, out, jac, hess);
-      double* const* hp = hess_ptr_.data() + e.hess;
-      for (int q = 0; q < e.KNL * e.KNL; ++q) *hp[q] += hess[q];
-      double* const* jp = jac_ptr_.data() + e.jac;
+      double* const* hp = binding->hess.data() + e.hess;
+      const HessTarget* ht = hess_.data() + e.hess;
+      for (int k = 0; k < e.num_hess; ++k) {
+        const double v = hess[ht[k].q];
+        *hp[k] += v;
+        check += v;
+      }
+      double* const* jp = binding->jac.data() + e.jac;
+      const JacTarget* jt = jac_.data() + e.jac;
       switch (e.kind) {
         case Kind::kCost: {
           const int* lv = loc_var_.data() + e.loc;
@@ -604,10 +621,18 @@ bool OcpTreeView<NU, NX>::evaluate(const double* x, double obj_factor, const dou
           break;
         }
         case Kind::kDynamics:  // A = -dh/dw_parent, B = -dh/du
-          for (int q = 0; q < e.R * e.K; ++q) *jp[q] -= jac[q];
+          for (int k = 0; k < e.num_jac; ++k) {
+            const double v = jac[jt[k].q];
+            *jp[k] -= v;
+            check += v;
+          }
           break;
         case Kind::kRow:
-          for (int q = 0; q < e.R * e.K; ++q) *jp[q] += jac[q];
+          for (int k = 0; k < e.num_jac; ++k) {
+            const double v = jac[jt[k].q];
+            *jp[k] += v;
+            check += v;
+          }
           break;
       }
     }
@@ -636,6 +661,7 @@ bool OcpTreeView<NU, NX>::evaluate(const double* x, double obj_factor, const dou
     if (!std::isfinite(rows[r])) return false;
   }
   if constexpr (kDerivatives) {
+    if (!std::isfinite(check)) return false;
     for (int i = 0; i < nv + na; ++i) {
       if (!std::isfinite(grad[i])) return false;
     }
@@ -645,56 +671,48 @@ bool OcpTreeView<NU, NX>::evaluate(const double* x, double obj_factor, const dou
 
 template <int NU, int NX>
 bool OcpTreeView<NU, NX>::eval_values(const double* x, double* f, double* dyn, double* rows) {
-  return evaluate<false>(x, 1.0, nullptr, nullptr, f, nullptr, dyn, rows);
+  return evaluate<false>(x, 1.0, nullptr, nullptr, f, nullptr, dyn, rows, nullptr);
 }
 
 template <int NU, int NX>
-void OcpTreeView<NU, NX>::bind(TreeQp<NU, NX>* qp) {
+const typename OcpTreeView<NU, NX>::Binding& OcpTreeView<NU, NX>::binding_of(TreeQp<NU, NX>* qp) {
+  for (const Binding& b : bindings_) {
+    if (b.qp == qp->id()) return b;
+  }
+  Binding& bd = bindings_[next_binding_];
+  next_binding_ = 1 - next_binding_;
   for (const TermEval& e : terms_) {
     auto& blk = qp->block(e.node);
-    for (int q = 0; q < e.KNL * e.KNL; ++q) {
-      const HessTarget& h = hess_[e.hess + q];
+    for (int k = e.hess; k < e.hess + e.num_hess; ++k) {
+      const HessTarget& h = hess_[k];
       double* target = &sink_;
       if (h.which == 0) target = &blk.H_cc(h.i, h.j);
       if (h.which == 1) target = &blk.H_cp(h.i, h.j);
       if (h.which == 2) target = &blk.H_pp(h.i, h.j);
-      hess_ptr_[e.hess + q] = target;
+      bd.hess[k] = target;
     }
-    if (e.kind == Kind::kCost) continue;
-    for (int q = 0; q < e.R * e.K; ++q) {
-      const JacTarget& t = jac_[e.jac + q];
+    for (int k = e.jac; k < e.jac + e.num_jac; ++k) {
+      const JacTarget& t = jac_[k];
       double* target = &sink_;
       if (e.kind == Kind::kDynamics) {
-        const int r = q / e.K;
+        const int r = t.q / e.K;
         if (t.which == 0) target = &blk.B(r, t.i);
         if (t.which == 1) target = &blk.A(r, t.i);
       } else if (t.which == 2) {
         target = qp->entries() + t.i;
       }
-      jac_ptr_[e.jac + q] = target;
+      bd.jac[k] = target;
     }
   }
-  bound_qp_ = qp->id();
+  bd.qp = qp->id();
+  return bd;
 }
 
 template <int NU, int NX>
 bool OcpTreeView<NU, NX>::eval_all(const double* x, double obj_factor, const double* y_dyn,
                                    const double* y_rows, double* f, double* grad, double* dyn,
                                    double* rows, TreeQp<NU, NX>* qp) {
-  if (qp->id() != bound_qp_) bind(qp);
-  if (!evaluate<true>(x, obj_factor, y_dyn, y_rows, f, grad, dyn, rows)) return false;
-  for (int n = 0; n < tree_.num_nodes(); ++n) {
-    const auto& b = qp->block(n);
-    if (!b.H_cc.allFinite() || !b.H_cp.allFinite() || !b.H_pp.allFinite() || !b.A.allFinite() ||
-        !b.B.allFinite()) {
-      return false;
-    }
-  }
-  const double* entries = qp->entries();
-  for (int e = 0; e < tree_.num_entries(); ++e) {
-    if (!std::isfinite(entries[e])) return false;
-  }
-  return true;
+  return evaluate<true>(x, obj_factor, y_dyn, y_rows, f, grad, dyn, rows, &binding_of(qp));
 }
 
 template <int NU, int NX>

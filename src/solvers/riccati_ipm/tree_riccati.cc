@@ -2,6 +2,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <stdexcept>
 
 #include <Eigen/Eigenvalues>
 
@@ -62,7 +63,7 @@ void backward_substitute_transposed(const L& l, int n_rt, B& b) {
 }  // namespace
 
 template <int NU, int NX>
-TreeRiccati<NU, NX>::TreeRiccati(const Qp& qp) : qp_(qp), tree_(qp.tree()) {
+TreeRiccati<NU, NX>::TreeRiccati(const Qp& qp) : qp_(&qp), tree_(qp.tree()) {
   const int N = tree_.num_nodes();
   work_.resize(N);
   root_eq_of_.assign(N, -1);
@@ -114,9 +115,17 @@ TreeRiccati<NU, NX>::TreeRiccati(const Qp& qp) : qp_(qp), tree_(qp.tree()) {
 }
 
 template <int NU, int NX>
+void TreeRiccati<NU, NX>::set_qp(const Qp& qp) {
+  if (&qp.tree() != &tree_) throw std::invalid_argument("TreeRiccati::set_qp: another tree");
+  if (&qp == qp_) return;
+  qp_ = &qp;
+  factorized_ = false;
+}
+
+template <int NU, int NX>
 bool TreeRiccati<NU, NX>::condense(int n, const double* diag, const double* row_d) {
   const OcpTree::Node& node = tree_.node(n);
-  const typename Qp::Block& b = qp_.block(n);
+  const typename Qp::Block& b = qp_->block(n);
   Work& w = work_[n];
   const int nw = node.nu + node.nx;
   const int nwp = tree_.nw(node.parent);
@@ -127,7 +136,7 @@ bool TreeRiccati<NU, NX>::condense(int n, const double* diag, const double* row_
     w.Mcp = b.H_cp;
     w.Mpp = b.H_pp;
   }
-  const double* entries = qp_.entries();
+  const double* entries = qp_->entries();
   for (int r = node.first_row; r < node.first_row + node.num_rows; ++r) {
     const double d = row_d[r];
     if (d == 0.0) continue;  // a root's equality row (null space, below)
@@ -160,7 +169,7 @@ template <int NU, int NX>
 void TreeRiccati<NU, NX>::form_q(int n, typename Dims::MatUU* Quu, typename Dims::MatUW* Qup,
                                  typename Dims::MatWW* Qpp) {
   const OcpTree::Node& node = tree_.node(n);
-  const typename Qp::Block& b = qp_.block(n);
+  const typename Qp::Block& b = qp_->block(n);
   Work& w = work_[n];
   const int nu = node.nu, nx = node.nx;
   const auto Muu = w.Mcc.template topLeftCorner<NU, NU>(nu, nu);
@@ -204,7 +213,7 @@ template <int NU, int NX>
 bool TreeRiccati<NU, NX>::factor_root_equalities(RootEq& re, const double* row_d) {
   const int n = re.node;
   const OcpTree::Node& node = tree_.node(n);
-  const typename Qp::Block& b = qp_.block(n);
+  const typename Qp::Block& b = qp_->block(n);
   const int nu = node.nu;
   // The rows of this factorization that stay equalities (D_r = 0).
   re.rows.clear();
@@ -214,7 +223,7 @@ bool TreeRiccati<NU, NX>::factor_root_equalities(RootEq& re, const double* row_d
   const std::vector<int>& eq = re.rows;
   re.neq = static_cast<int>(eq.size());
   re.E.setZero(re.neq, nu);
-  const double* entries = qp_.entries();
+  const double* entries = qp_->entries();
   for (int i = 0; i < re.neq; ++i) {
     const OcpTree::Row& row = tree_.row(eq[i]);
     for (int e = row.first_entry; e < row.first_entry + row.num_entries; ++e) {
@@ -322,7 +331,7 @@ void TreeRiccati<NU, NX>::solve_root_equalities(RootEq& re, const typename Dims:
   const int n = re.node;
   const OcpTree::Node& node = tree_.node(n);
   const int nu = node.nu;
-  const double* entries = qp_.entries();
+  const double* entries = qp_->entries();
   re.e.setZero(re.neq);
   for (int i = 0; i < re.neq; ++i) {
     const int r = re.rows[i];
@@ -357,7 +366,7 @@ void TreeRiccati<NU, NX>::solve(const KktVector& rhs, KktVector* sol) {
   using VecW = typename Dims::VecW;
   using VecU = typename Dims::VecU;
   using VecX = typename Dims::VecX;
-  const double* entries = qp_.entries();
+  const double* entries = qp_->entries();
   const int N = tree_.num_nodes();
   for (Work& w : work_) w.p.setZero();
   VecW g, gp;
@@ -366,7 +375,7 @@ void TreeRiccati<NU, NX>::solve(const KktVector& rhs, KktVector* sol) {
   // Backward sweep: the vector parts of the cost-to-go.
   for (int n = N - 1; n >= 0; --n) {
     const OcpTree::Node& node = tree_.node(n);
-    const typename Qp::Block& b = qp_.block(n);
+    const typename Qp::Block& b = qp_->block(n);
     Work& w = work_[n];
     const int nu = node.nu, nx = node.nx, nw = nu + nx;
     const int nwp = tree_.nw(node.parent);
@@ -421,7 +430,7 @@ void TreeRiccati<NU, NX>::solve(const KktVector& rhs, KktVector* sol) {
   // Forward sweep: controls and states.
   for (int n = 0; n < N; ++n) {
     const OcpTree::Node& node = tree_.node(n);
-    const typename Qp::Block& b = qp_.block(n);
+    const typename Qp::Block& b = qp_->block(n);
     Work& w = work_[n];
     const int nu = node.nu, nx = node.nx;
     if constexpr (!Dims::kFixed) {
@@ -474,7 +483,7 @@ void TreeRiccati<NU, NX>::solve(const KktVector& rhs, KktVector* sol) {
   }
   for (int n = N - 1; n >= 0; --n) {
     const OcpTree::Node& node = tree_.node(n);
-    const typename Qp::Block& b = qp_.block(n);
+    const typename Qp::Block& b = qp_->block(n);
     Work& w = work_[n];
     const int nu = node.nu, nx = node.nx, nw = nu + nx;
     const int nwp = tree_.nw(node.parent);

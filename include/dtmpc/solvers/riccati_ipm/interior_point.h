@@ -81,6 +81,9 @@ struct IpmOptions {
   double bound_frac = 1e-2;
   double bound_mult_init_val = 1.0;
   double warm_mult_bound_push = 1e-6;
+  /// Largest move of a warm-started exact-penalty slack onto the central
+  /// path (InteriorPoint: a slack at its bound starts mu / z_a from it).
+  double warm_center_max_push = 1e-3;
   double bound_relax_factor = 1e-8;
   double kappa_d = 1e-5;
   double kappa_sigma = 1e10;

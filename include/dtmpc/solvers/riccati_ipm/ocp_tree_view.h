@@ -82,13 +82,19 @@ class OcpTreeView final : public TreeProblem<NU, NX> {
 
  private:
   enum class Kind { kCost, kDynamics, kRow };
+  // The stored entries of a block's Hessian and Jacobian (the others, the
+  // transposed H_cp entries, fixed locals and the dynamics' identity in
+  // x_{i+1}, are not kept): where each goes and which entry q of the block's
+  // output (row-major KNL x KNL Hessian, R x K Jacobian) it is.
   struct HessTarget {
-    int which = -1;  // 0: H_cc, 1: H_cp, 2: H_pp; -1: not stored (transpose or fixed)
+    int which = -1;  // 0: H_cc, 1: H_cp, 2: H_pp
     int i = 0, j = 0;
+    int q = 0;
   };
   struct JacTarget {
     int which = -1;  // dynamics: 0 B (u of the node), 1 A (parent); rows: 2 (entry index i)
     int i = 0;
+    int q = 0;
   };
   struct TermEval {
     const Block* block = nullptr;
@@ -100,16 +106,25 @@ class OcpTreeView final : public TreeProblem<NU, NX> {
     int first_out = 0;    // first tree dynamics row / general row
     int source_term = 0;  // index in OcpProblem::costs or ::constraints
     int loc = 0;          // into loc_var_
-    int hess = 0;         // into hess_
-    int jac = 0;          // into jac_
+    int hess = 0;         // into hess_: num_hess stored Hessian entries
+    int jac = 0;          // into jac_: num_jac stored Jacobian entries
+    int num_hess = 0, num_jac = 0;
+  };
+
+  // The addresses in one TreeQp of every Hessian and Jacobian entry (entries
+  // that are not stored go to sink_).
+  struct Binding {
+    std::uint64_t qp = 0;  // TreeQp::id() of the bound one (0: none)
+    std::vector<double*> hess, jac;
   };
 
   void set_point(const double* x);
-  /// Resolves the targets of every Hessian and Jacobian entry in `qp`.
-  void bind(TreeQp<NU, NX>* qp);
+  /// The binding of `qp`: one of the two kept (the interior-point loop
+  /// alternates between two TreeQp), else the older one resolved anew.
+  const Binding& binding_of(TreeQp<NU, NX>* qp);
   template <bool kDerivatives>
   bool evaluate(const double* x, double obj_factor, const double* y_dyn, const double* y_rows,
-                double* f, double* grad, double* dyn, double* rows);
+                double* f, double* grad, double* dyn, double* rows, const Binding* binding);
 
   MultipleShootingNlp* nlp_;
   const OcpProblem* problem_;
@@ -122,10 +137,8 @@ class OcpTreeView final : public TreeProblem<NU, NX> {
   std::vector<int> loc_var_;  // per term local: tree variable, -1 fixed
   std::vector<HessTarget> hess_;
   std::vector<JacTarget> jac_;
-  // The same as addresses in the TreeQp last bound (entries that are not
-  // stored go to sink_).
-  std::vector<double*> hess_ptr_, jac_ptr_;
-  std::uint64_t bound_qp_ = 0;  // TreeQp::id() of the bound one
+  std::array<Binding, 2> bindings_;
+  int next_binding_ = 0;  // the slot binding_of() fills next
   double sink_ = 0.0;
   std::vector<double> store_;
   std::vector<int> store_begin_, store_offsets_;  // CSR: tree variable -> storage offsets

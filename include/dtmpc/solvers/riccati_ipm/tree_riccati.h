@@ -75,6 +75,10 @@ class TreeRiccati {
 
   /// Sizes the workspace for `qp`'s tree (keeps a reference to qp).
   explicit TreeRiccati(const Qp& qp);
+  /// The blocks of the next factorize() (and of the solves after it) come
+  /// from `qp`, a TreeQp of the same tree (else std::invalid_argument); the
+  /// last factorization is dropped.
+  void set_qp(const Qp& qp);
 
   /// Factorizes (KKT) for the blocks in qp with shifts diag (num_vars) and
   /// row_d (num_rows, D_r >= 0; D_r = 0 only for a root's equality rows).
@@ -121,7 +125,7 @@ class TreeRiccati {
   void solve_root_equalities(RootEq& re, const typename Dims::VecU& qu, const KktVector& rhs,
                              double* u, double* nu_rows);
 
-  const Qp& qp_;
+  const Qp* qp_;
   const OcpTree& tree_;
   std::vector<Work> work_;
   std::vector<int> root_eq_of_;  // per node: index into root_eq_ or -1
