@@ -140,6 +140,7 @@ struct InteriorPoint<NU, NX>::Impl {
   // The accepted trial point's derivatives are in qp_next and grad_t
   // (eval_trial_with_derivatives).
   bool trial_derivatives = false;
+  bool fuse_first_trial = true;
   // Newton system pieces.
   std::vector<double> lag_x, r_x, r_s, r_row, r_dyn, sigma_x, sigma_s, diag, row_d;
   KktVector rhs, sol, resid, corr, prod;
@@ -1013,7 +1014,8 @@ struct InteriorPoint<NU, NX>::Impl {
       ls_trials = trial + 1;
       alpha_test = alpha;
       set_trial(alpha, dx.data(), ds.data());
-      const bool finite = trial == 0 ? eval_trial_with_derivatives(alpha) : eval_trial();
+      const bool finite =
+          trial == 0 && fuse_first_trial ? eval_trial_with_derivatives(alpha) : eval_trial();
       if (finite) accept = check_trial(alpha_test);
       if (accept) break;
       trial_derivatives = false;
@@ -1029,6 +1031,11 @@ struct InteriorPoint<NU, NX>::Impl {
       alpha *= o.alpha_red_factor;
       if (alpha < amin) break;
     }
+    // The next line search evaluates its first trial's derivatives with its
+    // values when this one took its first trial (where the first trial is
+    // rejected, the derivative pass would be wasted: values alone until a
+    // first trial is taken again).
+    fuse_first_trial = accept && ls_trials == 1 && ls_char == ' ';
     if (accept) {
       *alpha_primal = alpha;
       if (ls_char == ' ') ls_char = is_f_type(alpha_test) && armijo_holds(alpha_test) ? 'f' : 'h';
@@ -1129,6 +1136,7 @@ struct InteriorPoint<NU, NX>::Impl {
     soft_resto_count = 0;
     tiny_step_flag = false;
     acceptable_count = 0;
+    fuse_first_trial = true;
     if (!initialize()) {
       finish(IpmStatus::kEvaluationError);
       return res;
