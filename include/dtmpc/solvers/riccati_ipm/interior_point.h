@@ -31,7 +31,14 @@
 // Warm starts take the problem's multipliers (initial_multipliers), push them
 // to at least warm_mult_bound_push and lift every bound and slack multiplier
 // to at least the central-path value mu_init / distance of the starting point
-// (the Ipopt adapter does the same for Ipopt's bound multipliers).
+// (the Ipopt adapter does the same for Ipopt's bound multipliers); before
+// that, an exact-penalty slack at its bound is moved onto the central path
+// (distance mu / z_a, multiplier z_a its stationarity value).
+//
+// Evaluations: the line search's first trial point is evaluated with its
+// derivatives in one pass, into a second set of KKT blocks, and an accepted
+// full step needs no evaluation of its own (unless the previous line search
+// rejected its first trial: then values alone, as Ipopt).
 //
 // Memory: everything is sized in the constructor from the problem's tree;
 // run() does not allocate (for the fixed-size instantiations).
