@@ -9,6 +9,8 @@
 #include "dtmpc/io/atomic_file.h"
 #include "dtmpc/io/strict_json.h"
 #include "dtmpc/results/bench_tables.h"
+#include "dtmpc/results/iteration_rates.h"
+#include "dtmpc/solver_options/ipopt_options.h"
 
 #include "args.h"
 #include "build_info.h"
@@ -30,9 +32,33 @@ int bench_command(int argc, char** argv, int first) {
   p.option("tables", "FILE",
            "run nothing: print the backend-comparison tables of the rows in FILE (as --json "
            "wrote them)");
+  p.option("rates", "FILE",
+           "run nothing: print each backend's iteration rate for the iterations budget mode from "
+           "the backends_pair rows in FILE (as --only backends --json wrote them): Ipopt's "
+           "ipopt.iterations_per_s times the backend's speed per iteration against Ipopt; with "
+           "--json, write the rates there");
   p.option("duration", "SECONDS",
            "simulate each case for this long instead of its scenario duration");
   if (!p.parse(argc, argv, first)) return 0;
+  if (auto file = p.maybe("rates")) {
+    std::vector<IterationRate> rates;
+    const double reference = IpoptOptions{}.iterations_per_s;
+    try {
+      rates = iteration_rates(bench_rows_from_json(read_json_file(*file)), reference);
+    } catch (const std::exception& e) {
+      throw UsageError(*file + ": " + e.what());
+    }
+    std::cout << "Iteration rates from " << *file << " (reference: ipopt at " << reference
+              << " iterations/s)\n\n"
+              << iteration_rates_markdown(rates);
+    if (auto out = p.maybe("json")) {
+      nlohmann::json doc = iteration_rates_json(rates, reference);
+      doc["source"] = *file;
+      write_file_atomically(*out, doc.dump(1) + "\n");
+      std::cout << "rates written to " << *out << "\n";
+    }
+    return 0;
+  }
   if (auto file = p.maybe("tables")) {
     std::vector<BenchRow> rows;
     try {

@@ -42,7 +42,7 @@ int replay_command(const ArgParser& p, const std::string& file) {
   const RunConfig& config = run.config;
   std::cout << "dtmpc run --replay " << file << ": " << run.scenario << " (" << log["steps"].size()
             << " replans, " << run.edits.size() << " edits)\n"
-            << "  budget per replan: " << budget_description(config.solver) << "\n";
+            << "  budget per replan: " << budget_description(solve_options(config)) << "\n";
   bool wall_clock = !config.solver.deterministic();
   for (const AppliedEdit& e : run.edits) wall_clock |= !e.scenario->config.solver.deterministic();
   if (wall_clock) {
@@ -145,7 +145,8 @@ int run_command(int argc, char** argv, int first) {
             << " planner, " << to_string(scenario.config.loop.planner_model) << " model, "
             << scenario.config.loop.solver << ", " << scenario.config.loop.duration_s << " s"
             << (scenario.goal ? ", ends at the goal region" : "") << ")\n"
-            << "  budget per replan: " << budget_description(scenario.config.solver) << "\n";
+            << "  budget per replan: " << budget_description(solve_options(scenario.config))
+            << "\n";
   double next_report = 1.0;
   RunResult run = run_closed_loop(scenario, [&](double t, double duration) {
     if (quiet || t + 1e-9 < next_report) return;

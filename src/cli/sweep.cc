@@ -12,6 +12,7 @@
 
 #include "dtmpc/commonroad/import.h"
 #include "dtmpc/io/atomic_file.h"
+#include "dtmpc/io/strict_json.h"
 #include "dtmpc/scenario/scenario_loader.h"
 
 #include "args.h"
@@ -51,7 +52,27 @@ int sweep_command(int argc, char** argv, int first) {
   p.flag("wall-clock", "keep the wall-clock budget (results then depend on the machine's load)");
   p.option("json", "FILE", "also write every run's counts and the totals to FILE (atomically)");
   p.flag("quiet", "no progress output");
+  p.option("tables", "FILES",
+           "run nothing: print the backend comparison of the comma-separated sweep documents "
+           "FILES (as --json wrote them), one row each");
   if (!p.parse(argc, argv, first)) return 0;
+  if (const auto files = p.maybe("tables")) {
+    std::vector<nlohmann::json> docs;
+    for (const std::string& file : parse_list(*files)) {
+      try {
+        docs.push_back(read_json_file(file));
+      } catch (const std::exception& e) {
+        throw UsageError(file + ": " + e.what());
+      }
+    }
+    if (docs.empty()) throw UsageError("--tables: no file given");
+    try {
+      std::cout << sweep_comparison_markdown(docs);
+    } catch (const std::invalid_argument& e) {
+      throw UsageError(std::string("--tables ") + *files + ": " + e.what());
+    }
+    return 0;
+  }
 
   std::vector<int> seeds;
   try {
@@ -79,7 +100,7 @@ int sweep_command(int argc, char** argv, int first) {
   const Scenario reference = commonroad::load_any_scenario(scenarios.front(), overrides);
   std::cout << "dtmpc sweep: " << scenarios.size() << " scenarios x " << seeds.size() << " seeds ("
             << p.get("seeds") << "), budget per replan "
-            << budget_description(reference.config.solver) << "\n\n"
+            << budget_description(solve_options(reference.config)) << "\n\n"
             << sweep_table_markdown(scenarios, result.per_scenario, result.total);
   if (const auto out = p.maybe("json")) {
     write_file_atomically(*out, result.json.dump(1) + "\n");

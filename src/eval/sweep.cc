@@ -13,6 +13,7 @@
 #include "dtmpc/ocp/scene.h"
 #include "dtmpc/planner/braking_reference.h"
 #include "dtmpc/route/mpcc.h"
+#include "dtmpc/scenario/config.h"
 
 namespace dtmpc {
 namespace {
@@ -40,6 +41,7 @@ void SweepCounts::add(const SweepCounts& c) {
   time_limit += c.time_limit;
   late += c.late;
   other_failures += c.other_failures;
+  max_iterations += c.max_iterations;
   collisions += c.collisions;
   moving_replans += c.moving_replans;
   moving_widened += c.moving_widened;
@@ -103,6 +105,7 @@ SweepCounts count_sweep_run(const RunResult& run, const Scenario& scenario) {
       ++c.late;
     } else if (!s.solved && s.summary.status != SolveStatus::kInfeasible) {
       ++c.other_failures;
+      if (s.summary.status == SolveStatus::kMaxIterations) ++c.max_iterations;
     }
     if (near_standstill || !s.solved) continue;
     ++c.moving_replans;
@@ -140,6 +143,8 @@ nlohmann::json sweep_counts_json(const SweepCounts& c) {
           {"late", c.late},
           {"deadline_misses", c.deadline_misses()},
           {"other_failures", c.other_failures},
+          {"max_iterations", c.max_iterations},
+          {"rejected", c.rejected()},
           {"collisions", c.collisions},
           {"moving_replans", c.moving_replans},
           {"moving_widened", c.moving_widened},
@@ -178,12 +183,70 @@ std::string sweep_table_markdown(const std::vector<std::string>& scenarios,
   return out;
 }
 
+std::string sweep_comparison_markdown(const std::vector<nlohmann::json>& sweeps) {
+  std::string out =
+      "| backend     | sigma m | iteration budget | runs | replans | rejected | time limit | max "
+      "iter | infeasible | other fail | continued | Z-plan ticks | full brake | collisions |\n"
+      "| :---------- | ------: | ---------------: | ---: | ------: | -------: | ---------: | "
+      "-------: | ---------: | ---------: | --------: | -----------: | ---------: | ---------: |\n";
+  for (size_t i = 0; i < sweeps.size(); ++i) {
+    const nlohmann::json& d = sweeps[i];
+    std::string key;
+    try {
+      auto get = [&](const nlohmann::json& j, const char* k) -> const nlohmann::json& {
+        key = k;
+        return j.at(k);
+      };
+      const nlohmann::json& all = get(get(d, "totals"), "all");
+      auto n = [&](const char* k) { return get(all, k).get<int>(); };
+      const int budget = get(d, "iteration_budget").get<int>();
+      const int max_it = get(d, "max_iterations").get<int>();
+      const std::string budget_text =
+          budget == 0 ? std::string("wall clock")
+                      : std::to_string(std::min(budget, max_it)) + (budget >= max_it ? "*" : "");
+      char line[400];
+      std::snprintf(line, sizeof line,
+                    "| %-11s | %7.2f | %16s | %4d | %7d | %8d | %10d | %8d | %10d | %10d | %9d | "
+                    "%12d | %10d | %10d |\n",
+                    get(d, "backend").get<std::string>().c_str(),
+                    get(d, "sigma_position_m").get<double>(), budget_text.c_str(), n("runs"),
+                    n("replans"), n("rejected"), n("time_limit"), n("max_iterations"),
+                    n("infeasible"), n("other_failures"), n("continued"), n("z_plan_ticks"),
+                    n("full_braking_ticks"), n("collisions"));
+      out += line;
+    } catch (const nlohmann::json::exception& e) {
+      throw std::invalid_argument("sweep document " + std::to_string(i) + ": key \"" + key +
+                                  "\" missing or of the wrong type (" + e.what() + ")");
+    }
+  }
+  out +=
+      "\nsigma m: sensor.sigma_position_m; iteration budget: iterations per warm replan, "
+      "floor(time_budget_s * the backend's iterations_per_s), * where solver.max_iterations is "
+      "the smaller (stopping there is max iter, a failure, not time limit); rejected: replans not "
+      "accepted (time limit + late + infeasible + other fail; max iter is part of other fail); "
+      "continued: rejected replans whose previous plan continued; Z-plan ticks: ticks executed "
+      "from the fallback, full brake: of them at the Z-plan's full deceleration.\n";
+  return out;
+}
+
 SweepResult run_sweep(const std::vector<std::string>& scenarios, const std::vector<int>& seeds,
                       const std::vector<std::string>& overrides, const SweepProgress& progress) {
   // Every scenario loads before the first run starts: a typo fails at once.
   for (const std::string& name : scenarios) commonroad::load_any_scenario(name, overrides);
   SweepResult out;
-  out.json = {{"seeds", seeds}, {"overrides", overrides}, {"runs", nlohmann::json::array()}};
+  out.json = {{"seeds", seeds}, {"overrides", overrides}};
+  if (!scenarios.empty()) {
+    const RunConfig& config = commonroad::load_any_scenario(scenarios.front(), overrides).config;
+    const SolverOptions solve = solve_options(config);
+    out.json["backend"] = config.loop.solver;
+    out.json["budget_mode"] = std::string(to_string(solve.budget_mode));
+    out.json["time_budget_s"] = solve.time_budget_s;
+    out.json["iterations_per_s"] = solve.iterations_per_s;
+    out.json["iteration_budget"] = solve.iteration_budget();
+    out.json["max_iterations"] = solve.max_iterations;
+    out.json["sigma_position_m"] = config.sensor.sigma_position_m;
+  }
+  out.json["runs"] = nlohmann::json::array();
   out.per_scenario.resize(scenarios.size());
   const int n_runs = static_cast<int>(scenarios.size() * seeds.size());
   int done = 0;

@@ -224,7 +224,8 @@ PlannerStep Planner::replan_unclocked(double time_s, const std::vector<double>& 
   }
   step.setup_ms = ms_since(t0);
   std::vector<double> x;
-  SolverOptions solve_options = config_.solver;
+  // The solving backend's own iteration rate (iterations budget mode).
+  SolverOptions solve_options = dtmpc::solve_options(config_);
   solve_options.time_budget_s = next_time_budget_s();
   step.time_budget_s = solve_options.time_budget_s;
   step.iteration_budget = solve_options.iteration_budget();

@@ -7,6 +7,7 @@ dtmpc_area_library(results
   equation_map.cc
   fov_section.cc
   generate_report.cc
+  iteration_rates.cc
   map_drawing.cc
   obstacle_section.cc
   phantom_section.cc

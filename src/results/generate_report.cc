@@ -304,19 +304,18 @@ void health_notes(Document& doc, const std::vector<const RunRecord*>& all,
     replans += r->result.summary.replans;
   }
   if (over_budget > 0 && options.time_budget_s > 0.0) {
-    doc.note(
-        std::to_string(over_budget) + " of " + std::to_string(replans) +
-        " replans took longer than the scenarios' real-time budget (" +
-        plot::format_number(budget_ms, 4) +
-        " ms) on this machine; with that budget (`--time-budget 0`) " +
-        (options.deterministic
-             ? "a replan may take at most " +
-                   std::to_string(static_cast<int>(std::floor(
-                       budget_ms * 1e-3 * all.front()->result.config.solver.iterations_per_s))) +
-                   " iterations, and one that needs more is rejected and the vehicle brakes "
-                   "on its Z-plan."
-             : std::string("they would have been rejected and the vehicle would have braked "
-                           "on its Z-plan instead.")));
+    doc.note(std::to_string(over_budget) + " of " + std::to_string(replans) +
+             " replans took longer than the scenarios' real-time budget (" +
+             plot::format_number(budget_ms, 4) +
+             " ms) on this machine; with that budget (`--time-budget 0`) " +
+             (options.deterministic
+                  ? "a replan may take at most " +
+                        std::to_string(static_cast<int>(std::floor(
+                            budget_ms * 1e-3 * iterations_per_s(all.front()->result.config)))) +
+                        " iterations, and one that needs more is rejected and the vehicle brakes "
+                        "on its Z-plan."
+                  : std::string("they would have been rejected and the vehicle would have braked "
+                                "on its Z-plan instead.")));
   }
   for (const RunRecord* r : all) {
     const RunSummary& s = r->result.summary;
@@ -366,8 +365,10 @@ std::string document_head(const ReportOptions& options, const RunRecord& first,
           (options.deterministic
                ? std::string(
                      ", counted in solver iterations (`--set solver.budget_mode=iterations`: " +
-                     plot::format_number(first.result.config.solver.iterations_per_s, 4) +
-                     " iterations per second of budget, capped by solver.max_iterations = " +
+                     plot::format_number(iterations_per_s(first.result.config), 4) +
+                     " iterations per second of budget (the backend's rate, `" +
+                     first.result.config.loop.solver +
+                     ".iterations_per_s`), capped by solver.max_iterations = " +
                      std::to_string(first.result.config.solver.max_iterations) +
                      "), so the runs are the same on any machine and under any load")
                : std::string(" of wall-clock time")) +

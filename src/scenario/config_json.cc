@@ -154,7 +154,6 @@ void visit_config(V& v, C& c) {
     v.number("time_budget_s", s.time_budget_s,
              both(non_negative(), above(limits::kMaxTimeBudgetS)));
     v.enumeration("budget_mode", s.budget_mode, parse_budget_mode);
-    v.number("iterations_per_s", s.iterations_per_s, positive());
     v.integer("max_iterations", s.max_iterations, both(at_least(1), above(limits::kMaxIterations)));
     v.number("tolerance", s.tolerance, positive());
     v.number("constraint_tolerance", s.constraint_tolerance, positive());
@@ -163,6 +162,7 @@ void visit_config(V& v, C& c) {
   });
   v.object("ipopt", [&] {
     auto& p = c.ipopt;
+    v.number("iterations_per_s", p.iterations_per_s, positive());
     v.choice("mu_strategy", p.mu_strategy, kMuStrategies);
     v.number("cold_mu_init", p.cold_mu_init, positive());
     v.number("warm_mu_init", p.warm_mu_init, positive());
@@ -185,6 +185,7 @@ void visit_config(V& v, C& c) {
   });
   v.object("slsqp", [&] {
     auto& p = c.slsqp;
+    v.number("iterations_per_s", p.iterations_per_s, positive());
     v.number("ftol_rel", p.ftol_rel, non_negative());
     v.number("xtol_rel", p.xtol_rel, non_negative());
     v.number("slack_scale", p.slack_scale, positive());
@@ -192,6 +193,7 @@ void visit_config(V& v, C& c) {
   });
   v.object("ceres", [&] {
     auto& p = c.ceres;
+    v.number("iterations_per_s", p.iterations_per_s, positive());
     v.boolean("curvature_residuals", p.curvature_residuals);
     v.number("initial_penalty", p.initial_penalty, positive());
     v.number("penalty_growth", p.penalty_growth, greater_than_one());
@@ -206,6 +208,7 @@ void visit_config(V& v, C& c) {
   });
   v.object("riccati_ipm", [&] {
     auto& p = c.riccati_ipm;
+    v.number("iterations_per_s", p.iterations_per_s, positive());
     v.number("cold_mu_init", p.cold_mu_init, positive());
     v.number("warm_mu_init", p.warm_mu_init, positive());
     v.boolean("warm_start", p.warm_start);

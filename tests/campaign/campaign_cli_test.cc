@@ -147,6 +147,33 @@ TEST_F(CampaignCli, BadSpecsFailWithFilePointerAndReason) {
   EXPECT_EQ(r.status, 2);
 }
 
+TEST_F(CampaignCli, RunsWithTheBackendItsSpecSets) {
+  // The backend is a configuration value like any other: riccati_ipm runs every episode, in the
+  // iterations budget mode at its own iteration rate, and the outcome fields are complete; a
+  // backend that does not exist fails the spec check, naming it, before anything runs.
+  json spec = tiny_spec(2);
+  spec["set"]["/config/loop/solver"] = "riccati_ipm";
+  const fs::path out = dir_ / "out";
+  CommandResult r = campaign(write_spec(spec) + " --out " + out.string() + " --jobs 2 --quiet");
+  ASSERT_EQ(r.status, 0) << r.output;
+  const json summary = read_json(out / "summary.json");
+  EXPECT_TRUE(summary["complete"].get<bool>());
+  ASSERT_EQ(summary["scenarios"].size(), 2u);
+  for (const json& s : summary["scenarios"]) {
+    EXPECT_EQ(s["completed"], 2) << s.dump();
+    EXPECT_EQ(s["errors"], 0) << s.dump();
+    EXPECT_EQ(s["collisions"]["real"]["ego_at_fault"], 0) << s.dump();
+    EXPECT_GT(s["stop_checks"].get<int>(), 0) << s.dump();
+    EXPECT_EQ(s["stop_violations"], 0) << s.dump();
+    EXPECT_GT(s["solve_ms"]["count"].get<int>(), 0) << s.dump();
+    EXPECT_EQ(s["solver_failures"], 0) << s.dump();
+  }
+  spec["set"]["/config/loop/solver"] = "no_such_backend";
+  r = campaign(write_spec(spec, "bad.json") + " --out " + (dir_ / "bad").string() + " --quiet");
+  EXPECT_EQ(r.status, 2) << r.output;
+  EXPECT_NE(r.output.find("no_such_backend"), std::string::npos) << r.output;
+}
+
 TEST_F(CampaignCli, EmitsAnSbatchArrayWhoseTasksRunTheirChunk) {
   const std::string spec = write_spec(tiny_spec(3));
   const fs::path out = dir_ / "out";

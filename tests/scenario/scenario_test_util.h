@@ -86,7 +86,10 @@ inline RunConfig non_default_config() {
   o.ego_stop = {7.0, 0.4, 0.25, 0.15};
   o.ellipse_epsilon_m = 0.3;
   o.safety_slack_weight = 5e3;
-  c.solver = {0.1, BudgetMode::kIterations, 125.0, 150, 1e-6, 1e-5, false, 5};
+  // iterations_per_s is no key of "solver" (the backends' sections have it): its default.
+  c.solver = {
+      0.1, BudgetMode::kIterations, SolverOptions{}.iterations_per_s, 150, 1e-6, 1e-5, false, 5};
+  c.ipopt.iterations_per_s = 300.0;
   c.ipopt.mu_strategy = "adaptive";
   c.ipopt.cold_mu_init = 0.2;
   c.ipopt.warm_mu_init = 1e-5;
@@ -106,8 +109,9 @@ inline RunConfig non_default_config() {
   c.ipopt.mumps_node_amalgamation = 12;
   c.ipopt.mumps_trace = true;
   c.ipopt.options_file = testing::source_path("tests/scenario/empty_ipopt.opt");
-  c.slsqp = {1e-7, 3e-9, 50.0, 4};
-  c.ceres = {false, 500.0, 4.5, 2e8, 0.3, 9, false, "dense_qr", 1e-9, 2e-9, 3e-9};
+  c.slsqp = {120.0, 1e-7, 3e-9, 50.0, 4};
+  c.ceres = {130.0, false, 500.0, 4.5, 2e8, 0.3, 9, false, "dense_qr", 1e-9, 2e-9, 3e-9};
+  c.riccati_ipm.iterations_per_s = 900.0;
   c.riccati_ipm.cold_mu_init = 0.2;
   c.riccati_ipm.warm_mu_init = 2e-3;
   c.riccati_ipm.warm_start = false;

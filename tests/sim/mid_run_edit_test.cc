@@ -192,7 +192,6 @@ TEST(MidRunEdit, TheWarmStartIsKeptOrDroppedAsSpecified) {
   // A regular budget of 100 iterations against the first solve's 200: a cold start after an
   // edit gets the first solve's.
   const auto scenario = box_scenario({"solver.time_budget_s=0.4"});
-  const SolverOptions& so = scenario->config.solver;
   ClosedLoopRun loop(scenario);
   for (int i = 0; i < 3; ++i) loop.replan();
   ASSERT_TRUE(loop.planner().has_warm_start());
@@ -217,7 +216,7 @@ TEST(MidRunEdit, TheWarmStartIsKeptOrDroppedAsSpecified) {
   const PlannerStep& cold = loop.replan();
   EXPECT_EQ(cold.time_budget_s, scenario->config.loop.initial_time_budget_s);
   EXPECT_EQ(cold.iteration_budget,
-            int(scenario->config.loop.initial_time_budget_s * so.iterations_per_s));
+            int(scenario->config.loop.initial_time_budget_s * iterations_per_s(scenario->config)));
   EXPECT_NEAR(cold.time_s, t_before, 1e-12);
   ASSERT_TRUE(cold.solved) << cold.note;
   EXPECT_EQ(cold.plan.layout.num_steps, 40);

@@ -47,7 +47,7 @@ struct RaceOptions {
   /// empty is every other available backend of the registry, in its order.
   std::vector<std::string> rivals;
   /// Solve budget [s] per backend name instead of solver.time_budget_s (in
-  /// the iterations mode converted with solver.iterations_per_s), for the
+  /// the iterations mode converted with that backend's own iterations_per_s), for the
   /// reference too; > 0.
   std::map<std::string, double> time_budget_s;
 };

@@ -28,6 +28,7 @@ struct SweepCounts {
   int time_limit = 0;                  ///< stopped at the budget
   int late = 0;                        ///< finished after the deadline (wall-clock mode)
   int other_failures = 0;              ///< not accepted for any other reason
+  int max_iterations = 0;              ///< of them, status max_iterations (solver.max_iterations)
   int collisions = 0;
   int moving_replans = 0;        ///< accepted replans at >= kNearStandstillMps
   int moving_widened = 0;        ///< of them, those whose hard g_cnt bounds were widened
@@ -41,6 +42,8 @@ struct SweepCounts {
   /// Sums the counts; moving_excess_m and crc_max are the larger of the two.
   void add(const SweepCounts& c);
   int deadline_misses() const { return time_limit + late; }
+  /// Every replan that was not accepted (each counted once, under one reason).
+  int rejected() const { return infeasible + time_limit + late + other_failures; }
 };
 
 /// Seeds from a list of seeds and ranges ("1-20", "3,5,11-13"): each seed >= 0, a range lo-hi
@@ -52,8 +55,9 @@ std::vector<int> parse_seed_list(const std::string& text);
 SweepCounts count_sweep_run(const RunResult& run, const Scenario& scenario);
 
 /// {runs, replans, infeasible, infeasible_near_standstill, time_limit, late, deadline_misses,
-///  other_failures, collisions, moving_replans, moving_widened, moving_max_excess_m, continued,
-///  z_plan_ticks, full_braking_ticks, crc_violating_plans, crc_max_violation}.
+///  other_failures, max_iterations, rejected, collisions, moving_replans, moving_widened,
+///  moving_max_excess_m, continued, z_plan_ticks, full_braking_ticks, crc_violating_plans,
+///  crc_max_violation}.
 nlohmann::json sweep_counts_json(const SweepCounts& c);
 
 /// The Markdown table of `dtmpc sweep`: a header, one row per scenario, the row "all" with
@@ -65,7 +69,10 @@ std::string sweep_table_markdown(const std::vector<std::string>& scenarios,
 struct SweepResult {
   std::vector<SweepCounts> per_scenario;  ///< in the order of the scenarios
   SweepCounts total;
-  /// {seeds, overrides, runs: [counts + scenario + seed], totals: {<scenario>: counts, all}}.
+  /// {seeds, overrides, backend, budget_mode, time_budget_s, iterations_per_s, iteration_budget,
+  ///  sigma_position_m, runs: [counts + scenario + seed], totals: {<scenario>: counts, all}}:
+  /// the budget fields are those of the first scenario's configuration (the backend's rate,
+  /// solve_options() of scenario/config.h; iteration_budget 0 in the wall-clock mode).
   nlohmann::json json;
 };
 
@@ -78,5 +85,13 @@ using SweepProgress = std::function<void(int done, int total, const std::string&
 SweepResult run_sweep(const std::vector<std::string>& scenarios, const std::vector<int>& seeds,
                       const std::vector<std::string>& overrides,
                       const SweepProgress& progress = {});
+
+/// The backend comparison of several sweeps (documents as SweepResult::json): one row per
+/// document, in the order given, with its backend, sensor.sigma_position_m, iteration budget and
+/// the totals of all its runs (runs, replans, rejected, time limit, max iterations, infeasible,
+/// other failures, continued, Z-plan ticks, full braking ticks, collisions), then a legend
+/// paragraph after a blank line. Throws std::invalid_argument naming document i and the key that
+/// is missing or of the wrong type.
+std::string sweep_comparison_markdown(const std::vector<nlohmann::json>& sweeps);
 
 }  // namespace dtmpc

@@ -12,6 +12,7 @@
 
 #include <cstdint>
 #include <optional>
+#include <stdexcept>
 #include <string>
 #include <string_view>
 
@@ -109,6 +110,28 @@ struct RunConfig {
 
   bool operator==(const RunConfig&) const = default;
 };
+
+/// The iteration rate [1/s] of the backend config.loop.solver names: its
+/// section's iterations_per_s (ipopt, slsqp, ceres or riccati_ipm). Throws
+/// std::invalid_argument naming an unknown backend.
+inline double iterations_per_s(const RunConfig& config) {
+  const std::string& b = config.loop.solver;
+  if (b == "ipopt") return config.ipopt.iterations_per_s;
+  if (b == "slsqp") return config.slsqp.iterations_per_s;
+  if (b == "ceres") return config.ceres.iterations_per_s;
+  if (b == "riccati_ipm") return config.riccati_ipm.iterations_per_s;
+  throw std::invalid_argument("loop.solver: unknown backend '" + b + "'");
+}
+
+/// The options a replan of `config` solves with: config.solver with its
+/// iterations_per_s set to the solving backend's rate, iterations_per_s(config),
+/// so in the iterations budget mode each backend gets the iterations the
+/// time budget buys it (SolverOptions::iteration_budget()).
+inline SolverOptions solve_options(const RunConfig& config) {
+  SolverOptions o = config.solver;
+  o.iterations_per_s = iterations_per_s(config);
+  return o;
+}
 
 /// The backend sections of `config`, as make_solver() takes them.
 inline BackendOptions backend_options(const RunConfig& config) {

@@ -22,6 +22,11 @@ inline std::vector<std::string> solver_backend_names() {
 }
 
 struct SlsqpOptions {
+  /// Objective evaluations per second of replan time [1/s] in the iterations
+  /// budget mode (NLopt counts evaluations). Not measured: Ipopt's reference
+  /// rate (IpoptOptions::iterations_per_s); SLSQP misses the real-time budget
+  /// in wall-clock mode anyway (docs/solvers.md, "Iteration rates").
+  double iterations_per_s = 250.0;
   /// Relative objective and step tolerances (NLopt ftol_rel, xtol_rel),
   /// checked between line searches at feasible points. SolverOptions::tolerance
   /// is not used: a relative-decrease test at 1e-5 stops SLSQP far from the
@@ -39,6 +44,11 @@ struct SlsqpOptions {
 };
 
 struct CeresOptions {
+  /// Levenberg-Marquardt iterations per second of replan time [1/s] in the
+  /// iterations budget mode. Not measured: Ipopt's reference rate
+  /// (IpoptOptions::iterations_per_s); Ceres misses the real-time budget in
+  /// wall-clock mode anyway (docs/solvers.md, "Iteration rates").
+  double iterations_per_s = 250.0;
   /// Cost residuals of the OCP transcription (ocp/least_squares_ocp.h): true
   /// gives every value-type residual the block Hessian's curvature
   /// (CostResiduals::kCurvature); false keeps the plain rank-one derivative
@@ -73,6 +83,14 @@ struct CeresOptions {
 /// the Ipopt backend's (ipopt_options.h), so both stop at the same
 /// tolerances; the settings they share have Ipopt's names.
 struct RiccatiIpmOptions {
+  /// Iterations per second of replan time [1/s] in the iterations budget
+  /// mode: Ipopt's reference rate (IpoptOptions::iterations_per_s) times
+  /// riccati_ipm's measured speed per iteration against Ipopt, side by side in
+  /// one `dtmpc bench --only backends` run (the kinematic N = 60 two-branch
+  /// replans of s_shape_two_groups and corner_180_two_groups:
+  /// docs/data/iteration_rates.json from `dtmpc bench --rates`;
+  /// docs/solvers.md, "Iteration rates").
+  double iterations_per_s = 1290.0;
   double cold_mu_init = 1e-1;  ///< initial barrier parameter without multipliers
   double warm_mu_init = 1e-3;  ///< with the previous replan's multipliers
   /// Warm starts (primal and dual) when the NLP provides multipliers.

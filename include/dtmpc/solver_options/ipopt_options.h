@@ -11,6 +11,14 @@
 namespace dtmpc {
 
 struct IpoptOptions {
+  /// Iterations per second of replan time [1/s] that converts a time budget
+  /// into Ipopt's iteration budget in the iterations budget mode
+  /// (SolverOptions::budget_mode): the reference rate every backend's is
+  /// measured against, ~4 ms per Ipopt iteration of the default replan
+  /// (kinematic, N = 60, two branches; setup, derivatives and MUMPS included)
+  /// on the reference machine (docs/results.md: s_shape_two_groups, 17.7 ms
+  /// median at 4 iterations). docs/solvers.md, "Iteration rates".
+  double iterations_per_s = 250.0;
   std::string mu_strategy = "monotone";
   double cold_mu_init = 1e-1;
   double warm_mu_init = 1e-3;

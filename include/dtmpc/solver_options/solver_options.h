@@ -28,11 +28,14 @@ struct SolverOptions {
   /// kIterations mode it is converted into iteration_budget() iterations.
   double time_budget_s = 0.2;
   BudgetMode budget_mode = BudgetMode::kWallClock;
-  /// Nominal iteration rate [1/s] that converts time_budget_s into an
-  /// iteration budget in kIterations mode: ~4 ms per Ipopt iteration on the
-  /// default replanning problem (kinematic, N = 60, two branches; setup,
-  /// derivatives and MUMPS included) on the reference machine (docs/results.md:
-  /// s_shape_two_groups, 17.7 ms median at 4 iterations). Ignored in kWallClock mode.
+  /// Iteration rate [1/s] that converts time_budget_s into an iteration
+  /// budget in kIterations mode; ignored in kWallClock mode. It is the rate
+  /// of the backend that solves: each backend's section of a run
+  /// configuration holds its own measured rate (IpoptOptions,
+  /// RiccatiIpmOptions, ... ::iterations_per_s; docs/solvers.md, "Iteration
+  /// rates") and the planner solves with solve_options(config)
+  /// (scenario/config.h), which sets this field from it. Not a configuration
+  /// key of its own ("solver" has none): in RunConfig::solver it is unused.
   double iterations_per_s = 250.0;
   /// Iteration limit; running into it is kMaxIterations (a failure of the
   /// solve, not of the budget).

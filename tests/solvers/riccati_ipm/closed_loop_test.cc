@@ -1,11 +1,9 @@
 // riccati_ipm in closed loop on every scenario with every planner model, in
 // the iterations budget mode (deterministic; each backend at the scenario's
-// real-time budget converted by solver.iterations_per_s): no collision, every
-// accepted plan's Z-plan margin >= 0 (to the constraint tolerance). The rejected replans of both
-// backends are printed, not asserted: riccati_ipm gets the same iteration budget as Ipopt (not
-// one at its own iteration rate) and rejects more replans than Ipopt on the dynamic model
-// (docs/solvers.md, "Known limitation: the dynamic model") and on phantom_cleared with the
-// point-mass model (one replan at the iteration budget).
+// real-time budget converted by its own iteration rate, <backend>.iterations_per_s): no
+// collision, every accepted plan's Z-plan margin >= 0 (to the constraint tolerance). The
+// rejected replans of both backends are printed, not asserted: riccati_ipm rejects more replans
+// than Ipopt on the dynamic model (docs/solvers.md, "Known limitation: the dynamic model").
 
 #include "dtmpc/sim/closed_loop.h"
 
