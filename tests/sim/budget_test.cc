@@ -126,7 +126,8 @@ TEST(BudgetMode, EachBackendIsBudgetedAtItsOwnRate) {
   EXPECT_GT(at_8.summary.replans - at_8.summary.deadline_misses - at_8.summary.solver_failures,
             at_2.summary.replans - at_2.summary.deadline_misses - at_2.summary.solver_failures);
   // The run log records the budget: each replan's iteration_budget and the rates in the config.
-  EXPECT_EQ(step_to_json(at_8.steps[1], 5).at("iteration_budget"), 8);
+  EXPECT_EQ(step_to_json(at_8.steps[1], 5).at("solver").at("iteration_budget"), 8);
+  EXPECT_EQ(step_to_json(at_8.steps[1], 5).at("solver").at("name"), "riccati_ipm");
 }
 
 TEST(BudgetMode, WallClockDeadlineMissesAreCountedApart) {
