@@ -10,7 +10,7 @@
 #include "dtmpc/io/strict_json.h"
 #include "dtmpc/results/bench_tables.h"
 #include "dtmpc/results/iteration_rates.h"
-#include "dtmpc/solver_options/ipopt_options.h"
+#include "dtmpc/scenario/config.h"
 
 #include "args.h"
 #include "build_info.h"
@@ -42,7 +42,7 @@ int bench_command(int argc, char** argv, int first) {
   if (!p.parse(argc, argv, first)) return 0;
   if (auto file = p.maybe("rates")) {
     std::vector<IterationRate> rates;
-    const double reference = IpoptOptions{}.iterations_per_s;
+    const double reference = RunConfig{}.ipopt.iterations_per_s;
     try {
       rates = iteration_rates(bench_rows_from_json(read_json_file(*file)), reference);
     } catch (const std::exception& e) {
