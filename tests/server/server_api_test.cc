@@ -6,6 +6,7 @@
 // (identical to what `dtmpc run --out` writes).
 
 #include <algorithm>
+#include <cmath>
 #include <fstream>
 #include <set>
 
@@ -561,8 +562,10 @@ TEST_F(ServerApiTest, RaceComparesEveryAvailableBackendOnTheReferenceLoopsProble
     EXPECT_EQ(rep.at("entries")[0].at("verdict"), step.at("verdict"));
     EXPECT_EQ(rep.at("entries")[0].at("iterations"), step.at("solver").at("iterations"));
   }
-  // the budget given to the last backend, in iterations (0.3 s x 250 / s)
-  EXPECT_EQ(race.at("replans").back().at("entries").back().at("iteration_budget"), 75);
+  // the budget given to the last backend, in iterations: 0.3 s at that backend's own rate
+  const double rate = log.at("config").at(registry.back()).at("iterations_per_s").get<double>();
+  EXPECT_EQ(race.at("replans").back().at("entries").back().at("iteration_budget"),
+            static_cast<int>(std::floor(0.3 * rate)));
   ASSERT_EQ(race.at("standings").size(), registry.size());
   for (size_t b = 0; b < registry.size(); ++b) {
     const nlohmann::json& s = race.at("standings")[b];
