@@ -172,6 +172,12 @@ void TreeRiccati<NU, NX>::form_q(int n, typename Dims::MatUU* Quu, typename Dims
   const typename Qp::Block& b = qp_->block(n);
   Work& w = work_[n];
   const int nu = node.nu, nx = node.nx;
+  if constexpr (!Dims::kFixed) {
+    const int nwp = tree_.nw(node.parent);
+    Quu->resize(nu, nu);
+    Qup->resize(nu, nwp);
+    Qpp->resize(nwp, nwp);
+  }
   const auto Muu = w.Mcc.template topLeftCorner<NU, NU>(nu, nu);
   const auto Mux = w.Mcc.template topRightCorner<NU, NX>(nu, nx);
   const auto Mxx = w.Mcc.template bottomRightCorner<NX, NX>(nx, nx);
@@ -279,13 +285,7 @@ FactorStatus TreeRiccati<NU, NX>::factorize(const double* diag, const double* ro
       return FactorStatus::kNotFinite;
     }
     const int nu = node.nu;
-    const int nwp = tree_.nw(node.parent);
-    if constexpr (!Dims::kFixed) {
-      Quu.resize(nu, nu);
-      Qup.resize(nu, nwp);
-      Qpp.resize(nwp, nwp);
-    }
-    form_q(n, &Quu, &Qup, &Qpp);
+    form_q(n, &Quu, &Qup, &Qpp);  // sized to the node and its parent
     if (!Quu.allFinite() || (node.parent >= 0 && !(Qup.allFinite() && Qpp.allFinite()))) {
       failed_node_ = n;
       return FactorStatus::kNotFinite;
@@ -542,13 +542,7 @@ Inertia TreeRiccati<NU, NX>::inertia(const double* diag, const double* row_d) {
     Work& w = work_[n];
     condense(n, diag, row_d);
     const int nu = node.nu;
-    const int nwp = tree_.nw(node.parent);
-    if constexpr (!Dims::kFixed) {
-      Quu.resize(nu, nu);
-      Qup.resize(nu, nwp);
-      Qpp.resize(nwp, nwp);
-    }
-    form_q(n, &Quu, &Qup, &Qpp);
+    form_q(n, &Quu, &Qup, &Qpp);  // sized to the node and its parent
     if (node.parent < 0 && root_eq_of_[n] >= 0) {
       RootEq& re = root_eq_[root_eq_of_[n]];
       re.Quu = Quu;
