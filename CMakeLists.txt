@@ -23,6 +23,7 @@ target_compile_options(dtmpc_warnings INTERFACE -Wall -Wextra -Wpedantic $<$<CXX
 list(APPEND CMAKE_MODULE_PATH ${CMAKE_CURRENT_SOURCE_DIR}/cmake)
 include(Dependencies)
 include(Sanitizers)
+include(PrecompiledHeaders)
 
 add_subdirectory(src)
 if(DTMPC_BUILD_TESTS)

@@ -21,7 +21,7 @@ runtime_packages=(
 )
 
 packages=(
-  build-essential g++ cmake pkg-config git ca-certificates
+  build-essential g++ cmake ninja-build pkg-config git ca-certificates
   libeigen3-dev          # Eigen3
   coinor-libipopt-dev    # Ipopt (with MUMPS)
   libnlopt-cxx-dev       # NLopt (C++ API, SLSQP)

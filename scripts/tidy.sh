@@ -75,9 +75,29 @@ if [ ${#selected[@]} -eq 0 ]; then
   exit 0
 fi
 echo "tidy: ${#selected[@]} translation units, $jobs at a time ($tidy, $build)"
+# The compile commands without the precompiled header (cmake/PrecompiledHeaders.cmake): clang
+# cannot read GCC's, and each source is checked with the includes it states itself.
+database="$(mktemp -d)"
+trap 'rm -rf "$database"' EXIT
+python3 - "$build/compile_commands.json" "$database/compile_commands.json" <<'PY'
+import json, shlex, sys
+entries = json.load(open(sys.argv[1]))
+for entry in entries:
+    args = shlex.split(entry.pop("command")) if "command" in entry else entry["arguments"]
+    kept, skip = [], False
+    for a in args:
+        if skip:
+            skip = False
+        elif a == "-include":
+            skip = True  # its argument is the cmake_pch.hxx
+        elif a != "-Winvalid-pch":
+            kept.append(a)
+    entry["arguments"] = kept
+json.dump(entries, open(sys.argv[2], "w"))
+PY
 # -Wno-unknown-warning-option: the GCC-only warning flags of the compile commands.
 printf '%s\n' "${selected[@]}" |
-  xargs -P "$jobs" -I{} "$tidy" -p "$build" --quiet --extra-arg=-Wno-unknown-warning-option {} \
+  xargs -P "$jobs" -I{} "$tidy" -p "$database" --quiet --extra-arg=-Wno-unknown-warning-option {} \
   > "$log" 2>&1 && status=0 || status=1
 grep -E '(warning|error): ' "$log" | sort -u || true
 if [ "$status" -ne 0 ]; then

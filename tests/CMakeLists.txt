@@ -11,6 +11,8 @@ function(dtmpc_test name)
   endif()
   target_link_libraries(${name} PRIVATE dtmpc_warnings GTest::gtest GTest::gtest_main)
   target_include_directories(${name} PRIVATE ${PROJECT_SOURCE_DIR}/tests)
+  dtmpc_test_compile_options(${name})
+  dtmpc_precompiled_headers(${name} TEST)
   gtest_discover_tests(${name} TEST_PREFIX "${name}." DISCOVERY_TIMEOUT 60)
 endfunction()
 

@@ -35,5 +35,6 @@ set_source_files_properties(report.cc PROPERTIES COMPILE_DEFINITIONS
 
 add_executable(dtmpc main.cc)
 target_link_libraries(dtmpc PRIVATE dtmpc_cli dtmpc_warnings)
+dtmpc_precompiled_headers(dtmpc)
 # The program is build/<preset>/src/dtmpc, where the README, docs and scripts run it.
 set_target_properties(dtmpc PROPERTIES RUNTIME_OUTPUT_DIRECTORY ${PROJECT_BINARY_DIR}/src)

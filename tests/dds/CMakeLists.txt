@@ -23,6 +23,8 @@ function(dtmpc_dds_process_test name)
   target_link_libraries(${name} PRIVATE dtmpc_dds dtmpc_warnings GTest::gtest GTest::gtest_main)
   target_include_directories(${name} PRIVATE ${PROJECT_SOURCE_DIR}/tests)
   target_compile_definitions(${name} PRIVATE DTMPC_EXE="$<TARGET_FILE:dtmpc>")
+  dtmpc_test_compile_options(${name})
+  dtmpc_precompiled_headers(${name} TEST)
   add_dependencies(${name} dtmpc)
   gtest_discover_tests(${name} TEST_PREFIX "${name}." DISCOVERY_TIMEOUT 60
                        PROPERTIES TIMEOUT 900)

@@ -244,12 +244,12 @@ bool TreeRiccati<NU, NX>::factor_root_equalities(RootEq& re, const double* row_d
   re.nu_eq.setZero(re.neq);
   if (re.neq > nu) return false;
   if (re.neq == 0) {
-    re.Qfull = Eigen::MatrixXd::Identity(nu, nu);
+    re.Q_full = Eigen::MatrixXd::Identity(nu, nu);
     re.R.resize(0, 0);
     return true;
   }
   Eigen::HouseholderQR<Eigen::MatrixXd> qr(re.E.transpose());
-  re.Qfull = qr.householderQ() * Eigen::MatrixXd::Identity(nu, nu);
+  re.Q_full = qr.householderQ() * Eigen::MatrixXd::Identity(nu, nu);
   re.R = qr.matrixQR().topRows(re.neq).template triangularView<Eigen::Upper>();
   double rmax = 0.0, rmin = std::abs(re.R(0, 0));
   for (int i = 0; i < re.neq; ++i) {
@@ -299,7 +299,7 @@ FactorStatus TreeRiccati<NU, NX>::factorize(const double* diag, const double* ro
         return FactorStatus::kSingular;
       }
       const int nfree = nu - re.neq;
-      const Eigen::MatrixXd Z = re.Qfull.rightCols(nfree);
+      const Eigen::MatrixXd Z = re.Q_full.rightCols(nfree);
       const Eigen::MatrixXd reduced = Z.transpose() * re.Quu * Z;
       Eigen::LLT<Eigen::MatrixXd> llt(reduced);
       if (llt.info() != Eigen::Success) {
@@ -347,15 +347,15 @@ void TreeRiccati<NU, NX>::solve_root_equalities(RootEq& re, const typename Dims:
   const Eigen::Map<const Eigen::VectorXd> q(qu.data(), nu);
   // E = R^T Y^T: E u = R^T a with a = Y^T u.
   re.a = re.R.transpose().template triangularView<Eigen::Lower>().solve(re.e);
-  Eigen::VectorXd uu = re.Qfull.leftCols(re.neq) * re.a;
+  Eigen::VectorXd uu = re.Q_full.leftCols(re.neq) * re.a;
   if (nfree > 0) {
-    const Eigen::MatrixXd Z = re.Qfull.rightCols(nfree);
+    const Eigen::MatrixXd Z = re.Q_full.rightCols(nfree);
     re.b = Z.transpose() * (q - re.Quu * uu);
     re.Lz.template triangularView<Eigen::Lower>().solveInPlace(re.b);
     re.Lz.transpose().template triangularView<Eigen::Upper>().solveInPlace(re.b);
     uu += Z * re.b;
   }
-  re.t = re.Qfull.leftCols(re.neq).transpose() * (q - re.Quu * uu);
+  re.t = re.Q_full.leftCols(re.neq).transpose() * (q - re.Quu * uu);
   re.nu_eq = re.R.template triangularView<Eigen::Upper>().solve(re.t);
   for (int i = 0; i < nu; ++i) u[i] = uu[i];
   for (int i = 0; i < re.neq; ++i) nu_rows[re.rows[i]] = re.nu_eq[i];
@@ -550,7 +550,7 @@ Inertia TreeRiccati<NU, NX>::inertia(const double* diag, const double* row_d) {
         in.zero += nu;  // dependent equalities: the reduced space is not defined
         continue;
       }
-      const Eigen::MatrixXd Z = re.Qfull.rightCols(nu - re.neq);
+      const Eigen::MatrixXd Z = re.Q_full.rightCols(nu - re.neq);
       const Eigen::MatrixXd reduced = Z.transpose() * re.Quu * Z;
       Eigen::SelfAdjointEigenSolver<Eigen::MatrixXd> eig(reduced);
       count(eig.eigenvalues());
@@ -562,10 +562,10 @@ Inertia TreeRiccati<NU, NX>::inertia(const double* diag, const double* row_d) {
     if (node.parent < 0) continue;
     Eigen::VectorXd inv = eig.eigenvalues();
     for (int i = 0; i < inv.size(); ++i) inv[i] = inv[i] == 0.0 ? 0.0 : 1.0 / inv[i];
-    const Eigen::MatrixXd Qinv =
+    const Eigen::MatrixXd Q_inv =
         eig.eigenvectors() * inv.asDiagonal() * eig.eigenvectors().transpose();
-    const Eigen::MatrixXd Qupd = Qup;
-    const Eigen::MatrixXd schur = Qupd.transpose() * Qinv * Qupd;
+    const Eigen::MatrixXd Q_upd = Qup;
+    const Eigen::MatrixXd schur = Q_upd.transpose() * Q_inv * Q_upd;
     Work& parent = work_[node.parent];
     parent.P += Qpp;
     parent.P -= schur;

@@ -38,7 +38,7 @@ struct Instance {
 };
 
 template <int NU, int NX>
-void ExpectViewEvaluatesTheTranscription(VehicleModelKind model, int N, int M) {
+void expect_view_evaluates_the_transcription(VehicleModelKind model, int N, int M) {
   SCOPED_TRACE("N = " + std::to_string(N) + ", M = " + std::to_string(M));
   const Instance inst(model, N, M);
   const OcpProblem& p = inst.problem;
@@ -148,16 +148,16 @@ void ExpectViewEvaluatesTheTranscription(VehicleModelKind model, int N, int M) {
 
 TEST(OcpTreeView, KinematicOneToFourBranches) {
   for (int M = 1; M <= 4; ++M) {
-    ExpectViewEvaluatesTheTranscription<3, 5>(VehicleModelKind::kKinematic, 20, M);
+    expect_view_evaluates_the_transcription<3, 5>(VehicleModelKind::kKinematic, 20, M);
   }
-  ExpectViewEvaluatesTheTranscription<Eigen::Dynamic, Eigen::Dynamic>(VehicleModelKind::kKinematic,
-                                                                      16, 2);
+  expect_view_evaluates_the_transcription<Eigen::Dynamic, Eigen::Dynamic>(
+      VehicleModelKind::kKinematic, 16, 2);
 }
 
 TEST(OcpTreeView, OtherModels) {
-  ExpectViewEvaluatesTheTranscription<3, 7>(VehicleModelKind::kDynamic, 16, 2);
-  ExpectViewEvaluatesTheTranscription<3, 5>(VehicleModelKind::kPointMass, 16, 2);
-  ExpectViewEvaluatesTheTranscription<3, 5>(VehicleModelKind::kLinearKinematic, 16, 3);
+  expect_view_evaluates_the_transcription<3, 7>(VehicleModelKind::kDynamic, 16, 2);
+  expect_view_evaluates_the_transcription<3, 5>(VehicleModelKind::kPointMass, 16, 2);
+  expect_view_evaluates_the_transcription<3, 5>(VehicleModelKind::kLinearKinematic, 16, 3);
 }
 
 /// A view rebound to a problem of the same structure evaluates what a view

@@ -46,7 +46,7 @@ KktVector random_rhs(std::mt19937& rng, const OcpTree& t) {
 /// Solves one random positive definite system with the recursion and
 /// compares it with the dense solve.
 template <int NU, int NX>
-void ExpectSolveMatchesDense(const OcpTree& tree, std::mt19937& rng) {
+void expect_solve_matches_dense(const OcpTree& tree, std::mt19937& rng) {
   TreeQp<NU, NX> qp(tree);
   testing::fill_random(rng, true, &qp);
   const Shifts s = random_shifts(rng, tree, 0.1);
@@ -86,13 +86,13 @@ TEST(TreeRiccati, SolveEqualsDenseKktSolveForOneToFourBranches) {
       for (int shared : {1, 2, 3}) {
         SCOPED_TRACE("M = " + std::to_string(M) + ", shared " + std::to_string(shared));
         const OcpTree t35 = testing::random_tree(rng, shared, shape, 3, 5, 3);
-        ExpectSolveMatchesDense<3, 5>(t35, rng);
+        expect_solve_matches_dense<3, 5>(t35, rng);
         const OcpTree t37 = testing::random_tree(rng, shared, shape, 3, 7, 3);
-        ExpectSolveMatchesDense<3, 7>(t37, rng);
-        ExpectSolveMatchesDense<kDyn, kDyn>(t35, rng);
+        expect_solve_matches_dense<3, 7>(t37, rng);
+        expect_solve_matches_dense<kDyn, kDyn>(t35, rng);
         // Other dimensions, and a root of controls only.
         const OcpTree small = testing::random_tree(rng, shared, shape, 2, 3, 2);
-        ExpectSolveMatchesDense<kDyn, kDyn>(small, rng);
+        expect_solve_matches_dense<kDyn, kDyn>(small, rng);
       }
     }
   }
@@ -145,8 +145,8 @@ Inertia dense_inertia(const TreeQp<NU, NX>& qp, const Shifts& s) {
 }
 
 template <int NU, int NX>
-void ExpectInertiaMatchesEigenvalues(const OcpTree& tree, std::mt19937& rng, int* indefinite,
-                                     int* definite) {
+void expect_inertia_matches_eigenvalues(const OcpTree& tree, std::mt19937& rng, int* indefinite,
+                                        int* definite) {
   TreeQp<NU, NX> qp(tree);
   testing::fill_random(rng, false, &qp);
   // Shifts from 0 up: small shifts leave the random blocks indefinite,
@@ -177,11 +177,11 @@ TEST(TreeRiccati, InertiaEqualsTheEigenvaluesOfTheReducedHessian) {
   for (int M = 1; M <= 4; ++M) {
     for (const std::vector<int>& shape : branch_shapes(M)) {
       const OcpTree t35 = testing::random_tree(rng, 2, shape, 3, 5, 3);
-      ExpectInertiaMatchesEigenvalues<3, 5>(t35, rng, &indefinite, &definite);
+      expect_inertia_matches_eigenvalues<3, 5>(t35, rng, &indefinite, &definite);
       const OcpTree t37 = testing::random_tree(rng, 3, shape, 3, 7, 2);
-      ExpectInertiaMatchesEigenvalues<3, 7>(t37, rng, &indefinite, &definite);
+      expect_inertia_matches_eigenvalues<3, 7>(t37, rng, &indefinite, &definite);
       const OcpTree small = testing::random_tree(rng, 1, shape, 2, 2, 2);
-      ExpectInertiaMatchesEigenvalues<kDyn, kDyn>(small, rng, &indefinite, &definite);
+      expect_inertia_matches_eigenvalues<kDyn, kDyn>(small, rng, &indefinite, &definite);
     }
   }
   // Both outcomes occurred (the test is not vacuous).

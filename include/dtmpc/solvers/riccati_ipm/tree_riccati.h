@@ -111,7 +111,7 @@ class TreeRiccati {
     std::vector<int> flagged;  // the root's rows marked as equalities
     std::vector<int> rows;     // those with D_r = 0 in the last factorization
     Eigen::MatrixXd E;         // neq x nu (after substituting the dynamics)
-    Eigen::MatrixXd Qfull;     // nu x nu orthogonal: [Y Z]
+    Eigen::MatrixXd Q_full;    // nu x nu orthogonal: [Y Z]
     Eigen::MatrixXd R;         // neq x neq upper triangular
     Eigen::MatrixXd Quu;       // nu x nu
     Eigen::MatrixXd Lz;        // Cholesky factor of Z^T Quu Z
