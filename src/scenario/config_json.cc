@@ -2,6 +2,8 @@
 // field with its JSON key and range check; the reader and the writer both run
 // it, so the two directions cannot disagree on names or structure.
 
+#include <algorithm>
+#include <cstdio>
 #include <fstream>
 #include <functional>
 #include <stdexcept>
@@ -14,6 +16,8 @@
 #include "dtmpc/scenario/limits.h"
 #include "dtmpc/scenario/scenario_loader.h"
 #include "dtmpc/solver_options/backend_options.h"
+#include "dtmpc/vehicle/integrators.h"
+#include "dtmpc/vehicle/models.h"
 
 namespace dtmpc {
 
@@ -500,6 +504,29 @@ RunConfig config_from_json(const nlohmann::json& config, const std::string& file
                    "needs 2 * pinned_steps < num_steps, got pinned_steps " +
                        std::to_string(o.pinned_steps) + " and num_steps " +
                        std::to_string(o.num_steps));
+  }
+  // An explicit step of the dynamic bicycle must lie inside the integrator's
+  // stability interval for its stiffest lateral mode (models.h), or the discrete
+  // dynamics are expansive at low speed.
+  const bool dynamic = c.loop.planner_model == VehicleModelKind::kDynamic ||
+                       c.loop.sim_model == VehicleModelKind::kDynamic;
+  if (dynamic && o.sample_time_s > 0.0 && o.vehicle.IsValid(nullptr)) {
+    const double rate = DynamicBicycle{o.vehicle}.stiffest_lateral_rate_per_s();
+    const int needed = stable_substeps(o.integrator, o.sample_time_s, rate);
+    const int used = std::max(o.substeps, c.loop.dynamic_substeps);
+    if (used < needed) {
+      char figures[96];
+      std::snprintf(figures, sizeof figures, "%.1f 1/s, and a step h with h * rate > %.3f", rate,
+                    stability_limit(o.integrator));
+      internal::fail(file, base_path + "/loop/dynamic_substeps",
+                     "needs >= " + std::to_string(needed) + " substeps of " +
+                         std::string(to_string(o.integrator)) + " per sample_time_s " +
+                         internal::format_number(o.sample_time_s) +
+                         " s with the dynamic model: its lateral dynamics at standstill have the "
+                         "rate " +
+                         figures + " makes the discrete dynamics expansive; got " +
+                         std::to_string(used));
+    }
   }
   // The structs' own validation, as a backstop for rules added there later.
   std::string error;

@@ -12,6 +12,8 @@
 #include "dtmpc/scenario/config.h"
 #include "dtmpc/scenario/scenario_loader.h"
 #include "dtmpc/solvers/backend_registry.h"
+#include "dtmpc/vehicle/integrators.h"
+#include "dtmpc/vehicle/models.h"
 
 #include "scenario/scenario_test_util.h"
 
@@ -224,6 +226,36 @@ TEST(ConfigJson, RangesAreChecked) {
   EXPECT_EQ(reason(R"({"ipopt": {"mumps_pivot_order": 8}})"), "must lie in [0, 7], got 8");
   EXPECT_EQ(reason(R"({"loop": {"dynamic_substeps": 0}})"), "must be >= 1, got 0");
   EXPECT_EQ(reason(R"({"loop": {"duration_s": 0}})"), "must be > 0, got 0");
+}
+
+// With a dynamic model the substeps must keep RK4 (or Euler) stable for the
+// dynamic bicycle's stiffest lateral mode (~157 1/s with the default vehicle).
+TEST(ConfigJson, DynamicModelNeedsStableSubsteps) {
+  const auto read = [](const char* text) { return config_from_json(json::parse(text), "c"); };
+  const auto path = [](const char* text) { return config_error(json::parse(text)).path; };
+  const auto reason = [](const char* text) { return config_error(json::parse(text)).reason; };
+  const RunConfig defaults = read("{}");
+  EXPECT_NO_THROW(read(R"({"loop": {"planner_model": "dynamic"}})"));
+  EXPECT_NO_THROW(read(R"({"loop": {"sim_model": "dynamic"}})"));
+  EXPECT_GE(defaults.loop.dynamic_substeps,
+            stable_substeps(defaults.ocp.integrator, defaults.ocp.sample_time_s,
+                            DynamicBicycle{defaults.ocp.vehicle}.stiffest_lateral_rate_per_s()));
+  const char* four = R"({"loop": {"planner_model": "dynamic", "dynamic_substeps": 4}})";
+  EXPECT_EQ(path(four), "/config/loop/dynamic_substeps");
+  EXPECT_EQ(reason(four),
+            "needs >= 6 substeps of rk4 per sample_time_s 0.1 s with the dynamic model: its "
+            "lateral dynamics at standstill have the rate 157.1 1/s, and a step h with h * rate "
+            "> 2.785 makes the discrete dynamics expansive; got 4");
+  EXPECT_EQ(path(R"({"loop": {"sim_model": "dynamic", "dynamic_substeps": 5}})"),
+            "/config/loop/dynamic_substeps");
+  EXPECT_EQ(path(R"({"loop": {"planner_model": "dynamic"}, "integrator": {"method": "euler"}})"),
+            "/config/loop/dynamic_substeps");
+  EXPECT_NO_THROW(read(
+      R"({"loop": {"planner_model": "dynamic"}, "integrator": {"method": "euler", "substeps": 8}})"));
+  EXPECT_EQ(path(R"({"loop": {"planner_model": "dynamic"}, "horizon": {"sample_time_s": 0.2}})"),
+            "/config/loop/dynamic_substeps");
+  // The kinematic models are not stiff: any substep count is accepted.
+  EXPECT_NO_THROW(read(R"({"loop": {"dynamic_substeps": 1}})"));
 }
 
 TEST(ConfigJson, NamesAndEnumerations) {

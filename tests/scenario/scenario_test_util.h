@@ -132,7 +132,7 @@ inline RunConfig non_default_config() {
   c.loop.solver = "slsqp";
   c.loop.duration_s = 12.5;
   c.loop.initial_time_budget_s = 3.5;
-  c.loop.dynamic_substeps = 6;
+  c.loop.dynamic_substeps = 7;
   c.object_stop = {6.5, 0.6, 0.35, 0.25};
   return c;
 }

@@ -1,3 +1,4 @@
 dtmpc_test(vehicle_models_test models_test.cc)
 dtmpc_test(vehicle_integrators_test integrators_test.cc)
 dtmpc_test(vehicle_params_test vehicle_params_test.cc)
+dtmpc_test(vehicle_dynamic_stability_test dynamic_stability_test.cc)

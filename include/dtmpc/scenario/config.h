@@ -89,8 +89,11 @@ struct LoopConfig {
   /// times the iterations of a warm replan. Later replans get
   /// solver.time_budget_s.
   double initial_time_budget_s = 2.0;
-  /// Substeps of the dynamic bicycle (stiff at low speed) in planner and sim.
-  int dynamic_substeps = 4;
+  /// Substeps of the dynamic bicycle (stiff at low speed) in planner and sim
+  /// per t_s. With a dynamic model the config requires at least
+  /// stable_substeps(integrator, t_s, DynamicBicycle::stiffest_lateral_rate_per_s())
+  /// (models.h): 6 for RK4 at t_s = 0.1 s with the default vehicle (~157 1/s).
+  int dynamic_substeps = 6;
 
   bool operator==(const LoopConfig&) const = default;
 };

@@ -16,6 +16,19 @@ std::string_view to_string(Integrator integrator);
 /// Parses "rk4" or "euler"; throws std::invalid_argument naming the value.
 Integrator parse_integrator(std::string_view name);
 
+/// The stability interval [-c, 0] of `integrator` on the real axis: the step
+/// h of x' = -lambda x (lambda > 0) is non-expansive, |R(-h lambda)| <= 1,
+/// iff h lambda <= c. Euler: R(z) = 1 + z, c = 2. RK4:
+/// R(z) = 1 + z + z^2/2 + z^3/6 + z^4/24, c = 2.785293563405282 (the real
+/// root of R(-c) = 1 besides 0). Beyond it |R| grows like (h lambda)^4 / 24.
+double stability_limit(Integrator integrator);
+
+/// The fewest equal substeps of `integrator` over `dt_s` [s] that keep a
+/// mode of rate `rate_per_s` [1/s] inside the stability interval:
+/// ceil(dt_s * rate_per_s / stability_limit(integrator)), at least 1.
+/// Throws std::invalid_argument unless dt_s > 0 and rate_per_s >= 0 (finite).
+int stable_substeps(Integrator integrator, double dt_s, double rate_per_s);
+
 /// RK4 of x' = g(x) (the input already bound into g).
 template <int n, class G, typename T>
 void rk4_step_autonomous(const G& g, const T* x, double dt, T* x_next) {

@@ -180,8 +180,14 @@ struct LinearKinematicBicycle {
 ///   v_y' = (F_f cos(delta) + F_r) / m - r v_x,
 ///   r'   = (lf F_f cos(delta) - lr F_r) / I_z;
 ///   a_lat = (F_f cos(delta) + F_r) / m.
-/// The lateral dynamics are stiff at low speed; integrate with sub-steps
-/// (PlannerOptions::dynamic_substeps) so that RK4 stays stable.
+/// The lateral dynamics (v_y, r) are stiff at low speed: their Jacobian
+/// scales with 1 / w, see stiffest_lateral_rate_per_s(). An explicit
+/// integrator is only stable with a step h inside its stability interval,
+/// h * stiffest_lateral_rate_per_s() <= stability_limit(integrator)
+/// (integrators.h); a longer step makes the discrete map expansive at low
+/// speed (the linearised step amplifies v_y and r by orders of magnitude),
+/// which is a defect of the discretization, not of the model. Hence
+/// loop.dynamic_substeps >= stable_substeps(...), checked with the config.
 struct DynamicBicycle {
   static constexpr const char* kName = "dynamic";
   static constexpr int kStateDim = 6;
@@ -214,6 +220,27 @@ struct DynamicBicycle {
     xdot[3] = u[1] + x[5] * x[4] - ff * sd / params.mass_kg;
     xdot[4] = (ff * cd + fr) / params.mass_kg - x[5] * x[3];
     xdot[5] = (params.lf_m * ff * cd - params.lr_m * fr) / params.yaw_inertia_kgm2;
+  }
+  /// The fastest rate [1/s] of the lateral dynamics: the largest eigenvalue
+  /// magnitude of -d(v_y', r')/d(v_y, r) at standstill (v_x = 0, w = v_floor)
+  /// with zero slip and delta = 0, where every tyre term is steepest
+  /// (d atan(z)/dz = 1 / (1 + z^2) <= 1, cos(delta) <= 1, 1 / w <= 1 / v_floor):
+  ///   K = [[(C_f + C_r) / m,             (l_f C_f - l_r C_r) / m],
+  ///        [(l_f C_f - l_r C_r) / I_z,   (l_f^2 C_f + l_r^2 C_r) / I_z]] / v_floor,
+  ///   rate = (tr K + sqrt((K_11 - K_22)^2 + 4 K_12 K_21)) / 2
+  /// (K has real positive eigenvalues: it is diag(m, I_z)^-1 times a symmetric
+  /// positive definite matrix). With the default parameters ~157 1/s, a time
+  /// constant of ~6.4 ms. tests/vehicle check it against the eigenvalues of
+  /// the Jacobian over a grid of states.
+  double stiffest_lateral_rate_per_s() const {
+    const double cf = params.cornering_stiffness_front_npr;
+    const double cr = params.cornering_stiffness_rear_npr;
+    const double lf = params.lf_m, lr = params.lr_m, w = params.dynamic_speed_floor_mps;
+    const double k11 = (cf + cr) / (params.mass_kg * w);
+    const double k12 = (lf * cf - lr * cr) / (params.mass_kg * w);
+    const double k21 = (lf * cf - lr * cr) / (params.yaw_inertia_kgm2 * w);
+    const double k22 = (lf * lf * cf + lr * lr * cr) / (params.yaw_inertia_kgm2 * w);
+    return 0.5 * (k11 + k22 + std::sqrt((k11 - k22) * (k11 - k22) + 4.0 * k12 * k21));
   }
   template <typename T>
   T lateral_acceleration(const T* x, const T* u) const {

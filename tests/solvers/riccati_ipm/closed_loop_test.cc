@@ -1,9 +1,8 @@
 // riccati_ipm in closed loop on every scenario with every planner model, in
 // the iterations budget mode (deterministic; each backend at the scenario's
 // real-time budget converted by its own iteration rate, <backend>.iterations_per_s): no
-// collision, every accepted plan's Z-plan margin >= 0 (to the constraint tolerance). The
-// rejected replans of both backends are printed, not asserted: riccati_ipm rejects more replans
-// than Ipopt on the dynamic model (docs/solvers.md, "Known limitation: the dynamic model").
+// collision, every accepted plan's Z-plan margin >= 0 (to the constraint tolerance), and no more
+// rejected replans than Ipopt on the same scenario and model (both are printed).
 
 #include "dtmpc/sim/closed_loop.h"
 
@@ -50,6 +49,7 @@ TEST_P(RiccatiIpmClosedLoop, NoCollisionAndTheZPlanMarginHolds) {
             << ipopt.summary.iterations_median << ", min Z-plan margin "
             << ipopt.summary.min_z_plan_margin_m << " m\n";
   EXPECT_EQ(ric.summary.collisions, 0);
+  EXPECT_LE(rejected(ric), rejected(ipopt));
   for (const PlannerStep& s : ric.steps) {
     if (!s.solved) continue;
     EXPECT_GE(s.evaluation.z_plan_margin_m, -ric.config.solver.constraint_tolerance)
