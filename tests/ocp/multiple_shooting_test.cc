@@ -48,6 +48,8 @@
 #include <gtest/gtest.h>
 
 #include "dtmpc/ocp/ocp_problem.h"
+#include "dtmpc/vehicle/integrators.h"
+#include "dtmpc/vehicle/models.h"
 
 #include "ocp/ocp_test_util.h"
 #include "test_util/finite_difference.h"
@@ -92,8 +94,12 @@ OcpOptions case_options(const Case& c) {
   OcpOptions o;
   o.num_steps = c.num_steps;
   o.pinned_steps = c.pinned_steps;
-  // The dynamic bicycle is stiff at low speed: the planner integrates it in 4 substeps.
-  if (c.model == VehicleModelKind::kDynamic) o.substeps = 4;
+  // The dynamic bicycle is stiff at low speed: integrate it in the substeps
+  // that keep RK4 stable for its lateral mode, as the planner does.
+  if (c.model == VehicleModelKind::kDynamic) {
+    o.substeps = stable_substeps(o.integrator, o.sample_time_s,
+                                 DynamicBicycle{o.vehicle}.stiffest_lateral_rate_per_s());
+  }
   return o;
 }
 
