@@ -1,4 +1,6 @@
-// Replan NLPs harvested from closed-loop runs of every scenario (the loop
+// Replan NLPs harvested from closed-loop runs of every scenario with the
+// kinematic model, and of the scenarios where the ego slows down to a stop
+// with the dynamic model (its stiff lateral mode at low speed, models.h; the loop
 // driven by Ipopt, sim/loop_hooks.h's solver decorator), each solved from the
 // same start (the same initial guess and shifted multipliers) by Ipopt and
 // by riccati_ipm to tight tolerances: the two final points agree to 1e-4 in
@@ -12,6 +14,7 @@
 #include <iostream>
 #include <memory>
 #include <string>
+#include <tuple>
 #include <vector>
 
 #include <gtest/gtest.h>
@@ -109,12 +112,15 @@ class ComparingSolver final : public Solver {
   std::vector<Comparison>* out_;
 };
 
-class HarvestTest : public ::testing::TestWithParam<std::string> {};
+using Case = std::tuple<std::string, std::string>;  // scenario, planner model
+
+class HarvestTest : public ::testing::TestWithParam<Case> {};
 
 TEST_P(HarvestTest, RiccatiIpmReachesIpoptsOptimumOnHarvestedReplans) {
-  const std::string name = GetParam();
+  const std::string name = std::get<0>(GetParam());
   Scenario scenario = load_scenario(
-      name, {"solver.budget_mode=iterations", "solver.time_budget_s=2.0", "loop.duration_s=4"});
+      name, {"solver.budget_mode=iterations", "solver.time_budget_s=2.0", "loop.duration_s=4",
+             "loop.planner_model=\"" + std::get<1>(GetParam()) + "\""});
   std::vector<Comparison> results;
   LoopHooks hooks;
   hooks.solver_decorator = [&](std::unique_ptr<Solver> inner) -> std::unique_ptr<Solver> {
@@ -147,11 +153,23 @@ TEST_P(HarvestTest, RiccatiIpmReachesIpoptsOptimumOnHarvestedReplans) {
   EXPECT_GE(compared, 3);
 }
 
-INSTANTIATE_TEST_SUITE_P(EveryScenario, HarvestTest,
-                         ::testing::Values("phantom_cleared", "phantom_persistent", "follow_drive",
-                                           "limited_fov_intersection", "s_shape_free",
-                                           "s_shape_two_groups", "corner_180_two_groups",
-                                           "t_intersection_rule_violation"));
+std::vector<Case> cases() {
+  std::vector<Case> out;
+  for (const char* sc : {"phantom_cleared", "phantom_persistent", "follow_drive",
+                         "limited_fov_intersection", "s_shape_free", "s_shape_two_groups",
+                         "corner_180_two_groups", "t_intersection_rule_violation"}) {
+    out.emplace_back(sc, "kinematic");
+  }
+  for (const char* sc : {"phantom_cleared", "phantom_persistent", "follow_drive"}) {
+    out.emplace_back(sc, "dynamic");
+  }
+  return out;
+}
+
+INSTANTIATE_TEST_SUITE_P(EveryScenario, HarvestTest, ::testing::ValuesIn(cases()),
+                         [](const ::testing::TestParamInfo<Case>& i) {
+                           return std::get<0>(i.param) + "_" + std::get<1>(i.param);
+                         });
 
 }  // namespace
 }  // namespace dtmpc
