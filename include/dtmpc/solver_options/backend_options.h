@@ -90,7 +90,7 @@ struct RiccatiIpmOptions {
   /// replans of s_shape_two_groups and corner_180_two_groups:
   /// docs/data/iteration_rates.json from `dtmpc bench --rates`;
   /// docs/solvers.md, "Iteration rates").
-  double iterations_per_s = 1310.0;
+  double iterations_per_s = 1730.0;
   double cold_mu_init = 1e-1;  ///< initial barrier parameter without multipliers
   double warm_mu_init = 1e-3;  ///< with the previous replan's multipliers
   /// Warm starts (primal and dual) when the NLP provides multipliers.
