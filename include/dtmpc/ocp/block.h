@@ -151,6 +151,41 @@ class FunctorBlock final : public Block {
     }
   }
 
+  // The nested Jet of the Hessian passes: the inner and the outer derivative both
+  // run over the KNL nonlinear locals (used only when KNL > 0).
+  template <int N>
+  using NestedJetOf = ceres::Jet<ceres::Jet<double, N>, N>;
+
+  // oo[R] = f(z), seeded in both directions of the KNL nonlinear locals:
+  // oo[r].a.a = out_r, oo[r].a.v[a] = d out_r / dz_nl[a] and
+  // oo[r].v[a].v[b] = d^2 out_r / dz_nl[a] dz_nl[b]. A member template, so that
+  // the explicit instantiation of the class (ocp/term_blocks.h) compiles it only
+  // where evaluate() and hessian() use it.
+  template <class J2>
+  void nested_pass(const double* z, J2* oo) const {
+    using J1 = decltype(J2::a);
+    J2 zz[K];
+    for (int i = 0; i < K; ++i) zz[i] = J2(J1(z[i]));
+    for (int a = 0; a < KNL; ++a) {
+      J2& v = zz[F::kNonlinear[a]];
+      v.a.v[a] = 1.0;    // inner direction
+      v.v[a] = J1(1.0);  // outer direction
+    }
+    f_(zz, oo);
+  }
+
+  // hess[KNL * KNL] = sum_r w[r] d^2 out_r / dz_nl^2 from a nested pass.
+  template <class J2>
+  static void weighted_hessian(const J2* oo, const double* w, double* hess) {
+    for (int a = 0; a < KNL; ++a) {
+      for (int b = 0; b < KNL; ++b) {
+        double h = 0.0;
+        for (int r = 0; r < R; ++r) h += w[r] * oo[r].v[a].v[b];
+        hess[a * KNL + b] = h;
+      }
+    }
+  }
+
   F f_;
   // Cache of the constant Jacobian columns (see jacobian()). A block is
   // evaluated by one thread at a time (each NLP owns its blocks).
@@ -212,52 +247,22 @@ void FunctorBlock<F>::evaluate(const double* z, const double* w, double* out, do
       }
       std::copy(constant_jacobian_.begin(), constant_jacobian_.end(), jac);
     }
-    using J1 = ceres::Jet<double, KNL>;
-    using J2 = ceres::Jet<J1, KNL>;
-    J2 zz[K];
-    for (int i = 0; i < K; ++i) zz[i] = J2(J1(z[i]));
-    for (int a = 0; a < KNL; ++a) {
-      J2& v = zz[F::kNonlinear[a]];
-      v.a.v[a] = 1.0;
-      v.v[a] = J1(1.0);
-    }
-    J2 oo[R];
-    f_(zz, oo);
+    NestedJetOf<KNL> oo[R];
+    nested_pass(z, oo);
     for (int r = 0; r < R; ++r) {
       out[r] = oo[r].a.a;
       for (int a = 0; a < KNL; ++a) jac[r * K + F::kNonlinear[a]] = oo[r].a.v[a];
     }
-    for (int a = 0; a < KNL; ++a) {
-      for (int b = 0; b < KNL; ++b) {
-        double h = 0.0;
-        for (int r = 0; r < R; ++r) h += w[r] * oo[r].v[a].v[b];
-        hess[a * KNL + b] = h;
-      }
-    }
+    weighted_hessian(oo, w, hess);
   }
 }
 
 template <class F>
 void FunctorBlock<F>::hessian(const double* z, const double* w, double* hess) const {
   if constexpr (KNL > 0) {
-    using J1 = ceres::Jet<double, KNL>;
-    using J2 = ceres::Jet<J1, KNL>;
-    J2 zz[K];
-    for (int i = 0; i < K; ++i) zz[i] = J2(J1(z[i]));
-    for (int a = 0; a < KNL; ++a) {
-      J2& v = zz[F::kNonlinear[a]];
-      v.a.v[a] = 1.0;    // inner direction
-      v.v[a] = J1(1.0);  // outer direction
-    }
-    J2 oo[R];
-    f_(zz, oo);
-    for (int a = 0; a < KNL; ++a) {
-      for (int b = 0; b < KNL; ++b) {
-        double h = 0.0;
-        for (int r = 0; r < R; ++r) h += w[r] * oo[r].v[a].v[b];
-        hess[a * KNL + b] = h;
-      }
-    }
+    NestedJetOf<KNL> oo[R];
+    nested_pass(z, oo);
+    weighted_hessian(oo, w, hess);
   } else {
     (void)z;
     (void)w;
